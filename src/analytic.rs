@@ -1,0 +1,100 @@
+//! Closed-form reference solutions and published reference data, shared by tests and
+//! benchmarks. Nothing here calls the solvers.
+
+/// Timoshenko's bimetal curvature (Timoshenko 1925) for a free bilayer whose layer 1 has a
+/// mismatch strain `delta_strain` relative to layer 2, 1/m:
+///
+/// `κ = 6 Δε (1+m)² / (h [3 (1+m)² + (1 + m n)(m² + 1/(m n))])`, `m = h1/h2`, `n = E1/E2`,
+/// `h = h1 + h2`.
+pub fn timoshenko_curvature(
+    modulus_1: f64,
+    thickness_1: f64,
+    modulus_2: f64,
+    thickness_2: f64,
+    delta_strain: f64,
+) -> f64 {
+    let m = thickness_1 / thickness_2;
+    let n = modulus_1 / modulus_2;
+    let h = thickness_1 + thickness_2;
+    6.0 * delta_strain * (1.0 + m).powi(2) / (h * (3.0 * (1.0 + m).powi(2) + (1.0 + m * n) * (m * m + 1.0 / (m * n))))
+}
+
+/// Lucas–Washburn front on a uniform strip, `l = √(ψ t)`, m.
+pub fn washburn_front(washburn: f64, time: f64) -> f64 {
+    (washburn * time.max(0.0)).sqrt()
+}
+
+/// Time for the front to reach `s` on a path of one paper whose width steps from `width_1`
+/// (first `length_1` metres) to `width_2` (brief, section 2):
+/// `t = s²/ψ` for `s ≤ ℓ₁`, else `ℓ₁²/ψ + (2/ψ)(ℓ₁ (w₂/w₁) d + d²/2)` with `d = s − ℓ₁`.
+pub fn two_width_time(washburn: f64, length_1: f64, width_1: f64, width_2: f64, s: f64) -> f64 {
+    if s <= length_1 {
+        s * s / washburn
+    } else {
+        let d = s - length_1;
+        length_1 * length_1 / washburn + 2.0 / washburn * (length_1 * width_2 / width_1 * d + 0.5 * d * d)
+    }
+}
+
+/// Travel of the end of a circular arc of radius `radius` and length `length`, `R (1 − cos(l/R))`, m.
+pub fn arc_travel(radius: f64, length: f64) -> f64 {
+    radius * (1.0 - (length / radius).cos())
+}
+
+/// Tip travel of a strip of length `strip_length` wetted over `wetted` from the clamp: an arc
+/// then a tangent straight part, `R (1 − cos(l/R)) + (L − l) sin(l/R)`, m.
+pub fn clamp_fed_tip_travel(radius: f64, strip_length: f64, wetted: f64) -> f64 {
+    arc_travel(radius, wetted) + (strip_length - wetted) * (wetted / radius).sin()
+}
+
+/// Small-rotation travel of an arc end, `l² / 2R`, m.
+pub fn small_rotation_travel(radius: f64, length: f64) -> f64 {
+    length * length / (2.0 * radius)
+}
+
+/// Seed Table 3 (Kumar et al., *Micro* 2023, from their predecessor study): measured wetted
+/// length (mm) and response deflection (mm, negative toward the tape side).
+pub const SEED_TABLE3: [(f64, f64); 20] = [
+    (0.0, 0.0),
+    (1.0, 0.0),
+    (2.0, -0.1),
+    (2.8, -0.2),
+    (3.8, -0.3),
+    (4.7, -0.6),
+    (5.7, -0.8),
+    (6.6, -1.0),
+    (7.6, -1.4),
+    (8.5, -1.7),
+    (9.6, -2.0),
+    (10.5, -2.4),
+    (11.5, -2.7),
+    (12.4, -3.2),
+    (13.4, -3.8),
+    (14.3, -4.3),
+    (15.3, -4.9),
+    (16.2, -5.5),
+    (17.2, -6.1),
+    (18.1, -6.6),
+];
+
+/// Root-mean-square difference between `model(l_mm)` (mm, positive toward the tape) and the
+/// magnitude of seed Table 3's deflections, mm.
+pub fn table3_rms(mut model: impl FnMut(f64) -> f64) -> f64 {
+    let sum: f64 = SEED_TABLE3.iter().map(|&(l, w)| (model(l) - (-w)).powi(2)).sum();
+    (sum / SEED_TABLE3.len() as f64).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn brief_reference_values() {
+        let k = timoshenko_curvature(20e6, 220e-6, 300e6, 58e-6, 0.008);
+        assert!((k - 43.16).abs() < 0.05, "{k}");
+        let r = 1e3 / k;
+        assert!((table3_rms(|l| arc_travel(r, l)) - 0.08).abs() < 0.01);
+        assert!((table3_rms(|l| small_rotation_travel(r, l)) - 0.16).abs() < 0.02);
+        assert!(table3_rms(|l| clamp_fed_tip_travel(r, 20.0, l)) > 1.0);
+    }
+}

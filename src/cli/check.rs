@@ -1,0 +1,52 @@
+//! `bmac check DESIGN.toml`: validate and print the resolved design.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use serde::Serialize;
+
+use super::{load_catalog, to_json, Cli, CliError, Format};
+use crate::design::ResolvedValue;
+
+/// Arguments of `bmac check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// The design file.
+    pub design: PathBuf,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+#[derive(Serialize)]
+struct CheckReport<'a> {
+    schema: &'static str,
+    name: &'a str,
+    valid: bool,
+    values: &'a [ResolvedValue],
+    catalog_entries: Vec<String>,
+}
+
+/// Run the command.
+pub fn execute(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
+    let catalog = load_catalog(cli)?;
+    let design = crate::design::load(&args.design, &catalog)?;
+    let entries: Vec<String> = design.catalog_entries.iter().map(|(s, n)| format!("{s}.{n}")).collect();
+    Ok(match args.format {
+        Format::Json => to_json(&CheckReport {
+            schema: "bmac.check/1",
+            name: &design.name,
+            valid: true,
+            values: &design.resolved,
+            catalog_entries: entries,
+        }),
+        Format::Text => {
+            let mut out = format!("{}: valid design `{}`\n\n", args.design.display(), design.name);
+            let width = design.resolved.iter().map(|v| v.key.len()).max().unwrap_or(0);
+            for v in &design.resolved {
+                out.push_str(&format!("{:<width$}  {:>12}  {}\n", v.key, format!("{}", v.value), v.origin));
+            }
+            out
+        }
+    })
+}

@@ -1,0 +1,101 @@
+//! Command-line interface: clap definitions and one module per subcommand.
+
+pub mod check;
+pub mod init;
+pub mod materials;
+pub mod run;
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+use crate::design::{Catalog, DesignError};
+use crate::output::atomic::WriteError;
+
+/// bmac: design paper-microfluidic B-MaC valves.
+#[derive(Debug, Parser)]
+#[command(name = "bmac", version, about, long_about = None)]
+pub struct Cli {
+    /// Extra catalog file (same format as the built-in one); its entries are added.
+    #[arg(long, global = true, value_name = "FILE")]
+    pub catalog: Option<PathBuf>,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Output format of a command.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum Format {
+    /// Readable text.
+    #[default]
+    Text,
+    /// One JSON document.
+    Json,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Simulate a valve design: actuation time, tip travel, wetting time.
+    Run(run::RunArgs),
+    /// Validate a design and print it resolved, with where each value came from.
+    Check(check::CheckArgs),
+    /// Write a commented starter design file.
+    Init(init::InitArgs),
+    /// List the materials catalog.
+    Materials(materials::MaterialsArgs),
+}
+
+/// A failed command, with the exit code it maps to.
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+pub enum CliError {
+    /// Bad design or catalog input (exit 2).
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Design(#[from] DesignError),
+    /// Bad usage (exit 2).
+    #[error("{0}")]
+    Usage(String),
+    /// An output file could not be written (exit 2 if it exists, else 1).
+    #[error(transparent)]
+    Write(#[from] WriteError),
+    /// The run finished with a failed solver status (exit 1).
+    #[error("{0}")]
+    Failed(String),
+}
+
+impl CliError {
+    /// Process exit code: 2 for bad input or usage, 1 for a run that failed.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CliError::Design(_) | CliError::Usage(_) | CliError::Write(WriteError::Exists(_)) => 2,
+            CliError::Write(_) | CliError::Failed(_) => 1,
+        }
+    }
+}
+
+/// The catalog the command uses: built-in, plus `--catalog FILE`.
+pub fn load_catalog(cli: &Cli) -> Result<Catalog, CliError> {
+    Ok(match &cli.catalog {
+        Some(path) => Catalog::with_user_file(path)?,
+        None => Catalog::builtin(),
+    })
+}
+
+/// Run the parsed command line; returns what to print on stdout.
+pub fn execute(cli: &Cli) -> Result<String, CliError> {
+    match &cli.command {
+        Command::Run(args) => run::execute(cli, args),
+        Command::Check(args) => check::execute(cli, args),
+        Command::Init(args) => init::execute(args),
+        Command::Materials(args) => materials::execute(cli, args),
+    }
+}
+
+/// JSON text of a serializable value, pretty-printed with a final newline.
+pub fn to_json<T: serde::Serialize>(value: &T) -> String {
+    // Serializing plain data structs cannot fail; a failure would be a bug in a Serialize impl.
+    let mut s = serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+    s.push('\n');
+    s
+}

@@ -1,0 +1,12 @@
+//! Design files: TOML schema, the materials catalog, validation with source spans, and the
+//! resolution of a design into the solver's typed inputs.
+
+pub mod catalog;
+pub mod error;
+pub mod resolve;
+pub mod rules;
+pub mod schema;
+
+pub use catalog::Catalog;
+pub use error::{DesignError, SourceFile};
+pub use resolve::{load, parse, Design, Origin, ResolvedValue};

@@ -1,0 +1,171 @@
+//! The design file as written: schema version 1. Every key with a unit says it in its name.
+//!
+//! All structs deny unknown keys; no `flatten` and no untagged enums, so that unknown-key
+//! detection and error spans keep working.
+
+use serde::{Deserialize, Serialize};
+
+/// The current (and only) design schema version.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// A whole design file.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignFile {
+    pub schema_version: u32,
+    pub name: String,
+    pub strip: StripSection,
+    pub paper: PaperSection,
+    pub tape: TapeSection,
+    pub fluid: FluidSection,
+    #[serde(default)]
+    pub feed: FeedSection,
+    pub valve: ValveSection,
+    #[serde(default)]
+    pub environment: EnvironmentSection,
+    #[serde(default)]
+    pub solver: SolverSection,
+    #[serde(default)]
+    pub load: LoadSection,
+}
+
+/// `[strip]`: the cantilever, paper laminated to tape.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct StripSection {
+    pub length_mm: f64,
+    pub width_mm: f64,
+}
+
+/// `[paper]`: a catalog grade and per-property overrides.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperSection {
+    pub grade: Option<String>,
+    pub thickness_um: Option<f64>,
+    pub basis_weight_g_m2: Option<f64>,
+    pub porosity: Option<f64>,
+    pub modulus_dry_mpa: Option<f64>,
+    pub modulus_wet_mpa: Option<f64>,
+    pub hygro_strain_max: Option<f64>,
+    pub hygro_strain_exponent: Option<f64>,
+    pub washburn_mm2_per_s: Option<f64>,
+    pub permeability_m2: Option<f64>,
+}
+
+/// `[tape]`: a catalog tape and overrides.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TapeSection {
+    pub kind: Option<String>,
+    pub thickness_um: Option<f64>,
+    pub modulus_mpa: Option<f64>,
+    pub density_kg_m3: Option<f64>,
+}
+
+/// `[fluid]`: a catalog fluid and overrides.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidSection {
+    pub kind: Option<String>,
+    pub density_kg_m3: Option<f64>,
+    pub viscosity_mpa_s: Option<f64>,
+    pub surface_tension_mn_m: Option<f64>,
+    pub contact_angle_deg: Option<f64>,
+    pub swelling_factor: Option<f64>,
+}
+
+/// Which end of the strip the liquid enters.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FeedSideKey {
+    /// Through the clamped end.
+    #[default]
+    Clamp,
+    /// At the free end.
+    Tip,
+}
+
+/// `[feed]`: where the liquid enters, and the delay channels before the strip.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FeedSection {
+    #[serde(default)]
+    pub side: FeedSideKey,
+    #[serde(default)]
+    pub channel: Vec<ChannelSection>,
+    /// Reservoir head at the inlet, Pa (gauge). Default 0.
+    pub inlet_pressure_pa: Option<f64>,
+}
+
+/// `[[feed.channel]]`: one delay-channel segment, upstream first.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChannelSection {
+    pub length_mm: f64,
+    pub width_mm: f64,
+    /// Paper grade of the channel; the strip's paper when absent.
+    pub grade: Option<String>,
+}
+
+/// `[valve]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ValveSection {
+    /// Tip travel toward the tape side that closes the valve, mm.
+    pub gap_mm: f64,
+}
+
+/// Direction of gravity relative to the strip.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GravityKey {
+    #[default]
+    None,
+    TowardTape,
+    AwayFromTape,
+}
+
+/// `[environment]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentSection {
+    #[serde(default)]
+    pub gravity: GravityKey,
+    /// Incline of the feed path above horizontal, degrees (liquid flows uphill for > 0).
+    pub path_incline_deg: Option<f64>,
+}
+
+/// Model fidelity.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FidelityKey {
+    #[default]
+    Auto,
+    Reduced,
+    Full,
+}
+
+/// `[solver]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSection {
+    #[serde(default)]
+    pub fidelity: FidelityKey,
+    /// End of the simulated time, s. Default 300.
+    pub t_end_s: Option<f64>,
+    /// Node count of the flow grid and the beam. Default 200.
+    pub cells: Option<usize>,
+    /// Modal damping ratio of the dynamic beam. Default 0.05.
+    pub damping_ratio: Option<f64>,
+}
+
+/// `[load]`: the seed's extra loads, for reproducing its parametric study.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadSection {
+    /// Applied axial tension N (the seed's "hygro-expansion loading" ζ), newtons. Default 0.
+    pub axial_tension_n: Option<f64>,
+    /// Scale of the fluid-conveying term `m_f u²` (the seed's "dynamic pressure"). Default 1.
+    pub dynamic_pressure_scale: Option<f64>,
+}

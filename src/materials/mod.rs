@@ -1,0 +1,168 @@
+//! Paper grades, tapes and fluids as plain SI values; the wet-paper laws; the bilayer section.
+
+pub mod laws;
+pub mod section;
+
+use section::{BilayerSection, Layer};
+
+/// Acceleration of gravity, m/s².
+pub const GRAVITY: f64 = 9.80665;
+
+/// Properties of one paper grade, SI units. Wicking values are for water at 20 °C.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Paper {
+    /// Dry thickness, m.
+    pub thickness: f64,
+    /// Basis weight (dry mass per area), kg/m².
+    pub basis_weight: f64,
+    /// Porosity, dimensionless, in (0, 1).
+    pub porosity: f64,
+    /// Dry Young's modulus, Pa.
+    pub modulus_dry: f64,
+    /// Young's modulus at full saturation `a = 1`, Pa.
+    pub modulus_wet: f64,
+    /// Hygro-expansion strain at `a = 1`, dimensionless (seed eq. 9, `ε_max`).
+    pub hygro_strain_max: f64,
+    /// Exponent `A` of seed eq. 9.
+    pub hygro_strain_exponent: f64,
+    /// Lucas–Washburn coefficient `ψ` for water at 20 °C, m²/s (`l² = ψ t`).
+    pub washburn_water: f64,
+    /// Darcy permeability, m².
+    pub permeability: f64,
+}
+
+/// Properties of the tape layer, SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tape {
+    /// Thickness (backing and adhesive), m.
+    pub thickness: f64,
+    /// Effective Young's modulus, Pa.
+    pub modulus: f64,
+    /// Density, kg/m³.
+    pub density: f64,
+}
+
+/// Properties of the liquid, SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fluid {
+    /// Density, kg/m³.
+    pub density: f64,
+    /// Dynamic viscosity, Pa·s.
+    pub viscosity: f64,
+    /// Surface tension, N/m.
+    pub surface_tension: f64,
+    /// Contact angle on cellulose, rad.
+    pub contact_angle: f64,
+    /// Multiplier on the paper's hygro strain relative to water (brief, section 2).
+    pub swelling_factor: f64,
+}
+
+/// Water at 20 °C, the reference fluid of every catalog wicking value.
+pub const WATER_20C: Fluid =
+    Fluid { density: 998.2, viscosity: 1.002e-3, surface_tension: 72.7e-3, contact_angle: 0.0, swelling_factor: 1.0 };
+
+/// Wicking properties of one paper for one fluid, SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WickingMedium {
+    /// Darcy permeability, m².
+    pub permeability: f64,
+    /// Capillary pressure at the wetting front, Pa.
+    pub capillary_pressure: f64,
+    /// Porosity, dimensionless.
+    pub porosity: f64,
+    /// Paper thickness, m.
+    pub thickness: f64,
+    /// Fluid viscosity, Pa·s.
+    pub viscosity: f64,
+    /// Fluid density, kg/m³.
+    pub density: f64,
+}
+
+impl WickingMedium {
+    /// The wicking medium of `paper` filled with `fluid`.
+    ///
+    /// The catalog gives `ψ` for water at 20 °C and the permeability; the capillary pressure
+    /// follows from `ψ = 2 k P_c / (φ μ)` (brief, section 2) and scales with `σ cos θ` for
+    /// another fluid, so `ψ` scales with `σ cos θ / μ`.
+    pub fn new(paper: &Paper, fluid: &Fluid) -> Self {
+        let water = WATER_20C;
+        let pc_water = paper.washburn_water * paper.porosity * water.viscosity / (2.0 * paper.permeability);
+        let wetting = (fluid.surface_tension * fluid.contact_angle.cos()) / water.surface_tension;
+        WickingMedium {
+            permeability: paper.permeability,
+            capillary_pressure: pc_water * wetting,
+            porosity: paper.porosity,
+            thickness: paper.thickness,
+            viscosity: fluid.viscosity,
+            density: fluid.density,
+        }
+    }
+
+    /// Lucas–Washburn coefficient `ψ = 2 k P_c / (φ μ)`, m²/s.
+    pub fn washburn(&self) -> f64 {
+        2.0 * self.permeability * self.capillary_pressure / (self.porosity * self.viscosity)
+    }
+}
+
+impl Paper {
+    /// Softening exponent `B` of seed eq. 10.
+    pub fn softening_exponent(&self) -> f64 {
+        laws::softening_exponent(self.modulus_dry, self.modulus_wet)
+    }
+
+    /// Young's modulus at liquid fraction `a`, Pa (seed eq. 10).
+    pub fn modulus_at(&self, saturation: f64) -> f64 {
+        laws::paper_modulus(self.modulus_dry, self.softening_exponent(), saturation)
+    }
+
+    /// Hygro strain at liquid fraction `a` for `fluid`, dimensionless (seed eq. 9).
+    pub fn hygro_strain_at(&self, saturation: f64, fluid: &Fluid) -> f64 {
+        fluid.swelling_factor * laws::hygro_strain(self.hygro_strain_max, self.hygro_strain_exponent, saturation)
+    }
+
+    /// Dry density `basis weight / thickness`, kg/m³.
+    pub fn dry_density(&self) -> f64 {
+        self.basis_weight / self.thickness
+    }
+}
+
+/// The laminate of one paper on one tape, at any saturation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Laminate {
+    /// The paper layer.
+    pub paper: Paper,
+    /// The tape layer.
+    pub tape: Tape,
+    /// The absorbed liquid.
+    pub fluid: Fluid,
+    /// Strip width, m.
+    pub width: f64,
+}
+
+impl Laminate {
+    /// Bonded section at liquid fraction `a` (modulus and strain from seed eqs. 9–10).
+    pub fn section_at(&self, saturation: f64) -> BilayerSection {
+        let tape = Layer { modulus: self.tape.modulus, thickness: self.tape.thickness, eigenstrain: 0.0 };
+        let paper = Layer {
+            modulus: self.paper.modulus_at(saturation),
+            thickness: self.paper.thickness,
+            eigenstrain: self.paper.hygro_strain_at(saturation, &self.fluid),
+        };
+        BilayerSection::new(tape, paper, self.width)
+    }
+
+    /// Mass per unit length at liquid fraction `a`, kg/m: paper fibres, tape and the liquid
+    /// filling a fraction `a` of the pores.
+    pub fn mass_per_length(&self, saturation: f64) -> f64 {
+        let paper = self.paper.basis_weight;
+        let tape = self.tape.density * self.tape.thickness;
+        let liquid = self.fluid.density * self.paper.porosity * self.paper.thickness * saturation.clamp(0.0, 1.0);
+        self.width * (paper + tape + liquid)
+    }
+
+    /// Mass per unit length of the liquid alone at liquid fraction `a`, kg/m (the
+    /// fluid-conveying mass `m_f`).
+    pub fn liquid_mass_per_length(&self, saturation: f64) -> f64 {
+        self.width * self.fluid.density * self.paper.porosity * self.paper.thickness * saturation.clamp(0.0, 1.0)
+    }
+}

@@ -1,0 +1,8 @@
+//! Results to the outside world: readable summaries, JSON, CSV, and atomic file writes.
+
+pub mod atomic;
+pub mod csv;
+pub mod json;
+pub mod table;
+
+pub use atomic::write_atomic;

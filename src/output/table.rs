@@ -1,0 +1,35 @@
+//! Readable summaries for the terminal.
+
+use super::json::RunReport;
+
+/// The summary `bmac run` prints by default.
+pub fn run_summary(r: &RunReport) -> String {
+    let mut out = String::new();
+    let travel = r.tip_travel_max_mm.map(|t| format!("{t:.3} mm")).unwrap_or_else(|| "unknown".into());
+    out.push_str(&format!("design            {}\n", r.name));
+    match r.actuation_time_s {
+        Some(t) => out.push_str(&format!("actuation         closes at {t:.4} s (gap {:.3} mm)\n", r.gap_mm)),
+        None => {
+            out.push_str(&format!("actuation         never closes (max travel {travel} < gap {:.3} mm)\n", r.gap_mm))
+        }
+    }
+    out.push_str(&format!("max tip travel    {travel}\n"));
+    match r.full_wet_time_s {
+        Some(t) => out.push_str(&format!("full wetting      {t:.4} s\n")),
+        None => out.push_str("full wetting      not reached by t_end\n"),
+    }
+    out.push_str(&format!(
+        "wet curvature     {:.4} 1/m (radius {:.3} mm)\n",
+        r.curvature_wet_per_m,
+        1e3 / r.curvature_wet_per_m
+    ));
+    out.push_str(&format!("feed side         {}\n", r.feed_side));
+    out.push_str(&format!("model             {} (flow {}, beam {})\n", r.fidelity, r.flow_model, r.beam_model));
+    out.push_str(&format!("                  {}\n", r.fidelity_reason));
+    out.push_str(&format!("status            {}\n", r.status));
+    if let Some(d) = &r.status_detail {
+        out.push_str(&format!("                  {d}\n"));
+    }
+    out.push_str(&format!("wall time         {:.3} ms\n", r.wall_time_s * 1e3));
+    out
+}
