@@ -280,10 +280,10 @@ pub fn fmt_value(x: f64) -> String {
 pub fn nearest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     candidates
         .into_iter()
-        .map(|c| (strsim::damerau_levenshtein(word, c), c))
-        .filter(|(d, c)| *d <= (c.len().max(word.len()) / 3).max(2))
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, c)| c)
+        .map(|c| (strsim::damerau_levenshtein(word, c), c.len().abs_diff(word.len()), c))
+        .filter(|(d, _, c)| *d <= (c.len().max(word.len()) / 3).max(2))
+        .min_by_key(|(d, len_diff, _)| (*d, *len_diff))
+        .map(|(_, _, c)| c)
 }
 
 /// "did you mean" help for serde's unknown-field and unknown-variant messages, which list the

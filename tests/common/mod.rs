@@ -1,0 +1,33 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+use bmac::design::{Catalog, Design};
+
+/// Path of a shipped design.
+pub fn design_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("designs").join(name)
+}
+
+/// Load a shipped design with the built-in catalog.
+pub fn shipped(name: &str) -> Design {
+    bmac::design::load(&design_path(name), &Catalog::builtin()).expect("shipped design is valid")
+}
+
+/// Parse design text with the built-in catalog.
+pub fn parse(text: &str) -> Result<Design, bmac::design::DesignError> {
+    bmac::design::parse(&bmac::design::SourceFile::new("test.toml", text.to_string()), &Catalog::builtin())
+}
+
+/// The seed design text with `from` replaced by `to` (panics if `from` is absent).
+pub fn seed_with(from: &str, to: &str) -> String {
+    let text = std::fs::read_to_string(design_path("seed-bmac.toml")).unwrap();
+    assert!(text.contains(from), "seed design has no `{from}`");
+    text.replacen(from, to, 1)
+}
+
+/// Relative difference.
+pub fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
