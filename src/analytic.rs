@@ -84,6 +84,36 @@ pub fn table3_rms(mut model: impl FnMut(f64) -> f64) -> f64 {
     (sum / SEED_TABLE3.len() as f64).sqrt()
 }
 
+/// Front position with flow inertia: the momentum balance of seed eq. 6 integrated over the
+/// wet length `l` of a uniform strip, `ρ l du/dt = P − μ l u / k`, `dl/dt = u / φ`, from
+/// `l(0) = l0`, `u(0) = 0` (the Bosanquet regime; Washburn takes over after `ρ k / μ`).
+///
+/// Integrated by classical RK4 with `steps` equal steps to `time`; returns `l(time)`, m.
+#[allow(clippy::too_many_arguments)]
+pub fn inertial_front(
+    density: f64,
+    viscosity: f64,
+    permeability: f64,
+    porosity: f64,
+    drive: f64,
+    l0: f64,
+    time: f64,
+    steps: usize,
+) -> f64 {
+    let rhs = |l: f64, u: f64| ((drive - viscosity * l * u / permeability) / (density * l), u / porosity);
+    let h = time / steps as f64;
+    let (mut u, mut l) = (0.0, l0);
+    for _ in 0..steps {
+        let (a1, b1) = rhs(l, u);
+        let (a2, b2) = rhs(l + 0.5 * h * b1, u + 0.5 * h * a1);
+        let (a3, b3) = rhs(l + 0.5 * h * b2, u + 0.5 * h * a2);
+        let (a4, b4) = rhs(l + h * b3, u + h * a3);
+        u += h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+        l += h / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4);
+    }
+    l
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -9,6 +9,7 @@ use super::catalog::{Catalog, Sourced};
 use super::error::{fmt_value, nearest, DesignError, SourceFile};
 use super::rules::{self, Rule};
 use super::schema::{self, DesignFile, FeedSideKey, FidelityKey, GravityKey};
+use crate::flow::hsmac::HsmacSettings;
 use crate::flow::{FeedPath, PathSegment};
 use crate::materials::{Fluid, Laminate, Paper, Tape, WickingMedium};
 use crate::sim::{FeedSide, Fidelity, Gravity, ValveSpec};
@@ -404,6 +405,30 @@ impl Resolver<'_> {
             rules::NON_NEGATIVE,
         )?;
 
+        let defaults = HsmacSettings::default();
+        let hsmac = HsmacSettings {
+            omega: self.pick(&["solver", "omega"], raw.solver.omega, None, Some(defaults.omega), rules::RELAXATION)?,
+            divergence_tolerance: self.pick(
+                &["solver", "divergence_tolerance"],
+                raw.solver.divergence_tolerance,
+                None,
+                Some(defaults.divergence_tolerance),
+                rules::TOLERANCE,
+            )?,
+            max_cell_fraction: self.pick(
+                &["solver", "max_cell_fraction"],
+                raw.solver.max_cell_fraction,
+                None,
+                Some(defaults.max_cell_fraction),
+                rules::CELL_FRACTION,
+            )?,
+            max_step: match raw.solver.max_step_s {
+                Some(v) => self.given(&["solver", "max_step_s"], v, rules::POSITIVE)?,
+                None => defaults.max_step,
+            },
+            predictor: raw.solver.hsmac_predictor.unwrap_or(defaults.predictor),
+            ..defaults
+        };
         let spec = ValveSpec {
             path: FeedPath { segments },
             laminate: Laminate { paper, tape, fluid, width },
@@ -430,6 +455,7 @@ impl Resolver<'_> {
             damping_ratio,
             axial_tension,
             dynamic_pressure_scale,
+            hsmac,
         };
         if let Err(e) = crate::sim::choose_models(&spec) {
             return Err(self.file.error(&["solver", "fidelity"], e.to_string(), None));

@@ -33,3 +33,12 @@ pub const INCLINE: Rule =
 /// Damping ratio: `0 ≤ ζ < 1` (underdamped modal damping).
 pub const DAMPING: Rule =
     Rule { description: "must lie in [0, 1)", accepts: |x| x.is_finite() && (0.0..1.0).contains(&x) };
+/// Over-relaxation factor: `0 < ω < 2`.
+pub const RELAXATION: Rule =
+    Rule { description: "must lie strictly between 0 and 2", accepts: |x| x.is_finite() && x > 0.0 && x < 2.0 };
+/// A fraction of a cell: `0 < x ≤ 1`.
+pub const CELL_FRACTION: Rule =
+    Rule { description: "must lie in (0, 1]", accepts: |x| x.is_finite() && x > 0.0 && x <= 1.0 };
+/// A relative tolerance: `0 < x < 1`.
+pub const TOLERANCE: Rule =
+    Rule { description: "must lie strictly between 0 and 1", accepts: |x| x.is_finite() && x > 0.0 && x < 1.0 };

@@ -158,6 +158,16 @@ pub struct SolverSection {
     pub cells: Option<usize>,
     /// Modal damping ratio of the dynamic beam. Default 0.05.
     pub damping_ratio: Option<f64>,
+    /// HSMAC over-relaxation factor ω, in (0, 2). Default 1.
+    pub omega: Option<f64>,
+    /// HSMAC tolerance on the largest divergence, relative to the flux. Default 1e-12.
+    pub divergence_tolerance: Option<f64>,
+    /// Largest fraction of a cell the front fills in one step. Default 0.5.
+    pub max_cell_fraction: Option<f64>,
+    /// Largest HSMAC time step, s. Default unbounded.
+    pub max_step_s: Option<f64>,
+    /// Start each HSMAC correction from the flux-consistent line solution. Default true.
+    pub hsmac_predictor: Option<bool>,
 }
 
 /// `[load]`: the seed's extra loads, for reproducing its parametric study.

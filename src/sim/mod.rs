@@ -1,6 +1,7 @@
 //! Valve simulation: fidelity choice, the models, events and results with status.
 
 pub mod events;
+pub mod hsmac_run;
 pub mod reduced;
 pub mod result;
 pub mod spec;
@@ -10,6 +11,8 @@ use std::time::Instant;
 pub use reduced::ReducedModel;
 pub use result::{BeamModel, Counters, FlowModel, RunResult, SeriesRow, Status};
 pub use spec::{FeedSide, Fidelity, Gravity, ValveSpec};
+
+use hsmac_run::FlowRun;
 
 /// Why a requested fidelity cannot run on a spec.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -22,23 +25,41 @@ pub enum FidelityError {
     FullUnavailable(String),
 }
 
+/// The models chosen for a spec, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelChoice {
+    /// Flow model.
+    pub flow: FlowModel,
+    /// Beam model.
+    pub beam: BeamModel,
+    /// Why.
+    pub reason: String,
+}
+
+/// Inertia is negligible when the flow's inertia time `ρ k / μ` is below this fraction of
+/// the time to wet the path.
+pub const INERTIA_NEGLIGIBLE: f64 = 1e-6;
+
 /// Which models run on `spec`, and why.
-pub fn choose_models(spec: &ValveSpec) -> Result<(FlowModel, BeamModel, String), FidelityError> {
+pub fn choose_models(spec: &ValveSpec) -> Result<ModelChoice, FidelityError> {
+    let choice = |flow, beam, reason: String| Ok(ModelChoice { flow, beam, reason });
+    if spec.axial_tension != 0.0 {
+        return Err(FidelityError::FullUnavailable("an applied axial load needs the finite-difference beam".into()));
+    }
     let inexact = reduced_inexact_reason(spec);
     match (spec.fidelity, inexact) {
         (Fidelity::Reduced, Some(why)) => Err(FidelityError::ReducedInexact(why)),
-        (Fidelity::Reduced, None) => Ok((FlowModel::WashburnExact, BeamModel::ArcExact, "requested".into())),
-        (Fidelity::Auto, None) => Ok((
-            FlowModel::WashburnExact,
-            BeamModel::ArcExact,
-            "sharp front with negligible inertia, no incline, no inlet head, no axial load: the reduced model is exact"
-                .into(),
-        )),
-        (Fidelity::Auto, Some(why)) | (Fidelity::Full, Some(why)) => {
-            Err(FidelityError::FullUnavailable(format!("needed for {why}, but not built yet")))
+        (Fidelity::Reduced, None) => choose_reduced("requested"),
+        (Fidelity::Auto, None) => choose_reduced("auto: sharp front, negligible inertia, no incline, no inlet head"),
+        (Fidelity::Auto, Some(why)) => {
+            choice(FlowModel::Hsmac, BeamModel::ArcExact, format!("auto: HSMAC flow for {why}"))
         }
-        (Fidelity::Full, None) => Err(FidelityError::FullUnavailable("not built yet".into())),
+        (Fidelity::Full, _) => choice(FlowModel::Hsmac, BeamModel::ArcExact, "requested".into()),
     }
+}
+
+fn choose_reduced(why: &str) -> Result<ModelChoice, FidelityError> {
+    Ok(ModelChoice { flow: FlowModel::WashburnExact, beam: BeamModel::ArcExact, reason: why.into() })
 }
 
 /// What the reduced model does not represent in `spec`, if anything.
@@ -49,8 +70,15 @@ pub fn reduced_inexact_reason(spec: &ValveSpec) -> Option<String> {
     if spec.inlet_pressure != 0.0 {
         return Some("an inlet pressure head".into());
     }
-    if spec.axial_tension != 0.0 {
-        return Some("an applied axial load".into());
+    let inertia = spec
+        .path
+        .segments
+        .iter()
+        .map(|s| s.medium.density * s.medium.permeability / s.medium.viscosity)
+        .fold(0.0, f64::max);
+    let wetting = crate::flow::WashburnPath::new(&spec.path, 0.0).full_wet_time();
+    if inertia > INERTIA_NEGLIGIBLE * wetting {
+        return Some(format!("flow inertia (time rho k / mu = {inertia:.3e} s against {wetting:.3e} s of wetting)"));
     }
     None
 }
@@ -58,34 +86,105 @@ pub fn reduced_inexact_reason(spec: &ValveSpec) -> Option<String> {
 /// Run the simulation of `spec`.
 pub fn run(spec: &ValveSpec) -> Result<RunResult, FidelityError> {
     let start = Instant::now();
-    let (flow_model, beam_model, fidelity_reason) = choose_models(spec)?;
+    let choice = choose_models(spec)?;
     let model = ReducedModel::new(spec);
-    let ev = reduced::events(&model, spec.gap, spec.t_end);
-    Ok(RunResult {
-        closes: ev.actuation_time.is_some(),
-        status: ev.status,
-        actuation_time: ev.actuation_time,
-        tip_travel_max: ev.tip_travel_max,
-        full_wet_time: ev.full_wet_time,
+    let mut result = match choice.flow {
+        FlowModel::WashburnExact => {
+            let ev = reduced::events(&model, spec.gap, spec.t_end);
+            RunResult {
+                closes: ev.actuation_time.is_some(),
+                status: ev.status,
+                actuation_time: ev.actuation_time,
+                tip_travel_max: ev.tip_travel_max,
+                full_wet_time: ev.full_wet_time,
+                curvature_wet: model.wet_state().eigencurvature,
+                flow_model: choice.flow,
+                beam_model: choice.beam,
+                fidelity_reason: choice.reason,
+                counters: Counters::default(),
+                wall_time: 0.0,
+            }
+        }
+        FlowModel::Hsmac => {
+            let flow = hsmac_run::run_flow(spec, spec.hsmac, &[]);
+            hsmac_result(spec, &model, &flow, choice)
+        }
+    };
+    result.counters.beam_solves = model.evaluations.get();
+    result.wall_time = start.elapsed().as_secs_f64();
+    Ok(result)
+}
+
+fn hsmac_result(spec: &ValveSpec, model: &ReducedModel, flow: &FlowRun, choice: ModelChoice) -> RunResult {
+    let strip_start = spec.path.strip_start();
+    let reached = (flow.final_position() - strip_start).clamp(0.0, spec.strip_length);
+    let samples = reduced::EVENT_SAMPLES.max(spec.cells);
+    let tip = |l: f64| model.travel(l).map(|t| t.tip);
+    let mut status = flow.status.clone();
+    let shape_failed = |e: reduced::ShapeFailure| Status::NotConverged {
+        what: "weight-moment fixed point".into(),
+        residual: e.residual,
+        time: flow.time_at_position(strip_start + e.wetted_length).unwrap_or(f64::NAN),
+    };
+    let crossing = events::first_crossing(tip, reached, samples, spec.gap).unwrap_or_else(|e| {
+        status = shape_failed(e);
+        None
+    });
+    let tip_travel_max = events::maximum(tip, reached, samples).unwrap_or_else(|e| {
+        status = shape_failed(e);
+        f64::NAN
+    });
+    let actuation_time =
+        crossing.and_then(|l| if l == 0.0 { Some(0.0) } else { flow.time_at_position(strip_start + l) });
+    RunResult {
+        closes: actuation_time.is_some(),
+        status,
+        actuation_time,
+        tip_travel_max,
+        full_wet_time: flow.full_wet_time,
         curvature_wet: model.wet_state().eigencurvature,
-        flow_model,
-        beam_model,
-        fidelity_reason,
-        counters: Counters { beam_solves: model.evaluations.get(), ..Counters::default() },
-        wall_time: start.elapsed().as_secs_f64(),
-    })
+        flow_model: choice.flow,
+        beam_model: choice.beam,
+        fidelity_reason: choice.reason,
+        counters: Counters {
+            steps: flow.counters.steps,
+            pressure_iterations: flow.counters.sweeps,
+            max_divergence: flow.counters.max_divergence,
+            beam_solves: 0,
+        },
+        wall_time: 0.0,
+    }
 }
 
 /// The time series of `spec` at `samples + 1` evenly spaced times from 0 to `t_end`.
 pub fn series(spec: &ValveSpec, samples: usize) -> Result<Vec<SeriesRow>, Status> {
     let model = ReducedModel::new(spec);
+    let choice =
+        choose_models(spec).map_err(|e| Status::NotConverged { what: e.to_string(), residual: f64::NAN, time: 0.0 })?;
+    let flow = match choice.flow {
+        FlowModel::Hsmac => Some(hsmac_run::run_flow(spec, spec.hsmac, &[])),
+        FlowModel::WashburnExact => None,
+    };
+    let strip_start = spec.path.strip_start();
     (0..=samples)
         .map(|k| {
             let t = spec.t_end * k as f64 / samples as f64;
-            model.sample(t).map_err(|e| Status::NotConverged {
+            let front = match &flow {
+                Some(f) => f.position_at(t),
+                None => model.front().position_at(t),
+            };
+            let l = (front - strip_start).clamp(0.0, spec.strip_length);
+            let travel = model.travel(l).map_err(|e| Status::NotConverged {
                 what: "weight-moment fixed point".into(),
                 residual: e.residual,
                 time: t,
+            })?;
+            Ok(SeriesRow {
+                time: t,
+                front_position: front,
+                wetted_length: l,
+                tip_travel: travel.tip,
+                front_point_travel: travel.front_point,
             })
         })
         .collect()

@@ -1,6 +1,7 @@
 //! Plain typed inputs of a valve simulation, SI units. The design layer builds these from a
 //! design file; nothing here knows about files.
 
+use crate::flow::hsmac::HsmacSettings;
 use crate::flow::FeedPath;
 use crate::materials::Laminate;
 
@@ -77,4 +78,6 @@ pub struct ValveSpec {
     pub axial_tension: f64,
     /// Scale of the fluid-conveying term `m_f u²`.
     pub dynamic_pressure_scale: f64,
+    /// Settings of the HSMAC flow solver.
+    pub hsmac: HsmacSettings,
 }

@@ -1,0 +1,93 @@
+//! The 1-D staggered grid along the feed path: cells (pressure, liquid fraction) and faces
+//! (volume flux). Each cell has its own paper and width.
+
+use super::path::FeedPath;
+
+/// One finite-volume cell. SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cell {
+    /// Path position of the cell's upstream face, m.
+    pub start: f64,
+    /// Cell length, m.
+    pub length: f64,
+    /// Flow cross-section `w h`, m².
+    pub area: f64,
+    /// Porosity.
+    pub porosity: f64,
+    /// Permeability, m².
+    pub permeability: f64,
+    /// Capillary pressure at a front in this cell, Pa.
+    pub capillary_pressure: f64,
+    /// Index of the path segment the cell belongs to.
+    pub segment: usize,
+}
+
+impl Cell {
+    /// Pore volume `φ A Δx`, m³.
+    pub fn pore_volume(&self) -> f64 {
+        self.porosity * self.area * self.length
+    }
+
+    /// Hydraulic resistance of a length `d` of this cell, `μ d / (k A)`, Pa·s/m³.
+    pub fn resistance(&self, d: f64, viscosity: f64) -> f64 {
+        viscosity * d / (self.permeability * self.area)
+    }
+
+    /// Hydraulic inertance of a length `d` of this cell, `ρ d / A`, kg/m⁴ (seed eq. 6 treats
+    /// the Darcy velocity's inertia with the fluid density).
+    pub fn inertance(&self, d: f64, density: f64) -> f64 {
+        density * d / self.area
+    }
+}
+
+/// The grid of a path: the strip gets `strip_cells` cells; each channel segment gets cells of
+/// about the strip's length (at least one), so resolution is uniform along the path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    /// Cells in flow order.
+    pub cells: Vec<Cell>,
+    /// Index of the first strip cell.
+    pub strip_first_cell: usize,
+}
+
+impl Grid {
+    /// Build the grid of `path` with `strip_cells` cells on the strip (the last segment).
+    pub fn new(path: &FeedPath, strip_cells: usize) -> Grid {
+        let strip = path.segments.last().expect("a path has a strip");
+        let dx = strip.length / strip_cells.max(1) as f64;
+        let mut cells = Vec::new();
+        let mut start = 0.0;
+        let last = path.segments.len() - 1;
+        let mut strip_first_cell = 0;
+        for (j, seg) in path.segments.iter().enumerate() {
+            let n = if j == last { strip_cells.max(1) } else { ((seg.length / dx).round() as usize).max(1) };
+            if j == last {
+                strip_first_cell = cells.len();
+            }
+            let len = seg.length / n as f64;
+            for i in 0..n {
+                cells.push(Cell {
+                    start: start + i as f64 * len,
+                    length: len,
+                    area: seg.area(),
+                    porosity: seg.medium.porosity,
+                    permeability: seg.medium.permeability,
+                    capillary_pressure: seg.medium.capillary_pressure,
+                    segment: j,
+                });
+            }
+            start += seg.length;
+        }
+        Grid { cells, strip_first_cell }
+    }
+
+    /// Total pore volume of the path, m³.
+    pub fn pore_volume(&self) -> f64 {
+        self.cells.iter().map(Cell::pore_volume).sum()
+    }
+
+    /// Path length, m.
+    pub fn length(&self) -> f64 {
+        self.cells.last().map(|c| c.start + c.length).unwrap_or(0.0)
+    }
+}
