@@ -237,3 +237,37 @@ fn materials_lists_the_catalog_and_user_entries() {
     std::fs::write(&cat, builtin[start..end].replace("value = 0.75", "value = 1.75")).unwrap();
     bmac().arg("--catalog").arg(&cat).arg("materials").assert().code(2).stderr(predicate::str::contains("porosity"));
 }
+
+#[test]
+fn fields_csv_at_requested_times() {
+    let dir = tempfile::tempdir().unwrap();
+    let fields = dir.path().join("f.csv");
+    bmac()
+        .arg("run")
+        .arg(common::design_path("seed-bmac.toml"))
+        .arg("--fields")
+        .arg(&fields)
+        .arg("--field-times")
+        .arg("8,24,32,48")
+        .assert()
+        .code(0);
+    let text = std::fs::read_to_string(&fields).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next().unwrap(), "time_s,x_mm,pressure_pa,saturation,darcy_velocity_mm_per_s");
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 4 * 200);
+    // At 48 s the strip is full: saturation 1 everywhere, no flow.
+    assert!(rows[600..].iter().all(|r| r[3] == 1.0 && r[4] == 0.0));
+    // At 8 s the front is at √(ψ·8) = 8.17 mm: cells beyond it are dry and atmospheric.
+    let dry: Vec<&Vec<f64>> = rows[..200].iter().filter(|r| r[1] > 8.2).collect();
+    assert!(!dry.is_empty() && dry.iter().all(|r| r[2] == 0.0 && r[3] == 0.0));
+    bmac()
+        .arg("run")
+        .arg(common::design_path("seed-bmac.toml"))
+        .args(["--fields", "x.csv", "--field-times", "400"])
+        .current_dir(dir.path())
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--field-times"));
+    assert!(!dir.path().join("x.csv").exists());
+}

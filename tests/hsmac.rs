@@ -275,3 +275,21 @@ fn full_fidelity_actuation_matches_reduced() {
     assert!(rel(a, b) < 2e-3);
     assert!(rel(full.full_wet_time.unwrap(), reduced.full_wet_time.unwrap()) < 2e-3);
 }
+
+#[test]
+fn hsmac_fields_match_the_exact_fields() {
+    let spec = seed_spec(200);
+    let times = [8.0, 24.0, 32.0, 47.0];
+    let hsmac = sim::fields(&spec, &times).unwrap();
+    let pc = spec.path.segments[0].medium.capillary_pressure;
+    for (h, t) in hsmac.iter().zip(times) {
+        let exact = hsmac_run::exact_snapshot(&spec, t);
+        for i in 0..h.centres.len() {
+            assert!((h.pressure[i] - exact.pressure[i]).abs() < 2e-3 * pc, "t {t} cell {i}");
+            assert!((h.saturation[i] - exact.saturation[i]).abs() <= 1.0);
+        }
+        let wet_h: f64 = h.saturation.iter().sum();
+        let wet_e: f64 = exact.saturation.iter().sum();
+        assert!(rel(wet_h, wet_e) < 1e-3, "t {t}: wet cells {wet_h} vs {wet_e}");
+    }
+}

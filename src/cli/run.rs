@@ -21,6 +21,12 @@ pub struct RunArgs {
     /// Number of intervals of the time series.
     #[arg(long, default_value_t = 400, value_name = "N")]
     pub series_samples: usize,
+    /// Write pressure, saturation and Darcy velocity per cell at `--field-times` to a CSV file.
+    #[arg(long, value_name = "FILE.csv", requires = "field_times")]
+    pub fields: Option<PathBuf>,
+    /// Times of the fields, s, comma-separated (e.g. 8,24,32,48).
+    #[arg(long, value_name = "T1,T2,...", value_delimiter = ',')]
+    pub field_times: Vec<f64>,
     /// Overwrite existing output files.
     #[arg(long)]
     pub force: bool,
@@ -33,10 +39,16 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
     if args.series_samples == 0 {
         return Err(CliError::Usage("--series-samples must be at least 1, but is 0".into()));
     }
-    if let Some(path) = &args.series {
+    for path in args.series.iter().chain(args.fields.iter()) {
         if path.exists() && !args.force {
             return Err(crate::output::atomic::WriteError::Exists(path.clone()).into());
         }
+    }
+    if let Some(bad) = args.field_times.iter().find(|t| !(t.is_finite() && **t >= 0.0 && **t <= design.spec.t_end)) {
+        return Err(CliError::Usage(format!(
+            "--field-times must lie in [0, t_end_s = {}], but one is {bad}",
+            design.spec.t_end
+        )));
     }
     let result = crate::sim::run(&design.spec).map_err(|e| CliError::Usage(e.to_string()))?;
     let report = RunReport::new(&design.name, &design.spec, &result);
@@ -44,6 +56,13 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
         let rows = crate::sim::series(&design.spec, args.series_samples)
             .map_err(|s| CliError::Failed(crate::output::json::status_detail(&s).unwrap_or_default()))?;
         let bytes = series_csv(&rows).map_err(|e| CliError::Failed(format!("cannot format the series: {e}")))?;
+        write_atomic(path, &bytes, args.force)?;
+    }
+    if let Some(path) = &args.fields {
+        let snaps = crate::sim::fields(&design.spec, &args.field_times)
+            .map_err(|s| CliError::Failed(crate::output::json::status_detail(&s).unwrap_or_default()))?;
+        let bytes = crate::output::csv::fields_csv(&snaps)
+            .map_err(|e| CliError::Failed(format!("cannot format the fields: {e}")))?;
         write_atomic(path, &bytes, args.force)?;
     }
     let text = match args.format {

@@ -1,5 +1,6 @@
 //! Time series as CSV, units in the headers.
 
+use crate::flow::hsmac::FlowSnapshot;
 use crate::sim::SeriesRow;
 
 /// Column headers of the series CSV.
@@ -18,6 +19,28 @@ pub fn series_csv(rows: &[SeriesRow]) -> Result<Vec<u8>, csv::Error> {
             format!("{:.9e}", r.tip_travel * 1e3),
             format!("{:.9e}", r.front_point_travel * 1e3),
         ])?;
+    }
+    w.into_inner().map_err(|e| csv::Error::from(e.into_error()))
+}
+
+/// Column headers of the fields CSV (one row per cell and time).
+pub const FIELD_HEADERS: [&str; 5] = ["time_s", "x_mm", "pressure_pa", "saturation", "darcy_velocity_mm_per_s"];
+
+/// Pressure, saturation and Darcy velocity (mean of the cell's two faces) per cell and time.
+pub fn fields_csv(snapshots: &[FlowSnapshot]) -> Result<Vec<u8>, csv::Error> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(FIELD_HEADERS)?;
+    for s in snapshots {
+        for i in 0..s.centres.len() {
+            let u = 0.5 * (s.darcy_velocity[i] + s.darcy_velocity[i + 1]);
+            w.write_record([
+                format!("{:.9e}", s.time),
+                format!("{:.9e}", s.centres[i] * 1e3),
+                format!("{:.9e}", s.pressure[i]),
+                format!("{:.9e}", s.saturation[i]),
+                format!("{:.9e}", u * 1e3),
+            ])?;
+        }
     }
     w.into_inner().map_err(|e| csv::Error::from(e.into_error()))
 }

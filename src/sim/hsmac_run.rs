@@ -170,3 +170,32 @@ impl FlowRun {
         self.position_at_volume(self.history.last().map_or(0.0, |s| s.volume))
     }
 }
+
+/// The exact sharp-front fields of the reduced model at time `t`, on the grid HSMAC would use:
+/// uniform flux behind the front, pressure falling linearly (per segment) from the inlet head
+/// to `−P_c` at the front, atmospheric ahead.
+pub fn exact_snapshot(spec: &ValveSpec, t: f64) -> FlowSnapshot {
+    let grid = Grid::new(&spec.path, spec.cells);
+    let front_model = crate::flow::WashburnPath::new(&spec.path, spec.inlet_pressure);
+    let front = front_model.position_at(t);
+    let full = front >= front_model.length();
+    let flux = if full { 0.0 } else { front_model.flux_at_front(front) };
+    let mu = spec.laminate.fluid.viscosity;
+    let mut centres = Vec::with_capacity(grid.cells.len());
+    let mut pressure = Vec::with_capacity(grid.cells.len());
+    let mut saturation = Vec::with_capacity(grid.cells.len());
+    let mut darcy_velocity = Vec::with_capacity(grid.cells.len() + 1);
+    let mut upstream = spec.inlet_pressure;
+    for c in &grid.cells {
+        let centre = c.start + c.length / 2.0;
+        let wet_to_centre = (front.min(centre) - c.start).max(0.0);
+        centres.push(centre);
+        pressure.push(if centre < front || full { upstream - flux * c.resistance(wet_to_centre, mu) } else { 0.0 });
+        saturation.push(((front - c.start) / c.length).clamp(0.0, 1.0));
+        darcy_velocity.push(if c.start < front && !full { flux / c.area } else { 0.0 });
+        upstream -= flux * c.resistance((front.min(c.start + c.length) - c.start).max(0.0), mu);
+    }
+    darcy_velocity.push(0.0);
+    let faces = grid.cells.iter().map(|c| c.start).chain(std::iter::once(grid.length())).collect();
+    FlowSnapshot { time: t, centres, pressure, saturation, faces, darcy_velocity }
+}

@@ -189,3 +189,20 @@ pub fn series(spec: &ValveSpec, samples: usize) -> Result<Vec<SeriesRow>, Status
         })
         .collect()
 }
+
+/// Flow fields at `times` from the model that runs on `spec` (HSMAC, or the exact fields of
+/// the reduced model).
+pub fn fields(spec: &ValveSpec, times: &[f64]) -> Result<Vec<crate::flow::hsmac::FlowSnapshot>, Status> {
+    let choice =
+        choose_models(spec).map_err(|e| Status::NotConverged { what: e.to_string(), residual: f64::NAN, time: 0.0 })?;
+    match choice.flow {
+        FlowModel::Hsmac => {
+            let flow = hsmac_run::run_flow(spec, spec.hsmac, times);
+            if !flow.status.is_ok() {
+                return Err(flow.status);
+            }
+            Ok(flow.snapshots)
+        }
+        FlowModel::WashburnExact => Ok(times.iter().map(|&t| hsmac_run::exact_snapshot(spec, t)).collect()),
+    }
+}
