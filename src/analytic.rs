@@ -114,6 +114,47 @@ pub fn inertial_front(
     l
 }
 
+/// Tip deflection of a cantilever under a uniform load `q`, `q L⁴ / 8EI`, m.
+pub fn cantilever_uniform_load(load: f64, length: f64, rigidity: f64) -> f64 {
+    load * length.powi(4) / (8.0 * rigidity)
+}
+
+/// Tip deflection of a cantilever under a tip force `F`, `F L³ / 3EI`, m.
+pub fn cantilever_tip_load(force: f64, length: f64, rigidity: f64) -> f64 {
+    force * length.powi(3) / (3.0 * rigidity)
+}
+
+/// Small-rotation tip deflection of a cantilever wetted over `wetted` from the clamp, with
+/// eigencurvature `κ` there: `κ l²/2 + κ l (L − l)`, m.
+pub fn clamp_fed_small_rotation_tip(curvature: f64, length: f64, wetted: f64) -> f64 {
+    curvature * wetted * wetted / 2.0 + curvature * wetted * (length - wetted)
+}
+
+/// Tip deflection of a beam-column cantilever under a tip force `F` and an axial tension `N`
+/// (`N > 0`) or compression (`N < 0`, below buckling), m:
+/// tension `(F/N)(L − tanh(kL)/k)`, compression `(F/|N|)(tan(kL)/k − L)`, `k = √(|N|/EI)`.
+pub fn beam_column_tip_load(force: f64, tension: f64, length: f64, rigidity: f64) -> f64 {
+    if tension == 0.0 {
+        return cantilever_tip_load(force, length, rigidity);
+    }
+    let k = (tension.abs() / rigidity).sqrt();
+    if tension > 0.0 {
+        force / tension * (length - (k * length).tanh() / k)
+    } else {
+        force / tension.abs() * ((k * length).tan() / k - length)
+    }
+}
+
+/// Euler buckling load of a uniform cantilever under a dead axial load, `π² EI / (4 L²)`, N.
+pub fn cantilever_buckling_load(length: f64, rigidity: f64) -> f64 {
+    std::f64::consts::PI.powi(2) * rigidity / (4.0 * length * length)
+}
+
+/// First bending frequency of a uniform cantilever, `1.8751² √(EI / (m L⁴))`, rad/s.
+pub fn cantilever_first_frequency(rigidity: f64, mass_per_length: f64, length: f64) -> f64 {
+    1.875_104_068_711_961_f64.powi(2) * (rigidity / (mass_per_length * length.powi(4))).sqrt()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

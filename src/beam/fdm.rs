@@ -1,0 +1,322 @@
+//! The finite-difference bilayer beam (seed eqs. 1, 7, 8, 21–25, Appendix A, made consistent
+//! as in the physics brief, section 3):
+//!
+//! `∂²/∂x² [EI (w'' − κ_h)] + (m_f u² − N) w'' + m ẅ + c ẇ = q`,
+//!
+//! on `n` nodes from the clamp to the tip, with `w = w' = 0` at the clamp and zero moment and
+//! zero transverse force at the free end.
+//!
+//! **Moment form.** The unknowns are the deflection `w` and the bending moment
+//! `M = EI (w'' − κ_h)` (less any known external moment `M_ext`) at every node (plus one ghost node past the tip), solved
+//! together: `M'' + P w'' + m ẅ + c ẇ = q` and `M − EI w'' = M_ext − EI κ_h`, each a central
+//! second difference, so every row is second order and the conditioning grows like `n²`, not
+//! the `n⁴` of the plain fourth-order stencil (which has no correct digit left at 10⁵ nodes).
+//! Boundary rows use ghost nodes: the clamp's `w' = 0` as `w₋₁ = w₁`; the tip's `M = 0` and
+//! transverse force `M' + P w' = −F_tip` by central differences through the ghost node.
+//! The interleaved unknowns `[w₀, M₀, w₁, M₁, …]` give a band of five diagonals each side,
+//! factorised in O(n) ([`super::banded`]).
+//!
+//! **Sharp fronts.** Properties come from a piecewise-constant [`StripProfile`]; every node
+//! takes the average over its dual cell of `κ_h`, of the compliance `1/EI` and of the masses,
+//! so a front between nodes costs no accuracy.
+//!
+//! **Kinematics.** The solved curvature `κ = κ_h + M/EI` is integrated into the
+//! exact inextensible centreline piece by piece, with the pieces split at the profile's
+//! discontinuities ([`StripShape`]).
+
+use super::banded::{BandLu, BandMatrix, FactorInfo, Singular};
+use super::kinematics::{pose_at, poses, ArcPiece, Pose};
+
+/// A stretch of strip with uniform properties.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProfilePiece {
+    /// Length, m.
+    pub length: f64,
+    /// Stress-free curvature, 1/m.
+    pub eigencurvature: f64,
+    /// Bending rigidity, N·m².
+    pub rigidity: f64,
+    /// Mass per length (strip and liquid), kg/m.
+    pub mass: f64,
+    /// Transverse load per length toward the tape, N/m (weight, when gravity is on).
+    pub load: f64,
+    /// Compressive axial force `m_f u² − N` here, N.
+    pub compression: f64,
+}
+
+/// Properties along the strip, clamp first.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StripProfile {
+    /// Pieces in order from the clamp; their lengths add to the strip length.
+    pub pieces: Vec<ProfilePiece>,
+}
+
+impl StripProfile {
+    /// Strip length, m.
+    pub fn length(&self) -> f64 {
+        self.pieces.iter().map(|p| p.length).sum()
+    }
+
+    /// Averages over `[a, b]` of (κ_h, 1/EI, m, q, P).
+    fn average(&self, a: f64, b: f64) -> [f64; 5] {
+        let mut acc = [0.0; 5];
+        let mut start = 0.0;
+        for p in &self.pieces {
+            let (lo, hi) = (a.max(start), b.min(start + p.length));
+            if hi > lo {
+                let w = hi - lo;
+                acc[0] += w * p.eigencurvature;
+                acc[1] += w / p.rigidity;
+                acc[2] += w * p.mass;
+                acc[3] += w * p.load;
+                acc[4] += w * p.compression;
+            }
+            start += p.length;
+        }
+        let span = (b - a).max(f64::MIN_POSITIVE);
+        acc.map(|x| x / span)
+    }
+
+    /// The piece holding arc length `s`.
+    pub fn piece_at(&self, s: f64) -> &ProfilePiece {
+        let mut start = 0.0;
+        for p in &self.pieces {
+            if s < start + p.length {
+                return p;
+            }
+            start += p.length;
+        }
+        self.pieces.last().expect("a profile has pieces")
+    }
+}
+
+/// Nodal properties of the discretised beam.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NodalBeam {
+    /// Node spacing, m.
+    pub spacing: f64,
+    /// Dual-cell mean stress-free curvature, 1/m.
+    pub eigencurvature: Vec<f64>,
+    /// Dual-cell harmonic mean rigidity, N·m².
+    pub rigidity: Vec<f64>,
+    /// Dual-cell mean mass per length, kg/m.
+    pub mass: Vec<f64>,
+    /// Dual-cell mean transverse load, N/m.
+    pub load: Vec<f64>,
+    /// Dual-cell mean compression, N.
+    pub compression: Vec<f64>,
+}
+
+impl NodalBeam {
+    /// Discretise `profile` on `nodes` nodes (at least 3).
+    pub fn new(profile: &StripProfile, nodes: usize) -> NodalBeam {
+        let n = nodes.max(3);
+        let length = profile.length();
+        let h = length / (n - 1) as f64;
+        let mut out = NodalBeam {
+            spacing: h,
+            eigencurvature: Vec::with_capacity(n),
+            rigidity: Vec::with_capacity(n),
+            mass: Vec::with_capacity(n),
+            load: Vec::with_capacity(n),
+            compression: Vec::with_capacity(n),
+        };
+        for i in 0..n {
+            let x = i as f64 * h;
+            let [k, c, m, q, p] = profile.average((x - h / 2.0).max(0.0), (x + h / 2.0).min(length));
+            out.eigencurvature.push(k);
+            out.rigidity.push(1.0 / c);
+            out.mass.push(m);
+            out.load.push(q);
+            out.compression.push(p);
+        }
+        out
+    }
+
+    /// Node count.
+    pub fn nodes(&self) -> usize {
+        self.rigidity.len()
+    }
+}
+
+/// Extra terms of one solve: tip force, an external moment field, and the Newmark terms.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SolveTerms {
+    /// Transverse tip force toward the tape, N.
+    pub tip_force: f64,
+    /// Known external moment at the nodes (the weight moment on the deformed centreline), N·m.
+    /// When given, `q` is taken as already accounted for in it.
+    pub external_moment: Option<Vec<f64>>,
+    /// Newmark: coefficient of `m w` on the diagonal (`4/Δt²`) and of `c w` (`2/Δt`), with the
+    /// damping per mass `c/m`, and the right-hand side history term per node.
+    pub dynamic: Option<DynamicTerms>,
+}
+
+/// Newmark average-acceleration terms of one step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DynamicTerms {
+    /// `4/Δt² + (c/m) 2/Δt`, 1/s².
+    pub stiffness_per_mass: f64,
+    /// `m (4/Δt² wₙ + 4/Δt vₙ + aₙ) + c (2/Δt wₙ + vₙ)` per node, N/m.
+    pub history: Vec<f64>,
+}
+
+/// A solved beam: deflection and moment at the nodes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BeamSolution {
+    /// Small-rotation deflection toward the tape, m.
+    pub deflection: Vec<f64>,
+    /// Bending moment `EI (w'' − κ_h)`, N·m (with the external moment included).
+    pub moment: Vec<f64>,
+    /// Pivot facts of the factorisation.
+    pub info: FactorInfo,
+}
+
+/// Band half-widths of the interleaved system.
+const BAND: usize = 5;
+
+/// Assemble and solve the beam of `beam` with `terms`.
+pub fn solve(beam: &NodalBeam, terms: &SolveTerms) -> Result<BeamSolution, Singular> {
+    let n = beam.nodes();
+    let h = beam.spacing;
+    let h2 = h * h;
+    let size = 2 * (n + 1);
+    let (w, m) = (|i: usize| 2 * i, |i: usize| 2 * i + 1);
+    let mut a = BandMatrix::zeros(size, BAND, BAND);
+    let mut b = vec![0.0; size];
+    let ext = |i: usize| terms.external_moment.as_ref().map_or(0.0, |e| e[i]);
+    let q = |i: usize| if terms.external_moment.is_some() { 0.0 } else { beam.load[i] };
+    for i in 0..n {
+        // Equilibrium row (×h²): M'' + P w'' + dyn = q.
+        let r = 2 * i;
+        if i == 0 {
+            a.set(r, w(0), 1.0);
+        } else {
+            let p = beam.compression[i];
+            a.add(r, m(i - 1), 1.0);
+            a.add(r, m(i), -2.0);
+            a.add(r, m(i + 1), 1.0);
+            a.add(r, w(i - 1), p);
+            a.add(r, w(i), -2.0 * p);
+            a.add(r, w(i + 1), p);
+            b[r] = q(i) * h2;
+            if let Some(d) = &terms.dynamic {
+                a.add(r, w(i), beam.mass[i] * d.stiffness_per_mass * h2);
+                b[r] += d.history[i] * h2;
+            }
+        }
+        // Constitutive row (×h²/EI), for the moment M_r = EI (w'' − κ_h) − M_ext carried by
+        // the rows above: M_r h²/EI − (w_{i−1} − 2 w_i + w_{i+1}) = −(M_ext/EI + κ_h) h².
+        let r = 2 * i + 1;
+        let ei = beam.rigidity[i];
+        a.set(r, m(i), h2 / ei);
+        if i == 0 {
+            // Ghost w₋₁ = w₁ (clamp slope zero).
+            a.add(r, w(0), 2.0);
+            a.add(r, w(1), -2.0);
+        } else {
+            a.add(r, w(i - 1), -1.0);
+            a.add(r, w(i), 2.0);
+            a.add(r, w(i + 1), -1.0);
+        }
+        b[r] = -(ext(i) / ei + beam.eigencurvature[i]) * h2;
+    }
+    // Tip rows on the ghost node n: M_{n−1} = 0 and (M_n − M_{n−2} + P (w_n − w_{n−2})) / 2h = −F.
+    let (r0, r1) = (2 * n, 2 * n + 1);
+    let tip = n - 1;
+    let p = beam.compression[tip];
+    a.set(r0, m(tip), 1.0);
+    a.set(r1, m(n), 1.0);
+    a.set(r1, m(tip - 1), -1.0);
+    a.set(r1, w(n), p);
+    a.add(r1, w(tip - 1), -p);
+    b[r1] = -2.0 * h * terms.tip_force;
+    let lu: BandLu = a.factor()?;
+    lu.solve(&mut b);
+    let deflection = (0..n).map(|i| b[w(i)]).collect();
+    let moment = (0..n).map(|i| b[m(i)] + ext(i)).collect();
+    Ok(BeamSolution { deflection, moment, info: lu.info })
+}
+
+/// The exact centreline of a solved beam.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StripShape {
+    /// Constant-curvature pieces, split at nodes and at profile discontinuities.
+    pub pieces: Vec<ArcPiece>,
+}
+
+impl StripShape {
+    /// Integrate the curvature `κ_h + M / EI` of `solution` on `profile` exactly: within each
+    /// piece between breakpoints, `κ_h` and `EI` are the profile's and `M` is the nodal moment
+    /// linearly interpolated to the piece's midpoint.
+    pub fn new(profile: &StripProfile, beam: &NodalBeam, solution: &BeamSolution) -> StripShape {
+        let h = beam.spacing;
+        let n = beam.nodes();
+        let mut breaks: Vec<f64> = (0..n).map(|i| i as f64 * h).collect();
+        let mut s = 0.0;
+        for p in &profile.pieces[..profile.pieces.len() - 1] {
+            s += p.length;
+            breaks.push(s);
+        }
+        breaks.sort_by(f64::total_cmp);
+        breaks.dedup_by(|a, b| (*a - *b).abs() < 1e-15 * h);
+        let moment_at = |x: f64| {
+            let i = ((x / h) as usize).min(n - 2);
+            let t = (x - i as f64 * h) / h;
+            solution.moment[i] * (1.0 - t) + solution.moment[i + 1] * t
+        };
+        let pieces = breaks
+            .windows(2)
+            .filter(|w| w[1] > w[0])
+            .map(|w| {
+                let mid = 0.5 * (w[0] + w[1]);
+                let p = profile.piece_at(mid);
+                ArcPiece { length: w[1] - w[0], curvature: p.eigencurvature + moment_at(mid) / p.rigidity }
+            })
+            .collect();
+        StripShape { pieces }
+    }
+
+    /// Pose at arc length `s`.
+    pub fn pose_at(&self, s: f64) -> Pose {
+        pose_at(&self.pieces, s)
+    }
+
+    /// Poses at every breakpoint, clamp to tip.
+    pub fn poses(&self) -> Vec<Pose> {
+        poses(&self.pieces)
+    }
+}
+
+/// Weight moment about each node of `beam`, taken on the deformed centreline `shape`:
+/// `M(sᵢ) = Σ F (x' − x(sᵢ))` over the load beyond `sᵢ` (F toward the tape), N·m.
+pub fn weight_moment(profile: &StripProfile, beam: &NodalBeam, shape: &StripShape) -> Vec<f64> {
+    // Load resultants of the shape's pieces at their midpoints.
+    let mut pose = Pose::default();
+    let mut s0 = 0.0;
+    let mut loads = Vec::with_capacity(shape.pieces.len());
+    for p in &shape.pieces {
+        let mid = pose.advance(p.length / 2.0, p.curvature);
+        let load = profile.piece_at(s0 + p.length / 2.0).load;
+        loads.push((s0, p.length, load * p.length, mid.x, mid.theta.cos()));
+        pose = pose.advance(p.length, p.curvature);
+        s0 += p.length;
+    }
+    let poses = shape.poses();
+    let n = beam.nodes();
+    let mut out = vec![0.0; n];
+    // Sweep from the tip: running Σ F and Σ F x beyond each node.
+    let (mut force, mut first) = (0.0, 0.0);
+    let mut k = loads.len();
+    for i in (0..n).rev() {
+        let s = i as f64 * beam.spacing;
+        while k > 0 && loads[k - 1].0 >= s - 1e-12 * beam.spacing {
+            k -= 1;
+            force += loads[k].2;
+            first += loads[k].2 * loads[k].3;
+        }
+        let x = poses[k].x;
+        out[i] = first - force * x;
+    }
+    out
+}
