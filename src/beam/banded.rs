@@ -185,7 +185,8 @@ mod tests {
         let mut m = BandMatrix::zeros(n, 2, 3);
         for i in 0..n {
             for j in i.saturating_sub(2)..=(i + 3).min(n - 1) {
-                let v = ((i * 7 + j * 13) % 11) as f64 - 5.0;
+                let h = ((i as f64) * 12.9898 + (j as f64) * 78.233).sin() * 43758.5453;
+                let v = 2.0 * (h - h.floor()) - 1.0;
                 m.set(i, j, if i == j && i % 5 == 0 { 0.0 } else { v });
             }
         }

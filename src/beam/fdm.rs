@@ -1,10 +1,15 @@
 //! The finite-difference bilayer beam (seed eqs. 1, 7, 8, 21–25, Appendix A, made consistent
 //! as in the physics brief, section 3):
 //!
-//! `∂²/∂x² [EI (w'' − κ_h)] + (m_f u² − N) w'' + m ẅ + c ẇ = q`,
+//! `∂²/∂x² [EI (w'' − κ_h)] + ∂/∂x [(m_f u² − N) w'] + m ẅ + c ẇ = q`,
 //!
 //! on `n` nodes from the clamp to the tip, with `w = w' = 0` at the clamp and zero moment and
-//! zero transverse force at the free end.
+//! zero transverse force `M' + P w'` at the free end. The axial term is written in
+//! conservation form, `(P w')'`: for a uniform `P = m_f u² − N` it is the `P w''` of the brief,
+//! and where `P` changes along the strip (the liquid's momentum flux `m_f u²` ends at the
+//! wetting front) it also carries the transverse component `ΔP w'` of the force that the
+//! stopping liquid exerts there. With that form a fluid-conveying wet segment adds bending
+//! toward the tape side (seed Fig. 11), as a compressive load does.
 //!
 //! **Moment form.** The unknowns are the deflection `w` and the bending moment
 //! `M = EI (w'' − κ_h)` (less any known external moment `M_ext`) at every node (plus one ghost node past the tip), solved
@@ -105,6 +110,8 @@ pub struct NodalBeam {
     pub load: Vec<f64>,
     /// Dual-cell mean compression, N.
     pub compression: Vec<f64>,
+    /// Mean compression over each interval `[xᵢ, xᵢ₊₁]`, the last one past the tip, N.
+    pub interval_compression: Vec<f64>,
 }
 
 impl NodalBeam {
@@ -120,6 +127,7 @@ impl NodalBeam {
             mass: Vec::with_capacity(n),
             load: Vec::with_capacity(n),
             compression: Vec::with_capacity(n),
+            interval_compression: Vec::with_capacity(n),
         };
         for i in 0..n {
             let x = i as f64 * h;
@@ -129,6 +137,9 @@ impl NodalBeam {
             out.mass.push(m);
             out.load.push(q);
             out.compression.push(p);
+            let end = if i + 1 < n { (x + h).min(length) } else { length };
+            let start = if i + 1 < n { x } else { (length - h / 2.0).max(0.0) };
+            out.interval_compression.push(profile.average(start, end)[4]);
         }
         out
     }
@@ -187,18 +198,18 @@ pub fn solve(beam: &NodalBeam, terms: &SolveTerms) -> Result<BeamSolution, Singu
     let ext = |i: usize| terms.external_moment.as_ref().map_or(0.0, |e| e[i]);
     let q = |i: usize| if terms.external_moment.is_some() { 0.0 } else { beam.load[i] };
     for i in 0..n {
-        // Equilibrium row (×h²): M'' + P w'' + dyn = q.
+        // Equilibrium row (×h²): M'' + (P w')' + dyn = q, with P on the intervals.
         let r = 2 * i;
         if i == 0 {
             a.set(r, w(0), 1.0);
         } else {
-            let p = beam.compression[i];
+            let (p_left, p_right) = (beam.interval_compression[i - 1], beam.interval_compression[i]);
             a.add(r, m(i - 1), 1.0);
             a.add(r, m(i), -2.0);
             a.add(r, m(i + 1), 1.0);
-            a.add(r, w(i - 1), p);
-            a.add(r, w(i), -2.0 * p);
-            a.add(r, w(i + 1), p);
+            a.add(r, w(i - 1), p_left);
+            a.add(r, w(i), -(p_left + p_right));
+            a.add(r, w(i + 1), p_right);
             b[r] = q(i) * h2;
             if let Some(d) = &terms.dynamic {
                 a.add(r, w(i), beam.mass[i] * d.stiffness_per_mass * h2);
@@ -224,7 +235,7 @@ pub fn solve(beam: &NodalBeam, terms: &SolveTerms) -> Result<BeamSolution, Singu
     // Tip rows on the ghost node n: M_{n−1} = 0 and (M_n − M_{n−2} + P (w_n − w_{n−2})) / 2h = −F.
     let (r0, r1) = (2 * n, 2 * n + 1);
     let tip = n - 1;
-    let p = beam.compression[tip];
+    let p = beam.interval_compression[tip];
     a.set(r0, m(tip), 1.0);
     a.set(r1, m(n), 1.0);
     a.set(r1, m(tip - 1), -1.0);

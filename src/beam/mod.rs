@@ -3,7 +3,9 @@
 
 pub mod banded;
 pub mod determinate;
+pub mod dynamics;
 pub mod fdm;
 pub mod kinematics;
+pub mod stability;
 
 pub use kinematics::{ArcPiece, Pose};

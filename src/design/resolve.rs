@@ -8,11 +8,11 @@ use serde::Serialize;
 use super::catalog::{Catalog, Sourced};
 use super::error::{fmt_value, nearest, DesignError, SourceFile};
 use super::rules::{self, Rule};
-use super::schema::{self, DesignFile, FeedSideKey, FidelityKey, GravityKey};
+use super::schema::{self, BeamModeKey, DesignFile, FeedSideKey, FidelityKey, GravityKey};
 use crate::flow::hsmac::HsmacSettings;
 use crate::flow::{FeedPath, PathSegment};
 use crate::materials::{Fluid, Laminate, Paper, Tape, WickingMedium};
-use crate::sim::{FeedSide, Fidelity, Gravity, ValveSpec};
+use crate::sim::{BeamMode, FeedSide, Fidelity, Gravity, ValveSpec};
 
 /// Smallest and largest `[solver] cells`.
 pub const CELLS_RANGE: (usize, usize) = (4, 200_000);
@@ -456,6 +456,11 @@ impl Resolver<'_> {
             axial_tension,
             dynamic_pressure_scale,
             hsmac,
+            beam_mode: match raw.solver.beam_mode {
+                BeamModeKey::Auto => BeamMode::Auto,
+                BeamModeKey::QuasiStatic => BeamMode::QuasiStatic,
+                BeamModeKey::Dynamic => BeamMode::Dynamic,
+            },
         };
         if let Err(e) = crate::sim::choose_models(&spec) {
             return Err(self.file.error(&["solver", "fidelity"], e.to_string(), None));

@@ -146,6 +146,16 @@ pub enum FidelityKey {
     Full,
 }
 
+/// Beam mode of the full model.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BeamModeKey {
+    #[default]
+    Auto,
+    QuasiStatic,
+    Dynamic,
+}
+
 /// `[solver]`.
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -168,6 +178,9 @@ pub struct SolverSection {
     pub max_step_s: Option<f64>,
     /// Start each HSMAC correction from the flux-consistent line solution. Default true.
     pub hsmac_predictor: Option<bool>,
+    /// Beam mode of the full model: "auto", "quasi-static" or "dynamic". Default "auto".
+    #[serde(default)]
+    pub beam_mode: BeamModeKey,
 }
 
 /// `[load]`: the seed's extra loads, for reproducing its parametric study.

@@ -30,6 +30,10 @@ pub struct RunReport {
     pub pressure_iterations: u64,
     pub max_divergence_per_s: f64,
     pub beam_solves: u64,
+    pub seed_zeta: f64,
+    pub seed_eta_s2: f64,
+    pub seed_q_per_m: f64,
+    pub bending_rigidity_wet_n_m2: f64,
     pub wall_time_s: f64,
 }
 
@@ -50,6 +54,7 @@ impl RunReport {
     /// The report of `result` for design `name` with inputs `spec`.
     pub fn new(name: &str, spec: &ValveSpec, result: &RunResult) -> RunReport {
         let finite = |x: f64| x.is_finite().then_some(x);
+        let groups = crate::sim::seed_groups(spec);
         RunReport {
             schema: RUN_SCHEMA,
             name: name.to_string(),
@@ -79,6 +84,10 @@ impl RunReport {
             pressure_iterations: result.counters.pressure_iterations,
             max_divergence_per_s: result.counters.max_divergence,
             beam_solves: result.counters.beam_solves,
+            seed_zeta: groups.zeta,
+            seed_eta_s2: groups.eta,
+            seed_q_per_m: groups.fluid_load,
+            bending_rigidity_wet_n_m2: groups.bending_rigidity,
             wall_time_s: result.wall_time,
         }
     }

@@ -63,6 +63,20 @@ fn failure_status(e: &FlowFailure) -> Status {
 
 /// Run the flow of `spec` to `t_end` (or full wetting), keeping fields at `field_times`.
 pub fn run_flow(spec: &ValveSpec, settings: HsmacSettings, field_times: &[f64]) -> FlowRun {
+    run_flow_observed(spec, settings, field_times, &mut |_: &HsmacSolver| Ok(()))
+}
+
+/// What an observer of the flow decides after a step.
+pub type Observed = Result<(), Status>;
+
+/// As [`run_flow`], calling `observer` at the start and after every accepted step; an observer
+/// that returns a status stops the run with it.
+pub fn run_flow_observed(
+    spec: &ValveSpec,
+    settings: HsmacSettings,
+    field_times: &[f64],
+    observer: &mut dyn FnMut(&HsmacSolver) -> Observed,
+) -> FlowRun {
     let grid = Grid::new(&spec.path, spec.cells);
     let mut solver = HsmacSolver::new(grid.clone(), flow_conditions(spec), settings);
     let mut cumulative = vec![0.0];
@@ -74,8 +88,11 @@ pub fn run_flow(spec: &ValveSpec, settings: HsmacSettings, field_times: &[f64]) 
     let mut pending: Vec<f64> = field_times.iter().copied().filter(|t| *t >= 0.0 && *t <= spec.t_end).collect();
     pending.sort_by(f64::total_cmp);
     let mut pending = pending.into_iter().peekable();
-    let mut status = Status::Ok;
-    loop {
+    let mut status = match observer(&solver) {
+        Ok(()) => Status::Ok,
+        Err(s) => s,
+    };
+    while status.is_ok() {
         while let Some(&t) = pending.peek() {
             if solver.time() >= t || solver.is_full() {
                 snapshots.push(FlowSnapshot { time: t, ..solver.snapshot() });
@@ -89,15 +106,17 @@ pub fn run_flow(spec: &ValveSpec, settings: HsmacSettings, field_times: &[f64]) 
         }
         let limit = pending.peek().copied().unwrap_or(spec.t_end).min(spec.t_end);
         match solver.step(limit) {
-            Ok(_) => history.push(FrontSample {
-                time: solver.time(),
-                volume: solver.liquid_volume(),
-                front_flux: solver.front_flux(),
-            }),
-            Err(e) => {
-                status = failure_status(&e);
-                break;
+            Ok(_) => {
+                history.push(FrontSample {
+                    time: solver.time(),
+                    volume: solver.liquid_volume(),
+                    front_flux: solver.front_flux(),
+                });
+                if let Err(s) = observer(&solver) {
+                    status = s;
+                }
             }
+            Err(e) => status = failure_status(&e),
         }
     }
     let full_wet_time = solver.is_full().then(|| solver.time());
@@ -198,4 +217,17 @@ pub fn exact_snapshot(spec: &ValveSpec, t: f64) -> FlowSnapshot {
     darcy_velocity.push(0.0);
     let faces = grid.cells.iter().map(|c| c.start).chain(std::iter::once(grid.length())).collect();
     FlowSnapshot { time: t, centres, pressure, saturation, faces, darcy_velocity }
+}
+
+impl FlowRun {
+    /// Flux into the front cell at time `t`, linear within a step, m³/s.
+    pub fn front_flux_at(&self, t: f64) -> f64 {
+        let h = &self.history;
+        let k = h.partition_point(|s| s.time <= t);
+        if k == 0 || k >= h.len() {
+            return h[k.min(h.len() - 1)].front_flux;
+        }
+        let (a, b) = (h[k - 1], h[k]);
+        a.front_flux + (b.front_flux - a.front_flux) * (t - a.time) / (b.time - a.time)
+    }
 }

@@ -1,5 +1,6 @@
 //! Valve simulation: fidelity choice, the models, events and results with status.
 
+pub mod coupled;
 pub mod events;
 pub mod hsmac_run;
 pub mod reduced;
@@ -10,7 +11,7 @@ use std::time::Instant;
 
 pub use reduced::ReducedModel;
 pub use result::{BeamModel, Counters, FlowModel, RunResult, SeriesRow, Status};
-pub use spec::{FeedSide, Fidelity, Gravity, ValveSpec};
+pub use spec::{BeamMode, FeedSide, Fidelity, Gravity, ValveSpec};
 
 use hsmac_run::FlowRun;
 
@@ -36,25 +37,36 @@ pub struct ModelChoice {
     pub reason: String,
 }
 
+/// The coupled model re-solves the beam when the wetted length moved by this fraction of the
+/// strip (events are refined by exact solves regardless).
+pub const RESOLVE_FRACTION: f64 = 0.01;
+
 /// Inertia is negligible when the flow's inertia time `ρ k / μ` is below this fraction of
 /// the time to wet the path.
 pub const INERTIA_NEGLIGIBLE: f64 = 1e-6;
 
 /// Which models run on `spec`, and why.
 pub fn choose_models(spec: &ValveSpec) -> Result<ModelChoice, FidelityError> {
-    let choice = |flow, beam, reason: String| Ok(ModelChoice { flow, beam, reason });
-    if spec.axial_tension != 0.0 {
-        return Err(FidelityError::FullUnavailable("an applied axial load needs the finite-difference beam".into()));
-    }
     let inexact = reduced_inexact_reason(spec);
+    let full = |why: String| {
+        let strip = coupled::CoupledStrip::new(spec);
+        let (auto_beam, beam_why) = coupled::beam_mode(spec, &strip);
+        let beam = match spec.beam_mode {
+            BeamMode::Auto => auto_beam,
+            BeamMode::QuasiStatic => BeamModel::FdmQuasiStatic,
+            BeamMode::Dynamic => BeamModel::FdmDynamic,
+        };
+        let beam_why = if spec.beam_mode == BeamMode::Auto { beam_why } else { "beam mode requested".into() };
+        Ok(ModelChoice { flow: FlowModel::Hsmac, beam, reason: format!("{why}; {beam_why}") })
+    };
     match (spec.fidelity, inexact) {
         (Fidelity::Reduced, Some(why)) => Err(FidelityError::ReducedInexact(why)),
         (Fidelity::Reduced, None) => choose_reduced("requested"),
-        (Fidelity::Auto, None) => choose_reduced("auto: sharp front, negligible inertia, no incline, no inlet head"),
-        (Fidelity::Auto, Some(why)) => {
-            choice(FlowModel::Hsmac, BeamModel::ArcExact, format!("auto: HSMAC flow for {why}"))
+        (Fidelity::Auto, None) => {
+            choose_reduced("auto: sharp front, negligible inertia, no incline, no inlet head, no axial load")
         }
-        (Fidelity::Full, _) => choice(FlowModel::Hsmac, BeamModel::ArcExact, "requested".into()),
+        (Fidelity::Auto, Some(why)) => full(format!("auto: full model for {why}")),
+        (Fidelity::Full, _) => full("full model requested".into()),
     }
 }
 
@@ -69,6 +81,12 @@ pub fn reduced_inexact_reason(spec: &ValveSpec) -> Option<String> {
     }
     if spec.inlet_pressure != 0.0 {
         return Some("an inlet pressure head".into());
+    }
+    if spec.axial_tension != 0.0 {
+        return Some("an applied axial load".into());
+    }
+    if spec.dynamic_pressure_scale != 1.0 {
+        return Some("a scaled fluid-conveying term".into());
     }
     let inertia = spec
         .path
@@ -105,12 +123,38 @@ pub fn run(spec: &ValveSpec) -> Result<RunResult, FidelityError> {
                 wall_time: 0.0,
             }
         }
-        FlowModel::Hsmac => {
+        FlowModel::Hsmac if choice.beam == BeamModel::ArcExact => {
             let flow = hsmac_run::run_flow(spec, spec.hsmac, &[]);
             hsmac_result(spec, &model, &flow, choice)
         }
+        FlowModel::Hsmac => {
+            let options = coupled::CoupledOptions {
+                resolve_length: RESOLVE_FRACTION * spec.strip_length,
+                stop_at_actuation: false,
+                record: false,
+            };
+            let run = coupled::run(spec, choice.beam, options);
+            RunResult {
+                closes: run.actuation_time.is_some(),
+                status: run.status,
+                actuation_time: run.actuation_time,
+                tip_travel_max: run.tip_travel_max,
+                full_wet_time: run.flow.full_wet_time,
+                curvature_wet: model.wet_state().eigencurvature,
+                flow_model: choice.flow,
+                beam_model: run.beam_model,
+                fidelity_reason: choice.reason,
+                counters: Counters {
+                    steps: run.flow.counters.steps,
+                    pressure_iterations: run.flow.counters.sweeps,
+                    max_divergence: run.flow.counters.max_divergence,
+                    beam_solves: run.beam_solves,
+                },
+                wall_time: 0.0,
+            }
+        }
     };
-    result.counters.beam_solves = model.evaluations.get();
+    result.counters.beam_solves += model.evaluations.get();
     result.wall_time = start.elapsed().as_secs_f64();
     Ok(result)
 }
@@ -161,6 +205,9 @@ pub fn series(spec: &ValveSpec, samples: usize) -> Result<Vec<SeriesRow>, Status
     let model = ReducedModel::new(spec);
     let choice =
         choose_models(spec).map_err(|e| Status::NotConverged { what: e.to_string(), residual: f64::NAN, time: 0.0 })?;
+    if choice.beam != BeamModel::ArcExact {
+        return coupled::series(spec, choice.beam, samples);
+    }
     let flow = match choice.flow {
         FlowModel::Hsmac => Some(hsmac_run::run_flow(spec, spec.hsmac, &[])),
         FlowModel::WashburnExact => None,
@@ -204,5 +251,40 @@ pub fn fields(spec: &ValveSpec, times: &[f64]) -> Result<Vec<crate::flow::hsmac:
             Ok(flow.snapshots)
         }
         FlowModel::WashburnExact => Ok(times.iter().map(|&t| hsmac_run::exact_snapshot(spec, t)).collect()),
+    }
+}
+
+/// The seed's non-dimensional groups (seed Table 1), computed with the bonded section of the
+/// fully wet strip instead of the seed's `Σ E_i I_i`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeedGroups {
+    /// Hygro-expansion loading `ζ = r_A ε L² / r_F`.
+    pub zeta: f64,
+    /// Mass element `η = m L⁴ / r_F`, s².
+    pub eta: f64,
+    /// Fluidic loading `q = ρ_f g φ A_p L⁴ / r_F`, 1/m.
+    pub fluid_load: f64,
+    /// The transformed-section rigidity `r_F`, N·m².
+    pub bending_rigidity: f64,
+    /// The seed's unbonded-stack rigidity `Σ E_i I_i`, N·m², for comparison.
+    pub unbonded_rigidity: f64,
+}
+
+/// The seed's groups of `spec`.
+pub fn seed_groups(spec: &ValveSpec) -> SeedGroups {
+    let lam = &spec.laminate;
+    let wet = lam.section_at(1.0);
+    let l = spec.strip_length;
+    let strain = lam.paper.hygro_strain_at(1.0, &lam.fluid);
+    let paper_area = lam.width * lam.paper.thickness;
+    let unbonded = lam.width / 12.0
+        * (lam.paper.modulus_wet * lam.paper.thickness.powi(3) + lam.tape.modulus * lam.tape.thickness.powi(3));
+    SeedGroups {
+        zeta: wet.axial_rigidity * strain * l * l / wet.bending_rigidity,
+        eta: lam.mass_per_length(1.0) * l.powi(4) / wet.bending_rigidity,
+        fluid_load: lam.fluid.density * crate::materials::GRAVITY * lam.paper.porosity * paper_area * l.powi(4)
+            / wet.bending_rigidity,
+        bending_rigidity: wet.bending_rigidity,
+        unbonded_rigidity: unbonded,
     }
 }

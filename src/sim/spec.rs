@@ -47,6 +47,17 @@ pub enum Fidelity {
     Full,
 }
 
+/// Beam mode of the full model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BeamMode {
+    /// Dynamic only when the strip wets within a hundred bending periods.
+    Auto,
+    /// Drop `m ẅ + c ẇ`.
+    QuasiStatic,
+    /// Newmark average acceleration.
+    Dynamic,
+}
+
 /// Everything a valve simulation needs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ValveSpec {
@@ -80,4 +91,6 @@ pub struct ValveSpec {
     pub dynamic_pressure_scale: f64,
     /// Settings of the HSMAC flow solver.
     pub hsmac: HsmacSettings,
+    /// Beam mode of the full model.
+    pub beam_mode: BeamMode,
 }
