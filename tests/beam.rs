@@ -115,3 +115,25 @@ fn keeps_accuracy_at_100000_nodes() {
     println!("uniform load at 100 000 nodes: relative error {err:.2e}");
     assert!(err < 1e-7, "{err}");
 }
+
+#[test]
+fn banded_solve_agrees_with_dense_lu() {
+    // nalgebra's dense LU on the same assembled system: an independent solver.
+    let profile = StripProfile {
+        pieces: vec![
+            ProfilePiece { length: 0.007, eigencurvature: 43.0, rigidity: 0.3 * EI, mass: 1e-3, load: 0.01, compression: 1e-4 },
+            ProfilePiece { length: L - 0.007, eigencurvature: 0.0, rigidity: EI, mass: 1e-3, load: 0.004, compression: 0.0 },
+        ],
+    };
+    let beam = NodalBeam::new(&profile, 60);
+    let terms = SolveTerms { tip_force: 2e-5, ..SolveTerms::default() };
+    let banded = fdm::solve(&beam, &terms).unwrap();
+    let (band, b) = fdm::assemble(&beam, &terms);
+    let n = band.size();
+    let dense = nalgebra::DMatrix::from_fn(n, n, |i, j| band.get(i, j));
+    let x = dense.lu().solve(&nalgebra::DVector::from_vec(b)).unwrap();
+    for i in 0..beam.nodes() {
+        let scale = banded.deflection.iter().fold(0.0f64, |m, w| m.max(w.abs()));
+        assert!((banded.deflection[i] - x[2 * i]).abs() < 1e-12 * scale, "node {i}");
+    }
+}

@@ -188,6 +188,24 @@ const BAND: usize = 5;
 
 /// Assemble and solve the beam of `beam` with `terms`.
 pub fn solve(beam: &NodalBeam, terms: &SolveTerms) -> Result<BeamSolution, Singular> {
+    let (a, mut b) = assemble(beam, terms);
+    let lu: BandLu = a.factor()?;
+    lu.solve(&mut b);
+    Ok(unpack(beam, terms, &b, lu.info))
+}
+
+/// The solution of the assembled system `x` as nodal deflection and total moment.
+pub fn unpack(beam: &NodalBeam, terms: &SolveTerms, x: &[f64], info: FactorInfo) -> BeamSolution {
+    let n = beam.nodes();
+    let ext = |i: usize| terms.external_moment.as_ref().map_or(0.0, |e| e[i]);
+    let deflection = (0..n).map(|i| x[2 * i]).collect();
+    let moment = (0..n).map(|i| x[2 * i + 1] + ext(i)).collect();
+    BeamSolution { deflection, moment, info }
+}
+
+/// The band system `A x = b` of the beam, unknowns interleaved `[w₀, M₀, w₁, M₁, …, w_n, M_n]`
+/// (node `n` is the ghost past the tip).
+pub fn assemble(beam: &NodalBeam, terms: &SolveTerms) -> (BandMatrix, Vec<f64>) {
     let n = beam.nodes();
     let h = beam.spacing;
     let h2 = h * h;
@@ -242,11 +260,7 @@ pub fn solve(beam: &NodalBeam, terms: &SolveTerms) -> Result<BeamSolution, Singu
     a.set(r1, w(n), p);
     a.add(r1, w(tip - 1), -p);
     b[r1] = -2.0 * h * terms.tip_force;
-    let lu: BandLu = a.factor()?;
-    lu.solve(&mut b);
-    let deflection = (0..n).map(|i| b[w(i)]).collect();
-    let moment = (0..n).map(|i| b[m(i)] + ext(i)).collect();
-    Ok(BeamSolution { deflection, moment, info: lu.info })
+    (a, b)
 }
 
 /// The exact centreline of a solved beam.
