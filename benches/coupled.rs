@@ -73,7 +73,8 @@ fn main() {
     let settings = HsmacSettings { predictor: false, omega: 1.9, fixed_step: Some(tau), ..HsmacSettings::default() };
     let per_step = median(
         || {
-            let mut solver = HsmacSolver::new(Grid::new(&spec.path, spec.cells), hsmac_run::flow_conditions(&spec), settings);
+            let mut solver =
+                HsmacSolver::new(Grid::new(&spec.path, spec.cells), hsmac_run::flow_conditions(&spec), settings);
             // From t = 0; the dense beam solve, which dominates each step, costs the same
             // wherever the front is.
             let t = Instant::now();

@@ -121,8 +121,22 @@ fn banded_solve_agrees_with_dense_lu() {
     // nalgebra's dense LU on the same assembled system: an independent solver.
     let profile = StripProfile {
         pieces: vec![
-            ProfilePiece { length: 0.007, eigencurvature: 43.0, rigidity: 0.3 * EI, mass: 1e-3, load: 0.01, compression: 1e-4 },
-            ProfilePiece { length: L - 0.007, eigencurvature: 0.0, rigidity: EI, mass: 1e-3, load: 0.004, compression: 0.0 },
+            ProfilePiece {
+                length: 0.007,
+                eigencurvature: 43.0,
+                rigidity: 0.3 * EI,
+                mass: 1e-3,
+                load: 0.01,
+                compression: 1e-4,
+            },
+            ProfilePiece {
+                length: L - 0.007,
+                eigencurvature: 0.0,
+                rigidity: EI,
+                mass: 1e-3,
+                load: 0.004,
+                compression: 0.0,
+            },
         ],
     };
     let beam = NodalBeam::new(&profile, 60);

@@ -271,3 +271,28 @@ fn fields_csv_at_requested_times() {
         .stderr(predicate::str::contains("--field-times"));
     assert!(!dir.path().join("x.csv").exists());
 }
+
+#[test]
+fn full_fidelity_and_a_buckling_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let full = dir.path().join("full.toml");
+    std::fs::write(&full, common::seed_with("fidelity = \"auto\"", "fidelity = \"full\"")).unwrap();
+    let out = bmac().args(["run", "--format", "json"]).arg(&full).output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["fidelity"], "full");
+    assert_eq!(v["flow_model"], "hsmac");
+    assert_eq!(v["beam_model"], "fdm-quasi-static");
+    assert!((v["actuation_time_s"].as_f64().unwrap() - 1.79).abs() < 0.009);
+    assert!(v["fidelity_reason"].as_str().unwrap().contains("bending period"));
+
+    // A compression far past the Euler load of the strip: typed "unstable", exit 1, no panic.
+    let unstable = dir.path().join("unstable.toml");
+    std::fs::write(&unstable, common::seed_with("[solver]", "[load]\naxial_tension_n = -0.1\n\n[solver]")).unwrap();
+    let out = bmac().args(["run", "--format", "json"]).arg(&unstable).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "unstable");
+    assert!(v["status_detail"].as_str().unwrap().contains("buckling"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("ERROR"));
+}

@@ -7,15 +7,19 @@ pub fn run_summary(r: &RunReport) -> String {
     let mut out = String::new();
     let travel = r.tip_travel_max_mm.map(|t| format!("{t:.3} mm")).unwrap_or_else(|| "unknown".into());
     out.push_str(&format!("design            {}\n", r.name));
+    let failed = r.status != "ok";
     match r.actuation_time_s {
         Some(t) => out.push_str(&format!("actuation         closes at {t:.4} s (gap {:.3} mm)\n", r.gap_mm)),
+        None if failed => out.push_str("actuation         not determined: the run stopped early (see status)\n"),
         None => {
             out.push_str(&format!("actuation         never closes (max travel {travel} < gap {:.3} mm)\n", r.gap_mm))
         }
     }
-    out.push_str(&format!("max tip travel    {travel}\n"));
+    let before = if failed { " (before the run stopped)" } else { "" };
+    out.push_str(&format!("max tip travel    {travel}{before}\n"));
     match r.full_wet_time_s {
         Some(t) => out.push_str(&format!("full wetting      {t:.4} s\n")),
+        None if failed => out.push_str("full wetting      not reached before the run stopped\n"),
         None => out.push_str("full wetting      not reached by t_end\n"),
     }
     out.push_str(&format!(
