@@ -14,7 +14,8 @@ pub struct MaterialsArgs {
 }
 
 fn line(out: &mut String, key: &str, v: &Sourced) {
-    out.push_str(&format!("    {key:<24} {:>12}  {:<9} {}\n", format!("{}", v.value), v.quality.as_str(), v.source));
+    let value = if v.value != 0.0 && v.value.abs() < 1e-3 { format!("{:e}", v.value) } else { format!("{}", v.value) };
+    out.push_str(&format!("    {key:<24} {value:>12}  {:<9} {}\n", v.quality.as_str(), v.source));
 }
 
 /// Run the command.
@@ -23,43 +24,19 @@ pub fn execute(cli: &Cli, args: &MaterialsArgs) -> Result<String, CliError> {
     if args.format == Format::Json {
         return Ok(to_json(&c));
     }
-    let mut out = String::from("paper grades\n");
-    for (name, e) in &c.paper {
-        out.push_str(&format!("  {name}: {}\n", e.description));
-        for (k, v) in [
-            ("thickness_um", &e.thickness_um),
-            ("basis_weight_g_m2", &e.basis_weight_g_m2),
-            ("porosity", &e.porosity),
-            ("modulus_dry_mpa", &e.modulus_dry_mpa),
-            ("modulus_wet_mpa", &e.modulus_wet_mpa),
-            ("hygro_strain_max", &e.hygro_strain_max),
-            ("hygro_strain_exponent", &e.hygro_strain_exponent),
-            ("washburn_mm2_per_s", &e.washburn_mm2_per_s),
-            ("permeability_m2", &e.permeability_m2),
-        ] {
-            line(&mut out, k, v);
-        }
-    }
-    out.push_str("\ntapes\n");
-    for (name, e) in &c.tape {
-        out.push_str(&format!("  {name}: {}\n", e.description));
-        for (k, v) in
-            [("thickness_um", &e.thickness_um), ("modulus_mpa", &e.modulus_mpa), ("density_kg_m3", &e.density_kg_m3)]
-        {
-            line(&mut out, k, v);
-        }
-    }
-    out.push_str("\nfluids\n");
-    for (name, e) in &c.fluid {
-        out.push_str(&format!("  {name}: {}\n", e.description));
-        for (k, v) in [
-            ("density_kg_m3", &e.density_kg_m3),
-            ("viscosity_mpa_s", &e.viscosity_mpa_s),
-            ("surface_tension_mn_m", &e.surface_tension_mn_m),
-            ("contact_angle_deg", &e.contact_angle_deg),
-            ("swelling_factor", &e.swelling_factor),
-        ] {
-            line(&mut out, k, v);
+    let mut out = String::new();
+    for (section, entries) in c.sections() {
+        let title = match section {
+            "paper" => "paper grades",
+            "tape" => "tapes",
+            _ => "fluids",
+        };
+        out.push_str(&format!("{}{title}\n", if out.is_empty() { "" } else { "\n" }));
+        for (name, description, properties) in entries {
+            out.push_str(&format!("  {name}: {description}\n"));
+            for (key, v, _) in properties {
+                line(&mut out, key, v);
+            }
         }
     }
     Ok(out)

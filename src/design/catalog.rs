@@ -9,6 +9,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::error::{DesignError, SourceFile};
+use super::rules::{self, Rule};
 
 /// The built-in catalog text.
 pub const BUILTIN_CATALOG: &str = include_str!("../../data/catalog.toml");
@@ -125,50 +126,84 @@ impl Catalog {
     }
 
     fn validate(&self, file: &SourceFile) -> Result<(), DesignError> {
+        for (section, entries) in self.sections() {
+            for (name, _, properties) in entries {
+                for (key, v, rule) in properties {
+                    file.check(&[section, name, key, "value"], v.value, rule)?;
+                }
+            }
+        }
         for (name, e) in &self.paper {
-            for (key, v) in [
-                ("thickness_um", &e.thickness_um),
-                ("basis_weight_g_m2", &e.basis_weight_g_m2),
-                ("modulus_dry_mpa", &e.modulus_dry_mpa),
-                ("modulus_wet_mpa", &e.modulus_wet_mpa),
-                ("hygro_strain_exponent", &e.hygro_strain_exponent),
-                ("washburn_mm2_per_s", &e.washburn_mm2_per_s),
-                ("permeability_m2", &e.permeability_m2),
-            ] {
-                file.check(&["paper", name, key, "value"], v.value, super::rules::POSITIVE)?;
+            if e.modulus_wet_mpa.value > e.modulus_dry_mpa.value {
+                return Err(file.error(
+                    &["paper", name, "modulus_wet_mpa", "value"],
+                    format!(
+                        "the wet modulus must not exceed the dry one, but {} > {}",
+                        e.modulus_wet_mpa.value, e.modulus_dry_mpa.value
+                    ),
+                    None,
+                ));
             }
-            file.check(&["paper", name, "porosity", "value"], e.porosity.value, super::rules::FRACTION)?;
-            file.check(&["paper", name, "hygro_strain_max", "value"], e.hygro_strain_max.value, super::rules::STRAIN)?;
-        }
-        for (name, e) in &self.tape {
-            for (key, v) in [
-                ("thickness_um", &e.thickness_um),
-                ("modulus_mpa", &e.modulus_mpa),
-                ("density_kg_m3", &e.density_kg_m3),
-            ] {
-                file.check(&["tape", name, key, "value"], v.value, super::rules::POSITIVE)?;
-            }
-        }
-        for (name, e) in &self.fluid {
-            for (key, v) in [
-                ("density_kg_m3", &e.density_kg_m3),
-                ("viscosity_mpa_s", &e.viscosity_mpa_s),
-                ("surface_tension_mn_m", &e.surface_tension_mn_m),
-            ] {
-                file.check(&["fluid", name, key, "value"], v.value, super::rules::POSITIVE)?;
-            }
-            file.check(
-                &["fluid", name, "contact_angle_deg", "value"],
-                e.contact_angle_deg.value,
-                super::rules::CONTACT_ANGLE,
-            )?;
-            file.check(
-                &["fluid", name, "swelling_factor", "value"],
-                e.swelling_factor.value,
-                super::rules::NON_NEGATIVE,
-            )?;
         }
         Ok(())
+    }
+}
+
+/// One catalog property: key (with unit), value, and the rule it must satisfy.
+pub type Property<'a> = (&'static str, &'a Sourced, Rule);
+
+/// One catalog entry: name, description, properties.
+pub type EntryView<'a> = (&'a str, &'a str, Vec<Property<'a>>);
+
+impl Catalog {
+    /// The three sections ("paper", "tape", "fluid") with their entries, in name order.
+    pub fn sections(&self) -> [(&'static str, Vec<EntryView<'_>>); 3] {
+        [
+            ("paper", self.paper.iter().map(|(n, e)| (n.as_str(), e.description.as_str(), e.properties())).collect()),
+            ("tape", self.tape.iter().map(|(n, e)| (n.as_str(), e.description.as_str(), e.properties())).collect()),
+            ("fluid", self.fluid.iter().map(|(n, e)| (n.as_str(), e.description.as_str(), e.properties())).collect()),
+        ]
+    }
+}
+
+impl PaperEntry {
+    /// Every property with its key and rule.
+    pub fn properties(&self) -> Vec<Property<'_>> {
+        vec![
+            ("thickness_um", &self.thickness_um, rules::POSITIVE),
+            ("basis_weight_g_m2", &self.basis_weight_g_m2, rules::POSITIVE),
+            ("porosity", &self.porosity, rules::FRACTION),
+            ("modulus_dry_mpa", &self.modulus_dry_mpa, rules::POSITIVE),
+            ("modulus_wet_mpa", &self.modulus_wet_mpa, rules::POSITIVE),
+            ("hygro_strain_max", &self.hygro_strain_max, rules::STRAIN),
+            ("hygro_strain_exponent", &self.hygro_strain_exponent, rules::POSITIVE),
+            ("washburn_mm2_per_s", &self.washburn_mm2_per_s, rules::POSITIVE),
+            ("permeability_m2", &self.permeability_m2, rules::POSITIVE),
+        ]
+    }
+}
+
+impl TapeEntry {
+    /// Every property with its key and rule.
+    pub fn properties(&self) -> Vec<Property<'_>> {
+        vec![
+            ("thickness_um", &self.thickness_um, rules::POSITIVE),
+            ("modulus_mpa", &self.modulus_mpa, rules::POSITIVE),
+            ("density_kg_m3", &self.density_kg_m3, rules::POSITIVE),
+        ]
+    }
+}
+
+impl FluidEntry {
+    /// Every property with its key and rule.
+    pub fn properties(&self) -> Vec<Property<'_>> {
+        vec![
+            ("density_kg_m3", &self.density_kg_m3, rules::POSITIVE),
+            ("viscosity_mpa_s", &self.viscosity_mpa_s, rules::POSITIVE),
+            ("surface_tension_mn_m", &self.surface_tension_mn_m, rules::POSITIVE),
+            ("contact_angle_deg", &self.contact_angle_deg, rules::CONTACT_ANGLE),
+            ("swelling_factor", &self.swelling_factor, rules::NON_NEGATIVE),
+        ]
     }
 }
 
