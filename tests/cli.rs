@@ -296,3 +296,23 @@ fn full_fidelity_and_a_buckling_run() {
     assert!(v["status_detail"].as_str().unwrap().contains("buckling"));
     assert!(String::from_utf8_lossy(&out.stderr).contains("ERROR"));
 }
+
+#[test]
+fn stop_at_actuation_skips_the_rest_of_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let full = dir.path().join("full.toml");
+    std::fs::write(&full, common::seed_with("fidelity = \"auto\"", "fidelity = \"full\"")).unwrap();
+    let json = |extra: &[&str]| -> serde_json::Value {
+        let out = bmac().args(["run", "--format", "json"]).args(extra).arg(&full).output().unwrap();
+        assert_eq!(out.status.code(), Some(0));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let (whole, early) = (json(&[]), json(&["--stop-at-actuation"]));
+    assert_eq!(whole["stopped_at_actuation"], false);
+    assert_eq!(early["stopped_at_actuation"], true);
+    assert_eq!(whole["actuation_time_s"], early["actuation_time_s"]);
+    assert!(early["steps"].as_u64().unwrap() < whole["steps"].as_u64().unwrap() / 2);
+    assert!(early["full_wet_time_s"].is_null());
+    let t = early["tip_travel_max_mm"].as_f64().unwrap();
+    assert!((3.0..3.2).contains(&t), "travel up to actuation {t}");
+}

@@ -27,6 +27,10 @@ pub struct RunArgs {
     /// Times of the fields, s, comma-separated (e.g. 8,24,32,48).
     #[arg(long, value_name = "T1,T2,...", value_delimiter = ',')]
     pub field_times: Vec<f64>,
+    /// Stop the full model at actuation (for sweeps that need only the actuation time); the
+    /// maximum travel is then the largest up to actuation. Ignored with --series or --fields.
+    #[arg(long)]
+    pub stop_at_actuation: bool,
     /// Overwrite existing output files.
     #[arg(long)]
     pub force: bool,
@@ -50,7 +54,10 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
             design.spec.t_end
         )));
     }
-    let result = crate::sim::run(&design.spec).map_err(|e| CliError::Usage(e.to_string()))?;
+    let options = crate::sim::RunOptions {
+        stop_at_actuation: args.stop_at_actuation && args.series.is_none() && args.fields.is_none(),
+    };
+    let result = crate::sim::run_with(&design.spec, options).map_err(|e| CliError::Usage(e.to_string()))?;
     let report = RunReport::new(&design.name, &design.spec, &result);
     if let Some(path) = &args.series {
         let rows = crate::sim::series(&design.spec, args.series_samples)

@@ -35,6 +35,7 @@ pub struct RunReport {
     pub seed_q_per_m: f64,
     pub bending_rigidity_wet_n_m2: f64,
     pub wall_time_s: f64,
+    pub stopped_at_actuation: bool,
 }
 
 /// A one-line description of a failed status.
@@ -89,6 +90,7 @@ impl RunReport {
             seed_q_per_m: groups.fluid_load,
             bending_rigidity_wet_n_m2: groups.bending_rigidity,
             wall_time_s: result.wall_time,
+            stopped_at_actuation: result.stopped_at_actuation,
         }
     }
 }

@@ -15,11 +15,18 @@ pub fn run_summary(r: &RunReport) -> String {
             out.push_str(&format!("actuation         never closes (max travel {travel} < gap {:.3} mm)\n", r.gap_mm))
         }
     }
-    let before = if failed { " (before the run stopped)" } else { "" };
+    let before = if failed {
+        " (before the run stopped)"
+    } else if r.stopped_at_actuation {
+        " (up to actuation: --stop-at-actuation)"
+    } else {
+        ""
+    };
     out.push_str(&format!("max tip travel    {travel}{before}\n"));
     match r.full_wet_time_s {
         Some(t) => out.push_str(&format!("full wetting      {t:.4} s\n")),
         None if failed => out.push_str("full wetting      not reached before the run stopped\n"),
+        None if r.stopped_at_actuation => out.push_str("full wetting      not simulated (stopped at actuation)\n"),
         None => out.push_str("full wetting      not reached by t_end\n"),
     }
     out.push_str(&format!(

@@ -12,7 +12,7 @@ use crate::beam::fdm::{self, BeamSolution, NodalBeam, ProfilePiece, SolveTerms, 
 use crate::beam::stability;
 use crate::flow::hsmac::HsmacSolver;
 
-use super::hsmac_run::{self, FlowRun};
+use super::hsmac_run::{self, FlowRun, Proceed};
 use super::result::{BeamModel, SeriesRow, Status};
 use super::spec::{FeedSide, ValveSpec};
 
@@ -262,15 +262,15 @@ fn run_quasi_static(spec: &ValveSpec, strip: &CoupledStrip, options: CoupledOpti
         let l = wetted(spec, solver.front_position());
         let needed = samples.is_empty() || (l - last_l).abs() >= options.resolve_length || solver.is_full();
         if !needed {
-            return Ok(());
+            return Ok(Proceed::Continue);
         }
         let travel = strip.travel(l, solver.front_flux(), solver.time())?;
         samples.push(BeamSample { time: solver.time(), wetted: l, travel });
         last_l = l;
         if travel.tip >= spec.gap && options.stop_at_actuation {
-            return Err(Status::Ok);
+            return Ok(Proceed::Stop);
         }
-        Ok(())
+        Ok(Proceed::Continue)
     };
     let flow = hsmac_run::run_flow_observed(spec, spec.hsmac, &[], &mut observer);
     let mut status = flow.status.clone();
@@ -409,9 +409,9 @@ fn run_dynamic(spec: &ValveSpec, strip: &CoupledStrip, options: CoupledOptions) 
         }
         prev = Some((t, front, flux));
         if options.stop_at_actuation && tracker.actuation_time.is_some() {
-            return Err(Status::Ok);
+            return Ok(Proceed::Stop);
         }
-        Ok(())
+        Ok(Proceed::Continue)
     };
     let flow = hsmac_run::run_flow_observed(spec, spec.hsmac, &[], &mut observer);
     let mut status = flow.status.clone();

@@ -63,14 +63,23 @@ fn failure_status(e: &FlowFailure) -> Status {
 
 /// Run the flow of `spec` to `t_end` (or full wetting), keeping fields at `field_times`.
 pub fn run_flow(spec: &ValveSpec, settings: HsmacSettings, field_times: &[f64]) -> FlowRun {
-    run_flow_observed(spec, settings, field_times, &mut |_: &HsmacSolver| Ok(()))
+    run_flow_observed(spec, settings, field_times, &mut |_: &HsmacSolver| Ok(Proceed::Continue))
 }
 
 /// What an observer of the flow decides after a step.
-pub type Observed = Result<(), Status>;
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Proceed {
+    /// Take the next step.
+    Continue,
+    /// Stop here; the run ends with status ok.
+    Stop,
+}
+
+/// An observer's decision, or the failure that ends the run.
+pub type Observed = Result<Proceed, Status>;
 
 /// As [`run_flow`], calling `observer` at the start and after every accepted step; an observer
-/// that returns a status stops the run with it.
+/// can stop the run, or end it with a failed status.
 pub fn run_flow_observed(
     spec: &ValveSpec,
     settings: HsmacSettings,
@@ -88,11 +97,11 @@ pub fn run_flow_observed(
     let mut pending: Vec<f64> = field_times.iter().copied().filter(|t| *t >= 0.0 && *t <= spec.t_end).collect();
     pending.sort_by(f64::total_cmp);
     let mut pending = pending.into_iter().peekable();
-    let mut status = match observer(&solver) {
-        Ok(()) => Status::Ok,
-        Err(s) => s,
+    let (mut status, mut stop) = match observer(&solver) {
+        Ok(p) => (Status::Ok, p == Proceed::Stop),
+        Err(s) => (s, true),
     };
-    while status.is_ok() {
+    while status.is_ok() && !stop {
         while let Some(&t) = pending.peek() {
             if solver.time() >= t || solver.is_full() {
                 snapshots.push(FlowSnapshot { time: t, ..solver.snapshot() });
@@ -112,8 +121,9 @@ pub fn run_flow_observed(
                     volume: solver.liquid_volume(),
                     front_flux: solver.front_flux(),
                 });
-                if let Err(s) = observer(&solver) {
-                    status = s;
+                match observer(&solver) {
+                    Ok(p) => stop = p == Proceed::Stop,
+                    Err(s) => status = s,
                 }
             }
             Err(e) => status = failure_status(&e),

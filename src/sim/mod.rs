@@ -101,8 +101,21 @@ pub fn reduced_inexact_reason(spec: &ValveSpec) -> Option<String> {
     None
 }
 
-/// Run the simulation of `spec`.
+/// Options of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RunOptions {
+    /// Stop the full model at actuation: the maximum travel is then the largest up to
+    /// actuation (the reduced model answers both in closed form and ignores this).
+    pub stop_at_actuation: bool,
+}
+
+/// Run the simulation of `spec` to `t_end`.
 pub fn run(spec: &ValveSpec) -> Result<RunResult, FidelityError> {
+    run_with(spec, RunOptions::default())
+}
+
+/// Run the simulation of `spec` with `options`.
+pub fn run_with(spec: &ValveSpec, options: RunOptions) -> Result<RunResult, FidelityError> {
     let start = Instant::now();
     let choice = choose_models(spec)?;
     let model = ReducedModel::new(spec);
@@ -121,6 +134,7 @@ pub fn run(spec: &ValveSpec) -> Result<RunResult, FidelityError> {
                 fidelity_reason: choice.reason,
                 counters: Counters::default(),
                 wall_time: 0.0,
+                stopped_at_actuation: false,
             }
         }
         FlowModel::Hsmac if choice.beam == BeamModel::ArcExact => {
@@ -130,7 +144,7 @@ pub fn run(spec: &ValveSpec) -> Result<RunResult, FidelityError> {
         FlowModel::Hsmac => {
             let options = coupled::CoupledOptions {
                 resolve_length: RESOLVE_FRACTION * spec.strip_length,
-                stop_at_actuation: false,
+                stop_at_actuation: options.stop_at_actuation,
                 record: false,
             };
             let run = coupled::run(spec, choice.beam, options);
@@ -151,6 +165,7 @@ pub fn run(spec: &ValveSpec) -> Result<RunResult, FidelityError> {
                     beam_solves: run.beam_solves,
                 },
                 wall_time: 0.0,
+                stopped_at_actuation: options.stop_at_actuation && run.actuation_time.is_some(),
             }
         }
     };
@@ -197,6 +212,7 @@ fn hsmac_result(spec: &ValveSpec, model: &ReducedModel, flow: &FlowRun, choice: 
             beam_solves: 0,
         },
         wall_time: 0.0,
+        stopped_at_actuation: false,
     }
 }
 

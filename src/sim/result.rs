@@ -120,6 +120,8 @@ pub struct RunResult {
     pub counters: Counters,
     /// Wall time of the solve, s.
     pub wall_time: f64,
+    /// Whether the run stopped at actuation (maximum travel and wetting only up to then).
+    pub stopped_at_actuation: bool,
 }
 
 /// One sample of the time series.
