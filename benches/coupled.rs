@@ -40,6 +40,7 @@ fn main() {
     };
     println!("| cells | coupled wall time to full wetting (ms) | steps | beam solves | actuation error vs reduced | max travel error vs reduced |");
     println!("|---|---|---|---|---|---|");
+    let mut coupled = f64::NAN;
     for cells in [50, 100, 200, 400] {
         let mut s = spec.clone();
         s.cells = cells;
@@ -51,6 +52,9 @@ fn main() {
             },
             15,
         );
+        if cells == 200 {
+            coupled = wall;
+        }
         let r = sim::run(&s).expect("runs");
         println!(
             "| {cells} | {:.3} | {} | {} | {:.2e} | {:.2e} |",
@@ -105,14 +109,6 @@ fn main() {
             t.elapsed().as_secs_f64()
         },
         51,
-    );
-    let coupled = median(
-        || {
-            let t = Instant::now();
-            std::hint::black_box(sim::run(&spec).expect("runs"));
-            t.elapsed().as_secs_f64()
-        },
-        15,
     );
     let projected = per_step * literal_steps;
     println!();

@@ -166,33 +166,18 @@ fn early_times_follow_the_inertial_ode_then_washburn() {
     let flow = hsmac_run::run_flow(&spec, settings, &times);
     let dx = spec.strip_length / spec.cells as f64;
     let l0 = settings.initial_fill * dx;
+    let ode = |t: f64, steps: usize| {
+        analytic::inertial_front(m.density, m.viscosity, m.permeability, m.porosity, m.capillary_pressure, l0, t, steps)
+    };
     for &t in &times {
-        let ode = analytic::inertial_front(
-            m.density,
-            m.viscosity,
-            m.permeability,
-            m.porosity,
-            m.capillary_pressure,
-            l0,
-            t,
-            200_000,
-        );
+        let ode = ode(t, 200_000);
         let hsmac = flow.position_at(t);
         let washburn = analytic::washburn_front(m.washburn(), t);
         println!("t = {:5.2} tau: HSMAC {hsmac:.4e} m, ODE {ode:.4e} m, Washburn {washburn:.4e} m", t / tau);
         assert!(rel(hsmac, ode) < 5e-3, "t = {} tau: {hsmac} vs {ode}", t / tau);
     }
     // Inertia holds the front back at first; the Washburn limit takes over after ρk/μ.
-    let early = analytic::inertial_front(
-        m.density,
-        m.viscosity,
-        m.permeability,
-        m.porosity,
-        m.capillary_pressure,
-        l0,
-        0.25 * tau,
-        50_000,
-    );
+    let early = ode(0.25 * tau, 50_000);
     assert!(early < 0.8 * analytic::washburn_front(m.washburn(), 0.25 * tau));
     let late = flow.position_at(30.0 * tau);
     assert!(rel(late, analytic::washburn_front(m.washburn(), 30.0 * tau)) < 0.05);
