@@ -21,9 +21,6 @@ pub enum FidelityError {
     /// The reduced model was asked for a scene it does not represent.
     #[error("the reduced model cannot represent {0}; use fidelity \"auto\" or \"full\"")]
     ReducedInexact(String),
-    /// The full model is not available for this scene.
-    #[error("the full model is not available: {0}")]
-    FullUnavailable(String),
 }
 
 /// The models chosen for a spec, and why.
