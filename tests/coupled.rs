@@ -272,3 +272,50 @@ fn seed_groups_use_the_bonded_section() {
     );
     assert!((ratio - 4.0).abs() < 0.5, "brief: the bonded rigidity is about 4x the seed's");
 }
+
+#[test]
+fn auto_runs_the_dynamic_beam_when_the_strip_wets_within_its_bending_periods() {
+    // A very fast paper: the strip wets in 0.1 s, about two bending periods.
+    let text = seed_with(
+        "grade = \"whatman-41\"",
+        "grade = \"whatman-41\"\nwashburn_mm2_per_s = 4000.0\npermeability_m2 = 1e-13",
+    )
+    .replace("fidelity = \"auto\"", "fidelity = \"full\"")
+    .replace("t_end_s = 300.0", "t_end_s = 5.0");
+    let dynamic = sim::run(&parse(&text).unwrap().spec).unwrap();
+    let quasi =
+        sim::run(&parse(&text.replace("[solver]", "[solver]\nbeam_mode = \"quasi-static\"")).unwrap().spec).unwrap();
+    assert_eq!(dynamic.beam_model, BeamModel::FdmDynamic);
+    assert_eq!(quasi.beam_model, BeamModel::FdmQuasiStatic);
+    assert!(dynamic.status.is_ok() && quasi.status.is_ok());
+    let (td, tq) = (dynamic.actuation_time.unwrap(), quasi.actuation_time.unwrap());
+    println!(
+        "fast strip: dynamic actuation {td:.5} s, max {:.3} mm; quasi-static {tq:.5} s, max {:.3} mm",
+        dynamic.tip_travel_max * 1e3,
+        quasi.tip_travel_max * 1e3
+    );
+    // The strip's inertia delays the closing and overshoots the static travel.
+    assert!(td > tq);
+    assert!(dynamic.tip_travel_max > 1.1 * quasi.tip_travel_max);
+}
+
+#[test]
+fn compression_confined_near_the_clamp_is_not_buckling() {
+    let ei = 3.8e-7;
+    let critical = analytic::cantilever_buckling_load(0.02, ei);
+    let piece = |length: f64, compression: f64| ProfilePiece {
+        length,
+        eigencurvature: 0.0,
+        rigidity: ei,
+        mass: 1e-3,
+        load: 0.0,
+        compression,
+    };
+    // Twice the Euler load, but only over the first 0.2 mm: the mode hardly bends there.
+    let profile = StripProfile { pieces: vec![piece(2e-4, 2.0 * critical), piece(0.02 - 2e-4, 0.0)] };
+    let beam = NodalBeam::new(&profile, 200);
+    assert!(stability::load_fraction(&beam) < 1e-3);
+    // The same load over the whole strip is twice critical.
+    let (_, uniform) = uniform_beam(ei, 1e-3, 0.0, 2.0 * critical);
+    assert!((stability::load_fraction(&uniform) - 2.0).abs() < 1e-3);
+}
