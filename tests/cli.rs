@@ -316,3 +316,18 @@ fn stop_at_actuation_skips_the_rest_of_the_run() {
     let t = early["tip_travel_max_mm"].as_f64().unwrap();
     assert!((3.0..3.2).contains(&t), "travel up to actuation {t}");
 }
+
+#[test]
+fn bad_channel_value_names_its_index() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = common::seed_with("side = \"clamp\"", "side = \"clamp\"\n[[feed.channel]]\nlength_mm = 5.0\nwidth_mm = 2.0\n[[feed.channel]]\nlength_mm = 5.0\nwidth_mm = -1.0");
+    assert_bad(dir.path(), &text, 27, "feed.channel[1].width_mm");
+    let text = common::seed_with(
+        "side = \"clamp\"",
+        "side = \"clamp\"\n[[feed.channel]]\nlength_mm = 5.0\nwidth_mm = 2.0\ngrade = \"whatmann-1\"",
+    );
+    assert_bad(dir.path(), &text, 25, "feed.channel[0].grade");
+    let out = bmac().arg("check").arg(dir.path().join("bad.toml")).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("did you mean `whatman-1`?"));
+}

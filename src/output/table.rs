@@ -34,6 +34,10 @@ pub fn run_summary(r: &RunReport) -> String {
         r.curvature_wet_per_m,
         1e3 / r.curvature_wet_per_m
     ));
+    out.push_str(&format!(
+        "seed groups       zeta {:.4e}, eta {:.4e} s^2, q {:.4e} 1/m (bonded section)\n",
+        r.seed_zeta, r.seed_eta_s2, r.seed_q_per_m
+    ));
     out.push_str(&format!("feed side         {}\n", r.feed_side));
     out.push_str(&format!("model             {} (flow {}, beam {})\n", r.fidelity, r.flow_model, r.beam_model));
     out.push_str(&format!("                  {}\n", r.fidelity_reason));
