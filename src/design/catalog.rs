@@ -170,15 +170,15 @@ impl PaperEntry {
     /// Every property with its key and rule.
     pub fn properties(&self) -> Vec<Property<'_>> {
         vec![
-            ("thickness_um", &self.thickness_um, rules::POSITIVE),
-            ("basis_weight_g_m2", &self.basis_weight_g_m2, rules::POSITIVE),
+            ("thickness_um", &self.thickness_um, rules::THICKNESS_UM),
+            ("basis_weight_g_m2", &self.basis_weight_g_m2, rules::BASIS_WEIGHT),
             ("porosity", &self.porosity, rules::FRACTION),
-            ("modulus_dry_mpa", &self.modulus_dry_mpa, rules::POSITIVE),
-            ("modulus_wet_mpa", &self.modulus_wet_mpa, rules::POSITIVE),
+            ("modulus_dry_mpa", &self.modulus_dry_mpa, rules::MODULUS_MPA),
+            ("modulus_wet_mpa", &self.modulus_wet_mpa, rules::MODULUS_MPA),
             ("hygro_strain_max", &self.hygro_strain_max, rules::STRAIN),
-            ("hygro_strain_exponent", &self.hygro_strain_exponent, rules::POSITIVE),
-            ("washburn_mm2_per_s", &self.washburn_mm2_per_s, rules::POSITIVE),
-            ("permeability_m2", &self.permeability_m2, rules::POSITIVE),
+            ("hygro_strain_exponent", &self.hygro_strain_exponent, rules::EXPONENT),
+            ("washburn_mm2_per_s", &self.washburn_mm2_per_s, rules::WASHBURN),
+            ("permeability_m2", &self.permeability_m2, rules::PERMEABILITY),
         ]
     }
 }
@@ -187,9 +187,9 @@ impl TapeEntry {
     /// Every property with its key and rule.
     pub fn properties(&self) -> Vec<Property<'_>> {
         vec![
-            ("thickness_um", &self.thickness_um, rules::POSITIVE),
-            ("modulus_mpa", &self.modulus_mpa, rules::POSITIVE),
-            ("density_kg_m3", &self.density_kg_m3, rules::POSITIVE),
+            ("thickness_um", &self.thickness_um, rules::THICKNESS_UM),
+            ("modulus_mpa", &self.modulus_mpa, rules::MODULUS_MPA),
+            ("density_kg_m3", &self.density_kg_m3, rules::DENSITY),
         ]
     }
 }
@@ -198,11 +198,11 @@ impl FluidEntry {
     /// Every property with its key and rule.
     pub fn properties(&self) -> Vec<Property<'_>> {
         vec![
-            ("density_kg_m3", &self.density_kg_m3, rules::POSITIVE),
-            ("viscosity_mpa_s", &self.viscosity_mpa_s, rules::POSITIVE),
-            ("surface_tension_mn_m", &self.surface_tension_mn_m, rules::POSITIVE),
+            ("density_kg_m3", &self.density_kg_m3, rules::DENSITY),
+            ("viscosity_mpa_s", &self.viscosity_mpa_s, rules::VISCOSITY_MPA_S),
+            ("surface_tension_mn_m", &self.surface_tension_mn_m, rules::SURFACE_TENSION),
             ("contact_angle_deg", &self.contact_angle_deg, rules::CONTACT_ANGLE),
-            ("swelling_factor", &self.swelling_factor, rules::NON_NEGATIVE),
+            ("swelling_factor", &self.swelling_factor, rules::SWELLING),
         ]
     }
 }

@@ -126,10 +126,10 @@ impl SourceFile {
 
     /// Reject `value` at `path` unless `rule` accepts it.
     pub fn check(&self, path: &[&str], value: f64, rule: Rule) -> Result<(), DesignError> {
-        if (rule.accepts)(value) {
+        if rule.accepts(value) {
             Ok(())
         } else {
-            Err(self.error(path, format!("{}, but is {}", rule.description, fmt_value(value)), None))
+            Err(self.error(path, rule.message(value), None))
         }
     }
 
@@ -271,6 +271,8 @@ pub fn dotted(path: &[&str]) -> String {
 pub fn fmt_value(x: f64) -> String {
     if x.is_nan() {
         "NaN".into()
+    } else if x != 0.0 && x.is_finite() && (x.abs() >= 1e6 || x.abs() < 1e-4) {
+        format!("{x:e}")
     } else {
         format!("{x}")
     }

@@ -183,7 +183,7 @@ impl Resolver<'_> {
                     raw.thickness_um,
                     c(|e| &e.thickness_um),
                     None,
-                    rules::POSITIVE,
+                    rules::THICKNESS_UM,
                 )?,
             basis_weight: 1e-3
                 * self.pick(
@@ -191,7 +191,7 @@ impl Resolver<'_> {
                     raw.basis_weight_g_m2,
                     c(|e| &e.basis_weight_g_m2),
                     None,
-                    rules::POSITIVE,
+                    rules::BASIS_WEIGHT,
                 )?,
             porosity: self.pick(&["paper", "porosity"], raw.porosity, c(|e| &e.porosity), None, rules::FRACTION)?,
             modulus_dry: 1e6
@@ -200,7 +200,7 @@ impl Resolver<'_> {
                     raw.modulus_dry_mpa,
                     c(|e| &e.modulus_dry_mpa),
                     None,
-                    rules::POSITIVE,
+                    rules::MODULUS_MPA,
                 )?,
             modulus_wet: 1e6
                 * self.pick(
@@ -208,7 +208,7 @@ impl Resolver<'_> {
                     raw.modulus_wet_mpa,
                     c(|e| &e.modulus_wet_mpa),
                     None,
-                    rules::POSITIVE,
+                    rules::MODULUS_MPA,
                 )?,
             hygro_strain_max: self.pick(
                 &["paper", "hygro_strain_max"],
@@ -222,7 +222,7 @@ impl Resolver<'_> {
                 raw.hygro_strain_exponent,
                 c(|e| &e.hygro_strain_exponent),
                 None,
-                rules::POSITIVE,
+                rules::EXPONENT,
             )?,
             washburn_water: 1e-6
                 * self.pick(
@@ -230,14 +230,14 @@ impl Resolver<'_> {
                     raw.washburn_mm2_per_s,
                     c(|e| &e.washburn_mm2_per_s),
                     None,
-                    rules::POSITIVE,
+                    rules::WASHBURN,
                 )?,
             permeability: self.pick(
                 &["paper", "permeability_m2"],
                 raw.permeability_m2,
                 c(|e| &e.permeability_m2),
                 None,
-                rules::POSITIVE,
+                rules::PERMEABILITY,
             )?,
         };
         if paper.modulus_wet > paper.modulus_dry {
@@ -273,16 +273,22 @@ impl Resolver<'_> {
                     raw.thickness_um,
                     c(|e| &e.thickness_um),
                     None,
-                    rules::POSITIVE,
+                    rules::THICKNESS_UM,
                 )?,
             modulus: 1e6
-                * self.pick(&["tape", "modulus_mpa"], raw.modulus_mpa, c(|e| &e.modulus_mpa), None, rules::POSITIVE)?,
+                * self.pick(
+                    &["tape", "modulus_mpa"],
+                    raw.modulus_mpa,
+                    c(|e| &e.modulus_mpa),
+                    None,
+                    rules::MODULUS_MPA,
+                )?,
             density: self.pick(
                 &["tape", "density_kg_m3"],
                 raw.density_kg_m3,
                 c(|e| &e.density_kg_m3),
                 None,
-                rules::POSITIVE,
+                rules::DENSITY,
             )?,
         })
     }
@@ -300,7 +306,7 @@ impl Resolver<'_> {
                 raw.density_kg_m3,
                 c(|e| &e.density_kg_m3),
                 None,
-                rules::POSITIVE,
+                rules::DENSITY,
             )?,
             viscosity: 1e-3
                 * self.pick(
@@ -308,7 +314,7 @@ impl Resolver<'_> {
                     raw.viscosity_mpa_s,
                     c(|e| &e.viscosity_mpa_s),
                     None,
-                    rules::POSITIVE,
+                    rules::VISCOSITY_MPA_S,
                 )?,
             surface_tension: 1e-3
                 * self.pick(
@@ -316,7 +322,7 @@ impl Resolver<'_> {
                     raw.surface_tension_mn_m,
                     c(|e| &e.surface_tension_mn_m),
                     None,
-                    rules::POSITIVE,
+                    rules::SURFACE_TENSION,
                 )?,
             contact_angle: self
                 .pick(
@@ -332,7 +338,7 @@ impl Resolver<'_> {
                 raw.swelling_factor,
                 c(|e| &e.swelling_factor),
                 None,
-                rules::NON_NEGATIVE,
+                rules::SWELLING,
             )?,
         })
     }
@@ -354,8 +360,8 @@ impl Resolver<'_> {
         if raw.name.trim().is_empty() {
             return Err(self.file.error(&["name"], "must not be empty".into(), None));
         }
-        let strip_length = 1e-3 * self.given(&["strip", "length_mm"], raw.strip.length_mm, rules::POSITIVE)?;
-        let width = 1e-3 * self.given(&["strip", "width_mm"], raw.strip.width_mm, rules::POSITIVE)?;
+        let strip_length = 1e-3 * self.given(&["strip", "length_mm"], raw.strip.length_mm, rules::LENGTH_MM)?;
+        let width = 1e-3 * self.given(&["strip", "width_mm"], raw.strip.width_mm, rules::LENGTH_MM)?;
         let paper = self.paper(&raw.paper)?;
         let tape = self.tape(&raw.tape)?;
         let fluid = self.fluid(&raw.fluid)?;
@@ -363,8 +369,8 @@ impl Resolver<'_> {
         let mut segments = Vec::with_capacity(raw.feed.channel.len() + 1);
         for (i, ch) in raw.feed.channel.iter().enumerate() {
             let idx = i.to_string();
-            let length = 1e-3 * self.given(&["feed", "channel", &idx, "length_mm"], ch.length_mm, rules::POSITIVE)?;
-            let ch_width = 1e-3 * self.given(&["feed", "channel", &idx, "width_mm"], ch.width_mm, rules::POSITIVE)?;
+            let length = 1e-3 * self.given(&["feed", "channel", &idx, "length_mm"], ch.length_mm, rules::LENGTH_MM)?;
+            let ch_width = 1e-3 * self.given(&["feed", "channel", &idx, "width_mm"], ch.width_mm, rules::LENGTH_MM)?;
             let ch_paper = match &ch.grade {
                 Some(g) => self.channel_paper(i, g, &paper)?,
                 None => paper,
@@ -374,8 +380,8 @@ impl Resolver<'_> {
         segments.push(PathSegment { length: strip_length, width, medium: WickingMedium::new(&paper, &fluid) });
 
         let inlet_pressure =
-            self.pick(&["feed", "inlet_pressure_pa"], raw.feed.inlet_pressure_pa, None, Some(0.0), rules::FINITE)?;
-        let gap = 1e-3 * self.given(&["valve", "gap_mm"], raw.valve.gap_mm, rules::POSITIVE)?;
+            self.pick(&["feed", "inlet_pressure_pa"], raw.feed.inlet_pressure_pa, None, Some(0.0), rules::PRESSURE_PA)?;
+        let gap = 1e-3 * self.given(&["valve", "gap_mm"], raw.valve.gap_mm, rules::LENGTH_MM)?;
         let incline = self.pick(
             &["environment", "path_incline_deg"],
             raw.environment.path_incline_deg,
@@ -383,7 +389,7 @@ impl Resolver<'_> {
             Some(0.0),
             rules::INCLINE,
         )?;
-        let t_end = self.pick(&["solver", "t_end_s"], raw.solver.t_end_s, None, Some(300.0), rules::POSITIVE)?;
+        let t_end = self.pick(&["solver", "t_end_s"], raw.solver.t_end_s, None, Some(300.0), rules::TIME_S)?;
         let cells = raw.solver.cells.unwrap_or(200);
         if !(CELLS_RANGE.0..=CELLS_RANGE.1).contains(&cells) {
             return Err(self.file.error(
@@ -396,13 +402,13 @@ impl Resolver<'_> {
         let damping_ratio =
             self.pick(&["solver", "damping_ratio"], raw.solver.damping_ratio, None, Some(0.05), rules::DAMPING)?;
         let axial_tension =
-            self.pick(&["load", "axial_tension_n"], raw.load.axial_tension_n, None, Some(0.0), rules::FINITE)?;
+            self.pick(&["load", "axial_tension_n"], raw.load.axial_tension_n, None, Some(0.0), rules::FORCE_N)?;
         let dynamic_pressure_scale = self.pick(
             &["load", "dynamic_pressure_scale"],
             raw.load.dynamic_pressure_scale,
             None,
             Some(1.0),
-            rules::NON_NEGATIVE,
+            rules::SCALE,
         )?;
 
         let defaults = HsmacSettings::default();
@@ -423,7 +429,7 @@ impl Resolver<'_> {
                 rules::CELL_FRACTION,
             )?,
             max_step: match raw.solver.max_step_s {
-                Some(v) => self.given(&["solver", "max_step_s"], v, rules::POSITIVE)?,
+                Some(v) => self.given(&["solver", "max_step_s"], v, rules::TIME_S)?,
                 None => defaults.max_step,
             },
             predictor: raw.solver.hsmac_predictor.unwrap_or(defaults.predictor),

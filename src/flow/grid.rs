@@ -40,6 +40,9 @@ impl Cell {
     }
 }
 
+/// Largest ratio of channel cells to strip cells.
+pub const CHANNEL_CELLS_PER_STRIP_CELL: usize = 8;
+
 /// The grid of a path: the strip gets `strip_cells` cells; each channel segment gets cells of
 /// about the strip's length (at least one), so resolution is uniform along the path.
 #[derive(Debug, Clone, PartialEq)]
@@ -52,9 +55,16 @@ pub struct Grid {
 
 impl Grid {
     /// Build the grid of `path` with `strip_cells` cells on the strip (the last segment).
+    ///
+    /// Channels get cells of the strip's length, but never more than
+    /// [`CHANNEL_CELLS_PER_STRIP_CELL`] times the strip's count in all: within a segment of one
+    /// paper and width the pressure is linear, so long channels lose nothing to coarser cells
+    /// but time resolution of the front while it is there.
     pub fn new(path: &FeedPath, strip_cells: usize) -> Grid {
         let strip = path.segments.last().expect("a path has a strip");
-        let dx = strip.length / strip_cells.max(1) as f64;
+        let strip_dx = strip.length / strip_cells.max(1) as f64;
+        let channels: f64 = path.segments[..path.segments.len() - 1].iter().map(|s| s.length).sum();
+        let dx = strip_dx.max(channels / (CHANNEL_CELLS_PER_STRIP_CELL * strip_cells.max(1)) as f64);
         let mut cells = Vec::new();
         let mut start = 0.0;
         let last = path.segments.len() - 1;

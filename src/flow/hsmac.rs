@@ -60,6 +60,8 @@ pub struct HsmacSettings {
     pub initial_fill: f64,
     /// Start each pressure correction from the flux-consistent line solution.
     pub predictor: bool,
+    /// Step budget of a run; past it the run stops with a typed failure.
+    pub max_steps: u64,
 }
 
 impl Default for HsmacSettings {
@@ -74,6 +76,7 @@ impl Default for HsmacSettings {
             growth: None,
             initial_fill: 1e-3,
             predictor: true,
+            max_steps: 5_000_000,
         }
     }
 }
@@ -100,6 +103,8 @@ pub enum FlowFailure {
     FrontNotConverged { residual: f64, time: f64 },
     /// A non-finite value appeared.
     NonFinite { time: f64 },
+    /// The step budget ran out before the end time.
+    StepLimit { steps: u64, time: f64 },
 }
 
 /// Counters of a flow run.
@@ -390,6 +395,9 @@ impl HsmacSolver {
     pub fn step(&mut self, t_limit: f64) -> Result<f64, FlowFailure> {
         if self.full || self.time >= t_limit {
             return Ok(0.0);
+        }
+        if self.counters.steps >= self.settings.max_steps {
+            return Err(FlowFailure::StepLimit { steps: self.counters.steps, time: self.time });
         }
         let total = *self.cumulative.last().unwrap_or(&0.0);
         let (f0, _) = self.locate(self.volume);

@@ -340,6 +340,13 @@ impl DynamicTracker<'_> {
     /// One Newmark step to time `t` with wetted length `l` and strip flux `flux`.
     fn step(&mut self, t: f64, l: f64, flux: f64) -> Result<(), Status> {
         let strip = self.strip;
+        if strip.solves.get() >= MAX_NEWMARK_STEPS {
+            return Err(Status::NotConverged {
+                what: format!("dynamic beam step budget ({MAX_NEWMARK_STEPS} steps)"),
+                residual: f64::NAN,
+                time: t,
+            });
+        }
         let profile = strip.profile(l, flux);
         let beam = NodalBeam::new(&profile, strip.nodes);
         strip.solves.set(strip.solves.get() + 1);
@@ -374,6 +381,8 @@ impl DynamicTracker<'_> {
 
 /// Newmark steps per first bending period.
 pub const STEPS_PER_PERIOD: f64 = 40.0;
+/// Newmark step budget of a run; past it the run stops with a typed failure.
+pub const MAX_NEWMARK_STEPS: u64 = 2_000_000;
 /// Bending periods simulated after the flow has stopped, for the ring-down.
 pub const RING_DOWN_PERIODS: f64 = 40.0;
 

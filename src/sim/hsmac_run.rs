@@ -58,6 +58,9 @@ fn failure_status(e: &FlowFailure) -> Status {
         FlowFailure::NonFinite { time } => {
             Status::NotConverged { what: "flow (non-finite value)".into(), residual: f64::NAN, time }
         }
+        FlowFailure::StepLimit { steps, time } => {
+            Status::NotConverged { what: format!("flow step budget ({steps} steps)"), residual: f64::NAN, time }
+        }
     }
 }
 
