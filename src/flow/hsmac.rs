@@ -479,13 +479,13 @@ impl HsmacSolver {
             v1 = total;
             self.full = true;
         }
-        let (f1, _) = self.locate(v1);
         if !v1.is_finite() || !dt.is_finite() {
             return Err(FlowFailure::NonFinite { time: self.time });
         }
         self.inflow_integral += 0.5 * (q0_in + solved.inflow) * dt;
         self.volume = v1;
-        let n_faces = f1.max(self.locate(v_new.min(total)).0);
+        // The trial arrays hold the solve at `v_new`; faces past its front take the front flux.
+        let n_faces = self.locate(v_new.min(total)).0;
         self.flux[..=n_faces].copy_from_slice(&self.trial_flux[..=n_faces]);
         let last_flux = self.trial_flux[n_faces];
         self.flux[n_faces + 1..].iter_mut().for_each(|x| *x = last_flux);
