@@ -13,7 +13,6 @@ pub use reduced::ReducedModel;
 pub use result::{BeamModel, Counters, FlowModel, RunResult, SeriesRow, Status};
 pub use spec::{BeamMode, FeedSide, Fidelity, Gravity, ValveSpec};
 
-use hsmac_run::FlowRun;
 
 /// Why a requested fidelity cannot run on a spec.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -134,10 +133,6 @@ pub fn run_with(spec: &ValveSpec, options: RunOptions) -> Result<RunResult, Fide
                 stopped_at_actuation: false,
             }
         }
-        FlowModel::Hsmac if choice.beam == BeamModel::ArcExact => {
-            let flow = hsmac_run::run_flow(spec, spec.hsmac, &[]);
-            hsmac_result(spec, &model, &flow, choice)
-        }
         FlowModel::Hsmac => {
             let options = coupled::CoupledOptions {
                 resolve_length: RESOLVE_FRACTION * spec.strip_length,
@@ -171,68 +166,19 @@ pub fn run_with(spec: &ValveSpec, options: RunOptions) -> Result<RunResult, Fide
     Ok(result)
 }
 
-fn hsmac_result(spec: &ValveSpec, model: &ReducedModel, flow: &FlowRun, choice: ModelChoice) -> RunResult {
-    let strip_start = spec.path.strip_start();
-    let reached = (flow.final_position() - strip_start).clamp(0.0, spec.strip_length);
-    let samples = reduced::EVENT_SAMPLES.max(spec.cells);
-    let tip = |l: f64| model.travel(l).map(|t| t.tip);
-    let mut status = flow.status.clone();
-    let shape_failed = |e: reduced::ShapeFailure| Status::NotConverged {
-        what: "weight-moment fixed point".into(),
-        residual: e.residual,
-        time: flow.time_at_position(strip_start + e.wetted_length).unwrap_or(f64::NAN),
-    };
-    let crossing = events::first_crossing(tip, reached, samples, spec.gap).unwrap_or_else(|e| {
-        status = shape_failed(e);
-        None
-    });
-    let tip_travel_max = events::maximum(tip, reached, samples).unwrap_or_else(|e| {
-        status = shape_failed(e);
-        f64::NAN
-    });
-    let actuation_time =
-        crossing.and_then(|l| if l == 0.0 { Some(0.0) } else { flow.time_at_position(strip_start + l) });
-    RunResult {
-        closes: actuation_time.is_some(),
-        status,
-        actuation_time,
-        tip_travel_max,
-        full_wet_time: flow.full_wet_time,
-        curvature_wet: model.wet_state().eigencurvature,
-        flow_model: choice.flow,
-        beam_model: choice.beam,
-        fidelity_reason: choice.reason,
-        counters: Counters {
-            steps: flow.counters.steps,
-            pressure_iterations: flow.counters.sweeps,
-            max_divergence: flow.counters.max_divergence,
-            beam_solves: 0,
-        },
-        wall_time: 0.0,
-        stopped_at_actuation: false,
-    }
-}
-
 /// The time series of `spec` at `samples + 1` evenly spaced times from 0 to `t_end`.
 pub fn series(spec: &ValveSpec, samples: usize) -> Result<Vec<SeriesRow>, Status> {
     let model = ReducedModel::new(spec);
     let choice =
         choose_models(spec).map_err(|e| Status::NotConverged { what: e.to_string(), residual: f64::NAN, time: 0.0 })?;
-    if choice.beam != BeamModel::ArcExact {
+    if choice.flow == FlowModel::Hsmac {
         return coupled::series(spec, choice.beam, samples);
     }
-    let flow = match choice.flow {
-        FlowModel::Hsmac => Some(hsmac_run::run_flow(spec, spec.hsmac, &[])),
-        FlowModel::WashburnExact => None,
-    };
     let strip_start = spec.path.strip_start();
     (0..=samples)
         .map(|k| {
             let t = spec.t_end * k as f64 / samples as f64;
-            let front = match &flow {
-                Some(f) => f.position_at(t),
-                None => model.front().position_at(t),
-            };
+            let front = model.front().position_at(t);
             let l = (front - strip_start).clamp(0.0, spec.strip_length);
             let travel = model.travel(l).map_err(|e| Status::NotConverged {
                 what: "weight-moment fixed point".into(),
