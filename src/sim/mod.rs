@@ -13,7 +13,6 @@ pub use reduced::ReducedModel;
 pub use result::{BeamModel, Counters, FlowModel, RunResult, SeriesRow, Status};
 pub use spec::{BeamMode, FeedSide, Fidelity, Gravity, ValveSpec};
 
-
 /// Why a requested fidelity cannot run on a spec.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FidelityError {
