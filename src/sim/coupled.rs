@@ -277,26 +277,25 @@ fn run_quasi_static(spec: &ValveSpec, strip: &CoupledStrip, options: CoupledOpti
     let at = |t: f64| -> Result<BeamTravel, Status> {
         strip.travel(wetted(spec, flow.position_at(t)), flow.front_flux_at(t), t)
     };
-    // Actuation: the first sampled crossing, refined by bisection in time to 1e-7 relative.
+    // Actuation: the first sampled crossing, refined by regula falsi in time to 1e-9 relative.
     let mut actuation_time = None;
     if status.is_ok() {
         if let Some(k) = samples.iter().position(|s| s.travel.tip >= spec.gap) {
             if k == 0 {
                 actuation_time = Some(samples[0].time);
             } else {
-                let (mut lo, mut hi) = (samples[k - 1].time, samples[k].time);
-                while hi - lo > 1e-7 * hi {
-                    let mid = 0.5 * (lo + hi);
-                    match at(mid) {
-                        Ok(t) if t.tip >= spec.gap => hi = mid,
-                        Ok(_) => lo = mid,
-                        Err(s) => {
-                            status = s;
-                            break;
-                        }
-                    }
+                let (a, b) = (&samples[k - 1], &samples[k]);
+                let refined = super::events::refine_crossing(
+                    |t| at(t).map(|tr| tr.tip),
+                    (a.time, a.travel.tip),
+                    (b.time, b.travel.tip),
+                    spec.gap,
+                    1e-9 * b.time,
+                );
+                match refined {
+                    Ok(t) => actuation_time = Some(t),
+                    Err(s) => status = s,
                 }
-                actuation_time = Some(hi);
             }
         }
     }

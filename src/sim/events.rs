@@ -1,38 +1,70 @@
 //! Finding events on a sampled curve: first crossing of a level, and the maximum.
 
-/// Bisection tolerance on the abscissa, relative to the bracket's scale.
-const BISECT_RELATIVE: f64 = 1e-14;
+/// Root tolerance on the abscissa, relative to the bracket's scale.
+const ROOT_RELATIVE: f64 = 1e-14;
+
+/// The point in `[lo, hi]` where a continuous `f` crosses `level`, given `f(lo) < level ≤
+/// f(hi)`: the Illinois variant of regula falsi (superlinear, and it keeps the bracket), to
+/// `tolerance` in `x` or until `f − level` vanishes to `1e-15 |level|`.
+pub fn refine_crossing<E>(
+    mut f: impl FnMut(f64) -> Result<f64, E>,
+    (mut lo, f_lo): (f64, f64),
+    (mut hi, f_hi): (f64, f64),
+    level: f64,
+    tolerance: f64,
+) -> Result<f64, E> {
+    let (mut g_lo, mut g_hi) = (f_lo - level, f_hi - level);
+    let mut side = 0i8;
+    for _ in 0..200 {
+        if hi - lo <= tolerance {
+            break;
+        }
+        let x = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+        let x = if x.is_finite() && x > lo && x < hi { x } else { 0.5 * (lo + hi) };
+        let g = f(x)? - level;
+        if g.abs() <= 1e-15 * level.abs() {
+            return Ok(x);
+        }
+        if g >= 0.0 {
+            (hi, g_hi) = (x, g);
+            if side == 1 {
+                g_lo *= 0.5;
+            }
+            side = 1;
+        } else {
+            (lo, g_lo) = (x, g);
+            if side == -1 {
+                g_hi *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    Ok(hi)
+}
 
 /// First `x` in `[0, x_end]` where `f(x) ≥ level`, for a continuous `f`.
 ///
 /// `f` is sampled at `samples + 1` points; the first sample pair that brackets the level is
-/// refined by bisection to `1e-14 · x_end`. A crossing and a re-crossing both between two
-/// samples is not seen, so `samples` should resolve the curve's features.
+/// refined by [`refine_crossing`] to `1e-14 · x_end`. A crossing and a re-crossing both between
+/// two samples is not seen, so `samples` should resolve the curve's features.
 pub fn first_crossing<E>(
     mut f: impl FnMut(f64) -> Result<f64, E>,
     x_end: f64,
     samples: usize,
     level: f64,
 ) -> Result<Option<f64>, E> {
-    let mut prev_x = 0.0;
-    if f(0.0)? >= level {
+    let mut prev = (0.0, f(0.0)?);
+    if prev.1 >= level {
         return Ok(Some(0.0));
     }
     for k in 1..=samples {
         let x = x_end * k as f64 / samples as f64;
-        if f(x)? >= level {
-            let (mut lo, mut hi) = (prev_x, x);
-            while hi - lo > BISECT_RELATIVE * x_end.max(f64::MIN_POSITIVE) {
-                let mid = 0.5 * (lo + hi);
-                if f(mid)? >= level {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            return Ok(Some(hi));
+        let v = f(x)?;
+        if v >= level {
+            let tolerance = ROOT_RELATIVE * x_end.max(f64::MIN_POSITIVE);
+            return refine_crossing(f, prev, (x, v), level, tolerance).map(Some);
         }
-        prev_x = x;
+        prev = (x, v);
     }
     Ok(None)
 }
@@ -54,6 +86,9 @@ pub fn maximum<E>(mut f: impl FnMut(f64) -> Result<f64, E>, x_end: f64, samples:
     let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
     let (mut fc, mut fd) = (f(c)?, f(d)?);
     for _ in 0..80 {
+        if b - a <= 1e-9 * x_end {
+            break;
+        }
         if fc > fd {
             b = d;
             d = c;
