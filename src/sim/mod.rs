@@ -152,6 +152,7 @@ pub fn run_with(spec: &ValveSpec, options: RunOptions) -> Result<RunResult, Fide
                 counters: Counters {
                     steps: run.flow.counters.steps,
                     pressure_iterations: run.flow.counters.sweeps,
+                    pressure_corrections: run.flow.counters.corrections,
                     max_divergence: run.flow.counters.max_divergence,
                     beam_solves: run.beam_solves,
                 },

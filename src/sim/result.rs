@@ -87,8 +87,11 @@ impl BeamModel {
 pub struct Counters {
     /// Time steps of the flow solver (0 for the closed form).
     pub steps: u64,
-    /// Pressure-correction iterations summed over steps.
+    /// HSMAC sweeps summed over all pressure corrections (0 when every correction started
+    /// converged from the flux-consistent predictor).
     pub pressure_iterations: u64,
+    /// Pressure corrections solved (one per implicit front iterate).
+    pub pressure_corrections: u64,
     /// Largest divergence residual left after the pressure correction, 1/s.
     pub max_divergence: f64,
     /// Beam solves (or shape evaluations of the reduced model).
