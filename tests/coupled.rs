@@ -216,7 +216,7 @@ fn dynamic_mode_rings_down_to_the_quasi_static_shape() {
         target * 1e3
     );
     assert!(peak > 1.5 * target, "a suddenly applied curvature overshoots");
-    assert!(rel(z, target) < 1e-3);
+    assert!(rel(z, target) < 1e-4);
 }
 
 #[test]

@@ -158,17 +158,19 @@ pub struct SolveTerms {
     /// Known external moment at the nodes (the weight moment on the deformed centreline), N·m.
     /// When given, `q` is taken as already accounted for in it.
     pub external_moment: Option<Vec<f64>>,
-    /// Newmark: coefficient of `m w` on the diagonal (`4/Δt²`) and of `c w` (`2/Δt`), with the
-    /// damping per mass `c/m`, and the right-hand side history term per node.
+    /// Time-stepping terms of one dynamic step, if any.
     pub dynamic: Option<DynamicTerms>,
 }
 
-/// Newmark average-acceleration terms of one step.
+/// The terms one implicit time step adds to the equilibrium rows: with weight `s` on the
+/// static terms, `s [M'' + (P w')' − q] + m d wᵢ = history` (see [`super::dynamics`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DynamicTerms {
-    /// `4/Δt² + (c/m) 2/Δt`, 1/s².
-    pub stiffness_per_mass: f64,
-    /// `m (4/Δt² wₙ + 4/Δt vₙ + aₙ) + c (2/Δt wₙ + vₙ)` per node, N/m.
+    /// Weight `s` of the static terms (`1 − α` for HHT-α).
+    pub static_weight: f64,
+    /// Coefficient `d` of `m wᵢ` on the diagonal, 1/s².
+    pub diagonal_per_mass: f64,
+    /// Right-hand side per node, N/m.
     pub history: Vec<f64>,
 }
 
@@ -181,6 +183,8 @@ pub struct BeamSolution {
     pub moment: Vec<f64>,
     /// Pivot facts of the factorisation.
     pub info: FactorInfo,
+    /// The solved unknowns `[w₀, M₀, …, w_n, M_n]` (with the ghost node), for time stepping.
+    pub unknowns: Vec<f64>,
 }
 
 /// Band half-widths of the interleaved system.
@@ -200,7 +204,7 @@ pub fn unpack(beam: &NodalBeam, terms: &SolveTerms, x: &[f64], info: FactorInfo)
     let ext = |i: usize| terms.external_moment.as_ref().map_or(0.0, |e| e[i]);
     let deflection = (0..n).map(|i| x[2 * i]).collect();
     let moment = (0..n).map(|i| x[2 * i + 1] + ext(i)).collect();
-    BeamSolution { deflection, moment, info }
+    BeamSolution { deflection, moment, info, unknowns: x.to_vec() }
 }
 
 /// The band system `A x = b` of the beam, unknowns interleaved `[w₀, M₀, w₁, M₁, …, w_n, M_n]`
@@ -221,16 +225,17 @@ pub fn assemble(beam: &NodalBeam, terms: &SolveTerms) -> (BandMatrix, Vec<f64>) 
         if i == 0 {
             a.set(r, w(0), 1.0);
         } else {
-            let (p_left, p_right) = (beam.interval_compression[i - 1], beam.interval_compression[i]);
-            a.add(r, m(i - 1), 1.0);
-            a.add(r, m(i), -2.0);
-            a.add(r, m(i + 1), 1.0);
+            let s = terms.dynamic.as_ref().map_or(1.0, |d| d.static_weight);
+            let (p_left, p_right) = (s * beam.interval_compression[i - 1], s * beam.interval_compression[i]);
+            a.add(r, m(i - 1), s);
+            a.add(r, m(i), -2.0 * s);
+            a.add(r, m(i + 1), s);
             a.add(r, w(i - 1), p_left);
             a.add(r, w(i), -(p_left + p_right));
             a.add(r, w(i + 1), p_right);
-            b[r] = q(i) * h2;
+            b[r] = s * q(i) * h2;
             if let Some(d) = &terms.dynamic {
-                a.add(r, w(i), beam.mass[i] * d.stiffness_per_mass * h2);
+                a.add(r, w(i), beam.mass[i] * d.diagonal_per_mass * h2);
                 b[r] += d.history[i] * h2;
             }
         }
@@ -344,4 +349,12 @@ pub fn weight_moment(profile: &StripProfile, beam: &NodalBeam, shape: &StripShap
         out[i] = first - force * x;
     }
     out
+}
+
+/// The static residual `M'' + (P w')' − q` at node `i` (`1 ≤ i < n`) of solved unknowns `x`.
+pub fn static_residual(beam: &NodalBeam, x: &[f64], i: usize) -> f64 {
+    let h2 = beam.spacing * beam.spacing;
+    let (w, m) = (|j: usize| x[2 * j], |j: usize| x[2 * j + 1]);
+    let (p_left, p_right) = (beam.interval_compression[i - 1], beam.interval_compression[i]);
+    (m(i - 1) - 2.0 * m(i) + m(i + 1) + p_right * (w(i + 1) - w(i)) - p_left * (w(i) - w(i - 1))) / h2 - beam.load[i]
 }
