@@ -184,13 +184,18 @@ pub struct ReducedEvents {
 /// cell count if larger).
 pub const EVENT_SAMPLES: usize = 512;
 
+/// Samples used instead when gravity is on, where every sample is an iterative solve; the
+/// travel curve is as smooth, and the crossing and maximum are still refined to tolerance.
+pub const EVENT_SAMPLES_GRAVITY: usize = 128;
+
 /// Actuation time, maximum travel and full-wetting time of `model` up to `t_end`.
 ///
 /// The tip travel is a function of the wetted length alone, which grows monotonically in
 /// time, so events are found in wetted length and mapped to time by the exact front formula.
 pub fn events(model: &ReducedModel, gap: f64, t_end: f64) -> ReducedEvents {
     let l_end = model.wetted_length(t_end);
-    let samples = EVENT_SAMPLES.max(model.cells);
+    let loaded = model.wet.load_per_length != 0.0 || model.dry.load_per_length != 0.0;
+    let samples = if loaded { EVENT_SAMPLES_GRAVITY } else { EVENT_SAMPLES.max(model.cells) };
     let tip = |l: f64| model.travel(l).map(|t| t.tip);
     let full_wet = model.front.full_wet_time();
     let full_wet_time = (full_wet <= t_end).then_some(full_wet);
