@@ -331,3 +331,22 @@ fn bad_channel_value_names_its_index() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("did you mean `whatman-1`?"));
 }
+
+#[test]
+fn paper_without_grade_needs_every_property() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = common::seed_with("grade = \"whatman-41\"", "thickness_um = 220.0");
+    assert_bad(dir.path(), &text, 11, "paper.basis_weight_g_m2");
+    let out = bmac().arg("run").arg(dir.path().join("bad.toml")).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("without a catalog `grade`"), "{err}");
+    // Given every property, a grade-less paper runs and matches the catalog entry exactly.
+    let full = common::seed_with(
+        "grade = \"whatman-41\"",
+        "thickness_um = 220.0\nbasis_weight_g_m2 = 85.0\nporosity = 0.75\nmodulus_dry_mpa = 286.0\nmodulus_wet_mpa = 20.0\n\
+         hygro_strain_max = 0.008\nhygro_strain_exponent = 1.0\nwashburn_mm2_per_s = 8.344\npermeability_m2 = 2e-12",
+    );
+    let custom = common::parse(&full).unwrap();
+    let seed = common::shipped("seed-bmac.toml");
+    assert_eq!(custom.spec, seed.spec);
+}
