@@ -319,3 +319,25 @@ fn compression_confined_near_the_clamp_is_not_buckling() {
     let (_, uniform) = uniform_beam(ei, 1e-3, 0.0, 2.0 * critical);
     assert!((stability::load_fraction(&uniform) - 2.0).abs() < 1e-3);
 }
+
+#[test]
+fn dynamics_are_negligible_for_the_seed_strip_with_gravity() {
+    // Brief, section 3: the first mode (~23 Hz) is far faster than 48 s of wetting, so the
+    // dynamic beam must agree with the quasi-static one, weight moment included.
+    let text = seed_with("gravity = \"none\"", "gravity = \"toward-tape\"")
+        .replace("fidelity = \"auto\"", "fidelity = \"full\"\ncells = 80")
+        .replace("t_end_s = 300.0", "t_end_s = 60.0");
+    let quasi = sim::run(&parse(&text).unwrap().spec).unwrap();
+    let dynamic =
+        sim::run(&parse(&text.replace("cells = 80", "cells = 80\nbeam_mode = \"dynamic\"")).unwrap().spec).unwrap();
+    assert_eq!(dynamic.beam_model, BeamModel::FdmDynamic);
+    assert!(dynamic.status.is_ok(), "{:?}", dynamic.status);
+    let (td, tq) = (dynamic.actuation_time.unwrap(), quasi.actuation_time.unwrap());
+    println!(
+        "seed with gravity: dynamic {td:.5} s / {:.4} mm, quasi-static {tq:.5} s / {:.4} mm",
+        dynamic.tip_travel_max * 1e3,
+        quasi.tip_travel_max * 1e3
+    );
+    assert!(rel(td, tq) < 5e-3);
+    assert!(rel(dynamic.tip_travel_max, quasi.tip_travel_max) < 5e-3);
+}

@@ -79,7 +79,7 @@ impl Newmark {
                 let mass = beam.mass[i];
                 // ẇₙ₊₁ = g0 wₙ₊₁ − (g0 wₙ − g1 vₙ − g2 aₙ); ẅₙ₊₁ = a0 wₙ₊₁ − (a0 wₙ + a1 vₙ + a2 aₙ).
                 let residual = match (&self.previous, i) {
-                    (Some(x), i) if i > 0 => fdm::static_residual(beam, x, i),
+                    (Some(x), i) if i > 0 => fdm::static_residual(beam, x, i, terms.external_moment.is_none()),
                     _ => 0.0, // at rest in equilibrium
                 };
                 mass * (a0 * w + a1 * v + a2 * a) + (1.0 - alpha) * c * mass * (g0 * w - g1 * v - g2 * a)

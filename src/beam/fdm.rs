@@ -351,10 +351,12 @@ pub fn weight_moment(profile: &StripProfile, beam: &NodalBeam, shape: &StripShap
     out
 }
 
-/// The static residual `M'' + (P w')' − q` at node `i` (`1 ≤ i < n`) of solved unknowns `x`.
-pub fn static_residual(beam: &NodalBeam, x: &[f64], i: usize) -> f64 {
+/// The static residual `M'' + (P w')' − q` at node `i` (`1 ≤ i < n`) of solved unknowns `x`;
+/// without `q` when the load is carried by an external moment instead.
+pub fn static_residual(beam: &NodalBeam, x: &[f64], i: usize, with_load: bool) -> f64 {
     let h2 = beam.spacing * beam.spacing;
     let (w, m) = (|j: usize| x[2 * j], |j: usize| x[2 * j + 1]);
     let (p_left, p_right) = (beam.interval_compression[i - 1], beam.interval_compression[i]);
-    (m(i - 1) - 2.0 * m(i) + m(i + 1) + p_right * (w(i + 1) - w(i)) - p_left * (w(i) - w(i - 1))) / h2 - beam.load[i]
+    let load = if with_load { beam.load[i] } else { 0.0 };
+    (m(i - 1) - 2.0 * m(i) + m(i + 1) + p_right * (w(i + 1) - w(i)) - p_left * (w(i) - w(i - 1))) / h2 - load
 }

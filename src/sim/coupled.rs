@@ -10,7 +10,7 @@
 use crate::beam::dynamics::{damping_per_mass, Newmark};
 use crate::beam::fdm::{self, BeamSolution, NodalBeam, ProfilePiece, SolveTerms, StripProfile, StripShape};
 use crate::beam::stability;
-use crate::flow::hsmac::HsmacSolver;
+use crate::flow::hsmac::{HsmacSettings, HsmacSolver};
 
 use super::hsmac_run::{self, FlowRun, Proceed};
 use super::result::{BeamModel, SeriesRow, Status};
@@ -160,23 +160,27 @@ impl CoupledStrip {
     /// Quasi-static shape of `profile`, with the weight moment taken on the deformed
     /// centreline when gravity is on.
     pub fn static_shape(&self, profile: &StripProfile, time: f64) -> Result<StripShape, Status> {
+        self.static_solution(profile, time).map(|(_, shape)| shape)
+    }
+
+    /// The quasi-static solution and shape of `profile` (weight moment iterated to tolerance).
+    pub fn static_solution(&self, profile: &StripProfile, time: f64) -> Result<(BeamSolution, StripShape), Status> {
         let beam = self.nodal(profile);
-        let sol = self.checked(&beam, &SolveTerms::default(), time)?;
+        let mut sol = self.checked(&beam, &SolveTerms::default(), time)?;
         let mut shape = StripShape::new(profile, &beam, &sol);
         if self.gravity == 0.0 {
-            return Ok(shape);
+            return Ok((sol, shape));
         }
         let mut tip = shape.pose_at(self.length);
         for _ in 0..GRAVITY_MAX_ITERATIONS {
             let moment = fdm::weight_moment(profile, &beam, &shape);
-            let sol =
-                self.checked(&beam, &SolveTerms { external_moment: Some(moment), ..SolveTerms::default() }, time)?;
+            sol = self.checked(&beam, &SolveTerms { external_moment: Some(moment), ..SolveTerms::default() }, time)?;
             shape = StripShape::new(profile, &beam, &sol);
             let next = shape.pose_at(self.length);
             let change = (next.x - tip.x).hypot(next.z - tip.z);
             tip = next;
             if change <= GRAVITY_TOLERANCE * self.length {
-                return Ok(shape);
+                return Ok((sol, shape));
             }
         }
         Err(Status::NotConverged { what: "weight moment on the deformed centreline".into(), residual: f64::NAN, time })
@@ -333,6 +337,8 @@ struct DynamicTracker<'a> {
     tip_travel_max: f64,
     last: Option<(f64, f64)>,
     samples: Vec<BeamSample>,
+    /// Shape of the previous step, on which the weight moment of the next is taken.
+    shape: StripShape,
 }
 
 impl DynamicTracker<'_> {
@@ -349,7 +355,17 @@ impl DynamicTracker<'_> {
         let profile = strip.profile(l, flux);
         let beam = NodalBeam::new(&profile, strip.nodes);
         strip.solves.set(strip.solves.get() + 1);
-        let sol = self.newmark.step(&beam, &SolveTerms::default()).map_err(|e| Status::NotConverged {
+        // The weight moment is taken on the previous step's centreline (lagged one step of
+        // 1/40 period; the quasi-static mode iterates it to convergence instead).
+        let terms = if strip.gravity != 0.0 {
+            SolveTerms {
+                external_moment: Some(fdm::weight_moment(&profile, &beam, &self.shape)),
+                ..SolveTerms::default()
+            }
+        } else {
+            SolveTerms::default()
+        };
+        let sol = self.newmark.step(&beam, &terms).map_err(|e| Status::NotConverged {
             what: format!("beam factorisation (zero pivot at row {})", e.row),
             residual: f64::NAN,
             time: t,
@@ -362,6 +378,7 @@ impl DynamicTracker<'_> {
         let shape = StripShape::new(&profile, &beam, &sol);
         let travel =
             BeamTravel { tip: shape.pose_at(strip.length).z, front_point: shape.pose_at(strip.front_arc(l)).z };
+        self.shape = shape;
         if self.actuation_time.is_none() && travel.tip >= self.gap {
             // Linear between Newmark steps (which resolve the bending period 40 times).
             self.actuation_time = Some(match self.last {
@@ -391,9 +408,21 @@ fn run_dynamic(spec: &ValveSpec, strip: &CoupledStrip, options: CoupledOptions) 
     let dt = period / STEPS_PER_PERIOD;
     // Start at rest in the static shape of the initial state (nothing wet on the strip yet).
     let initial = strip.profile(0.0, 0.0);
-    let beam0 = NodalBeam::new(&initial, strip.nodes);
-    let w0 =
-        fdm::solve(&beam0, &SolveTerms::default()).map(|s| s.deflection).unwrap_or_else(|_| vec![0.0; beam0.nodes()]);
+    let (w0, shape0) = match strip.static_solution(&initial, 0.0) {
+        Ok((sol, shape)) => (sol.deflection, shape),
+        Err(status) => {
+            let flow = hsmac_run::run_flow(spec, HsmacSettings { max_steps: 0, ..spec.hsmac }, &[]);
+            return CoupledRun {
+                flow,
+                status,
+                beam_model: BeamModel::FdmDynamic,
+                actuation_time: None,
+                tip_travel_max: f64::NAN,
+                samples: Vec::new(),
+                beam_solves: strip.solves.get(),
+            };
+        }
+    };
     let mut tracker = DynamicTracker {
         strip,
         gap: spec.gap,
@@ -403,6 +432,7 @@ fn run_dynamic(spec: &ValveSpec, strip: &CoupledStrip, options: CoupledOptions) 
         tip_travel_max: f64::NEG_INFINITY,
         last: None,
         samples: Vec::new(),
+        shape: shape0,
     };
     let mut prev: Option<(f64, f64, f64)> = None; // (time, front, flux) of the last flow step
     let mut observer = |solver: &HsmacSolver| -> hsmac_run::Observed {
