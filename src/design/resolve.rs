@@ -468,7 +468,7 @@ impl Resolver<'_> {
                 BeamModeKey::Dynamic => BeamMode::Dynamic,
             },
         };
-        if let Err(e) = crate::sim::choose_models(&spec) {
+        if let Err(e) = crate::sim::check_fidelity(&spec) {
             return Err(self.file.error(&["solver", "fidelity"], e.to_string(), None));
         }
         Ok(Design { name: raw.name.clone(), spec, resolved: self.resolved, catalog_entries: self.entries })

@@ -49,8 +49,6 @@ pub const CHANNEL_CELLS_PER_STRIP_CELL: usize = 8;
 pub struct Grid {
     /// Cells in flow order.
     pub cells: Vec<Cell>,
-    /// Index of the first strip cell.
-    pub strip_first_cell: usize,
 }
 
 impl Grid {
@@ -68,12 +66,8 @@ impl Grid {
         let mut cells = Vec::new();
         let mut start = 0.0;
         let last = path.segments.len() - 1;
-        let mut strip_first_cell = 0;
         for (j, seg) in path.segments.iter().enumerate() {
             let n = if j == last { strip_cells.max(1) } else { ((seg.length / dx).round() as usize).max(1) };
-            if j == last {
-                strip_first_cell = cells.len();
-            }
             let len = seg.length / n as f64;
             for i in 0..n {
                 cells.push(Cell {
@@ -88,7 +82,7 @@ impl Grid {
             }
             start += seg.length;
         }
-        Grid { cells, strip_first_cell }
+        Grid { cells }
     }
 
     /// Total pore volume of the path, m³.

@@ -43,16 +43,4 @@ impl FeedPath {
         let n = self.segments.len();
         self.segments[..n.saturating_sub(1)].iter().map(|s| s.length).sum()
     }
-
-    /// Index of the segment holding path position `s` (the last one beyond the end).
-    pub fn segment_at(&self, s: f64) -> usize {
-        let mut start = 0.0;
-        for (i, seg) in self.segments.iter().enumerate() {
-            if s < start + seg.length {
-                return i;
-            }
-            start += seg.length;
-        }
-        self.segments.len() - 1
-    }
 }

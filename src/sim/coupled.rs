@@ -68,6 +68,16 @@ pub struct BeamTravel {
     pub front_point: f64,
 }
 
+/// The first bending frequency of the fully wet strip of `spec`, rad/s.
+pub fn wet_first_frequency(spec: &ValveSpec) -> f64 {
+    let lam = &spec.laminate;
+    crate::analytic::cantilever_first_frequency(
+        lam.section_at(1.0).bending_rigidity,
+        lam.mass_per_length(1.0),
+        spec.strip_length,
+    )
+}
+
 impl CoupledStrip {
     /// The coupled strip of `spec`.
     pub fn new(spec: &ValveSpec) -> Self {
@@ -228,8 +238,8 @@ pub struct CoupledRun {
 pub const DYNAMIC_RATIO: f64 = 100.0;
 
 /// Which beam mode `spec` needs, with the reason.
-pub fn beam_mode(spec: &ValveSpec, strip: &CoupledStrip) -> (BeamModel, String) {
-    let period = 2.0 * std::f64::consts::PI / strip.first_frequency();
+pub fn beam_mode(spec: &ValveSpec) -> (BeamModel, String) {
+    let period = 2.0 * std::f64::consts::PI / wet_first_frequency(spec);
     let front = crate::flow::WashburnPath::new(&spec.path, spec.inlet_pressure);
     let wetting = front.full_wet_time() - front.time_at(spec.path.strip_start());
     if wetting < DYNAMIC_RATIO * period {

@@ -40,12 +40,20 @@ pub const RESOLVE_FRACTION: f64 = 0.01;
 /// the time to wet the path.
 pub const INERTIA_NEGLIGIBLE: f64 = 1e-6;
 
+/// Whether the requested fidelity can run on `spec` (only a forced reduced model can fail).
+/// Cheap: the design layer calls it to reject a design before any solver runs.
+pub fn check_fidelity(spec: &ValveSpec) -> Result<(), FidelityError> {
+    match (spec.fidelity, reduced_inexact_reason(spec)) {
+        (Fidelity::Reduced, Some(why)) => Err(FidelityError::ReducedInexact(why)),
+        _ => Ok(()),
+    }
+}
+
 /// Which models run on `spec`, and why.
 pub fn choose_models(spec: &ValveSpec) -> Result<ModelChoice, FidelityError> {
     let inexact = reduced_inexact_reason(spec);
     let full = |why: String| {
-        let strip = coupled::CoupledStrip::new(spec);
-        let (auto_beam, beam_why) = coupled::beam_mode(spec, &strip);
+        let (auto_beam, beam_why) = coupled::beam_mode(spec);
         let beam = match spec.beam_mode {
             BeamMode::Auto => auto_beam,
             BeamMode::QuasiStatic => BeamModel::FdmQuasiStatic,
