@@ -14,7 +14,7 @@ use bmac::beam::fdm::{self, NodalBeam, SolveTerms};
 use bmac::design::Catalog;
 use bmac::flow::grid::Grid;
 use bmac::flow::hsmac::{HsmacSettings, HsmacSolver};
-use bmac::sim::{self, coupled::CoupledStrip, hsmac_run};
+use bmac::sim::{self, coupled, strip::StripModel};
 
 fn median(mut f: impl FnMut() -> f64, reps: usize) -> f64 {
     let mut v: Vec<f64> = (0..reps).map(|_| f()).collect();
@@ -73,12 +73,12 @@ fn main() {
     let full_wet = reduced.full_wet_time.expect("wets");
     let literal_steps = (full_wet / tau).ceil();
     let window = 300usize;
-    let strip = CoupledStrip::new(&spec);
+    let strip = StripModel::new(&spec);
     let settings = HsmacSettings { predictor: false, omega: 1.9, fixed_step: Some(tau), ..HsmacSettings::default() };
     let per_step = median(
         || {
             let mut solver =
-                HsmacSolver::new(Grid::new(&spec.path, spec.cells), hsmac_run::flow_conditions(&spec), settings);
+                HsmacSolver::new(Grid::new(&spec.path, spec.cells), coupled::flow_conditions(&spec), settings);
             // From t = 0; the dense beam solve, which dominates each step, costs the same
             // wherever the front is.
             let t = Instant::now();

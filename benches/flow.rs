@@ -11,7 +11,7 @@ use bmac::analytic;
 use bmac::design::Catalog;
 use bmac::flow::hsmac::HsmacSettings;
 use bmac::flow::WashburnPath;
-use bmac::sim::hsmac_run;
+use bmac::sim::coupled;
 
 fn median_time(mut f: impl FnMut(), budget_s: f64) -> f64 {
     let mut times = Vec::new();
@@ -65,8 +65,9 @@ fn main() {
         let omega = if predictor { 1.0 } else { 2.0 / (1.0 + (std::f64::consts::PI / cells as f64).sin()) };
         let settings = HsmacSettings { divergence_tolerance: tol, predictor, omega, ..HsmacSettings::default() };
         let budget = if predictor { 1.0 } else { 0.1 };
-        let wall = median_time(|| drop(std::hint::black_box(hsmac_run::run_flow(&s, settings, &[]))), budget);
-        let flow = hsmac_run::run_flow(&s, settings, &[]);
+        s.hsmac = settings;
+        let wall = median_time(|| drop(std::hint::black_box(coupled::flow_only(&s, &[]))), budget);
+        let (flow, _) = coupled::flow_only(&s, &[]);
         let full = flow.full_wet_time.expect("wets");
         let mut worst: f64 = 0.0;
         for k in 0..=400 {

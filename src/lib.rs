@@ -17,5 +17,6 @@ pub mod cli;
 pub mod design;
 pub mod flow;
 pub mod materials;
+pub mod numerics;
 pub mod output;
 pub mod sim;

@@ -1,15 +1,22 @@
 //! The finite-difference beam (issue 4) against closed forms, with measured convergence.
 
 use bmac::analytic;
-use bmac::beam::fdm::{self, NodalBeam, ProfilePiece, SolveTerms, StripProfile, StripShape};
+use bmac::beam::fdm::{self, NodalBeam, SolveTerms, StripShape};
+use bmac::beam::{ProfilePiece, StripProfile};
 
 const L: f64 = 0.02;
 const EI: f64 = 2.0e-6;
 
 fn uniform(eigencurvature: f64, load: f64, compression: f64) -> StripProfile {
-    StripProfile {
-        pieces: vec![ProfilePiece { length: L, eigencurvature, rigidity: EI, mass: 1e-3, load, compression }],
-    }
+    StripProfile::new(vec![ProfilePiece {
+        length: L,
+        eigencurvature,
+        rigidity: EI,
+        mass: 1e-3,
+        load,
+        load_along: 0.0,
+        compression,
+    }])
 }
 
 fn tip_deflection(profile: &StripProfile, nodes: usize, tip_force: f64) -> f64 {
@@ -72,26 +79,26 @@ fn piecewise_eigencurvature_front_anywhere_between_nodes() {
     let mut worst_z: f64 = 0.0;
     for j in 0..37 {
         let wetted = L * (0.013 + 0.97 * j as f64 / 36.0);
-        let profile = StripProfile {
-            pieces: vec![
-                ProfilePiece {
-                    length: wetted,
-                    eigencurvature: k,
-                    rigidity: 0.5 * EI,
-                    mass: 1e-3,
-                    load: 0.0,
-                    compression: 0.0,
-                },
-                ProfilePiece {
-                    length: L - wetted,
-                    eigencurvature: 0.0,
-                    rigidity: EI,
-                    mass: 1e-3,
-                    load: 0.0,
-                    compression: 0.0,
-                },
-            ],
-        };
+        let profile = StripProfile::new(vec![
+            ProfilePiece {
+                length: wetted,
+                eigencurvature: k,
+                rigidity: 0.5 * EI,
+                mass: 1e-3,
+                load: 0.0,
+                load_along: 0.0,
+                compression: 0.0,
+            },
+            ProfilePiece {
+                length: L - wetted,
+                eigencurvature: 0.0,
+                rigidity: EI,
+                mass: 1e-3,
+                load: 0.0,
+                load_along: 0.0,
+                compression: 0.0,
+            },
+        ]);
         let beam = NodalBeam::new(&profile, 200);
         let sol = fdm::solve(&beam, &SolveTerms::default()).unwrap();
         let w_exact = analytic::clamp_fed_small_rotation_tip(k, L, wetted);
@@ -119,26 +126,26 @@ fn keeps_accuracy_at_100000_nodes() {
 #[test]
 fn banded_solve_agrees_with_dense_lu() {
     // nalgebra's dense LU on the same assembled system: an independent solver.
-    let profile = StripProfile {
-        pieces: vec![
-            ProfilePiece {
-                length: 0.007,
-                eigencurvature: 43.0,
-                rigidity: 0.3 * EI,
-                mass: 1e-3,
-                load: 0.01,
-                compression: 1e-4,
-            },
-            ProfilePiece {
-                length: L - 0.007,
-                eigencurvature: 0.0,
-                rigidity: EI,
-                mass: 1e-3,
-                load: 0.004,
-                compression: 0.0,
-            },
-        ],
-    };
+    let profile = StripProfile::new(vec![
+        ProfilePiece {
+            length: 0.007,
+            eigencurvature: 43.0,
+            rigidity: 0.3 * EI,
+            mass: 1e-3,
+            load: 0.01,
+            load_along: 0.0,
+            compression: 1e-4,
+        },
+        ProfilePiece {
+            length: L - 0.007,
+            eigencurvature: 0.0,
+            rigidity: EI,
+            mass: 1e-3,
+            load: 0.004,
+            load_along: 0.0,
+            compression: 0.0,
+        },
+    ]);
     let beam = NodalBeam::new(&profile, 60);
     let terms = SolveTerms { tip_force: 2e-5, ..SolveTerms::default() };
     let banded = fdm::solve(&beam, &terms).unwrap();

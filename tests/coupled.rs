@@ -5,10 +5,13 @@ mod common;
 
 use bmac::analytic;
 use bmac::beam::dynamics::Newmark;
-use bmac::beam::fdm::{self, NodalBeam, ProfilePiece, SolveTerms, StripProfile, StripShape};
+use bmac::beam::fdm::{self, NodalBeam, SolveTerms, StripShape};
 use bmac::beam::stability;
+use bmac::beam::statics::StaticSolver;
+use bmac::beam::{ProfilePiece, StripProfile};
+use bmac::materials::section::seed_groups;
 use bmac::materials::section::{BilayerSection, Layer};
-use bmac::sim::{self, coupled::CoupledStrip, BeamModel};
+use bmac::sim::{self, strip::StripModel, BeamModel};
 use common::{parse, rel, seed_with, shipped};
 
 fn full_seed() -> bmac::sim::ValveSpec {
@@ -28,49 +31,63 @@ fn coupled_matches_reduced_on_the_seed() {
         reduced.tip_travel_max * 1e3,
         full.counters.beam_solves
     );
-    assert!(rel(ta, tr) < 5e-3);
-    assert!(rel(full.tip_travel_max, reduced.tip_travel_max) < 5e-3);
+    // Measured 1.0e-4 (the HSMAC front at 200 cells); the travel differs by the fluid-conveying
+    // compression that only the full model has (measured 1.1e-8; the model choice estimates
+    // 1.3e-8 for it), both strips being exact arcs otherwise.
+    assert!(rel(ta, tr) < 3e-4, "{}", rel(ta, tr));
+    let dz = rel(full.tip_travel_max, reduced.tip_travel_max);
+    assert!(full.tip_travel_max >= reduced.tip_travel_max && dz < 3e-8, "{dz:e}");
     // Tip feed too.
     let tip =
         parse(&seed_with("side = \"clamp\"", "side = \"tip\"").replace("fidelity = \"auto\"", "fidelity = \"full\""))
             .unwrap();
     let full_tip = sim::run(&tip.spec).unwrap();
-    assert!(rel(full_tip.actuation_time.unwrap(), 17.03) < 5e-3, "{:?}", full_tip.actuation_time);
+    // Brief, section 4: 17.0 s; the reduced model gives 17.032 s.
+    assert!(rel(full_tip.actuation_time.unwrap(), 17.032) < 1e-3, "{:?}", full_tip.actuation_time);
 }
 
 #[test]
-fn coupled_reproduces_table3_like_the_reduced_model() {
+fn finite_difference_beam_reproduces_table3_like_the_exact_arcs() {
+    // The dynamic mode's finite-difference beam, solved statically at each Table 3 wetted
+    // length, integrates the sharp profile in exact arcs: it matches the reduced model.
     let spec = full_seed();
-    let strip = CoupledStrip::new(&spec);
-    let rms = analytic::table3_rms(|l_mm| strip.travel(l_mm * 1e-3, 0.0, 0.0).unwrap().front_point * 1e3);
+    let strip = StripModel::new(&spec);
+    let fdm_front = |l_mm: f64| {
+        let profile = strip.profile(l_mm * 1e-3, 0.0);
+        let beam = NodalBeam::new(&profile, 200);
+        let sol = fdm::solve(&beam, &SolveTerms::default()).unwrap();
+        StripShape::new(&profile, &beam, &sol).pose_at(strip.front_arc(l_mm * 1e-3)).z * 1e3
+    };
+    let rms = analytic::table3_rms(fdm_front);
     let model = sim::ReducedModel::new(&spec);
     let rms_reduced = analytic::table3_rms(|l_mm| model.travel(l_mm * 1e-3).unwrap().front_point * 1e3);
-    println!("Table 3 RMS: coupled FDM {rms:.5} mm, reduced {rms_reduced:.5} mm");
-    assert!((rms - rms_reduced).abs() <= 0.01);
+    println!("Table 3 RMS: finite-difference beam {rms:.9} mm, reduced {rms_reduced:.9} mm");
+    assert!((rms - rms_reduced).abs() <= 1e-9, "{}", (rms - rms_reduced).abs());
+    assert!((rms_reduced - 0.0777).abs() < 5e-4, "{rms_reduced}");
 }
 
 #[test]
-fn coupled_with_gravity_matches_the_determinate_reduced_model() {
+fn coupled_with_gravity_matches_the_reduced_model() {
     let text = seed_with("gravity = \"none\"", "gravity = \"toward-tape\"");
     let reduced = sim::run(&parse(&text).unwrap().spec).unwrap();
     let full = sim::run(&parse(&text.replace("fidelity = \"auto\"", "fidelity = \"full\"")).unwrap().spec).unwrap();
     println!("gravity: coupled {:?} s, reduced {:?} s", full.actuation_time, reduced.actuation_time);
-    assert!(rel(full.actuation_time.unwrap(), reduced.actuation_time.unwrap()) < 5e-3);
-    assert!(rel(full.tip_travel_max, reduced.tip_travel_max) < 5e-3);
+    // The same quasi-static strip; only the HSMAC front differs (measured 1e-4).
+    assert!(rel(full.actuation_time.unwrap(), reduced.actuation_time.unwrap()) < 3e-4);
+    assert!(rel(full.tip_travel_max, reduced.tip_travel_max) < 1e-6);
 }
 
 /// Full-wet tip travel of the seed strip with the strip's wet state built by `section`.
 fn uniform_travel(section: BilayerSection, length: f64) -> f64 {
-    let profile = StripProfile {
-        pieces: vec![ProfilePiece {
-            length,
-            eigencurvature: section.eigencurvature,
-            rigidity: section.bending_rigidity,
-            mass: 1e-3,
-            load: 0.0,
-            compression: 0.0,
-        }],
-    };
+    let profile = StripProfile::new(vec![ProfilePiece {
+        length,
+        eigencurvature: section.eigencurvature,
+        rigidity: section.bending_rigidity,
+        mass: 1e-3,
+        load: 0.0,
+        load_along: 0.0,
+        compression: 0.0,
+    }]);
     let beam = NodalBeam::new(&profile, 200);
     let sol = fdm::solve(&beam, &SolveTerms::default()).unwrap();
     StripShape::new(&profile, &beam, &sol).pose_at(length).z
@@ -135,7 +152,8 @@ fn seed_parametric_trends() {
     let travel_at = |scale: f64| {
         let mut s = spec.clone();
         s.dynamic_pressure_scale = scale;
-        CoupledStrip::new(&s).travel(wetted, flux, 0.0).unwrap().tip
+        let strip = StripModel::new(&s);
+        StaticSolver::new(200).solve(&strip.profile(wetted, flux)).unwrap().pose_at(strip.length).z
     };
     let static_travel = travel_at(0.0);
     let scales = [1e-4, 1e-3, 1e-2, 1e-1, 1.0, 1e3, 1e5];
@@ -156,9 +174,15 @@ fn seed_parametric_trends() {
 }
 
 fn uniform_beam(rigidity: f64, mass: f64, eigencurvature: f64, compression: f64) -> (StripProfile, NodalBeam) {
-    let profile = StripProfile {
-        pieces: vec![ProfilePiece { length: 0.02, eigencurvature, rigidity, mass, load: 0.0, compression }],
-    };
+    let profile = StripProfile::new(vec![ProfilePiece {
+        length: 0.02,
+        eigencurvature,
+        rigidity,
+        mass,
+        load: 0.0,
+        load_along: 0.0,
+        compression,
+    }]);
     let beam = NodalBeam::new(&profile, 200);
     (profile, beam)
 }
@@ -185,7 +209,12 @@ fn first_natural_frequency_from_the_dynamic_mode() {
     }
     let measured = 3.0 * 2.0 * std::f64::consts::PI / (crossings[6] - crossings[0]);
     println!("first frequency: dynamic {measured:.4} rad/s, closed form {omega:.4} rad/s");
-    assert!(rel(measured, omega) < 5e-3);
+    // The beam's own modal estimate is exact for a uniform strip.
+    let modal = bmac::beam::modal::first_frequency(&uniform_beam(ei, m, 0.0, 0.0).0);
+    println!("Rayleigh quotient {modal:.6} rad/s");
+    assert!(rel(modal, omega) < 1e-9, "{modal} vs {omega}");
+    // Measured 0.09 % (HHT-α at 200 steps a period, 200 nodes).
+    assert!(rel(measured, omega) < 2e-3);
 }
 
 #[test]
@@ -243,9 +272,15 @@ fn buckling_detected_within_one_percent_of_euler() {
     let spec = full_seed();
     let dry_ei = spec.laminate.section_at(0.0).bending_rigidity.min(spec.laminate.section_at(1.0).bending_rigidity);
     let limit = analytic::cantilever_buckling_load(spec.strip_length, dry_ei);
-    let text = seed_with("[solver]", &format!("[load]\naxial_tension_n = {:e}\n\n[solver]", -1.02 * limit));
-    let r = sim::run(&parse(&text).unwrap().spec).unwrap();
-    assert_eq!(r.status.name(), "unstable", "{:?}", r.status);
+    let dry_limit =
+        analytic::cantilever_buckling_load(spec.strip_length, spec.laminate.section_at(0.0).bending_rigidity);
+    let text = seed_with("[solver]", &format!("[load]\naxial_tension_n = {:e}\n\n[solver]", -1.02 * dry_limit));
+    for fidelity in ["auto", "full"] {
+        let t = text.replace("fidelity = \"auto\"", &format!("fidelity = \"{fidelity}\""));
+        let r = sim::run(&parse(&t).unwrap().spec).unwrap();
+        assert_eq!(r.status.name(), "unstable", "{fidelity}: {:?}", r.status);
+        assert_eq!(r.status.kind(), Some("buckling"));
+    }
     // Below it, the beam-column stiffens under tension and softens under compression.
     let travel_with = |n: f64| {
         let text = seed_with("[solver]", &format!("[load]\naxial_tension_n = {n:e}\n\n[solver]"));
@@ -264,13 +299,25 @@ fn buckling_detected_within_one_percent_of_euler() {
 
 #[test]
 fn seed_groups_use_the_bonded_section() {
-    let g = sim::seed_groups(&full_seed());
+    let spec = full_seed();
+    let lam = spec.laminate;
+    let g = seed_groups(&lam, spec.strip_length);
+    // Closed form of the transformed two-layer section (parallel axes about the modulus-weighted
+    // centroid): w [E₁h₁³/12 + E₂h₂³/12 + E₁h₁ E₂h₂ (h₁+h₂)² / (4 (E₁h₁ + E₂h₂))].
+    let (e1, h1, e2, h2) = (lam.paper.modulus_wet, lam.paper.thickness, lam.tape.modulus, lam.tape.thickness);
+    let bonded = lam.width
+        * (e1 * h1.powi(3) / 12.0
+            + e2 * h2.powi(3) / 12.0
+            + e1 * h1 * e2 * h2 * (h1 + h2).powi(2) / (4.0 * (e1 * h1 + e2 * h2)));
+    let unbonded = lam.width * (e1 * h1.powi(3) + e2 * h2.powi(3)) / 12.0;
     let ratio = g.bending_rigidity / g.unbonded_rigidity;
     println!(
-        "r_F bonded / unbonded = {ratio:.3}; zeta {:.4e}, eta {:.4e} s^2, q {:.4e} 1/m",
+        "r_F bonded / unbonded = {ratio:.4}; zeta {:.4e}, eta {:.4e} s^2, q {:.4e} 1/m",
         g.zeta, g.eta, g.fluid_load
     );
-    assert!((ratio - 4.0).abs() < 0.5, "brief: the bonded rigidity is about 4x the seed's");
+    assert!(rel(g.bending_rigidity, bonded) < 1e-12 && rel(g.unbonded_rigidity, unbonded) < 1e-12);
+    // Brief, section 3: about 4x for the seed strip.
+    assert!((ratio - 4.0).abs() < 0.1, "{ratio}");
 }
 
 #[test]
@@ -309,10 +356,11 @@ fn compression_confined_near_the_clamp_is_not_buckling() {
         rigidity: ei,
         mass: 1e-3,
         load: 0.0,
+        load_along: 0.0,
         compression,
     };
     // Twice the Euler load, but only over the first 0.2 mm: the mode hardly bends there.
-    let profile = StripProfile { pieces: vec![piece(2e-4, 2.0 * critical), piece(0.02 - 2e-4, 0.0)] };
+    let profile = StripProfile::new(vec![piece(2e-4, 2.0 * critical), piece(0.02 - 2e-4, 0.0)]);
     let beam = NodalBeam::new(&profile, 200);
     assert!(stability::load_fraction(&beam) < 1e-3);
     // The same load over the whole strip is twice critical.

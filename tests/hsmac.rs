@@ -3,10 +3,11 @@
 mod common;
 
 use bmac::analytic;
+use bmac::flow::fields::exact_snapshot;
 use bmac::flow::grid::Grid;
 use bmac::flow::hsmac::{HsmacSettings, HsmacSolver};
 use bmac::flow::WashburnPath;
-use bmac::sim::{self, hsmac_run};
+use bmac::sim::{self, coupled};
 use common::{parse, rel, seed_with};
 
 fn seed_spec(cells: usize) -> bmac::sim::ValveSpec {
@@ -19,8 +20,8 @@ fn seed_spec(cells: usize) -> bmac::sim::ValveSpec {
 fn washburn_error(cells: usize) -> f64 {
     let spec = seed_spec(cells);
     let psi = spec.path.segments[0].medium.washburn();
-    let flow = hsmac_run::run_flow(&spec, spec.hsmac, &[]);
-    assert!(flow.status.is_ok());
+    let (flow, status) = coupled::flow_only(&spec, &[]);
+    assert!(status.is_ok());
     let full = flow.full_wet_time.unwrap();
     let mut worst: f64 = 0.0;
     for k in 0..=400 {
@@ -36,19 +37,20 @@ fn uniform_strip_matches_washburn_and_converges() {
     for w in errors.windows(2) {
         println!("cells {:>4}: max front error {:.3e}; order {:.2}", w[1].0, w[1].1, (w[0].1 / w[1].1).log2());
     }
+    // Measured: 7.1e-5 at 200 cells, order 1.7 (BENCHMARKS.md); bounds with a 3x margin.
     let at_200 = errors[2].1;
-    assert!(at_200 < 1e-3, "HSMAC front error at 200 cells {at_200}");
+    assert!(at_200 < 2e-4, "HSMAC front error at 200 cells {at_200}");
     let order = (errors[1].1 / errors[3].1).log2() / 2.0;
     println!("measured convergence order (100 -> 400 cells): {order:.2}");
-    assert!(order >= 1.0, "order {order}");
+    assert!(order >= 1.5, "order {order}");
 }
 
 fn compare_with_reduced(text: &str, tolerance: f64) {
     let d = parse(text).unwrap();
     let spec = d.spec;
     let exact = WashburnPath::new(&spec.path, 0.0);
-    let flow = hsmac_run::run_flow(&spec, spec.hsmac, &[]);
-    assert!(flow.status.is_ok());
+    let (flow, status) = coupled::flow_only(&spec, &[]);
+    assert!(status.is_ok());
     let length = exact.length();
     let mut worst: f64 = 0.0;
     for k in 1..=40 {
@@ -82,7 +84,7 @@ fn liquid_volume_equals_inflow_at_every_step() {
         let spec = seed_spec(100);
         let grid = Grid::new(&spec.path, spec.cells);
         let settings = HsmacSettings { predictor, omega, ..HsmacSettings::default() };
-        let mut solver = HsmacSolver::new(grid, hsmac_run::flow_conditions(&spec), settings);
+        let mut solver = HsmacSolver::new(grid, coupled::flow_conditions(&spec), settings);
         let mut worst: f64 = 0.0;
         let mut last_front = 0.0;
         while !solver.is_full() && solver.time() < 10.0 {
@@ -101,7 +103,7 @@ fn liquid_volume_equals_inflow_at_every_step() {
 fn pressure_is_linear_behind_the_front_and_atmospheric_ahead() {
     // Seed Fig. 6 times.
     let spec = seed_spec(200);
-    let flow = hsmac_run::run_flow(&spec, spec.hsmac, &[8.0, 24.0, 32.0]);
+    let (flow, _) = coupled::flow_only(&spec, &[8.0, 24.0, 32.0]);
     assert_eq!(flow.snapshots.len(), 3);
     let pc = spec.path.segments[0].medium.capillary_pressure;
     for snap in &flow.snapshots {
@@ -135,8 +137,8 @@ fn upward_incline_stops_at_capillary_rise_height() {
     let spec = &d.spec;
     let m = spec.path.segments[0].medium;
     let rise = m.capillary_pressure / (m.density * bmac::materials::GRAVITY * 60f64.to_radians().sin());
-    let flow = hsmac_run::run_flow(spec, spec.hsmac, &[]);
-    assert!(flow.status.is_ok(), "{:?}", flow.status);
+    let (flow, status) = coupled::flow_only(spec, &[]);
+    assert!(status.is_ok(), "{status:?}");
     let cell = spec.strip_length / spec.cells as f64;
     let stop = flow.final_position();
     println!(
@@ -147,9 +149,14 @@ fn upward_incline_stops_at_capillary_rise_height() {
     );
     assert!((stop - rise).abs() < cell, "front {stop} vs rise {rise}");
     assert!(flow.full_wet_time.is_none());
-    // The run reports HSMAC and never closes a gap it cannot reach.
+    // The reduced model stalls exactly at the rise height, says so, and never wets fully.
+    let exact = WashburnPath::new(&spec.path, 0.0);
+    assert!(rel(exact.reach(), rise) < 1e-12, "{} vs {rise}", exact.reach());
     let r = sim::run(spec).unwrap();
-    assert_eq!(r.flow_model.name(), "hsmac");
+    assert!(r.full_wet_time.is_none() && r.status.is_ok());
+    assert!(r.warnings.iter().any(|w| w.code == "front-stalls"), "{:?}", r.warnings);
+    // After 200 s (60 relaxation times h²/ψ) the exact front is within 1e-6 of the height.
+    assert!(rel(exact.position_at(200.0), rise) < 1e-6);
 }
 
 #[test]
@@ -160,22 +167,26 @@ fn early_times_follow_the_inertial_ode_then_washburn() {
     let m = spec.path.segments[0].medium;
     let tau = m.density * m.permeability / m.viscosity;
     // Start from a column of 10 µm at rest, so the acceleration phase is resolved by the steps.
-    let settings = HsmacSettings { max_step: tau / 400.0, initial_fill: 0.1, ..spec.hsmac };
+    spec.hsmac = HsmacSettings { max_step: tau / 400.0, initial_fill: 0.1, ..spec.hsmac };
     spec.t_end = 30.0 * tau;
     let times: Vec<f64> = [0.25, 0.5, 1.0, 2.0, 5.0, 30.0].iter().map(|k| k * tau).collect();
-    let flow = hsmac_run::run_flow(&spec, settings, &times);
+    let (flow, _) = coupled::flow_only(&spec, &times);
     let dx = spec.strip_length / spec.cells as f64;
-    let l0 = settings.initial_fill * dx;
+    let l0 = spec.hsmac.initial_fill * dx;
     let ode = |t: f64, steps: usize| {
         analytic::inertial_front(m.density, m.viscosity, m.permeability, m.porosity, m.capillary_pressure, l0, t, steps)
     };
+    let mut worst: f64 = 0.0;
     for &t in &times {
         let ode = ode(t, 200_000);
         let hsmac = flow.position_at(t);
         let washburn = analytic::washburn_front(m.washburn(), t);
         println!("t = {:5.2} tau: HSMAC {hsmac:.4e} m, ODE {ode:.4e} m, Washburn {washburn:.4e} m", t / tau);
-        assert!(rel(hsmac, ode) < 5e-3, "t = {} tau: {hsmac} vs {ode}", t / tau);
+        worst = worst.max(rel(hsmac, ode));
     }
+    println!("worst relative difference to the inertial ODE: {worst:.2e}");
+    // Measured 1.0e-3 (the step bound tau/400 limits it); 3x margin.
+    assert!(worst < 3e-3, "{worst}");
     // Inertia holds the front back at first; the Washburn limit takes over after ρk/μ.
     let early = ode(0.25 * tau, 50_000);
     assert!(early < 0.8 * analytic::washburn_front(m.washburn(), 0.25 * tau));
@@ -183,71 +194,67 @@ fn early_times_follow_the_inertial_ode_then_washburn() {
     assert!(rel(late, analytic::washburn_front(m.washburn(), 30.0 * tau)) < 0.05);
 }
 
+/// Steps a 40-cell solver 30 times (or to full wetting); whether it stayed finite and converged.
+fn stable_run(k: f64, omega: f64, dt: f64, predictor: bool) -> bool {
+    let text = seed_with("grade = \"whatman-41\"", &format!("grade = \"whatman-41\"\npermeability_m2 = {k:e}"));
+    let spec = parse(&text).unwrap().spec;
+    let settings =
+        HsmacSettings { omega, fixed_step: Some(dt), predictor, max_sweeps: 5_000, ..HsmacSettings::default() };
+    let mut solver = HsmacSolver::new(Grid::new(&spec.path, 40), coupled::flow_conditions(&spec), settings);
+    for _ in 0..30 {
+        if solver.step(1e9).is_err() {
+            return false;
+        }
+        assert!(solver.front_position().is_finite() && solver.liquid_volume().is_finite());
+        assert!(solver.inflow().is_finite() && solver.inflow() >= 0.0);
+        if solver.is_full() {
+            break;
+        }
+    }
+    true
+}
+
 #[test]
 fn stability_across_omega_permeability_and_step() {
-    let mut outcomes = (0, 0);
+    // The predictor solves each correction exactly: it converges for every ω, permeability and
+    // step. The literal sweeps are SOR on a 40-cell chain, whose convergence factor is close to
+    // 1 far from the optimal ω = 2/(1 + sin(π/40)) ≈ 1.86: with a budget of 5 000 sweeps they
+    // fail (with a typed error, never NaN) only for ω ≤ 0.5 or ω ≥ 1.99, and at ω = 0.5 only for
+    // the longest step (where the inertance no longer damps the chain).
+    let (mut literal_failed, mut total) = (Vec::new(), 0);
     for &omega in &[0.05, 0.5, 1.0, 1.5, 1.95, 1.999] {
         for &k in &[1e-14, 1e-12, 1e-10] {
             for &dt in &[1e-6, 1e-3, 1.0] {
-                for predictor in [false, true] {
-                    let text = seed_with(
-                        "grade = \"whatman-41\"",
-                        &format!("grade = \"whatman-41\"\npermeability_m2 = {k:e}"),
-                    );
-                    let spec = parse(&text).unwrap().spec;
-                    let grid = Grid::new(&spec.path, 40);
-                    let settings = HsmacSettings {
-                        omega,
-                        fixed_step: Some(dt),
-                        predictor,
-                        max_sweeps: 5_000,
-                        ..HsmacSettings::default()
-                    };
-                    let mut solver = HsmacSolver::new(grid, hsmac_run::flow_conditions(&spec), settings);
-                    let mut failed = false;
-                    for _ in 0..30 {
-                        match solver.step(1e9) {
-                            Ok(_) => {
-                                assert!(solver.front_position().is_finite() && solver.liquid_volume().is_finite());
-                                assert!(solver.inflow().is_finite());
-                            }
-                            Err(_) => {
-                                failed = true;
-                                break;
-                            }
-                        }
-                        if solver.is_full() {
-                            break;
-                        }
-                    }
-                    if failed {
-                        outcomes.1 += 1
-                    } else {
-                        outcomes.0 += 1
-                    }
+                total += 1;
+                assert!(stable_run(k, omega, dt, true), "predictor failed at omega {omega}, k {k}, dt {dt}");
+                if !stable_run(k, omega, dt, false) {
+                    literal_failed.push((omega, k, dt));
                 }
             }
         }
     }
-    println!("stability sweep: {} converged, {} typed not-converged, no NaN, no panic", outcomes.0, outcomes.1);
-    assert!(outcomes.0 > 0);
+    println!("literal HSMAC: {} of {total} settings ran out of sweeps: {literal_failed:?}", literal_failed.len());
+    assert!(literal_failed.iter().all(|(omega, _, dt)| *omega <= 0.05 || *omega >= 1.99 || *dt == 1.0));
+    assert!(literal_failed.iter().all(|(omega, _, _)| *omega <= 0.5 || *omega >= 1.99), "{literal_failed:?}");
+    assert_eq!(literal_failed.len(), 15, "{literal_failed:?}");
 }
 
 #[test]
-fn auto_picks_hsmac_for_an_inlet_head_and_says_why() {
+fn inlet_head_is_exact_in_the_reduced_model_and_hsmac_agrees() {
     let text = seed_with("side = \"clamp\"", "side = \"clamp\"\ninlet_pressure_pa = 200.0");
     let d = parse(&text).unwrap();
     let r = sim::run(&d.spec).unwrap();
-    assert_eq!(r.flow_model.name(), "hsmac");
-    assert!(r.fidelity_reason.contains("inlet pressure head"));
     // A reservoir head adds to the capillary drive: ψ grows by (P_c + P_in) / P_c.
     let m = d.spec.path.segments[0].medium;
     let psi = m.washburn() * (m.capillary_pressure + 200.0) / m.capillary_pressure;
-    assert!(rel(r.full_wet_time.unwrap(), 0.02f64.powi(2) / psi) < 2e-3);
-    // The reduced model, forced, refuses the scene with a located error.
-    let forced = parse(&text.replace("fidelity = \"auto\"", "fidelity = \"reduced\""));
-    let err = forced.err().unwrap().to_string();
-    assert!(err.contains("solver.fidelity") && err.contains("inlet pressure head"), "{err}");
+    assert_eq!(r.flow_model.name(), "washburn-exact");
+    assert!(rel(r.full_wet_time.unwrap(), 0.02f64.powi(2) / psi) < 1e-12);
+    // HSMAC, forced, converges to it.
+    let full = sim::run(&parse(&text.replace("fidelity = \"auto\"", "fidelity = \"full\"")).unwrap().spec).unwrap();
+    assert_eq!(full.flow_model.name(), "hsmac");
+    let e = rel(full.full_wet_time.unwrap(), 0.02f64.powi(2) / psi);
+    println!("inlet head: HSMAC full-wetting time error {e:.2e}");
+    assert!(e < 1e-4, "{e}");
 }
 
 #[test]
@@ -265,16 +272,26 @@ fn full_fidelity_actuation_matches_reduced() {
 fn hsmac_fields_match_the_exact_fields() {
     let spec = seed_spec(200);
     let times = [8.0, 24.0, 32.0, 47.0];
-    let hsmac = sim::fields(&spec, &times).unwrap();
+    let (flow, _) = coupled::flow_only(&spec, &times);
     let pc = spec.path.segments[0].medium.capillary_pressure;
-    for (h, t) in hsmac.iter().zip(times) {
-        let exact = hsmac_run::exact_snapshot(&spec, t);
+    let exact_front = WashburnPath::new(&spec.path, 0.0);
+    let fluid = (spec.laminate.fluid.viscosity, spec.laminate.fluid.density);
+    for (h, t) in flow.snapshots.iter().zip(times) {
+        let exact = exact_snapshot(&flow.grid, &exact_front, fluid, 0.0, t);
+        let front_cell = h.saturation.iter().position(|a| *a < 1.0).unwrap_or(h.saturation.len());
         for i in 0..h.centres.len() {
             assert!((h.pressure[i] - exact.pressure[i]).abs() < 2e-3 * pc, "t {t} cell {i}");
-            assert!((h.saturation[i] - exact.saturation[i]).abs() <= 1.0);
+            // Saturation is 1 behind and 0 ahead in both; they may differ in the front cell
+            // and its neighbour only, by the front positions' difference.
+            if i + 1 < front_cell || i > front_cell + 1 {
+                assert_eq!(h.saturation[i], exact.saturation[i], "t {t} cell {i}");
+            }
         }
         let wet_h: f64 = h.saturation.iter().sum();
         let wet_e: f64 = exact.saturation.iter().sum();
+        let dx = spec.strip_length / spec.cells as f64;
+        let front_gap = (flow.position_at(t) - exact_front.position_at(t)).abs() / dx;
+        assert!((wet_h - wet_e).abs() <= front_gap + 1e-9, "t {t}: wet cells {wet_h} vs {wet_e}");
         assert!(rel(wet_h, wet_e) < 1e-3, "t {t}: wet cells {wet_h} vs {wet_e}");
     }
 }

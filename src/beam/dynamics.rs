@@ -2,22 +2,99 @@
 //! (Hilber, Hughes and Taylor 1977), with mass-proportional damping tuned to a modal damping
 //! ratio of the first bending mode.
 //!
-//! `α = 0` is Newmark's average acceleration (`β = 1/4`, `γ = 1/2`): second order,
-//! unconditionally stable, no numerical damping. Its one weakness here is that modes far above
-//! the step's resolution (`ω Δt ≫ 1`, excited whenever the wetting front crosses a node) keep
-//! ringing with amplification → 1 whatever their physical damping. A small `α` (default
-//! [`DEFAULT_ALPHA`]) damps those modes and keeps second order; at 40 steps per first period it
-//! adds about `α ω₁ Δt / 2 ≈ 0.4 %` damping to the first mode.
+//! With the static residual `R(w, t) = M'' + (P w')' − q` (the loads of time `t`), each step
+//! solves
 //!
-//! With static residual `R = M'' + (P w')' − q`, each step solves
-//! `m ẅₙ₊₁ + (1 − α)(c ẇₙ₊₁ + Rₙ₊₁) + α (c ẇₙ + Rₙ) = 0`,
-//! `β = (1 + α)²/4`, `γ = 1/2 + α`.
+//! `m ẅₙ₊₁ + (1 − α)(c ẇₙ₊₁ + Rₙ₊₁(wₙ₊₁)) + α (c ẇₙ + Rₙ(wₙ)) = 0`,
+//!
+//! with Newmark's updates, `β = (1 + α)²/4`, `γ = 1/2 + α`. The old residual `Rₙ(wₙ)` is the
+//! residual of the old state under the *old* loads, kept from the previous step. `α = 0` is
+//! Newmark's average acceleration: second order, unconditionally stable, no numerical damping,
+//! so modes far above the step's resolution (`ω Δt ≫ 1`, excited whenever the wetting front
+//! crosses a node) keep ringing. A small `α` (default [`DEFAULT_ALPHA`]) damps them and keeps
+//! second order. Its damping of a well-resolved mode is tiny: the algorithmic damping ratio
+//! grows like `α (ωΔt)³/8` for small `ωΔt` — about 1.5e-4 … in fact `2e-5` at 40 steps per
+//! period with `α = 0.05` (see the tests against the amplification matrix).
+//!
+//! [`sdof_step`] applies the same formulas to one degree of freedom `m ü + c u̇ + k u = f`,
+//! which the tests compare with the method's amplification matrix and with closed forms.
 
-use super::banded::Singular;
 use super::fdm::{self, BeamSolution, DynamicTerms, NodalBeam, SolveTerms};
+use crate::numerics::banded::Singular;
 
 /// Default HHT-α parameter.
 pub const DEFAULT_ALPHA: f64 = 0.05;
+
+/// The constants of one HHT-α step of size `dt`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coefficients {
+    /// HHT parameter α.
+    pub alpha: f64,
+    /// Newmark γ.
+    pub gamma: f64,
+    /// Step, s.
+    pub dt: f64,
+    /// `ẅₙ₊₁ = a0 (wₙ₊₁ − wₙ) − a1 vₙ − a2 aₙ`.
+    pub a: [f64; 3],
+    /// `ẇₙ₊₁ = g0 (wₙ₊₁ − wₙ) + g1 vₙ + g2 aₙ`.
+    pub g: [f64; 3],
+}
+
+impl Coefficients {
+    /// The constants for `alpha` in `[0, 1/3]` and step `dt`.
+    pub fn new(alpha: f64, dt: f64) -> Coefficients {
+        let alpha = alpha.clamp(0.0, 1.0 / 3.0);
+        let beta = (1.0 + alpha).powi(2) / 4.0;
+        let gamma = 0.5 + alpha;
+        Coefficients {
+            alpha,
+            gamma,
+            dt,
+            a: [1.0 / (beta * dt * dt), 1.0 / (beta * dt), 1.0 / (2.0 * beta) - 1.0],
+            g: [gamma / (beta * dt), 1.0 - gamma / beta, dt * (1.0 - gamma / (2.0 * beta))],
+        }
+    }
+
+    /// Coefficient of `m wₙ₊₁` in the step equation, per unit mass (with damping `c/m`).
+    pub fn diagonal_per_mass(&self, damping_per_mass: f64) -> f64 {
+        self.a[0] + (1.0 - self.alpha) * damping_per_mass * self.g[0]
+    }
+
+    /// Right-hand side of one degree of freedom: everything of the step equation that is known
+    /// (old state `(w, v, a)`, old residual `r_old`), for mass `mass`.
+    pub fn history(&self, mass: f64, damping_per_mass: f64, (w, v, a): (f64, f64, f64), r_old: f64) -> f64 {
+        let c = damping_per_mass * mass;
+        let [a0, a1, a2] = self.a;
+        let [g0, g1, g2] = self.g;
+        mass * (a0 * w + a1 * v + a2 * a) + (1.0 - self.alpha) * c * (g0 * w - g1 * v - g2 * a)
+            - self.alpha * (c * v + r_old)
+    }
+
+    /// The new state from the solved displacement `w_new`.
+    pub fn update(&self, w_new: f64, (w, v, a): (f64, f64, f64)) -> (f64, f64, f64) {
+        let a_new = self.a[0] * (w_new - w) - self.a[1] * v - self.a[2] * a;
+        (w_new, v + self.dt * ((1.0 - self.gamma) * a + self.gamma * a_new), a_new)
+    }
+}
+
+/// One HHT-α step of `m ü + c u̇ + k u = f` from `state = (u, v, a)`, with the loads `f_old`
+/// at the old time and `f_new` at the new one. Returns the new state.
+pub fn sdof_step(
+    coefficients: &Coefficients,
+    (mass, damping, stiffness): (f64, f64, f64),
+    (f_old, f_new): (f64, f64),
+    state: (f64, f64, f64),
+) -> (f64, f64, f64) {
+    let r_old = stiffness * state.0 - f_old;
+    let rhs = coefficients.history(mass, damping / mass, state, r_old) + (1.0 - coefficients.alpha) * f_new;
+    let lhs = mass * coefficients.diagonal_per_mass(damping / mass) + (1.0 - coefficients.alpha) * stiffness;
+    coefficients.update(rhs / lhs, state)
+}
+
+/// Damping per mass `c/m = 2 ζ ω₁` that gives the first mode the damping ratio `ζ`.
+pub fn damping_per_mass(damping_ratio: f64, first_frequency: f64) -> f64 {
+    2.0 * damping_ratio * first_frequency
+}
 
 /// The state of a dynamic beam.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,13 +111,9 @@ pub struct Newmark {
     pub velocity: Vec<f64>,
     /// Nodal acceleration, m/s².
     pub acceleration: Vec<f64>,
-    /// Solved unknowns of the last step (none while at rest in static equilibrium).
-    previous: Option<Vec<f64>>,
-}
-
-/// Damping per mass `c/m = 2 ζ ω₁` that gives the first mode the damping ratio `ζ`.
-pub fn damping_per_mass(damping_ratio: f64, first_frequency: f64) -> f64 {
-    2.0 * damping_ratio * first_frequency
+    /// Static residual of the current state under the current loads, per node (zero at rest in
+    /// static equilibrium).
+    residual: Vec<f64>,
 }
 
 impl Newmark {
@@ -60,44 +133,29 @@ impl Newmark {
             deflection,
             velocity: vec![0.0; n],
             acceleration: vec![0.0; n],
-            previous: None,
+            residual: vec![0.0; n],
         }
     }
 
     /// Advance one step with the loads of `beam` and `terms` at the new time.
     pub fn step(&mut self, beam: &NodalBeam, terms: &SolveTerms) -> Result<BeamSolution, Singular> {
-        let (dt, alpha) = (self.dt, self.alpha);
-        let beta = (1.0 + alpha).powi(2) / 4.0;
-        let gamma = 0.5 + alpha;
-        let (a0, a1, a2) = (1.0 / (beta * dt * dt), 1.0 / (beta * dt), 1.0 / (2.0 * beta) - 1.0);
-        let (g0, g1, g2) = (gamma / (beta * dt), 1.0 - gamma / beta, dt * (1.0 - gamma / (2.0 * beta)));
+        let k = Coefficients::new(self.alpha, self.dt);
         let c = self.damping_per_mass;
-        let n = beam.nodes();
-        let history = (0..n)
+        let history = (0..beam.nodes())
             .map(|i| {
-                let (w, v, a) = (self.deflection[i], self.velocity[i], self.acceleration[i]);
-                let mass = beam.mass[i];
-                // ẇₙ₊₁ = g0 wₙ₊₁ − (g0 wₙ − g1 vₙ − g2 aₙ); ẅₙ₊₁ = a0 wₙ₊₁ − (a0 wₙ + a1 vₙ + a2 aₙ).
-                let residual = match (&self.previous, i) {
-                    (Some(x), i) if i > 0 => fdm::static_residual(beam, x, i, terms.external_moment.is_none()),
-                    _ => 0.0, // at rest in equilibrium
-                };
-                mass * (a0 * w + a1 * v + a2 * a) + (1.0 - alpha) * c * mass * (g0 * w - g1 * v - g2 * a)
-                    - alpha * (c * mass * v + residual)
+                let state = (self.deflection[i], self.velocity[i], self.acceleration[i]);
+                k.history(beam.mass[i], c, state, self.residual[i])
             })
             .collect();
-        let dynamic =
-            DynamicTerms { static_weight: 1.0 - alpha, diagonal_per_mass: a0 + (1.0 - alpha) * c * g0, history };
+        let dynamic = DynamicTerms { static_weight: 1.0 - k.alpha, diagonal_per_mass: k.diagonal_per_mass(c), history };
         let solution = fdm::solve(beam, &SolveTerms { dynamic: Some(dynamic), ..terms.clone() })?;
-        for i in 0..n {
-            let w_new = solution.deflection[i];
-            let (w, v, a) = (self.deflection[i], self.velocity[i], self.acceleration[i]);
-            let a_new = a0 * (w_new - w) - a1 * v - a2 * a;
-            self.velocity[i] = v + dt * ((1.0 - gamma) * a + gamma * a_new);
-            self.acceleration[i] = a_new;
-            self.deflection[i] = w_new;
+        let with_load = terms.external_moment.is_none();
+        for i in 0..beam.nodes() {
+            let state = (self.deflection[i], self.velocity[i], self.acceleration[i]);
+            (self.deflection[i], self.velocity[i], self.acceleration[i]) = k.update(solution.deflection[i], state);
+            // The clamp row is a constraint, not an equation of motion.
+            self.residual[i] = if i == 0 { 0.0 } else { fdm::static_residual(beam, &solution.unknowns, i, with_load) };
         }
-        self.previous = Some(solution.unknowns.clone());
         Ok(solution)
     }
 }

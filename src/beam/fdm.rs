@@ -23,77 +23,21 @@
 //!
 //! **Sharp fronts.** Properties come from a piecewise-constant [`StripProfile`]; every node
 //! takes the average over its dual cell of `κ_h`, of the compliance `1/EI` and of the masses,
-//! so a front between nodes costs no accuracy.
+//! so a front between nodes costs no accuracy. The axial force on each interval is the fluid
+//! compression less the tension of the dead loads beyond it (an applied axial load, the weight
+//! along an inclined strip).
+//!
+//! This linear, small-rotation beam is the spatial operator of the dynamic mode
+//! ([`super::dynamics`]); quasi-static shapes with large rotations come from
+//! [`super::statics`].
 //!
 //! **Kinematics.** The solved curvature `κ = κ_h + M/EI` is integrated into the
 //! exact inextensible centreline piece by piece, with the pieces split at the profile's
 //! discontinuities ([`StripShape`]).
 
-use super::banded::{BandLu, BandMatrix, FactorInfo, Singular};
 use super::kinematics::{pose_at, poses, ArcPiece, Pose};
-
-/// A stretch of strip with uniform properties.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ProfilePiece {
-    /// Length, m.
-    pub length: f64,
-    /// Stress-free curvature, 1/m.
-    pub eigencurvature: f64,
-    /// Bending rigidity, N·m².
-    pub rigidity: f64,
-    /// Mass per length (strip and liquid), kg/m.
-    pub mass: f64,
-    /// Transverse load per length toward the tape, N/m (weight, when gravity is on).
-    pub load: f64,
-    /// Compressive axial force `m_f u² − N` here, N.
-    pub compression: f64,
-}
-
-/// Properties along the strip, clamp first.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StripProfile {
-    /// Pieces in order from the clamp; their lengths add to the strip length.
-    pub pieces: Vec<ProfilePiece>,
-}
-
-impl StripProfile {
-    /// Strip length, m.
-    pub fn length(&self) -> f64 {
-        self.pieces.iter().map(|p| p.length).sum()
-    }
-
-    /// Averages over `[a, b]` of (κ_h, 1/EI, m, q, P).
-    fn average(&self, a: f64, b: f64) -> [f64; 5] {
-        let mut acc = [0.0; 5];
-        let mut start = 0.0;
-        for p in &self.pieces {
-            let (lo, hi) = (a.max(start), b.min(start + p.length));
-            if hi > lo {
-                let w = hi - lo;
-                acc[0] += w * p.eigencurvature;
-                acc[1] += w / p.rigidity;
-                acc[2] += w * p.mass;
-                acc[3] += w * p.load;
-                acc[4] += w * p.compression;
-            }
-            start += p.length;
-        }
-        let span = (b - a).max(f64::MIN_POSITIVE);
-        acc.map(|x| x / span)
-    }
-
-    /// The piece holding arc length `s`.
-    pub fn piece_at(&self, s: f64) -> &ProfilePiece {
-        let mut start = 0.0;
-        for p in &self.pieces {
-            if s < start + p.length {
-                return p;
-            }
-            start += p.length;
-        }
-        self.pieces.last().expect("a profile has pieces")
-    }
-}
+use super::profile::StripProfile;
+use crate::numerics::banded::{BandLu, BandMatrix, FactorInfo, Singular};
 
 /// Nodal properties of the discretised beam.
 #[derive(Debug, Clone, PartialEq)]
@@ -112,6 +56,8 @@ pub struct NodalBeam {
     pub compression: Vec<f64>,
     /// Mean compression over each interval `[xᵢ, xᵢ₊₁]`, the last one past the tip, N.
     pub interval_compression: Vec<f64>,
+    /// The dead loads' share of the interval force, as a tension, N.
+    pub interval_tension: Vec<f64>,
 }
 
 impl NodalBeam {
@@ -128,18 +74,22 @@ impl NodalBeam {
             load: Vec::with_capacity(n),
             compression: Vec::with_capacity(n),
             interval_compression: Vec::with_capacity(n),
+            interval_tension: Vec::with_capacity(n),
         };
         for i in 0..n {
             let x = i as f64 * h;
-            let [k, c, m, q, p] = profile.average((x - h / 2.0).max(0.0), (x + h / 2.0).min(length));
+            let (a, b) = ((x - h / 2.0).max(0.0), (x + h / 2.0).min(length));
+            let [k, c, m, q, p] = profile.average(a, b);
             out.eigencurvature.push(k);
             out.rigidity.push(1.0 / c);
             out.mass.push(m);
             out.load.push(q);
-            out.compression.push(p);
+            out.compression.push(p - profile.mean_tension(a, b));
             let end = if i + 1 < n { (x + h).min(length) } else { length };
             let start = if i + 1 < n { x } else { (length - h / 2.0).max(0.0) };
-            out.interval_compression.push(profile.average(start, end)[4]);
+            let tension = profile.mean_tension(start, end);
+            out.interval_compression.push(profile.average(start, end)[4] - tension);
+            out.interval_tension.push(tension);
         }
         out
     }
@@ -318,35 +268,50 @@ impl StripShape {
     }
 }
 
-/// Weight moment about each node of `beam`, taken on the deformed centreline `shape`:
-/// `M(sᵢ) = Σ F (x' − x(sᵢ))` over the load beyond `sᵢ` (F toward the tape), N·m.
-pub fn weight_moment(profile: &StripProfile, beam: &NodalBeam, shape: &StripShape) -> Vec<f64> {
-    // Load resultants of the shape's pieces at their midpoints.
+/// Moment about each node of `beam` of every dead load beyond it (distributed loads across
+/// and along the strip, and the tip force), taken on the deformed centreline `shape`:
+/// `M(sᵢ) = Σ (x' − x(sᵢ)) F_z − (z' − z(sᵢ)) F_x`, N·m. Each piece's load acts at its midpoint.
+pub fn dead_load_moment(profile: &StripProfile, beam: &NodalBeam, shape: &StripShape) -> Vec<f64> {
+    // (start, F_x, F_z, x, z) of each shape piece's load resultant.
     let mut pose = Pose::default();
     let mut s0 = 0.0;
     let mut loads = Vec::with_capacity(shape.pieces.len());
     for p in &shape.pieces {
         let mid = pose.advance(p.length / 2.0, p.curvature);
-        let load = profile.piece_at(s0 + p.length / 2.0).load;
-        loads.push((s0, p.length, load * p.length, mid.x, mid.theta.cos()));
+        let piece = profile.piece_at(s0 + p.length / 2.0);
+        loads.push((s0, piece.load_along * p.length, piece.load * p.length, mid.x, mid.z));
         pose = pose.advance(p.length, p.curvature);
         s0 += p.length;
     }
     let poses = shape.poses();
+    let tip = poses[poses.len() - 1];
+    let [fx, fz] = profile.tip_force;
+    // Running sums beyond each node, from the tip: Σ F_x, Σ F_z, Σ F_x z', Σ F_z x'.
+    let mut sums = [fx, fz, fx * tip.z, fz * tip.x];
     let n = beam.nodes();
     let mut out = vec![0.0; n];
-    // Sweep from the tip: running Σ F and Σ F x beyond each node.
-    let (mut force, mut first) = (0.0, 0.0);
     let mut k = loads.len();
     for i in (0..n).rev() {
         let s = i as f64 * beam.spacing;
         while k > 0 && loads[k - 1].0 >= s - 1e-12 * beam.spacing {
             k -= 1;
-            force += loads[k].2;
-            first += loads[k].2 * loads[k].3;
+            let (_, lx, lz, x, z) = loads[k];
+            sums = [sums[0] + lx, sums[1] + lz, sums[2] + lx * z, sums[3] + lz * x];
         }
-        let x = poses[k].x;
-        out[i] = first - force * x;
+        let at = poses[k];
+        out[i] = (sums[3] - at.x * sums[1]) - (sums[2] - at.z * sums[0]);
+    }
+    out
+}
+
+/// The small-rotation moment that the tension of the dead loads carries in the beam's
+/// `(P w')'` term, `M(sᵢ) = −Σ_{j ≥ i} Tⱼ (wⱼ₊₁ − wⱼ)` for deflections `w`, N·m. The dynamic
+/// beam keeps that part implicit and adds the lagged difference to the exact moment.
+pub fn axial_linear_moment(beam: &NodalBeam, deflection: &[f64]) -> Vec<f64> {
+    let n = beam.nodes();
+    let mut out = vec![0.0; n];
+    for i in (0..n - 1).rev() {
+        out[i] = out[i + 1] - beam.interval_tension[i] * (deflection[i + 1] - deflection[i]);
     }
     out
 }

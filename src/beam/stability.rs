@@ -11,8 +11,8 @@
 //! - **crossing**: the determinant of the system has changed sign against the unloaded one (an
 //!   eigenvalue has crossed zero, whatever the distribution).
 
-use super::banded::FactorInfo;
 use super::fdm::NodalBeam;
+use crate::numerics::banded::FactorInfo;
 
 /// Fraction of the critical load at which the approach to buckling is flagged.
 pub const APPROACH: f64 = 0.995;

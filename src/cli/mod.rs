@@ -46,7 +46,9 @@ pub enum Command {
     Materials(materials::MaterialsArgs),
 }
 
-/// A failed command, with the exit code it maps to.
+/// A failed command. [`CliError::exit_code`] is the one place that maps failures to exit
+/// codes: 2 for bad input or usage (nothing was run), 1 for a run that failed or an output that
+/// could not be written.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 pub enum CliError {
     /// Bad design or catalog input (exit 2).
@@ -56,7 +58,10 @@ pub enum CliError {
     /// Bad usage (exit 2).
     #[error("{0}")]
     Usage(String),
-    /// An output file could not be written (exit 2 if it exists, else 1).
+    /// The run would exceed its work or output budget (exit 2): refused before solving.
+    #[error("{0}")]
+    Budget(#[from] crate::sim::BudgetExceeded),
+    /// An output file could not be written (exit 2 if it exists and --force is absent, else 1).
     #[error(transparent)]
     Write(#[from] WriteError),
     /// The run finished with a failed solver status (exit 1).
@@ -68,9 +73,26 @@ impl CliError {
     /// Process exit code: 2 for bad input or usage, 1 for a run that failed.
     pub fn exit_code(&self) -> i32 {
         match self {
-            CliError::Design(_) | CliError::Usage(_) | CliError::Write(WriteError::Exists(_)) => 2,
+            CliError::Design(_) | CliError::Usage(_) | CliError::Budget(_) | CliError::Write(WriteError::Exists(_)) => {
+                2
+            }
             CliError::Write(_) | CliError::Failed(_) => 1,
         }
+    }
+}
+
+/// What a command prints: its standard output, and the failure that ends it, if any (a failed
+/// run still prints its report).
+pub struct Outcome {
+    /// Text for stdout.
+    pub stdout: String,
+    /// The failure, if the command failed after producing output.
+    pub error: Option<CliError>,
+}
+
+impl From<String> for Outcome {
+    fn from(stdout: String) -> Outcome {
+        Outcome { stdout, error: None }
     }
 }
 
@@ -82,13 +104,13 @@ pub fn load_catalog(cli: &Cli) -> Result<Catalog, CliError> {
     })
 }
 
-/// Run the parsed command line; returns what to print on stdout.
-pub fn execute(cli: &Cli) -> Result<String, CliError> {
+/// Run the parsed command line.
+pub fn execute(cli: &Cli) -> Result<Outcome, CliError> {
     match &cli.command {
         Command::Run(args) => run::execute(cli, args),
-        Command::Check(args) => check::execute(cli, args),
-        Command::Init(args) => init::execute(args),
-        Command::Materials(args) => materials::execute(cli, args),
+        Command::Check(args) => check::execute(cli, args).map(Outcome::from),
+        Command::Init(args) => init::execute(args).map(Outcome::from),
+        Command::Materials(args) => materials::execute(cli, args).map(Outcome::from),
     }
 }
 

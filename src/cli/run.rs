@@ -1,11 +1,15 @@
-//! `bmac run DESIGN.toml`.
+//! `bmac run DESIGN.toml`: plan the run (model choice and budgets), check the outputs can be
+//! written, run it once recording what was asked for, write the outputs, print the report.
 
 use std::path::PathBuf;
 
 use clap::Args;
 
-use super::{load_catalog, to_json, Cli, CliError, Format};
-use crate::output::{csv::series_csv, json::RunReport, table::run_summary, write_atomic};
+use super::{load_catalog, to_json, Cli, CliError, Format, Outcome};
+use crate::materials::section::seed_groups;
+use crate::output::atomic::check_writable;
+use crate::output::{csv, json::RunReport, table::run_summary, write_atomic};
+use crate::sim::{self, Request, RunOptions};
 
 /// Arguments of `bmac run`.
 #[derive(Debug, Args)]
@@ -28,7 +32,7 @@ pub struct RunArgs {
     #[arg(long, value_name = "T1,T2,...", value_delimiter = ',')]
     pub field_times: Vec<f64>,
     /// Stop the full model at actuation (for sweeps that need only the actuation time); the
-    /// maximum travel is then the largest up to actuation. Ignored with --series or --fields.
+    /// maximum travel is then the largest up to actuation, and the series ends there.
     #[arg(long)]
     pub stop_at_actuation: bool,
     /// Overwrite existing output files.
@@ -36,53 +40,55 @@ pub struct RunArgs {
     pub force: bool,
 }
 
-/// Run the command.
-pub fn execute(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
-    let catalog = load_catalog(cli)?;
-    let design = crate::design::load(&args.design, &catalog)?;
+fn options(args: &RunArgs, t_end: f64) -> Result<RunOptions, CliError> {
     if args.series_samples == 0 {
         return Err(CliError::Usage("--series-samples must be at least 1, but is 0".into()));
     }
+    if let Some(bad) = args.field_times.iter().find(|t| !(t.is_finite() && **t >= 0.0 && **t <= t_end)) {
+        return Err(CliError::Usage(format!("--field-times must lie in [0, t_end_s = {t_end}], but one is {bad}")));
+    }
+    let series_times = if args.series.is_some() { Request::series(t_end, args.series_samples) } else { Vec::new() };
+    Ok(RunOptions {
+        stop_at_actuation: args.stop_at_actuation,
+        request: Request { series_times, field_times: args.field_times.clone() },
+    })
+}
+
+/// Run the command.
+pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
+    let catalog = load_catalog(cli)?;
+    let design = crate::design::load(&args.design, &catalog)?;
+    let options = options(args, design.spec.t_end)?;
+    let plan = sim::plan(&design.spec, &options)?;
     for path in args.series.iter().chain(args.fields.iter()) {
-        if path.exists() && !args.force {
-            return Err(crate::output::atomic::WriteError::Exists(path.clone()).into());
-        }
+        check_writable(path, args.force)?;
     }
-    if let Some(bad) = args.field_times.iter().find(|t| !(t.is_finite() && **t >= 0.0 && **t <= design.spec.t_end)) {
-        return Err(CliError::Usage(format!(
-            "--field-times must lie in [0, t_end_s = {}], but one is {bad}",
-            design.spec.t_end
-        )));
-    }
-    let options = crate::sim::RunOptions {
-        stop_at_actuation: args.stop_at_actuation && args.series.is_none() && args.fields.is_none(),
-    };
-    let result = crate::sim::run_with(&design.spec, options).map_err(|e| CliError::Usage(e.to_string()))?;
-    let report = RunReport::new(&design.name, &design.spec, &result);
+    let (result, recording) = plan.run(&options);
+    let report = RunReport::new(
+        &design.name,
+        &design.spec,
+        &result,
+        &seed_groups(&design.spec.laminate, design.spec.strip_length),
+    );
     if let Some(path) = &args.series {
-        let rows = crate::sim::series(&design.spec, args.series_samples)
-            .map_err(|s| CliError::Failed(crate::output::json::status_detail(&s).unwrap_or_default()))?;
-        let bytes = series_csv(&rows).map_err(|e| CliError::Failed(format!("cannot format the series: {e}")))?;
+        let bytes = csv::series_csv(&recording.series)
+            .map_err(|e| CliError::Failed(format!("cannot format the series: {e}")))?;
         write_atomic(path, &bytes, args.force)?;
     }
     if let Some(path) = &args.fields {
-        let snaps = crate::sim::fields(&design.spec, &args.field_times)
-            .map_err(|s| CliError::Failed(crate::output::json::status_detail(&s).unwrap_or_default()))?;
-        let bytes = crate::output::csv::fields_csv(&snaps)
+        let bytes = csv::fields_csv(&recording.fields)
             .map_err(|e| CliError::Failed(format!("cannot format the fields: {e}")))?;
         write_atomic(path, &bytes, args.force)?;
     }
-    let text = match args.format {
+    let stdout = match args.format {
         Format::Text => run_summary(&report),
         Format::Json => to_json(&report),
     };
-    if !result.status.is_ok() {
-        // Print the report, then fail: the numbers above are not trustworthy.
-        print!("{text}");
-        return Err(CliError::Failed(format!(
+    let error = (!result.status.is_ok()).then(|| {
+        CliError::Failed(format!(
             "the run failed: {}",
-            report.status_detail.clone().unwrap_or_else(|| report.status.to_string())
-        )));
-    }
-    Ok(text)
+            result.status.detail().unwrap_or_else(|| result.status.name().into())
+        ))
+    });
+    Ok(Outcome { stdout, error })
 }

@@ -9,7 +9,8 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::error::{DesignError, SourceFile};
-use super::rules::{self, Rule};
+use super::keys;
+use super::rules::Rule;
 
 /// The built-in catalog text.
 pub const BUILTIN_CATALOG: &str = include_str!("../../data/catalog.toml");
@@ -167,44 +168,59 @@ impl Catalog {
 }
 
 impl PaperEntry {
+    /// The values in the order of the key table [`keys::PAPER`].
+    pub fn values(&self) -> [&Sourced; 9] {
+        [
+            &self.thickness_um,
+            &self.basis_weight_g_m2,
+            &self.porosity,
+            &self.modulus_dry_mpa,
+            &self.modulus_wet_mpa,
+            &self.hygro_strain_max,
+            &self.hygro_strain_exponent,
+            &self.washburn_mm2_per_s,
+            &self.permeability_m2,
+        ]
+    }
+
     /// Every property with its key and rule.
     pub fn properties(&self) -> Vec<Property<'_>> {
-        vec![
-            ("thickness_um", &self.thickness_um, rules::THICKNESS_UM),
-            ("basis_weight_g_m2", &self.basis_weight_g_m2, rules::BASIS_WEIGHT),
-            ("porosity", &self.porosity, rules::FRACTION),
-            ("modulus_dry_mpa", &self.modulus_dry_mpa, rules::MODULUS_MPA),
-            ("modulus_wet_mpa", &self.modulus_wet_mpa, rules::MODULUS_MPA),
-            ("hygro_strain_max", &self.hygro_strain_max, rules::STRAIN),
-            ("hygro_strain_exponent", &self.hygro_strain_exponent, rules::EXPONENT),
-            ("washburn_mm2_per_s", &self.washburn_mm2_per_s, rules::WASHBURN),
-            ("permeability_m2", &self.permeability_m2, rules::PERMEABILITY),
-        ]
+        with_keys(&keys::PAPER, &self.values())
     }
 }
 
 impl TapeEntry {
+    /// The values in the order of the key table [`keys::TAPE`].
+    pub fn values(&self) -> [&Sourced; 3] {
+        [&self.thickness_um, &self.modulus_mpa, &self.density_kg_m3]
+    }
+
     /// Every property with its key and rule.
     pub fn properties(&self) -> Vec<Property<'_>> {
-        vec![
-            ("thickness_um", &self.thickness_um, rules::THICKNESS_UM),
-            ("modulus_mpa", &self.modulus_mpa, rules::MODULUS_MPA),
-            ("density_kg_m3", &self.density_kg_m3, rules::DENSITY),
-        ]
+        with_keys(&keys::TAPE, &self.values())
     }
 }
 
 impl FluidEntry {
-    /// Every property with its key and rule.
-    pub fn properties(&self) -> Vec<Property<'_>> {
-        vec![
-            ("density_kg_m3", &self.density_kg_m3, rules::DENSITY),
-            ("viscosity_mpa_s", &self.viscosity_mpa_s, rules::VISCOSITY_MPA_S),
-            ("surface_tension_mn_m", &self.surface_tension_mn_m, rules::SURFACE_TENSION),
-            ("contact_angle_deg", &self.contact_angle_deg, rules::CONTACT_ANGLE),
-            ("swelling_factor", &self.swelling_factor, rules::SWELLING),
+    /// The values in the order of the key table [`keys::FLUID`].
+    pub fn values(&self) -> [&Sourced; 5] {
+        [
+            &self.density_kg_m3,
+            &self.viscosity_mpa_s,
+            &self.surface_tension_mn_m,
+            &self.contact_angle_deg,
+            &self.swelling_factor,
         ]
     }
+
+    /// Every property with its key and rule.
+    pub fn properties(&self) -> Vec<Property<'_>> {
+        with_keys(&keys::FLUID, &self.values())
+    }
+}
+
+fn with_keys<'a>(table: &[keys::Key], values: &[&'a Sourced]) -> Vec<Property<'a>> {
+    table.iter().zip(values).map(|(k, v)| (k.name, *v, k.rule)).collect()
 }
 
 #[cfg(test)]

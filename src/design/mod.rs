@@ -1,12 +1,13 @@
-//! Design files: TOML schema, the materials catalog, validation with source spans, and the
-//! resolution of a design into the solver's typed inputs.
+//! Design files: TOML schema, the materials catalog, the key table, validation with source
+//! spans, and the resolution of a design into the solver's typed inputs.
 
 pub mod catalog;
 pub mod error;
+pub mod keys;
 pub mod resolve;
 pub mod rules;
 pub mod schema;
 
 pub use catalog::Catalog;
 pub use error::{DesignError, SourceFile};
-pub use resolve::{load, parse, Design, Origin, ResolvedValue};
+pub use resolve::{load, parse, ChannelInputs, Design, DesignInputs, Origin, ResolvedValue};

@@ -1,20 +1,21 @@
-//! From a parsed design file and the catalog to a [`ValveSpec`] in SI units, recording where
-//! every value came from.
+//! From a parsed design file and the catalog to the design's inputs in SI units
+//! ([`DesignInputs`], no TOML left), recording where every value came from, and from the
+//! inputs to a [`ValveSpec`]. Sweeps change the inputs and rebuild the spec without parsing.
 
 use std::path::Path;
 
 use serde::Serialize;
 
 use super::catalog::{Catalog, Sourced};
-use super::error::{fmt_value, nearest, DesignError, SourceFile};
-use super::rules::{self, Rule};
+use super::error::{dotted, fmt_value, nearest, DesignError, SourceFile};
+use super::keys::{self, Key};
 use super::schema::{self, BeamModeKey, DesignFile, FeedSideKey, FidelityKey, GravityKey};
 use crate::flow::hsmac::HsmacSettings;
 use crate::flow::{FeedPath, PathSegment};
 use crate::materials::{Fluid, Laminate, Paper, Tape, WickingMedium};
 use crate::sim::{BeamMode, FeedSide, Fidelity, Gravity, ValveSpec};
 
-/// Smallest and largest `[solver] cells`.
+/// Smallest and largest `[solver] cells` and `beam_nodes`.
 pub const CELLS_RANGE: (usize, usize) = (4, 200_000);
 
 /// Where a resolved value came from.
@@ -50,11 +51,126 @@ pub struct ResolvedValue {
     pub origin: Origin,
 }
 
-/// A validated design: its name, the solver inputs, and the provenance of every value.
+/// One delay channel, SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChannelInputs {
+    /// Length, m (zero: no channel).
+    pub length: f64,
+    /// Width, m.
+    pub width: f64,
+    /// Incline of the flow, rad (`None`: the path's).
+    pub incline: Option<f64>,
+    /// Its own paper (another grade's wicking properties), or the strip's.
+    pub paper: Option<Paper>,
+}
+
+/// Every input of a design, resolved to SI: what a [`ValveSpec`] is built from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignInputs {
+    /// Strip length, m.
+    pub strip_length: f64,
+    /// Strip width, m.
+    pub width: f64,
+    /// Incline of the strip's flow, rad (`None`: the path's).
+    pub strip_incline: Option<f64>,
+    /// Strip paper.
+    pub paper: Paper,
+    /// Tape.
+    pub tape: Tape,
+    /// Fluid.
+    pub fluid: Fluid,
+    /// Delay channels, upstream first.
+    pub channels: Vec<ChannelInputs>,
+    /// Feed side.
+    pub feed_side: FeedSide,
+    /// Inlet head, Pa.
+    pub inlet_pressure: f64,
+    /// Gap, m.
+    pub gap: f64,
+    /// Gravity setting.
+    pub gravity: Gravity,
+    /// Default incline of the path, rad.
+    pub path_incline: f64,
+    /// Axial tension, N.
+    pub axial_tension: f64,
+    /// Scale of the fluid-conveying term.
+    pub dynamic_pressure_scale: f64,
+    /// `[solver]`.
+    pub solver: SolverInputs,
+}
+
+/// `[solver]`, resolved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolverInputs {
+    /// Requested fidelity.
+    pub fidelity: Fidelity,
+    /// Beam mode.
+    pub beam_mode: BeamMode,
+    /// End time, s.
+    pub t_end: f64,
+    /// Flow cells on the strip.
+    pub cells: usize,
+    /// Beam nodes (`None`: the cells).
+    pub beam_nodes: Option<usize>,
+    /// Modal damping ratio.
+    pub damping_ratio: f64,
+    /// Error budget.
+    pub error_budget: f64,
+    /// Work limit, node-steps.
+    pub max_work: f64,
+    /// HSMAC settings.
+    pub hsmac: HsmacSettings,
+}
+
+impl DesignInputs {
+    /// The solver inputs of this design.
+    pub fn spec(&self) -> ValveSpec {
+        let fluid = self.fluid;
+        let segment = |length: f64, width: f64, incline: Option<f64>, paper: &Paper| PathSegment {
+            length,
+            width,
+            incline: incline.unwrap_or(self.path_incline),
+            medium: WickingMedium::new(paper, &fluid),
+        };
+        let mut segments: Vec<PathSegment> = self
+            .channels
+            .iter()
+            .filter(|c| c.length > 0.0)
+            .map(|c| segment(c.length, c.width, c.incline, c.paper.as_ref().unwrap_or(&self.paper)))
+            .collect();
+        segments.push(segment(self.strip_length, self.width, self.strip_incline, &self.paper));
+        let s = &self.solver;
+        ValveSpec {
+            path: FeedPath { segments },
+            laminate: Laminate { paper: self.paper, tape: self.tape, fluid, width: self.width },
+            strip_length: self.strip_length,
+            feed_side: self.feed_side,
+            gap: self.gap,
+            gravity: self.gravity,
+            fidelity: s.fidelity,
+            t_end: s.t_end,
+            cells: s.cells,
+            beam_nodes: s.beam_nodes.unwrap_or(s.cells),
+            inlet_pressure: self.inlet_pressure,
+            damping_ratio: s.damping_ratio,
+            axial_tension: self.axial_tension,
+            dynamic_pressure_scale: self.dynamic_pressure_scale,
+            hsmac: s.hsmac,
+            beam_mode: s.beam_mode,
+            error_budget: s.error_budget,
+            max_work: s.max_work,
+        }
+    }
+}
+
+/// A validated design: its name, its inputs, the solver inputs, and the provenance of every
+/// value.
 #[derive(Debug, Clone)]
 pub struct Design {
     /// The design's name.
     pub name: String,
+    /// Inputs, SI.
+    pub inputs: DesignInputs,
     /// Solver inputs, SI.
     pub spec: ValveSpec,
     /// Every numeric value as resolved, in design units.
@@ -72,7 +188,13 @@ pub fn load(path: &Path, catalog: &Catalog) -> Result<Design, DesignError> {
 pub fn parse(file: &SourceFile, catalog: &Catalog) -> Result<Design, DesignError> {
     check_version(file)?;
     let raw: DesignFile = toml::from_str(&file.text).map_err(|e| file.toml_error(&e))?;
-    Resolver { file, catalog, resolved: Vec::new(), entries: Vec::new() }.design(&raw)
+    if raw.name.trim().is_empty() {
+        return Err(file.error(&["name"], "must not be empty".into(), None));
+    }
+    let mut resolver = Resolver { file, catalog, resolved: Vec::new(), entries: Vec::new() };
+    let inputs = resolver.inputs(&raw)?;
+    let spec = inputs.spec();
+    Ok(Design { name: raw.name.clone(), inputs, spec, resolved: resolver.resolved, catalog_entries: resolver.entries })
 }
 
 fn check_version(file: &SourceFile) -> Result<(), DesignError> {
@@ -99,162 +221,105 @@ impl Resolver<'_> {
         self.file.value_span(path).map(|s| self.file.text[..s.start].matches('\n').count() + 1).unwrap_or(0)
     }
 
-    /// A value written in the design file, checked by `rule`.
-    fn given(&mut self, path: &[&str], value: f64, rule: Rule) -> Result<f64, DesignError> {
-        self.file.check(path, value, rule)?;
-        let line = self.line_of(path);
-        self.resolved.push(ResolvedValue { key: super::error::dotted(path), value, origin: Origin::Design { line } });
-        Ok(value)
-    }
-
-    /// A value from the design if given, else from the catalog entry, else the default.
+    /// The value of key `k` at `path`: from the design if given (checked by the key's rule),
+    /// else the catalog entry, else the default. Returns it in SI.
     fn pick(
         &mut self,
         path: &[&str],
+        k: &Key,
         given: Option<f64>,
         catalog: Option<(&str, &Sourced)>,
         default: Option<f64>,
-        rule: Rule,
     ) -> Result<f64, DesignError> {
-        if let Some(v) = given {
-            return self.given(path, v, rule);
-        }
-        let key = super::error::dotted(path);
-        let (value, origin) = match (catalog, default) {
-            (Some((entry, s)), _) => (
-                s.value,
-                Origin::Catalog {
-                    entry: entry.to_string(),
-                    quality: s.quality.as_str().into(),
-                    source: s.source.clone(),
-                },
-            ),
-            (None, Some(d)) => (d, Origin::Default),
-            (None, None) => {
-                let section = path[0];
-                let kind = if section == "paper" { "grade" } else { "kind" };
-                return Err(self.file.error(
-                    path,
-                    format!("missing key `{key}`: without a catalog `{kind}`, [{section}] must give every property"),
-                    Some(format!("add `{kind} = \"...\"` (see `bmac materials`) or `{}`", path[path.len() - 1])),
-                ));
+        let key = dotted(path);
+        let (value, origin) = match (given, catalog, default) {
+            (Some(v), _, _) => {
+                self.file.check(path, v, k.rule)?;
+                (v, Origin::Design { line: self.line_of(path) })
             }
+            (None, Some((entry, s)), _) => (
+                s.value,
+                Origin::Catalog { entry: entry.into(), quality: s.quality.as_str().into(), source: s.source.clone() },
+            ),
+            (None, None, Some(d)) => (d, Origin::Default),
+            (None, None, None) => return Err(self.missing(path)),
         };
-        self.resolved.push(ResolvedValue { key, value, origin });
-        Ok(value)
+        if value.is_finite() {
+            self.resolved.push(ResolvedValue { key, value, origin });
+        }
+        Ok(value * k.to_si)
+    }
+
+    fn missing(&self, path: &[&str]) -> DesignError {
+        let section = path[0];
+        let kind = if section == "paper" { "grade" } else { "kind" };
+        self.file.error(
+            path,
+            format!("missing key `{}`: without a catalog `{kind}`, [{section}] must give every property", dotted(path)),
+            Some(format!("add `{kind} = \"...\"` (see `bmac materials`) or `{}`", path[path.len() - 1])),
+        )
+    }
+
+    /// A numeric key of the non-material sections, with its table default.
+    fn number(&mut self, section: &str, name: &str, given: Option<f64>) -> Result<f64, DesignError> {
+        let k = keys::find(section, name).expect("a key of the table");
+        self.pick(&[section, name], &k, given, None, keys::default_of(section, name))
     }
 
     fn lookup<'c, T>(
         &mut self,
         section: &str,
-        key: &str,
         name: &str,
         table: &'c std::collections::BTreeMap<String, T>,
         path: &[&str],
     ) -> Result<&'c T, DesignError> {
-        match table.get(name) {
-            Some(entry) => {
-                self.entries.push((section.to_string(), name.to_string()));
-                Ok(entry)
-            }
-            None => {
-                let help = match nearest(name, table.keys().map(String::as_str)) {
-                    Some(best) => format!("did you mean `{best}`? (`bmac materials` lists the catalog)"),
-                    None => {
-                        format!("known {section} entries: {}", table.keys().cloned().collect::<Vec<_>>().join(", "))
-                    }
-                };
-                Err(self.file.error(path, format!("unknown {section} {key} `{name}` in the catalog"), Some(help)))
-            }
+        if let Some(entry) = table.get(name) {
+            self.entries.push((section.to_string(), name.to_string()));
+            return Ok(entry);
         }
+        let help = match nearest(name, table.keys().map(String::as_str)) {
+            Some(best) => format!("did you mean `{best}`? (`bmac materials` lists the catalog)"),
+            None => format!("known {section} entries: {}", table.keys().cloned().collect::<Vec<_>>().join(", ")),
+        };
+        let what = if section == "paper" { "grade" } else { "kind" };
+        Err(self.file.error(path, format!("unknown {section} {what} `{name}` in the catalog"), Some(help)))
+    }
+
+    /// The `N` properties of a material section, SI, each from the design or the catalog.
+    fn material<const N: usize>(
+        &mut self,
+        section: &str,
+        table: &[Key; N],
+        given: [Option<f64>; N],
+        entry: Option<(&str, [&Sourced; N])>,
+    ) -> Result<[f64; N], DesignError> {
+        let mut out = [0.0; N];
+        for i in 0..N {
+            let catalog = entry.map(|(name, values)| (name, values[i]));
+            out[i] = self.pick(&[section, table[i].name], &table[i], given[i], catalog, None)?;
+        }
+        Ok(out)
     }
 
     fn paper(&mut self, raw: &schema::PaperSection) -> Result<Paper, DesignError> {
         let catalog = self.catalog;
         let entry = match &raw.grade {
-            Some(g) => Some((g.as_str(), self.lookup("paper", "grade", g, &catalog.paper, &["paper", "grade"])?)),
+            Some(g) => Some((g.as_str(), self.lookup("paper", g, &catalog.paper, &["paper", "grade"])?.values())),
             None => None,
         };
-        let c = |f: fn(&super::catalog::PaperEntry) -> &Sourced| entry.map(|(n, e)| (n, f(e)));
-        let paper = Paper {
-            thickness: 1e-6
-                * self.pick(
-                    &["paper", "thickness_um"],
-                    raw.thickness_um,
-                    c(|e| &e.thickness_um),
-                    None,
-                    rules::THICKNESS_UM,
-                )?,
-            basis_weight: 1e-3
-                * self.pick(
-                    &["paper", "basis_weight_g_m2"],
-                    raw.basis_weight_g_m2,
-                    c(|e| &e.basis_weight_g_m2),
-                    None,
-                    rules::BASIS_WEIGHT,
-                )?,
-            porosity: self.pick(&["paper", "porosity"], raw.porosity, c(|e| &e.porosity), None, rules::FRACTION)?,
-            modulus_dry: 1e6
-                * self.pick(
-                    &["paper", "modulus_dry_mpa"],
-                    raw.modulus_dry_mpa,
-                    c(|e| &e.modulus_dry_mpa),
-                    None,
-                    rules::MODULUS_MPA,
-                )?,
-            modulus_wet: 1e6
-                * self.pick(
-                    &["paper", "modulus_wet_mpa"],
-                    raw.modulus_wet_mpa,
-                    c(|e| &e.modulus_wet_mpa),
-                    None,
-                    rules::MODULUS_MPA,
-                )?,
-            hygro_strain_max: self.pick(
-                &["paper", "hygro_strain_max"],
-                raw.hygro_strain_max,
-                c(|e| &e.hygro_strain_max),
-                None,
-                rules::STRAIN,
-            )?,
-            hygro_strain_exponent: self.pick(
-                &["paper", "hygro_strain_exponent"],
-                raw.hygro_strain_exponent,
-                c(|e| &e.hygro_strain_exponent),
-                None,
-                rules::EXPONENT,
-            )?,
-            washburn_water: 1e-6
-                * self.pick(
-                    &["paper", "washburn_mm2_per_s"],
-                    raw.washburn_mm2_per_s,
-                    c(|e| &e.washburn_mm2_per_s),
-                    None,
-                    rules::WASHBURN,
-                )?,
-            permeability: self.pick(
-                &["paper", "permeability_m2"],
-                raw.permeability_m2,
-                c(|e| &e.permeability_m2),
-                None,
-                rules::PERMEABILITY,
-            )?,
-        };
+        let paper = Paper::from_si(self.material("paper", &keys::PAPER, raw.given(), entry)?);
         if paper.modulus_wet > paper.modulus_dry {
             let key = if raw.modulus_wet_mpa.is_some() || raw.modulus_dry_mpa.is_none() {
                 "modulus_wet_mpa"
             } else {
                 "modulus_dry_mpa"
             };
-            return Err(self.file.error(
-                &["paper", key],
-                format!(
-                    "the wet modulus must not exceed the dry one (paper softens when wet), but modulus_wet_mpa = {} > modulus_dry_mpa = {}",
-                    fmt_value(paper.modulus_wet * 1e-6),
-                    fmt_value(paper.modulus_dry * 1e-6)
-                ),
-                None,
-            ));
+            let message = format!(
+                "the wet modulus must not exceed the dry one (paper softens when wet), but modulus_wet_mpa = {} > modulus_dry_mpa = {}",
+                fmt_value(paper.modulus_wet * 1e-6),
+                fmt_value(paper.modulus_dry * 1e-6)
+            );
+            return Err(self.file.error(&["paper", key], message, None));
         }
         Ok(paper)
     }
@@ -262,215 +327,142 @@ impl Resolver<'_> {
     fn tape(&mut self, raw: &schema::TapeSection) -> Result<Tape, DesignError> {
         let catalog = self.catalog;
         let entry = match &raw.kind {
-            Some(k) => Some((k.as_str(), self.lookup("tape", "kind", k, &catalog.tape, &["tape", "kind"])?)),
+            Some(k) => Some((k.as_str(), self.lookup("tape", k, &catalog.tape, &["tape", "kind"])?.values())),
             None => None,
         };
-        let c = |f: fn(&super::catalog::TapeEntry) -> &Sourced| entry.map(|(n, e)| (n, f(e)));
-        Ok(Tape {
-            thickness: 1e-6
-                * self.pick(
-                    &["tape", "thickness_um"],
-                    raw.thickness_um,
-                    c(|e| &e.thickness_um),
-                    None,
-                    rules::THICKNESS_UM,
-                )?,
-            modulus: 1e6
-                * self.pick(
-                    &["tape", "modulus_mpa"],
-                    raw.modulus_mpa,
-                    c(|e| &e.modulus_mpa),
-                    None,
-                    rules::MODULUS_MPA,
-                )?,
-            density: self.pick(
-                &["tape", "density_kg_m3"],
-                raw.density_kg_m3,
-                c(|e| &e.density_kg_m3),
-                None,
-                rules::DENSITY,
-            )?,
-        })
+        Ok(Tape::from_si(self.material("tape", &keys::TAPE, raw.given(), entry)?))
     }
 
     fn fluid(&mut self, raw: &schema::FluidSection) -> Result<Fluid, DesignError> {
         let catalog = self.catalog;
         let entry = match &raw.kind {
-            Some(k) => Some((k.as_str(), self.lookup("fluid", "kind", k, &catalog.fluid, &["fluid", "kind"])?)),
+            Some(k) => Some((k.as_str(), self.lookup("fluid", k, &catalog.fluid, &["fluid", "kind"])?.values())),
             None => None,
         };
-        let c = |f: fn(&super::catalog::FluidEntry) -> &Sourced| entry.map(|(n, e)| (n, f(e)));
-        Ok(Fluid {
-            density: self.pick(
-                &["fluid", "density_kg_m3"],
-                raw.density_kg_m3,
-                c(|e| &e.density_kg_m3),
-                None,
-                rules::DENSITY,
-            )?,
-            viscosity: 1e-3
-                * self.pick(
-                    &["fluid", "viscosity_mpa_s"],
-                    raw.viscosity_mpa_s,
-                    c(|e| &e.viscosity_mpa_s),
-                    None,
-                    rules::VISCOSITY_MPA_S,
-                )?,
-            surface_tension: 1e-3
-                * self.pick(
-                    &["fluid", "surface_tension_mn_m"],
-                    raw.surface_tension_mn_m,
-                    c(|e| &e.surface_tension_mn_m),
-                    None,
-                    rules::SURFACE_TENSION,
-                )?,
-            contact_angle: self
-                .pick(
-                    &["fluid", "contact_angle_deg"],
-                    raw.contact_angle_deg,
-                    c(|e| &e.contact_angle_deg),
-                    Some(0.0),
-                    rules::CONTACT_ANGLE,
-                )?
-                .to_radians(),
-            swelling_factor: self.pick(
-                &["fluid", "swelling_factor"],
-                raw.swelling_factor,
-                c(|e| &e.swelling_factor),
-                None,
-                rules::SWELLING,
-            )?,
-        })
+        let mut given = raw.given();
+        // The contact angle alone has a default: a liquid that wets cellulose fully.
+        if entry.is_none() && given[3].is_none() {
+            given[3] = Some(0.0);
+        }
+        Ok(Fluid::from_si(self.material("fluid", &keys::FLUID, given, entry)?))
     }
 
+    /// A channel's own grade: its wicking properties from the catalog, the rest the strip's.
     fn channel_paper(&mut self, index: usize, grade: &str, strip: &Paper) -> Result<Paper, DesignError> {
         let i = index.to_string();
-        let e = self.lookup("paper", "grade", grade, &self.catalog.paper, &["feed", "channel", &i, "grade"])?;
-        Ok(Paper {
-            thickness: 1e-6 * e.thickness_um.value,
-            basis_weight: 1e-3 * e.basis_weight_g_m2.value,
-            porosity: e.porosity.value,
-            washburn_water: 1e-6 * e.washburn_mm2_per_s.value,
-            permeability: e.permeability_m2.value,
-            ..*strip
+        let e = self.lookup("paper", grade, &self.catalog.paper, &["feed", "channel", &i, "grade"])?;
+        let (values, mut si) = (e.values(), strip.to_si());
+        for k in keys::CHANNEL_PAPER {
+            si[k] = values[k].value * keys::PAPER[k].to_si;
+        }
+        Ok(Paper::from_si(si))
+    }
+
+    fn channels(&mut self, raw: &[schema::ChannelSection], strip: &Paper) -> Result<Vec<ChannelInputs>, DesignError> {
+        let mut out = Vec::with_capacity(raw.len());
+        for (i, ch) in raw.iter().enumerate() {
+            let idx = i.to_string();
+            let [length_key, width_key, incline_key] = keys::CHANNEL;
+            let length =
+                self.pick(&["feed", "channel", &idx, "length_mm"], &length_key, Some(ch.length_mm), None, None)?;
+            let width = self.pick(&["feed", "channel", &idx, "width_mm"], &width_key, Some(ch.width_mm), None, None)?;
+            let incline = match ch.incline_deg {
+                Some(v) => {
+                    Some(self.pick(&["feed", "channel", &idx, "incline_deg"], &incline_key, Some(v), None, None)?)
+                }
+                None => None,
+            };
+            let paper = match &ch.grade {
+                Some(g) => Some(self.channel_paper(i, g, strip)?),
+                None => None,
+            };
+            out.push(ChannelInputs { length, width, incline, paper });
+        }
+        Ok(out)
+    }
+
+    fn count(&mut self, name: &str, value: Option<usize>, default: usize) -> Result<usize, DesignError> {
+        let n = value.unwrap_or(default);
+        if !(CELLS_RANGE.0..=CELLS_RANGE.1).contains(&n) {
+            let message = format!("must lie in [{}, {}], but is {n}", CELLS_RANGE.0, CELLS_RANGE.1);
+            return Err(self.file.error(&["solver", name], message, None));
+        }
+        let origin =
+            if value.is_some() { Origin::Design { line: self.line_of(&["solver", name]) } } else { Origin::Default };
+        self.resolved.push(ResolvedValue { key: format!("solver.{name}"), value: n as f64, origin });
+        Ok(n)
+    }
+
+    fn solver(&mut self, raw: &schema::SolverSection) -> Result<SolverInputs, DesignError> {
+        let defaults = HsmacSettings::default();
+        let cells = self.count("cells", raw.cells, 200)?;
+        let beam_nodes = match raw.beam_nodes {
+            Some(n) => Some(self.count("beam_nodes", Some(n), n)?),
+            None => None,
+        };
+        let hsmac = HsmacSettings {
+            omega: self.number("solver", "omega", raw.omega)?,
+            divergence_tolerance: self.number("solver", "divergence_tolerance", raw.divergence_tolerance)?,
+            max_cell_fraction: self.number("solver", "max_cell_fraction", raw.max_cell_fraction)?,
+            max_step: self.number("solver", "max_step_s", raw.max_step_s)?,
+            predictor: raw.hsmac_predictor.unwrap_or(defaults.predictor),
+            ..defaults
+        };
+        Ok(SolverInputs {
+            fidelity: match raw.fidelity {
+                FidelityKey::Auto => Fidelity::Auto,
+                FidelityKey::Reduced => Fidelity::Reduced,
+                FidelityKey::Full => Fidelity::Full,
+            },
+            beam_mode: match raw.beam_mode {
+                BeamModeKey::Auto => BeamMode::Auto,
+                BeamModeKey::QuasiStatic => BeamMode::QuasiStatic,
+                BeamModeKey::Dynamic => BeamMode::Dynamic,
+            },
+            t_end: self.number("solver", "t_end_s", raw.t_end_s)?,
+            cells,
+            beam_nodes,
+            damping_ratio: self.number("solver", "damping_ratio", raw.damping_ratio)?,
+            error_budget: self.number("solver", "error_budget", raw.error_budget)?,
+            max_work: self.number("solver", "max_work", raw.max_work)?,
+            hsmac,
         })
     }
 
-    fn design(mut self, raw: &DesignFile) -> Result<Design, DesignError> {
-        if raw.name.trim().is_empty() {
-            return Err(self.file.error(&["name"], "must not be empty".into(), None));
-        }
-        let strip_length = 1e-3 * self.given(&["strip", "length_mm"], raw.strip.length_mm, rules::LENGTH_MM)?;
-        let width = 1e-3 * self.given(&["strip", "width_mm"], raw.strip.width_mm, rules::LENGTH_MM)?;
+    fn inputs(&mut self, raw: &DesignFile) -> Result<DesignInputs, DesignError> {
+        let strip_length = self.number("strip", "length_mm", Some(raw.strip.length_mm))?;
+        let width = self.number("strip", "width_mm", Some(raw.strip.width_mm))?;
+        let strip_incline = match raw.strip.incline_deg {
+            Some(v) => Some(self.number("strip", "incline_deg", Some(v))?),
+            None => None,
+        };
         let paper = self.paper(&raw.paper)?;
         let tape = self.tape(&raw.tape)?;
         let fluid = self.fluid(&raw.fluid)?;
-
-        let mut segments = Vec::with_capacity(raw.feed.channel.len() + 1);
-        for (i, ch) in raw.feed.channel.iter().enumerate() {
-            let idx = i.to_string();
-            let length = 1e-3 * self.given(&["feed", "channel", &idx, "length_mm"], ch.length_mm, rules::LENGTH_MM)?;
-            let ch_width = 1e-3 * self.given(&["feed", "channel", &idx, "width_mm"], ch.width_mm, rules::LENGTH_MM)?;
-            let ch_paper = match &ch.grade {
-                Some(g) => self.channel_paper(i, g, &paper)?,
-                None => paper,
-            };
-            segments.push(PathSegment { length, width: ch_width, medium: WickingMedium::new(&ch_paper, &fluid) });
-        }
-        segments.push(PathSegment { length: strip_length, width, medium: WickingMedium::new(&paper, &fluid) });
-
-        let inlet_pressure =
-            self.pick(&["feed", "inlet_pressure_pa"], raw.feed.inlet_pressure_pa, None, Some(0.0), rules::PRESSURE_PA)?;
-        let gap = 1e-3 * self.given(&["valve", "gap_mm"], raw.valve.gap_mm, rules::LENGTH_MM)?;
-        let incline = self.pick(
-            &["environment", "path_incline_deg"],
-            raw.environment.path_incline_deg,
-            None,
-            Some(0.0),
-            rules::INCLINE,
-        )?;
-        let t_end = self.pick(&["solver", "t_end_s"], raw.solver.t_end_s, None, Some(300.0), rules::TIME_S)?;
-        let cells = raw.solver.cells.unwrap_or(200);
-        if !(CELLS_RANGE.0..=CELLS_RANGE.1).contains(&cells) {
-            return Err(self.file.error(
-                &["solver", "cells"],
-                format!("must lie in [{}, {}], but is {cells}", CELLS_RANGE.0, CELLS_RANGE.1),
-                None,
-            ));
-        }
-        self.pick(&["solver", "cells"], raw.solver.cells.map(|c| c as f64), None, Some(200.0), rules::POSITIVE)?;
-        let damping_ratio =
-            self.pick(&["solver", "damping_ratio"], raw.solver.damping_ratio, None, Some(0.05), rules::DAMPING)?;
-        let axial_tension =
-            self.pick(&["load", "axial_tension_n"], raw.load.axial_tension_n, None, Some(0.0), rules::FORCE_N)?;
-        let dynamic_pressure_scale = self.pick(
-            &["load", "dynamic_pressure_scale"],
-            raw.load.dynamic_pressure_scale,
-            None,
-            Some(1.0),
-            rules::SCALE,
-        )?;
-
-        let defaults = HsmacSettings::default();
-        let hsmac = HsmacSettings {
-            omega: self.pick(&["solver", "omega"], raw.solver.omega, None, Some(defaults.omega), rules::RELAXATION)?,
-            divergence_tolerance: self.pick(
-                &["solver", "divergence_tolerance"],
-                raw.solver.divergence_tolerance,
-                None,
-                Some(defaults.divergence_tolerance),
-                rules::TOLERANCE,
-            )?,
-            max_cell_fraction: self.pick(
-                &["solver", "max_cell_fraction"],
-                raw.solver.max_cell_fraction,
-                None,
-                Some(defaults.max_cell_fraction),
-                rules::CELL_FRACTION,
-            )?,
-            max_step: match raw.solver.max_step_s {
-                Some(v) => self.given(&["solver", "max_step_s"], v, rules::TIME_S)?,
-                None => defaults.max_step,
-            },
-            predictor: raw.solver.hsmac_predictor.unwrap_or(defaults.predictor),
-            ..defaults
-        };
-        let spec = ValveSpec {
-            path: FeedPath { segments },
-            laminate: Laminate { paper, tape, fluid, width },
+        let channels = self.channels(&raw.feed.channel, &paper)?;
+        Ok(DesignInputs {
             strip_length,
+            width,
+            strip_incline,
+            paper,
+            tape,
+            fluid,
+            channels,
             feed_side: match raw.feed.side {
                 FeedSideKey::Clamp => FeedSide::Clamp,
                 FeedSideKey::Tip => FeedSide::Tip,
             },
-            gap,
+            inlet_pressure: self.number("feed", "inlet_pressure_pa", raw.feed.inlet_pressure_pa)?,
+            gap: self.number("valve", "gap_mm", Some(raw.valve.gap_mm))?,
             gravity: match raw.environment.gravity {
                 GravityKey::None => Gravity::None,
                 GravityKey::TowardTape => Gravity::TowardTape,
                 GravityKey::AwayFromTape => Gravity::AwayFromTape,
             },
-            fidelity: match raw.solver.fidelity {
-                FidelityKey::Auto => Fidelity::Auto,
-                FidelityKey::Reduced => Fidelity::Reduced,
-                FidelityKey::Full => Fidelity::Full,
-            },
-            t_end,
-            cells,
-            inlet_pressure,
-            path_incline: incline.to_radians(),
-            damping_ratio,
-            axial_tension,
-            dynamic_pressure_scale,
-            hsmac,
-            beam_mode: match raw.solver.beam_mode {
-                BeamModeKey::Auto => BeamMode::Auto,
-                BeamModeKey::QuasiStatic => BeamMode::QuasiStatic,
-                BeamModeKey::Dynamic => BeamMode::Dynamic,
-            },
-        };
-        if let Err(e) = crate::sim::check_fidelity(&spec) {
-            return Err(self.file.error(&["solver", "fidelity"], e.to_string(), None));
-        }
-        Ok(Design { name: raw.name.clone(), spec, resolved: self.resolved, catalog_entries: self.entries })
+            path_incline: self.number("environment", "path_incline_deg", raw.environment.path_incline_deg)?,
+            axial_tension: self.number("load", "axial_tension_n", raw.load.axial_tension_n)?,
+            dynamic_pressure_scale: self.number("load", "dynamic_pressure_scale", raw.load.dynamic_pressure_scale)?,
+            solver: self.solver(&raw.solver)?,
+        })
     }
 }

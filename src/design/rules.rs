@@ -92,6 +92,10 @@ pub const CELL_FRACTION: Rule = rule(0.0, true, 1.0, false, "");
 pub const TOLERANCE: Rule = rule(0.0, true, 1.0, true, "");
 /// Lengths and widths in mm: a nanometre to a kilometre.
 pub const LENGTH_MM: Rule = rule(1e-6, false, 1e6, false, "a nanometre to a kilometre");
+/// Delay-channel lengths in mm: zero (no channel) to a kilometre.
+pub const CHANNEL_LENGTH_MM: Rule = rule(0.0, false, 1e6, false, "zero means no channel");
+/// An error budget: a relative error in (0, 1).
+pub const BUDGET: Rule = rule(0.0, true, 1.0, true, "");
 /// Layer thicknesses in µm: a nanometre to ten centimetres.
 pub const THICKNESS_UM: Rule = rule(1e-3, false, 1e5, false, "a nanometre to ten centimetres");
 /// Young's moduli in MPa: a pascal to a petapascal.

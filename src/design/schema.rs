@@ -35,6 +35,9 @@ pub struct DesignFile {
 pub struct StripSection {
     pub length_mm: f64,
     pub width_mm: f64,
+    /// Incline of the strip's flow direction above horizontal, degrees (the liquid climbs for
+    /// > 0); default `[environment] path_incline_deg`.
+    pub incline_deg: Option<f64>,
 }
 
 /// `[paper]`: a catalog grade and per-property overrides.
@@ -53,6 +56,23 @@ pub struct PaperSection {
     pub permeability_m2: Option<f64>,
 }
 
+impl PaperSection {
+    /// The given values in the order of the key table `design::keys::PAPER`.
+    pub fn given(&self) -> [Option<f64>; 9] {
+        [
+            self.thickness_um,
+            self.basis_weight_g_m2,
+            self.porosity,
+            self.modulus_dry_mpa,
+            self.modulus_wet_mpa,
+            self.hygro_strain_max,
+            self.hygro_strain_exponent,
+            self.washburn_mm2_per_s,
+            self.permeability_m2,
+        ]
+    }
+}
+
 /// `[tape]`: a catalog tape and overrides.
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -61,6 +81,13 @@ pub struct TapeSection {
     pub thickness_um: Option<f64>,
     pub modulus_mpa: Option<f64>,
     pub density_kg_m3: Option<f64>,
+}
+
+impl TapeSection {
+    /// The given values in the order of the key table `design::keys::TAPE`.
+    pub fn given(&self) -> [Option<f64>; 3] {
+        [self.thickness_um, self.modulus_mpa, self.density_kg_m3]
+    }
 }
 
 /// `[fluid]`: a catalog fluid and overrides.
@@ -73,6 +100,19 @@ pub struct FluidSection {
     pub surface_tension_mn_m: Option<f64>,
     pub contact_angle_deg: Option<f64>,
     pub swelling_factor: Option<f64>,
+}
+
+impl FluidSection {
+    /// The given values in the order of the key table `design::keys::FLUID`.
+    pub fn given(&self) -> [Option<f64>; 5] {
+        [
+            self.density_kg_m3,
+            self.viscosity_mpa_s,
+            self.surface_tension_mn_m,
+            self.contact_angle_deg,
+            self.swelling_factor,
+        ]
+    }
 }
 
 /// Which end of the strip the liquid enters.
@@ -102,8 +142,11 @@ pub struct FeedSection {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ChannelSection {
+    /// Length, mm; zero means no channel.
     pub length_mm: f64,
     pub width_mm: f64,
+    /// Incline of the channel above horizontal, degrees; default `[environment] path_incline_deg`.
+    pub incline_deg: Option<f64>,
     /// Paper grade of the channel; the strip's paper when absent.
     pub grade: Option<String>,
 }
@@ -132,7 +175,8 @@ pub enum GravityKey {
 pub struct EnvironmentSection {
     #[serde(default)]
     pub gravity: GravityKey,
-    /// Incline of the feed path above horizontal, degrees (liquid flows uphill for > 0).
+    /// Incline of the feed path above horizontal, degrees (liquid flows uphill for > 0): the
+    /// default of every channel's and the strip's own `incline_deg`.
     pub path_incline_deg: Option<f64>,
 }
 
@@ -164,8 +208,14 @@ pub struct SolverSection {
     pub fidelity: FidelityKey,
     /// End of the simulated time, s. Default 300.
     pub t_end_s: Option<f64>,
-    /// Node count of the flow grid and the beam. Default 200.
+    /// Cells of the flow grid on the strip. Default 200.
     pub cells: Option<usize>,
+    /// Nodes of the beam. Default: `cells`.
+    pub beam_nodes: Option<usize>,
+    /// Relative error `auto` may accept on every reported number. Default 1e-3.
+    pub error_budget: Option<f64>,
+    /// Largest estimated work of a run, node-steps (about 0.1 µs each). Default 1e9.
+    pub max_work: Option<f64>,
     /// Modal damping ratio of the dynamic beam. Default 0.05.
     pub damping_ratio: Option<f64>,
     /// HSMAC over-relaxation factor ω, in (0, 2). Default 1.

@@ -1,5 +1,6 @@
 //! The 1-D staggered grid along the feed path: cells (pressure, liquid fraction) and faces
-//! (volume flux). Each cell has its own paper and width.
+//! (volume flux). Each cell has its own paper, width and incline. The grid also answers the
+//! volume bookkeeping of a sharp front: the pore volume up to a position, and the reverse.
 
 use super::path::FeedPath;
 
@@ -18,6 +19,8 @@ pub struct Cell {
     pub permeability: f64,
     /// Capillary pressure at a front in this cell, Pa.
     pub capillary_pressure: f64,
+    /// Gravity along the flow direction, m/s² (`−g sin α`).
+    pub gravity_along: f64,
     /// Index of the path segment the cell belongs to.
     pub segment: usize,
 }
@@ -49,6 +52,10 @@ pub const CHANNEL_CELLS_PER_STRIP_CELL: usize = 8;
 pub struct Grid {
     /// Cells in flow order.
     pub cells: Vec<Cell>,
+    /// Pore volume before each cell (`cells.len() + 1` entries), m³.
+    cumulative: Vec<f64>,
+    /// Index of the first strip cell.
+    strip_first: usize,
 }
 
 impl Grid {
@@ -57,18 +64,25 @@ impl Grid {
     /// Channels get cells of the strip's length, but never more than
     /// [`CHANNEL_CELLS_PER_STRIP_CELL`] times the strip's count in all: within a segment of one
     /// paper and width the pressure is linear, so long channels lose nothing to coarser cells
-    /// but time resolution of the front while it is there.
+    /// but time resolution of the front while it is there. Zero-length segments get no cells.
     pub fn new(path: &FeedPath, strip_cells: usize) -> Grid {
-        let strip = path.segments.last().expect("a path has a strip");
-        let strip_dx = strip.length / strip_cells.max(1) as f64;
-        let channels: f64 = path.segments[..path.segments.len() - 1].iter().map(|s| s.length).sum();
-        let dx = strip_dx.max(channels / (CHANNEL_CELLS_PER_STRIP_CELL * strip_cells.max(1)) as f64);
-        let mut cells = Vec::new();
-        let mut start = 0.0;
+        let strip = path.strip();
+        let strip_cells = strip_cells.max(1);
+        let strip_dx = strip.length / strip_cells as f64;
+        let channels = path.strip_start();
+        let dx = strip_dx.max(channels / (CHANNEL_CELLS_PER_STRIP_CELL * strip_cells) as f64);
+        let (mut cells, mut start, mut strip_first) = (Vec::new(), 0.0, 0);
         let last = path.segments.len() - 1;
         for (j, seg) in path.segments.iter().enumerate() {
-            let n = if j == last { strip_cells.max(1) } else { ((seg.length / dx).round() as usize).max(1) };
-            let len = seg.length / n as f64;
+            let n = match (j == last, seg.length > 0.0) {
+                (true, _) => strip_cells,
+                (false, true) => ((seg.length / dx).round() as usize).max(1),
+                (false, false) => 0,
+            };
+            if j == last {
+                strip_first = cells.len();
+            }
+            let len = seg.length / n.max(1) as f64;
             for i in 0..n {
                 cells.push(Cell {
                     start: start + i as f64 * len,
@@ -77,21 +91,57 @@ impl Grid {
                     porosity: seg.medium.porosity,
                     permeability: seg.medium.permeability,
                     capillary_pressure: seg.medium.capillary_pressure,
+                    gravity_along: seg.gravity_along(),
                     segment: j,
                 });
             }
             start += seg.length;
         }
-        Grid { cells }
+        let mut cumulative = Vec::with_capacity(cells.len() + 1);
+        cumulative.push(0.0);
+        for c in &cells {
+            cumulative.push(cumulative[cumulative.len() - 1] + c.pore_volume());
+        }
+        Grid { cells, cumulative, strip_first }
     }
 
     /// Total pore volume of the path, m³.
     pub fn pore_volume(&self) -> f64 {
-        self.cells.iter().map(Cell::pore_volume).sum()
+        self.cumulative[self.cells.len()]
+    }
+
+    /// Pore volume of the cells before cell `i`, m³.
+    pub fn volume_before(&self, i: usize) -> f64 {
+        self.cumulative[i]
     }
 
     /// Path length, m.
     pub fn length(&self) -> f64 {
         self.cells.last().map(|c| c.start + c.length).unwrap_or(0.0)
+    }
+
+    /// Index of the first cell of the strip.
+    pub fn strip_first_cell(&self) -> usize {
+        self.strip_first
+    }
+
+    /// The cell holding a liquid volume `v` (filled from the inlet) and its liquid fraction.
+    pub fn locate(&self, v: f64) -> (usize, f64) {
+        let n = self.cells.len();
+        let i = self.cumulative.partition_point(|&c| c <= v).saturating_sub(1).min(n - 1);
+        (i, ((v - self.cumulative[i]) / self.cells[i].pore_volume()).clamp(0.0, 1.0))
+    }
+
+    /// Front position for a liquid volume `v`, m.
+    pub fn position_at_volume(&self, v: f64) -> f64 {
+        let (i, a) = self.locate(v);
+        self.cells[i].start + a * self.cells[i].length
+    }
+
+    /// Liquid volume that fills the path up to position `s`, m³.
+    pub fn volume_at_position(&self, s: f64) -> f64 {
+        let i = self.cells.partition_point(|c| c.start + c.length <= s).min(self.cells.len() - 1);
+        let c = &self.cells[i];
+        self.cumulative[i] + ((s - c.start) / c.length).clamp(0.0, 1.0) * c.pore_volume()
     }
 }

@@ -3,7 +3,7 @@
 //!
 //! **Grid.** 1-D, staggered: pressure and liquid fraction `a` at cell centres, volume flux
 //! `Q = A u` (Darcy velocity `u` times the paper cross-section) at faces. Each cell has its own
-//! paper and width ([`Grid`]).
+//! paper, width and incline ([`Grid`]).
 //!
 //! **Momentum** (seed eq. 6 integrated between two pressure points, per face):
 //! `L dQ/dt = P_left − P_right − r Q + ρ g_x d`, with inertance `L = ρ ∫dx/A`, Darcy
@@ -19,10 +19,14 @@
 //! fluxes of the cell move with it: `Q_{i+1} += δP_i / d_{i+1}`, `Q_i −= δP_i / d_i`, with
 //! `d = L/Δt + r`. Sweeps repeat until `max |D_i| ≤ tol · max |Q|`.
 //!
-//! In 1-D a converged field has one uniform flux, so each step first builds the exact
-//! flux-consistent line solution (the *predictor*), and the HSMAC sweeps then verify and polish
-//! it (usually one sweep). With `predictor = false` the sweeps start from the previous step's
-//! pressures, as the seed does; that is slower and is kept for benchmarks and stability tests.
+//! In 1-D a converged field has one uniform flux, so the *predictor* (default) solves for that
+//! flux directly: summing the face equations, `Q (ΣL/Δt + Σr) = P_in + P_c + Σρ g_x d + ΣL Q⁰/Δt`.
+//! Its divergence is zero by construction, so no sweep is needed. The sums over the wet faces
+//! are prefix sums of the cells plus the wet part of the front cell, so a correction costs
+//! O(1), not O(cells), and a whole run O(cells) (the step count grows with the cells). The
+//! pressures are rebuilt from the same line solution only when a snapshot asks for them. With
+//! `predictor = false` the seed's literal iteration runs instead: sweeps warm-started from the
+//! previous step's pressures, O(cells) each (kept for benchmarks and stability tests).
 //!
 //! **VOF.** The front cell holds a fraction. The liquid volume `V` advances by the trapezoidal
 //! rule `V' = V + ½(Q_f + Q_f') Δt` (implicit in the front position, solved by a bracketed
@@ -36,6 +40,8 @@
 #![allow(clippy::needless_range_loop)] // index loops mirror the stencils of seed eqs. 17–20
 
 use super::grid::{Cell, Grid};
+use crate::numerics::root::{bracketed_root, RootSettings};
+use crate::numerics::Termination;
 
 /// Settings of the HSMAC solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,7 +64,7 @@ pub struct HsmacSettings {
     pub growth: Option<f64>,
     /// Wet fraction of the first cell at `t = 0` (liquid at rest).
     pub initial_fill: f64,
-    /// Start each pressure correction from the flux-consistent line solution.
+    /// Solve each pressure correction by the flux-consistent line solution (O(1)).
     pub predictor: bool,
     /// Step budget of a run; past it the run stops with a typed failure.
     pub max_steps: u64,
@@ -81,7 +87,7 @@ impl Default for HsmacSettings {
     }
 }
 
-/// Fluid and driving conditions along the path.
+/// Fluid and driving conditions along the path (gravity is per cell).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FlowConditions {
     /// Fluid viscosity, Pa·s.
@@ -90,21 +96,53 @@ pub struct FlowConditions {
     pub density: f64,
     /// Reservoir head at the inlet (gauge), Pa.
     pub inlet_pressure: f64,
-    /// Gravity along the path, m/s² (negative when the path climbs: `−g sin α`).
-    pub gravity_along_path: f64,
 }
 
-/// Why a step failed.
+/// Why a step failed. Each variant carries the solver's counters at the failure.
 #[derive(Debug, Clone, PartialEq)]
 pub enum FlowFailure {
     /// The HSMAC sweeps did not reach the tolerance.
-    PressureNotConverged { residual: f64, sweeps: usize, time: f64 },
+    PressureNotConverged {
+        /// Relative divergence left.
+        residual: f64,
+        /// Sweeps of the failed correction.
+        sweeps: usize,
+        /// Simulated time, s.
+        time: f64,
+    },
     /// The implicit front-volume iteration did not converge.
-    FrontNotConverged { residual: f64, time: f64 },
+    FrontNotConverged {
+        /// Width of the volume bracket left, relative to the path's pore volume.
+        residual: f64,
+        /// How the iteration ended.
+        termination: Termination,
+        /// Simulated time, s.
+        time: f64,
+    },
     /// A non-finite value appeared.
-    NonFinite { time: f64 },
+    NonFinite {
+        /// Simulated time, s.
+        time: f64,
+    },
     /// The step budget ran out before the end time.
-    StepLimit { steps: u64, time: f64 },
+    StepLimit {
+        /// Steps taken.
+        steps: u64,
+        /// Simulated time reached, s.
+        time: f64,
+    },
+}
+
+impl FlowFailure {
+    /// Simulated time of the failure, s.
+    pub fn time(&self) -> f64 {
+        match *self {
+            FlowFailure::PressureNotConverged { time, .. }
+            | FlowFailure::FrontNotConverged { time, .. }
+            | FlowFailure::NonFinite { time }
+            | FlowFailure::StepLimit { time, .. } => time,
+        }
+    }
 }
 
 /// Counters of a flow run.
@@ -144,61 +182,96 @@ struct Solved {
     front_flux: f64,
 }
 
+/// Prefix sums over whole cells of resistance, inertance and gravity head, per cell boundary.
+#[derive(Debug, Clone)]
+struct Sums {
+    resistance: Vec<f64>,
+    inertance: Vec<f64>,
+    head: Vec<f64>,
+}
+
+impl Sums {
+    fn new(grid: &Grid, cond: &FlowConditions) -> Sums {
+        let n = grid.cells.len();
+        let mut s = Sums { resistance: vec![0.0; n + 1], inertance: vec![0.0; n + 1], head: vec![0.0; n + 1] };
+        for (i, c) in grid.cells.iter().enumerate() {
+            s.resistance[i + 1] = s.resistance[i] + c.resistance(c.length, cond.viscosity);
+            s.inertance[i + 1] = s.inertance[i] + c.inertance(c.length, cond.density);
+            s.head[i + 1] = s.head[i] + cond.density * c.gravity_along * c.length;
+        }
+        s
+    }
+
+    /// (Σr, ΣL, Σρ g_x d) over the wet faces of a front at (f, a).
+    fn wet(&self, cell: &Cell, f: usize, a: f64, cond: &FlowConditions) -> (f64, f64, f64) {
+        let d = a * cell.length;
+        (
+            self.resistance[f] + cell.resistance(d, cond.viscosity),
+            self.inertance[f] + cell.inertance(d, cond.density),
+            self.head[f] + cond.density * cell.gravity_along * d,
+        )
+    }
+}
+
+/// Per-face state of the seed's literal iteration (`predictor = false`).
+#[derive(Debug, Clone)]
+struct Literal {
+    flux: Vec<f64>,
+    pressure: Vec<f64>,
+    trial_flux: Vec<f64>,
+    trial_pressure: Vec<f64>,
+    denom: Vec<f64>,
+    rhs: Vec<f64>,
+    head: Vec<f64>,
+}
+
 /// The HSMAC solver state.
 #[derive(Debug, Clone)]
 pub struct HsmacSolver {
     grid: Grid,
     cond: FlowConditions,
     settings: HsmacSettings,
-    /// Cumulative pore volume before each cell (len n+1).
-    cumulative: Vec<f64>,
+    sums: Sums,
     time: f64,
     volume: f64,
     inflow_integral: f64,
-    /// Face fluxes at the current time (faces 0..=front cell), m³/s.
-    flux: Vec<f64>,
-    /// Pressures at full-cell centres, Pa.
-    pressure: Vec<f64>,
+    /// The uniform flux of the last committed line solution (predictor), m³/s.
+    flux: f64,
+    /// Old flux and step of the last committed line solve, for rebuilding pressures.
+    last_solve: Option<(f64, f64)>,
+    literal: Option<Literal>,
     last_dt: f64,
     full: bool,
     counters: FlowCounters,
-    // Scratch for the trial solves.
-    trial_flux: Vec<f64>,
-    trial_pressure: Vec<f64>,
-    denom: Vec<f64>,
-    rhs: Vec<f64>,
-    dist: Vec<f64>,
 }
 
 impl HsmacSolver {
     /// A solver on `grid`, with the first cell wet to `initial_fill` and the liquid at rest.
     pub fn new(grid: Grid, cond: FlowConditions, settings: HsmacSettings) -> Self {
-        let mut cumulative = Vec::with_capacity(grid.cells.len() + 1);
-        let mut acc = 0.0;
-        cumulative.push(0.0);
-        for c in &grid.cells {
-            acc += c.pore_volume();
-            cumulative.push(acc);
-        }
         let tau =
             grid.cells.iter().map(|c| cond.density * c.permeability / cond.viscosity).fold(f64::INFINITY, f64::min);
         let volume = settings.initial_fill.clamp(1e-12, 1.0) * grid.cells[0].pore_volume();
         let n = grid.cells.len();
-        HsmacSolver {
-            cumulative,
-            time: 0.0,
-            volume,
-            inflow_integral: volume,
+        let literal = (!settings.predictor).then(|| Literal {
             flux: vec![0.0; n + 1],
             pressure: vec![0.0; n],
-            last_dt: tau / 10.0,
-            full: false,
-            counters: FlowCounters::default(),
             trial_flux: vec![0.0; n + 1],
             trial_pressure: vec![0.0; n],
             denom: vec![0.0; n + 1],
             rhs: vec![0.0; n + 1],
-            dist: vec![0.0; n + 1],
+            head: vec![0.0; n + 1],
+        });
+        HsmacSolver {
+            sums: Sums::new(&grid, &cond),
+            time: 0.0,
+            volume,
+            inflow_integral: volume,
+            flux: 0.0,
+            last_solve: None,
+            literal,
+            last_dt: tau / 10.0,
+            full: false,
+            counters: FlowCounters::default(),
             grid,
             cond,
             settings,
@@ -242,29 +315,22 @@ impl HsmacSolver {
 
     /// Volume flux at the inlet face, m³/s.
     pub fn inflow(&self) -> f64 {
-        self.flux[0]
+        self.literal.as_ref().map_or(self.flux, |l| l.flux[0])
     }
 
     /// Volume flux into the front cell, m³/s.
     pub fn front_flux(&self) -> f64 {
-        self.flux[self.front_cell()]
-    }
-
-    fn locate(&self, volume: f64) -> (usize, f64) {
-        let n = self.grid.cells.len();
-        let f = self.cumulative.partition_point(|&c| c <= volume).saturating_sub(1).min(n - 1);
-        let a = ((volume - self.cumulative[f]) / self.grid.cells[f].pore_volume()).clamp(0.0, 1.0);
-        (f, a)
+        self.literal.as_ref().map_or(self.flux, |l| l.flux[self.front_cell()])
     }
 
     /// Index of the cell holding the front.
     pub fn front_cell(&self) -> usize {
-        self.locate(self.volume).0
+        self.grid.locate(self.volume).0
     }
 
     /// Liquid fraction `a` of cell `i`.
     pub fn fraction(&self, i: usize) -> f64 {
-        let (f, a) = self.locate(self.volume);
+        let (f, a) = self.grid.locate(self.volume);
         match i.cmp(&f) {
             std::cmp::Ordering::Less => 1.0,
             std::cmp::Ordering::Equal => a,
@@ -274,121 +340,99 @@ impl HsmacSolver {
 
     /// Front position along the path, m.
     pub fn front_position(&self) -> f64 {
-        let (f, a) = self.locate(self.volume);
-        let c = &self.grid.cells[f];
-        c.start + a * c.length
+        self.grid.position_at_volume(self.volume)
     }
 
-    /// Face coefficients for a front at (f, a): `denom = L/Δt + r`, `rhs = L Q⁰/Δt + ρ g_x d`.
-    fn coefficients(&mut self, f: usize, a: f64, dt: f64) {
-        let (mu, rho, gx) = (self.cond.viscosity, self.cond.density, self.cond.gravity_along_path);
-        let cells = &self.grid.cells;
-        let old_front = self.front_cell();
-        for i in 0..=f {
-            let mut parts: [(Option<&Cell>, f64); 2] = [(None, 0.0), (None, 0.0)];
-            if i > 0 {
-                parts[0] = (Some(&cells[i - 1]), cells[i - 1].length / 2.0);
-            }
-            parts[1] =
-                if i < f { (Some(&cells[i]), cells[i].length / 2.0) } else { (Some(&cells[f]), a * cells[f].length) };
-            let (mut r, mut l, mut d) = (0.0, 0.0, 0.0);
-            for (c, len) in parts.iter().filter_map(|(c, len)| c.map(|c| (c, *len))) {
-                r += c.resistance(len, mu);
-                l += c.inertance(len, rho);
-                d += len;
-            }
-            let q_old = self.flux[i.min(old_front)];
-            self.denom[i] = l / dt + r;
-            self.rhs[i] = l * q_old / dt + rho * gx * d;
-            self.dist[i] = d;
-        }
-    }
-
-    /// Solve the pressure correction for a front at (f, a) over a step `dt` into the trial
-    /// arrays. Returns the inflow and the front flux.
-    fn solve(&mut self, f: usize, a: f64, dt: f64) -> Result<Solved, FlowFailure> {
-        self.coefficients(f, a, dt);
-        let old_f = self.front_cell();
-        let p_in = self.cond.inlet_pressure;
-        let p_front = -self.grid.cells[f].capillary_pressure;
-        let (denom, rhs) = (&self.denom[..=f], &self.rhs[..=f]);
-        let (q, p) = (&mut self.trial_flux, &mut self.trial_pressure);
-        if self.settings.predictor || f == 0 {
-            // The flux-consistent line solution: one flux through the chain of faces.
-            let total: f64 = denom.iter().sum();
-            let drive = p_in - p_front + rhs.iter().sum::<f64>();
-            let flux = drive / total;
-            let mut prev = p_in;
-            for i in 0..f {
-                p[i] = prev + rhs[i] - denom[i] * flux;
-                prev = p[i];
-            }
-            q[..=f].iter_mut().for_each(|x| *x = flux);
-        } else {
-            // Warm start from the previous pressures; new cells interpolate to the front.
-            let last = if old_f > 0 { self.pressure[old_f - 1] } else { p_in };
-            for i in 0..f {
-                p[i] = if i < old_f {
-                    self.pressure[i]
-                } else {
-                    last + (p_front - last) * (i - old_f + 1) as f64 / (f - old_f + 1) as f64
-                };
-            }
-        }
-        if !(self.settings.predictor || f == 0) {
-            for i in 0..=f {
-                let left = if i == 0 { p_in } else { p[i - 1] };
-                let right = if i == f { p_front } else { p[i] };
-                q[i] = (rhs[i] + left - right) / denom[i];
-            }
-        }
-        // HSMAC sweeps over the full cells (seed eqs. 17–20).
-        let omega = self.settings.omega;
-        let tol = self.settings.divergence_tolerance;
-        let mut sweeps = 0usize;
-        let residual = |q: &[f64]| {
-            let scale = q[..=f].iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            let worst = (0..f).fold(0.0f64, |m, i| m.max((q[i + 1] - q[i]).abs()));
-            (worst, scale)
-        };
-        let (mut worst, mut scale) = residual(q);
-        while f > 0 && worst > tol * scale {
-            if sweeps >= self.settings.max_sweeps || !worst.is_finite() {
-                return Err(FlowFailure::PressureNotConverged {
-                    residual: worst / scale.max(f64::MIN_POSITIVE),
-                    sweeps,
-                    time: self.time,
-                });
-            }
-            for i in 0..f {
-                let divergence = q[i + 1] - q[i];
-                let slope = 1.0 / denom[i + 1] + 1.0 / denom[i];
-                let dp = -omega * divergence / slope;
-                p[i] += dp;
-                q[i + 1] += dp / denom[i + 1];
-                q[i] -= dp / denom[i];
-            }
-            sweeps += 1;
-            (worst, scale) = residual(q);
-        }
-        self.counters.sweeps += sweeps as u64;
-        self.counters.corrections += 1;
-        let cells = &self.grid.cells;
-        let div = (0..f).fold(0.0f64, |m, i| m.max((q[i + 1] - q[i]).abs() / (cells[i].area * cells[i].length)));
-        self.counters.max_divergence = self.counters.max_divergence.max(div);
-        if !q[f].is_finite() || !q[0].is_finite() {
+    /// The flux-consistent line solution for a front at (f, a) over a step `dt`, O(1).
+    fn solve_line(&mut self, f: usize, a: f64, dt: f64) -> Result<Solved, FlowFailure> {
+        let cell = &self.grid.cells[f];
+        let (r, l, head) = self.sums.wet(cell, f, a, &self.cond);
+        let drive = self.cond.inlet_pressure + cell.capillary_pressure + head + l * self.flux / dt;
+        let q = drive / (l / dt + r);
+        if !q.is_finite() {
             return Err(FlowFailure::NonFinite { time: self.time });
         }
-        if q[f] < 0.0 {
-            // The front cannot recede: pin it, with the liquid at rest.
-            q[..=f].iter_mut().for_each(|x| *x = 0.0);
-            let mut prev = p_in;
-            for i in 0..f {
-                p[i] = prev + self.cond.density * self.cond.gravity_along_path * self.dist[i];
-                prev = p[i];
+        self.counters.corrections += 1;
+        // The front cannot recede: pin it, with the liquid at rest.
+        let q = q.max(0.0);
+        Ok(Solved { inflow: q, front_flux: q })
+    }
+
+    fn solve(&mut self, f: usize, a: f64, dt: f64) -> Result<Solved, FlowFailure> {
+        if self.literal.is_some() && f > 0 {
+            self.solve_sweeps(f, a, dt)
+        } else {
+            let solved = self.solve_line(f, a, dt)?;
+            if let Some(lit) = self.literal.as_mut() {
+                // One wet face: the line solution is the whole answer.
+                lit.trial_flux[..=f].iter_mut().for_each(|x| *x = solved.front_flux);
             }
+            Ok(solved)
         }
-        Ok(Solved { inflow: q[0], front_flux: q[f] })
+    }
+
+    /// The time step to try now.
+    fn step_size(&self, t_limit: f64) -> f64 {
+        let dt = match self.settings.fixed_step {
+            Some(h) => h,
+            None => {
+                let f0 = self.front_cell();
+                let cfl = self.settings.max_cell_fraction * self.grid.cells[f0].pore_volume()
+                    / self.front_flux().max(f64::MIN_POSITIVE);
+                let growth = self
+                    .settings
+                    .growth
+                    .unwrap_or(1.0 + 20.0 * self.settings.max_cell_fraction / self.grid.cells.len() as f64);
+                let grown = if self.counters.steps == 0 { self.last_dt } else { self.last_dt * growth };
+                cfl.min(grown).min(self.settings.max_step)
+            }
+        };
+        dt.min(t_limit - self.time)
+    }
+
+    /// The new liquid volume of the implicit trapezoidal rule
+    /// `g(V) = V − V⁰ − ½(Q⁰ + Q(V)) Δt = 0` (g increases with V), and its solve.
+    fn implicit_front(&mut self, dt: f64) -> Result<(f64, Solved), FlowFailure> {
+        let total = self.grid.pore_volume();
+        let (v0, q0) = (self.volume, self.front_flux());
+        let eval = |s: &mut Self, v: f64| -> Result<(f64, Solved), FlowFailure> {
+            let (f, a) = s.grid.locate(v.min(total));
+            let solved = s.solve(f, a, dt)?;
+            Ok((v - v0 - 0.5 * (q0 + solved.front_flux) * dt, solved))
+        };
+        let (g_lo, s_lo) = eval(self, v0)?;
+        if g_lo >= 0.0 {
+            return Ok((v0, s_lo));
+        }
+        // Q falls as V grows, so V⁰ − g(V⁰) brackets the root from above.
+        let hi = v0 - g_lo;
+        let (g_hi, s_hi) = eval(self, hi)?;
+        let tol = 1e-13 * total.max(f64::MIN_POSITIVE);
+        if g_hi.abs() <= tol {
+            return Ok((hi, s_hi));
+        }
+        let mut last = (hi, s_hi);
+        let settings = RootSettings { x_tolerance: tol, f_tolerance: tol, max_iterations: 100 };
+        let out = bracketed_root(
+            |v| {
+                let (g, s) = eval(self, v)?;
+                last = (v, s);
+                Ok(g)
+            },
+            (v0, g_lo),
+            (hi, g_hi),
+            0.0,
+            settings,
+        )?;
+        if !out.termination.is_converged() {
+            let residual = (out.x - v0).abs() / total;
+            return Err(FlowFailure::FrontNotConverged { residual, termination: out.termination, time: self.time });
+        }
+        // The last evaluation solved at out.x unless the bracket closed on an earlier point.
+        if last.0 != out.x {
+            last = (out.x, eval(self, out.x)?.1);
+        }
+        Ok(last)
     }
 
     /// Advance one step, not past `t_limit`. Returns the step taken, s.
@@ -399,80 +443,15 @@ impl HsmacSolver {
         if self.counters.steps >= self.settings.max_steps {
             return Err(FlowFailure::StepLimit { steps: self.counters.steps, time: self.time });
         }
-        let total = *self.cumulative.last().unwrap_or(&0.0);
-        let (f0, _) = self.locate(self.volume);
-        let q0_front = self.flux[f0];
-        let q0_in = self.flux[0];
-        let mut dt = match self.settings.fixed_step {
-            Some(h) => h,
-            None => {
-                let cfl = self.settings.max_cell_fraction * self.grid.cells[f0].pore_volume()
-                    / q0_front.max(f64::MIN_POSITIVE);
-                let growth = self
-                    .settings
-                    .growth
-                    .unwrap_or(1.0 + 20.0 * self.settings.max_cell_fraction / self.grid.cells.len() as f64);
-                let grown = if self.counters.steps == 0 { self.last_dt } else { self.last_dt * growth };
-                cfl.min(grown).min(self.settings.max_step)
-            }
-        };
-        dt = dt.min(t_limit - self.time);
-        // Implicit trapezoidal front volume: g(V) = V − V⁰ − ½(Q⁰ + Q(V)) Δt = 0, g increasing.
-        let eval = |s: &mut Self, v: f64, dt: f64| -> Result<(f64, Solved), FlowFailure> {
-            let (f, a) = s.locate(v.min(total));
-            let solved = s.solve(f, a, dt)?;
-            Ok((v - s.volume - 0.5 * (q0_front + solved.front_flux) * dt, solved))
-        };
-        let v0 = self.volume;
-        let (g_lo, s_lo) = eval(self, v0, dt)?;
-        let mut lo = (v0, g_lo);
-        let hi_v = v0 - g_lo; // g(V⁰) ≤ 0 and Q falls with V, so V⁰ − g(V⁰) brackets from above
-        let mut solved = s_lo;
-        let mut v_new = v0;
-        if g_lo < 0.0 {
-            let tol = 1e-13 * total.max(f64::MIN_POSITIVE);
-            let (g_hi, s_hi) = eval(self, hi_v, dt)?;
-            let mut hi = (hi_v, g_hi);
-            solved = s_hi;
-            v_new = hi_v;
-            let mut side = 0i8;
-            let mut converged = g_hi.abs() <= tol;
-            for _ in 0..100 {
-                if converged {
-                    break;
-                }
-                let v = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
-                let v = if v.is_finite() && v > lo.0 && v < hi.0 { v } else { 0.5 * (lo.0 + hi.0) };
-                let (g, s) = eval(self, v, dt)?;
-                solved = s;
-                v_new = v;
-                if g.abs() <= tol || (hi.0 - lo.0) <= tol {
-                    converged = true;
-                    break;
-                }
-                if g > 0.0 {
-                    hi = (v, g);
-                    if side == 1 {
-                        lo.1 *= 0.5;
-                    }
-                    side = 1;
-                } else {
-                    lo = (v, g);
-                    if side == -1 {
-                        hi.1 *= 0.5;
-                    }
-                    side = -1;
-                }
-            }
-            if !converged {
-                return Err(FlowFailure::FrontNotConverged { residual: (hi.0 - lo.0) / total, time: self.time });
-            }
-        }
+        let mut dt = self.step_size(t_limit);
+        let (v_new, solved) = self.implicit_front(dt)?;
+        let total = self.grid.pore_volume();
+        let (q0_front, q0_in) = (self.front_flux(), self.inflow());
         // Commit: the volume follows the trapezoid of the committed front fluxes exactly.
-        let mut v1 = self.volume + 0.5 * (q0_front + solved.front_flux) * dt;
+        let rate = 0.5 * (q0_front + solved.front_flux);
+        let mut v1 = self.volume + rate * dt;
         if v1 >= total {
             // Full wetting inside this step: shorten it to end when the path is full.
-            let rate = 0.5 * (q0_front + solved.front_flux);
             if rate > 0.0 {
                 dt = (total - self.volume) / rate;
             }
@@ -483,36 +462,160 @@ impl HsmacSolver {
             return Err(FlowFailure::NonFinite { time: self.time });
         }
         self.inflow_integral += 0.5 * (q0_in + solved.inflow) * dt;
+        self.last_solve = Some((self.flux, dt));
+        self.flux = solved.front_flux;
+        if let Some(lit) = self.literal.as_mut() {
+            // The trial arrays hold the solve at `v_new`; faces past its front take its flux.
+            let n_faces = self.grid.locate(v_new.min(total)).0;
+            lit.flux[..=n_faces].copy_from_slice(&lit.trial_flux[..=n_faces]);
+            let last_flux = lit.trial_flux[n_faces];
+            lit.flux[n_faces + 1..].iter_mut().for_each(|x| *x = last_flux);
+            lit.pressure[..n_faces].copy_from_slice(&lit.trial_pressure[..n_faces]);
+        }
         self.volume = v1;
-        // The trial arrays hold the solve at `v_new`; faces past its front take the front flux.
-        let n_faces = self.locate(v_new.min(total)).0;
-        self.flux[..=n_faces].copy_from_slice(&self.trial_flux[..=n_faces]);
-        let last_flux = self.trial_flux[n_faces];
-        self.flux[n_faces + 1..].iter_mut().for_each(|x| *x = last_flux);
-        self.pressure[..n_faces].copy_from_slice(&self.trial_pressure[..n_faces]);
         self.time += dt;
         self.last_dt = dt;
         self.counters.steps += 1;
         Ok(dt)
     }
+}
+
+/// The seed's literal HSMAC iteration (`predictor = false`).
+impl HsmacSolver {
+    /// Face coefficients for a front at (f, a): `denom = L/Δt + r`, `rhs = L Q⁰/Δt + ρ g_x d`.
+    fn coefficients(&mut self, f: usize, a: f64, dt: f64) {
+        let (mu, rho) = (self.cond.viscosity, self.cond.density);
+        let old_front = self.front_cell();
+        let cells = &self.grid.cells;
+        let lit = self.literal.as_mut().expect("literal state");
+        for i in 0..=f {
+            let left = (i > 0).then(|| (&cells[i - 1], cells[i - 1].length / 2.0));
+            let right = if i < f { (&cells[i], cells[i].length / 2.0) } else { (&cells[f], a * cells[f].length) };
+            let (mut r, mut l, mut head) = (0.0, 0.0, 0.0);
+            for (c, len) in left.into_iter().chain(std::iter::once(right)) {
+                r += c.resistance(len, mu);
+                l += c.inertance(len, rho);
+                head += rho * c.gravity_along * len;
+            }
+            let q_old = lit.flux[i.min(old_front)];
+            lit.denom[i] = l / dt + r;
+            lit.rhs[i] = l * q_old / dt + head;
+            lit.head[i] = head;
+        }
+    }
+
+    /// Warm start from the previous pressures; new cells interpolate to the front.
+    fn warm_start(&mut self, f: usize) {
+        let old_f = self.front_cell();
+        let (p_in, p_front) = (self.cond.inlet_pressure, -self.grid.cells[f].capillary_pressure);
+        let lit = self.literal.as_mut().expect("literal state");
+        let last = if old_f > 0 { lit.pressure[old_f - 1] } else { p_in };
+        for i in 0..f {
+            lit.trial_pressure[i] = if i < old_f {
+                lit.pressure[i]
+            } else {
+                last + (p_front - last) * (i - old_f + 1) as f64 / (f - old_f + 1) as f64
+            };
+        }
+        for i in 0..=f {
+            let left = if i == 0 { p_in } else { lit.trial_pressure[i - 1] };
+            let right = if i == f { p_front } else { lit.trial_pressure[i] };
+            lit.trial_flux[i] = (lit.rhs[i] + left - right) / lit.denom[i];
+        }
+    }
+
+    /// HSMAC sweeps over the full cells (seed eqs. 17–20) until the divergence tolerance.
+    fn solve_sweeps(&mut self, f: usize, a: f64, dt: f64) -> Result<Solved, FlowFailure> {
+        self.coefficients(f, a, dt);
+        self.warm_start(f);
+        let (omega, tol, max_sweeps, time) =
+            (self.settings.omega, self.settings.divergence_tolerance, self.settings.max_sweeps, self.time);
+        let p_in = self.cond.inlet_pressure;
+        let lit = self.literal.as_mut().expect("literal state");
+        let (q, p, denom) = (&mut lit.trial_flux, &mut lit.trial_pressure, &lit.denom);
+        let residual = |q: &[f64]| {
+            let scale = q[..=f].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            ((0..f).fold(0.0f64, |m, i| m.max((q[i + 1] - q[i]).abs())), scale)
+        };
+        let (mut worst, mut scale) = residual(q);
+        let mut sweeps = 0usize;
+        while worst > tol * scale {
+            if sweeps >= max_sweeps || !worst.is_finite() {
+                let residual = worst / scale.max(f64::MIN_POSITIVE);
+                return Err(FlowFailure::PressureNotConverged { residual, sweeps, time });
+            }
+            for i in 0..f {
+                let dp = -omega * (q[i + 1] - q[i]) / (1.0 / denom[i + 1] + 1.0 / denom[i]);
+                p[i] += dp;
+                q[i + 1] += dp / denom[i + 1];
+                q[i] -= dp / denom[i];
+            }
+            sweeps += 1;
+            (worst, scale) = residual(q);
+        }
+        let cells = &self.grid.cells;
+        let div = (0..f).fold(0.0f64, |m, i| m.max((q[i + 1] - q[i]).abs() / (cells[i].area * cells[i].length)));
+        if !q[f].is_finite() || !q[0].is_finite() {
+            return Err(FlowFailure::NonFinite { time });
+        }
+        if q[f] < 0.0 {
+            // The front cannot recede: pin it, with the liquid at rest (hydrostatic pressure).
+            q[..=f].iter_mut().for_each(|x| *x = 0.0);
+            let mut prev = p_in;
+            for i in 0..f {
+                p[i] = prev + lit.head[i];
+                prev = p[i];
+            }
+        }
+        let solved = Solved { inflow: q[0], front_flux: q[f] };
+        self.counters.sweeps += sweeps as u64;
+        self.counters.corrections += 1;
+        self.counters.max_divergence = self.counters.max_divergence.max(div);
+        Ok(solved)
+    }
+}
+
+/// Fields along the path.
+impl HsmacSolver {
+    /// Pressures at the full cells' centres behind the front, Pa.
+    fn wet_pressures(&self, f: usize) -> Vec<f64> {
+        if let Some(lit) = &self.literal {
+            return lit.pressure[..f].to_vec();
+        }
+        // Rebuild the line solution: p_i = p_{i−1} + L_i Q⁰/Δt + ρ g_x d_i − (L_i/Δt + r_i) Q.
+        let (q_old, dt) = self.last_solve.unwrap_or((0.0, f64::INFINITY));
+        let (mu, rho, q) = (self.cond.viscosity, self.cond.density, self.flux);
+        let cells = &self.grid.cells;
+        let mut p = Vec::with_capacity(f);
+        let mut prev = self.cond.inlet_pressure;
+        for i in 0..f {
+            let left = (i > 0).then(|| (&cells[i - 1], cells[i - 1].length / 2.0));
+            let right = (&cells[i], cells[i].length / 2.0);
+            for (c, len) in left.into_iter().chain(std::iter::once(right)) {
+                let inertance = c.inertance(len, rho);
+                prev += inertance * (q_old - q) / dt + rho * c.gravity_along * len - c.resistance(len, mu) * q;
+            }
+            p.push(prev);
+        }
+        p
+    }
 
     /// Pressure, velocity and saturation along the path now.
     pub fn snapshot(&self) -> FlowSnapshot {
         let cells = &self.grid.cells;
-        let (f, a) = self.locate(self.volume);
+        let (f, a) = self.grid.locate(self.volume);
         let p_front = -cells[f].capillary_pressure;
         let front = self.front_position();
         let centres: Vec<f64> = cells.iter().map(|c| c.start + c.length / 2.0).collect();
+        let n_full = if self.full { cells.len() } else { f };
+        let wet = self.wet_pressures(n_full);
         let pressure = (0..cells.len())
             .map(|i| {
-                if self.full {
-                    self.pressure.get(i).copied().unwrap_or(0.0)
-                } else if i < f {
-                    self.pressure[i]
+                if i < n_full {
+                    wet[i]
                 } else if i == f && centres[i] < front {
                     // Linear between the last full centre (or the inlet) and the front.
-                    let (x0, p0) =
-                        if f > 0 { (centres[f - 1], self.pressure[f - 1]) } else { (0.0, self.cond.inlet_pressure) };
+                    let (x0, p0) = if f > 0 { (centres[f - 1], wet[f - 1]) } else { (0.0, self.cond.inlet_pressure) };
                     p0 + (p_front - p0) * (centres[i] - x0) / (front - x0)
                 } else {
                     0.0
@@ -522,10 +625,11 @@ impl HsmacSolver {
         let saturation = (0..cells.len()).map(|i| self.fraction(i)).collect();
         let faces: Vec<f64> = cells.iter().map(|c| c.start).chain(std::iter::once(self.grid.length())).collect();
         // Once the path is full the closed far end stops the flow.
+        let face_flux = |i: usize| self.literal.as_ref().map_or(self.flux, |l| l.flux[i]);
         let darcy_velocity = (0..=cells.len())
             .map(|i| {
                 if !self.full && (i < f || (i == f && a > 0.0)) {
-                    self.flux[i] / cells[i.min(cells.len() - 1)].area
+                    face_flux(i) / cells[i.min(cells.len() - 1)].area
                 } else {
                     0.0
                 }

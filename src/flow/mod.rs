@@ -1,9 +1,11 @@
-//! Capillary flow along the feed path: the exact Lucas–Washburn path model and the HSMAC
-//! solver.
+//! Capillary flow along the feed path: the exact Lucas–Washburn path model and its fields, the
+//! HSMAC grid and solver, and the driver that runs the solver over time.
 
+pub mod fields;
 pub mod grid;
 pub mod hsmac;
 pub mod path;
+pub mod run;
 pub mod washburn;
 
 pub use path::{FeedPath, PathSegment};

@@ -1,121 +1,224 @@
 //! The exact sharp-front (Lucas–Washburn) model on a path of segments (brief, section 2).
 //!
-//! With `∂(A u)/∂x = 0` the volume flux `Q` is uniform behind the front, inertia has died out,
-//! and the driving pressure `P_c + P_in` of the medium at the front is spent on Darcy drag:
-//! `P = Q Σ μ ℓ_i / (k_i A_i)`. The front in segment `j` moves at `ds/dt = Q / (φ_j A_j)`, so
+//! With `∂(A u)/∂x = 0` the volume flux `Q` is uniform behind the front and inertia has died
+//! out, so Darcy's law integrated from the inlet (head `P_in`) to the front (liquid pressure
+//! `−P_c`) gives `Q R(s) = P_c + P_in − ρ g H(s)`, with `R(s) = Σ μ ℓ_i/(k_i A_i)` the
+//! resistance and `H(s)` the height of the front above the inlet. In segment `j`, at a distance
+//! `u` into it, `R = R_j + r_j u` and the drive is `D = c_j − g_j u` (`g_j = ρ g sin α_j`); the
+//! front moves at `du/dt = Q/(φ_j A_j)`, so
 //!
-//! `dt = (φ_j A_j / P_j) · (R_j + μ (s − s_j) / (k_j A_j)) ds`, with `R_j = Σ_{i<j} μ ℓ_i/(k_i A_i)`.
+//! `t_j(u) = φ_j A_j ∫₀ᵘ (R_j + r_j v)/(c_j − g_j v) dv
+//!        = (φ_j A_j / c_j) · (R_j u φ₁(x) + r_j u² φ₂(x))`, `x = g_j u / c_j`,
 //!
-//! Both the time at a position and the position at a time are closed forms (a quadratic per
-//! segment). For one paper of uniform width this is `l² = ψ t`, `ψ = 2 k P_c / (φ μ)`.
+//! with `φ₁(x) = −ln(1−x)/x` and `φ₂(x) = (−ln(1−x) − x)/x²` (both → 1 and ½ as `x → 0`,
+//! which is the level path: a quadratic, and `l² = ψ t` for one uniform paper with
+//! `ψ = 2 k P_c/(φ μ)`). A climbing path whose drive reaches zero stalls at the capillary rise
+//! height `u = c_j/g_j`, approached only as `t → ∞`; a drive that is not positive where a
+//! segment starts (suction at the inlet stronger than the capillary pressure) never lets the
+//! front in. Times past a stall are infinite.
 
 use super::path::FeedPath;
+use crate::numerics::root::{bracketed_root, RootSettings};
 
 /// Precomputed closed-form front motion on a path.
 #[derive(Debug, Clone)]
 pub struct WashburnPath {
-    segments: Vec<Piece>,
+    pieces: Vec<Piece>,
+    /// Where the front stops for good (the path end, or a stall), m.
+    reach: f64,
 }
 
 #[derive(Debug, Clone, Copy)]
 struct Piece {
     start: f64,
     length: f64,
+    /// Time the front enters this piece (infinite if it never does), s.
     start_time: f64,
     /// Upstream resistance `R_j`, Pa·s/m³.
     upstream_resistance: f64,
-    /// Own resistance per length `μ / (k A)`, Pa·s/m⁴.
+    /// Own resistance per length `r_j = μ / (k A)`, Pa·s/m⁴.
     resistance_per_length: f64,
-    /// `φ A / P`, s·m/(Pa·s) — time per unit of `resistance × length`.
-    storage_over_drive: f64,
-    /// Driving pressure `P_c + P_in` while the front is in this piece, Pa.
+    /// Pore area `φ A`, m².
+    storage: f64,
+    /// Drive where the piece starts, `c_j`, Pa.
     drive: f64,
+    /// Loss of drive per length, `g_j = ρ g sin α`, Pa/m.
+    head_gradient: f64,
+}
+
+/// `φ₁(x) = −ln(1−x)/x` and `φ₂(x) = (−ln(1−x) − x)/x²`, accurate near `x = 0`.
+fn log_factors(x: f64) -> (f64, f64) {
+    if x.abs() < 0.1 {
+        let (mut p1, mut p2, mut power) = (1.0, 0.5, 1.0);
+        for k in 2..40 {
+            power *= x;
+            p1 += power / k as f64;
+            p2 += power / (k + 1) as f64;
+            if power.abs() < 1e-18 {
+                break;
+            }
+        }
+        (p1, p2)
+    } else {
+        let log = -(-x).ln_1p();
+        (log / x, (log - x) / (x * x))
+    }
 }
 
 impl Piece {
-    /// Time spent to advance `d` into this piece.
-    fn time_for(&self, d: f64) -> f64 {
-        self.storage_over_drive * (self.upstream_resistance * d + 0.5 * self.resistance_per_length * d * d)
+    /// Distance into the piece at which the front stalls (drive zero), if within reach.
+    fn stall(&self) -> Option<f64> {
+        if self.drive <= 0.0 {
+            return Some(0.0);
+        }
+        (self.head_gradient > 0.0).then(|| self.drive / self.head_gradient).filter(|u| *u <= self.length)
     }
 
-    /// Distance advanced into this piece after time `tau` (stable root of the quadratic).
+    /// Time spent to advance `u` into this piece (infinite at or past a stall).
+    fn time_for(&self, u: f64) -> f64 {
+        if u <= 0.0 {
+            return 0.0;
+        }
+        let x = self.head_gradient * u / self.drive;
+        if self.drive <= 0.0 || x >= 1.0 {
+            return f64::INFINITY;
+        }
+        let (p1, p2) = log_factors(x);
+        self.storage / self.drive * (self.upstream_resistance * u * p1 + self.resistance_per_length * u * u * p2)
+    }
+
+    /// Distance advanced into this piece after time `tau` (level: the stable root of the
+    /// quadratic; inclined: a bracketed root of the monotone `t_j(u) = τ`).
     fn distance_after(&self, tau: f64) -> f64 {
-        let c = tau / self.storage_over_drive;
-        let b = self.upstream_resistance;
-        let a = 0.5 * self.resistance_per_length;
-        2.0 * c / (b + (b * b + 4.0 * a * c).sqrt())
+        let (a, b) = (0.5 * self.resistance_per_length, self.upstream_resistance);
+        let c = tau * self.drive / self.storage;
+        let level = 2.0 * c / (b + (b * b + 4.0 * a * c).sqrt());
+        if self.head_gradient == 0.0 || tau <= 0.0 {
+            return level;
+        }
+        let end = self.stall().unwrap_or(self.length).min(self.length);
+        if self.time_for(end) <= tau {
+            return end;
+        }
+        let settings = RootSettings { x_tolerance: 1e-15 * end, f_tolerance: 1e-15 * tau, max_iterations: 200 };
+        let t = |u: f64| Ok::<f64, ()>(self.time_for(u).min(1e300));
+        match bracketed_root(t, (0.0, 0.0), (end, self.time_for(end).min(1e300)), tau, settings) {
+            Ok(out) => out.x,
+            Err(()) => level.min(end),
+        }
     }
 }
 
 impl WashburnPath {
     /// The front model of `path` with an inlet head `inlet_pressure` (gauge, Pa).
     pub fn new(path: &FeedPath, inlet_pressure: f64) -> Self {
-        let mut segments = Vec::with_capacity(path.segments.len());
-        let (mut start, mut time, mut resistance) = (0.0, 0.0, 0.0);
+        let mut pieces = Vec::with_capacity(path.segments.len());
+        let (mut start, mut time, mut resistance, mut height) = (0.0, 0.0, 0.0, 0.0);
+        let mut reach = f64::NAN;
         for seg in &path.segments {
-            let drive = seg.medium.capillary_pressure + inlet_pressure;
             let piece = Piece {
                 start,
                 length: seg.length,
                 start_time: time,
                 upstream_resistance: resistance,
                 resistance_per_length: seg.resistance_per_length(),
-                storage_over_drive: seg.medium.porosity * seg.area() / drive,
-                drive,
+                storage: seg.medium.porosity * seg.area(),
+                drive: seg.medium.capillary_pressure + inlet_pressure
+                    - seg.medium.density * crate::materials::GRAVITY * height,
+                head_gradient: seg.head_gradient(),
             };
+            if reach.is_nan() {
+                if let Some(u) = piece.stall() {
+                    reach = start + u;
+                }
+            }
             time += piece.time_for(seg.length);
             resistance += piece.resistance_per_length * seg.length;
+            height += seg.incline.sin() * seg.length;
             start += seg.length;
-            segments.push(piece);
+            pieces.push(piece);
         }
-        WashburnPath { segments }
+        WashburnPath { pieces, reach: if reach.is_nan() { start } else { reach } }
     }
 
     /// Path length, m.
     pub fn length(&self) -> f64 {
-        self.segments.last().map(|p| p.start + p.length).unwrap_or(0.0)
+        self.pieces.last().map(|p| p.start + p.length).unwrap_or(0.0)
     }
 
-    /// Time at which the front reaches path position `s`, s. Positions past the end give the
-    /// time of full wetting.
+    /// The farthest position the front ever reaches, m: the path length, or where it stalls.
+    pub fn reach(&self) -> f64 {
+        self.reach
+    }
+
+    /// Whether the front stalls before the end of the path.
+    pub fn stalls(&self) -> bool {
+        self.reach < self.length()
+    }
+
+    /// Time at which the front reaches path position `s`, s (infinite at or past a stall;
+    /// positions past the end give the time of full wetting).
     pub fn time_at(&self, s: f64) -> f64 {
         let s = s.clamp(0.0, self.length());
         let piece = self.piece_at_position(s);
         piece.start_time + piece.time_for(s - piece.start)
     }
 
-    /// Front position at time `t`, m, clamped to the path length.
+    /// Front position at time `t`, m.
     pub fn position_at(&self, t: f64) -> f64 {
         if t <= 0.0 {
             return 0.0;
         }
-        let i = self.segments.partition_point(|p| p.start_time <= t).saturating_sub(1);
-        let piece = self.segments[i];
-        (piece.start + piece.distance_after(t - piece.start_time).min(piece.length)).min(self.length())
+        let i = self.pieces.partition_point(|p| p.start_time <= t).saturating_sub(1);
+        let piece = self.pieces[i];
+        (piece.start + piece.distance_after(t - piece.start_time).min(piece.length)).min(self.reach)
     }
 
-    /// Time to wet the whole path, s.
+    /// Time to wet the whole path, s (infinite if the front stalls).
     pub fn full_wet_time(&self) -> f64 {
         self.time_at(self.length())
     }
 
-    /// Volume flux behind the front when the front is at path position `front`, m³/s.
+    /// Volume flux behind the front when the front is at path position `front`, m³/s
+    /// (zero at a stall, infinite at the inlet).
     pub fn flux_at_front(&self, front: f64) -> f64 {
         let front = front.clamp(0.0, self.length());
         let piece = self.piece_at_position(front);
-        let resistance = piece.upstream_resistance + piece.resistance_per_length * (front - piece.start);
+        let u = front - piece.start;
+        let resistance = piece.upstream_resistance + piece.resistance_per_length * u;
+        let drive = (piece.drive - piece.head_gradient * u).max(0.0);
         if resistance > 0.0 {
-            piece.drive / resistance
-        } else {
+            drive / resistance
+        } else if drive > 0.0 {
             f64::INFINITY
+        } else {
+            0.0
         }
     }
 
-    fn piece_index(&self, s: f64) -> usize {
-        self.segments.partition_point(|p| p.start <= s).saturating_sub(1)
-    }
-
     fn piece_at_position(&self, s: f64) -> Piece {
-        self.segments[self.piece_index(s)]
+        let i = self.pieces.partition_point(|p| p.start <= s).saturating_sub(1);
+        // A zero-length piece never holds the front: step past it.
+        let mut i = i.min(self.pieces.len() - 1);
+        while i + 1 < self.pieces.len() && self.pieces[i].length == 0.0 {
+            i += 1;
+        }
+        self.pieces[i]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn log_factors_are_continuous_across_the_series_switch() {
+        for x in [0.0999999, 0.1, -0.0999999, -0.1, 0.5, -3.0] {
+            let (p1, p2) = log_factors(x);
+            let log = -(-x).ln_1p();
+            assert!((p1 - log / x).abs() < 1e-13 * p1.abs(), "{x}");
+            assert!((p2 - (log - x) / (x * x)).abs() < 1e-9 * p2.abs(), "{x}");
+        }
+        assert_eq!(log_factors(0.0), (1.0, 0.5));
     }
 }

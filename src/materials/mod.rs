@@ -42,6 +42,18 @@ pub struct Tape {
     pub density: f64,
 }
 
+impl Tape {
+    /// A tape from its properties in SI: thickness, modulus, density.
+    pub fn from_si(v: [f64; 3]) -> Tape {
+        Tape { thickness: v[0], modulus: v[1], density: v[2] }
+    }
+
+    /// The properties in SI, in the order of [`Tape::from_si`].
+    pub fn to_si(&self) -> [f64; 3] {
+        [self.thickness, self.modulus, self.density]
+    }
+}
+
 /// Properties of the liquid, SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Fluid {
@@ -55,6 +67,19 @@ pub struct Fluid {
     pub contact_angle: f64,
     /// Multiplier on the paper's hygro strain relative to water (brief, section 2).
     pub swelling_factor: f64,
+}
+
+impl Fluid {
+    /// A fluid from its properties in SI: density, viscosity, surface tension, contact angle
+    /// (rad), swelling factor.
+    pub fn from_si(v: [f64; 5]) -> Fluid {
+        Fluid { density: v[0], viscosity: v[1], surface_tension: v[2], contact_angle: v[3], swelling_factor: v[4] }
+    }
+
+    /// The properties in SI, in the order of [`Fluid::from_si`].
+    pub fn to_si(&self) -> [f64; 5] {
+        [self.density, self.viscosity, self.surface_tension, self.contact_angle, self.swelling_factor]
+    }
 }
 
 /// Water at 20 °C, the reference fluid of every catalog wicking value.
@@ -105,6 +130,37 @@ impl WickingMedium {
 }
 
 impl Paper {
+    /// A paper from its properties in SI, in the order of the design key table
+    /// ([`crate::design::keys::PAPER`]).
+    pub fn from_si(v: [f64; 9]) -> Paper {
+        Paper {
+            thickness: v[0],
+            basis_weight: v[1],
+            porosity: v[2],
+            modulus_dry: v[3],
+            modulus_wet: v[4],
+            hygro_strain_max: v[5],
+            hygro_strain_exponent: v[6],
+            washburn_water: v[7],
+            permeability: v[8],
+        }
+    }
+
+    /// The properties in SI, in the order of [`Paper::from_si`].
+    pub fn to_si(&self) -> [f64; 9] {
+        [
+            self.thickness,
+            self.basis_weight,
+            self.porosity,
+            self.modulus_dry,
+            self.modulus_wet,
+            self.hygro_strain_max,
+            self.hygro_strain_exponent,
+            self.washburn_water,
+            self.permeability,
+        ]
+    }
+
     /// Softening exponent `B` of seed eq. 10.
     pub fn softening_exponent(&self) -> f64 {
         laws::softening_exponent(self.modulus_dry, self.modulus_wet)

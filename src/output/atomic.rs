@@ -46,3 +46,17 @@ pub fn write_atomic(path: &Path, bytes: &[u8], overwrite: bool) -> Result<(), Wr
     }
     Ok(())
 }
+
+/// Check, before any work, that `path` can be written: its folder exists and takes a file, and
+/// it does not exist unless `overwrite`.
+pub fn check_writable(path: &Path, overwrite: bool) -> Result<(), WriteError> {
+    if !overwrite && path.exists() {
+        return Err(WriteError::Exists(path.to_path_buf()));
+    }
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let probe = dir.join(format!(".bmac-probe.{}.tmp", std::process::id()));
+    let io = |source| WriteError::Io { path: path.to_path_buf(), source };
+    std::fs::File::create(&probe).map_err(io)?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}

@@ -1,29 +1,43 @@
-//! The machine-readable run report, schema `bmac.run/1`.
+//! The machine-readable run report, schema `bmac.run/1`. It formats a result; the numbers it
+//! shows are computed by the simulation.
 
 use serde::Serialize;
 
-use crate::sim::{FeedSide, RunResult, Status, ValveSpec};
+use crate::materials::section::SeedGroups;
+use crate::sim::{BeamModel, FlowModel, RunResult, ValveSpec};
 
 /// Schema name of the run report.
 pub const RUN_SCHEMA: &str = "bmac.run/1";
+
+/// A warning as the report shows it.
+#[derive(Debug, Clone, Serialize)]
+pub struct WarningReport {
+    pub code: &'static str,
+    pub message: String,
+    pub estimated_error: Option<f64>,
+}
 
 /// One run, as `bmac run --format json` prints it. Field names are a contract.
 #[derive(Debug, Clone, Serialize)]
 pub struct RunReport {
     pub schema: &'static str,
+    pub bmac_version: &'static str,
     pub name: String,
     pub closes: bool,
     pub actuation_time_s: Option<f64>,
     pub gap_mm: f64,
     pub tip_travel_max_mm: Option<f64>,
     pub full_wet_time_s: Option<f64>,
+    pub uptake_ul: Option<f64>,
     pub curvature_wet_per_m: f64,
     pub fidelity: &'static str,
     pub fidelity_reason: String,
     pub flow_model: &'static str,
     pub beam_model: &'static str,
     pub status: &'static str,
+    pub failure: Option<&'static str>,
     pub status_detail: Option<String>,
+    pub warnings: Vec<WarningReport>,
     pub feed_side: &'static str,
     pub strip_length_mm: f64,
     pub steps: u64,
@@ -31,6 +45,7 @@ pub struct RunReport {
     pub pressure_corrections: u64,
     pub max_divergence_per_s: f64,
     pub beam_solves: u64,
+    pub event_iterations: u64,
     pub seed_zeta: f64,
     pub seed_eta_s2: f64,
     pub seed_q_per_m: f64,
@@ -39,54 +54,45 @@ pub struct RunReport {
     pub stopped_at_actuation: bool,
 }
 
-/// A one-line description of a failed status.
-pub fn status_detail(status: &Status) -> Option<String> {
-    match status {
-        Status::Ok => None,
-        Status::NotConverged { what, residual, time } => {
-            Some(format!("{what} did not converge at t = {time:.6} s (residual {residual:.3e})"))
-        }
-        Status::Unstable { load, critical, time } => Some(format!(
-            "buckling: compressive load {load:.6e} N reached the critical {critical:.6e} N at t = {time:.6} s"
-        )),
-    }
-}
-
 impl RunReport {
-    /// The report of `result` for design `name` with inputs `spec`.
-    pub fn new(name: &str, spec: &ValveSpec, result: &RunResult) -> RunReport {
+    /// The report of `result` for design `name` with inputs `spec` and the seed's groups.
+    pub fn new(name: &str, spec: &ValveSpec, result: &RunResult, groups: &SeedGroups) -> RunReport {
         let finite = |x: f64| x.is_finite().then_some(x);
-        let groups = crate::sim::seed_groups(spec);
+        let warnings = result
+            .warnings
+            .iter()
+            .map(|w| WarningReport { code: w.code, message: w.message.clone(), estimated_error: w.estimated_error })
+            .collect();
         RunReport {
             schema: RUN_SCHEMA,
+            bmac_version: env!("CARGO_PKG_VERSION"),
             name: name.to_string(),
             closes: result.closes,
             actuation_time_s: result.actuation_time,
             gap_mm: spec.gap * 1e3,
             tip_travel_max_mm: finite(result.tip_travel_max * 1e3),
             full_wet_time_s: result.full_wet_time,
+            uptake_ul: result.uptake_at_actuation.map(|v| v * 1e9),
             curvature_wet_per_m: result.curvature_wet,
-            fidelity: match result.flow_model {
-                crate::sim::FlowModel::WashburnExact if result.beam_model == crate::sim::BeamModel::ArcExact => {
-                    "reduced"
-                }
+            fidelity: match (result.flow_model, result.beam_model) {
+                (FlowModel::WashburnExact, BeamModel::ArcExact) => "reduced",
                 _ => "full",
             },
             fidelity_reason: result.fidelity_reason.clone(),
             flow_model: result.flow_model.name(),
             beam_model: result.beam_model.name(),
             status: result.status.name(),
-            status_detail: status_detail(&result.status),
-            feed_side: match spec.feed_side {
-                FeedSide::Clamp => "clamp",
-                FeedSide::Tip => "tip",
-            },
+            failure: result.status.kind(),
+            status_detail: result.status.detail(),
+            warnings,
+            feed_side: spec.feed_side.name(),
             strip_length_mm: spec.strip_length * 1e3,
             steps: result.counters.steps,
             pressure_iterations: result.counters.pressure_iterations,
             pressure_corrections: result.counters.pressure_corrections,
             max_divergence_per_s: result.counters.max_divergence,
             beam_solves: result.counters.beam_solves,
+            event_iterations: result.counters.event_iterations,
             seed_zeta: groups.zeta,
             seed_eta_s2: groups.eta,
             seed_q_per_m: groups.fluid_load,

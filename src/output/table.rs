@@ -23,6 +23,9 @@ pub fn run_summary(r: &RunReport) -> String {
         ""
     };
     out.push_str(&format!("max tip travel    {travel}{before}\n"));
+    if let Some(u) = r.uptake_ul {
+        out.push_str(&format!("uptake            {u:.4} uL held by the wet paper at actuation\n"));
+    }
     match r.full_wet_time_s {
         Some(t) => out.push_str(&format!("full wetting      {t:.4} s\n")),
         None if failed => out.push_str("full wetting      not reached before the run stopped\n"),
@@ -44,6 +47,13 @@ pub fn run_summary(r: &RunReport) -> String {
     out.push_str(&format!("status            {}\n", r.status));
     if let Some(d) = &r.status_detail {
         out.push_str(&format!("                  {d}\n"));
+    }
+    if r.warnings.is_empty() {
+        out.push_str("warnings          none\n");
+    }
+    for (i, w) in r.warnings.iter().enumerate() {
+        let head = if i == 0 { "warnings" } else { "" };
+        out.push_str(&format!("{head:<18}{}: {}\n", w.code, w.message));
     }
     out.push_str(&format!("wall time         {:.3} ms\n", r.wall_time_s * 1e3));
     out

@@ -1,109 +1,110 @@
-//! Finding events on a sampled curve: first crossing of a level, and the maximum.
+//! Events on a travel curve known at samples and computable anywhere: the first crossing of
+//! the gap and the largest travel, refined from the samples by the scalar numerics. Every
+//! refinement reports a typed termination; one that stops short of its tolerance makes the run
+//! a failed status.
 
-/// Root tolerance on the abscissa, relative to the bracket's scale.
-const ROOT_RELATIVE: f64 = 1e-14;
+use crate::numerics::maximum::golden_maximum;
+use crate::numerics::root::{bracketed_root, RootSettings};
+use crate::numerics::Outcome;
 
-/// The point in `[lo, hi]` where a continuous `f` crosses `level`, given `f(lo) < level ≤
-/// f(hi)`: the Illinois variant of regula falsi (superlinear, and it keeps the bracket), to
-/// `tolerance` in `x` or until `f − level` vanishes to `1e-15 |level|`.
-pub fn refine_crossing<E>(
-    mut f: impl FnMut(f64) -> Result<f64, E>,
-    (mut lo, f_lo): (f64, f64),
-    (mut hi, f_hi): (f64, f64),
-    level: f64,
-    tolerance: f64,
-) -> Result<f64, E> {
-    let (mut g_lo, mut g_hi) = (f_lo - level, f_hi - level);
-    let mut side = 0i8;
-    for _ in 0..200 {
-        if hi - lo <= tolerance {
-            break;
-        }
-        let x = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
-        let x = if x.is_finite() && x > lo && x < hi { x } else { 0.5 * (lo + hi) };
-        let g = f(x)? - level;
-        if g.abs() <= 1e-15 * level.abs() {
-            return Ok(x);
-        }
-        if g >= 0.0 {
-            (hi, g_hi) = (x, g);
-            if side == 1 {
-                g_lo *= 0.5;
-            }
-            side = 1;
-        } else {
-            (lo, g_lo) = (x, g);
-            if side == -1 {
-                g_hi *= 0.5;
-            }
-            side = -1;
-        }
-    }
-    Ok(hi)
+use super::result::{Event, Status};
+
+/// Relative tolerance of the event abscissae (time or wetted length).
+pub const EVENT_TOLERANCE: f64 = 1e-12;
+/// Relative tolerance of the abscissa of a maximum (the value is flat there: its error is the
+/// square of this).
+pub const MAXIMUM_TOLERANCE: f64 = 1e-8;
+/// Local maxima of the samples that are refined (the best by sampled value).
+pub const MAXIMA_REFINED: usize = 4;
+/// Iteration limit of each refinement.
+pub const EVENT_ITERATIONS: usize = 200;
+
+/// A refined event: where, what value, and the refinement's counters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Found {
+    /// Abscissa, in the samples' unit.
+    pub x: f64,
+    /// Value there.
+    pub value: f64,
+    /// Iterations spent refining.
+    pub iterations: usize,
 }
 
-/// First `x` in `[0, x_end]` where `f(x) ≥ level`, for a continuous `f`.
-///
-/// `f` is sampled at `samples + 1` points; the first sample pair that brackets the level is
-/// refined by [`refine_crossing`] to `1e-14 · x_end`. A crossing and a re-crossing both between
-/// two samples is not seen, so `samples` should resolve the curve's features.
-pub fn first_crossing<E>(
-    mut f: impl FnMut(f64) -> Result<f64, E>,
-    x_end: f64,
-    samples: usize,
-    level: f64,
-) -> Result<Option<f64>, E> {
-    let mut prev = (0.0, f(0.0)?);
-    if prev.1 >= level {
-        return Ok(Some(0.0));
+fn checked(outcome: Outcome, event: Event, time: impl Fn(f64) -> f64) -> Result<Found, Status> {
+    if outcome.termination.is_converged() {
+        Ok(Found { x: outcome.x, value: outcome.value, iterations: outcome.iterations })
+    } else {
+        Err(Status::Event {
+            event,
+            termination: outcome.termination,
+            iterations: outcome.iterations,
+            time: time(outcome.x),
+        })
     }
-    for k in 1..=samples {
-        let x = x_end * k as f64 / samples as f64;
-        let v = f(x)?;
-        if v >= level {
-            let tolerance = ROOT_RELATIVE * x_end.max(f64::MIN_POSITIVE);
-            return refine_crossing(f, prev, (x, v), level, tolerance).map(Some);
-        }
-        prev = (x, v);
-    }
-    Ok(None)
 }
 
-/// Largest value of `f` on `[0, x_end]`: the best of `samples + 1` samples, refined by golden
-/// section over its neighbouring interval.
-pub fn maximum<E>(mut f: impl FnMut(f64) -> Result<f64, E>, x_end: f64, samples: usize) -> Result<f64, E> {
-    let mut best = (0.0, f(0.0)?);
-    for k in 1..=samples {
-        let x = x_end * k as f64 / samples as f64;
-        let v = f(x)?;
-        if v > best.1 {
-            best = (x, v);
-        }
+/// The first crossing of `level` by `f`, bracketed by the first of `samples` (abscissa,
+/// value, in increasing abscissa) that reaches it; `None` if none does. `time` maps an
+/// abscissa to simulated time for error reports.
+pub fn first_crossing(
+    f: impl FnMut(f64) -> Result<f64, Status>,
+    samples: &[(f64, f64)],
+    level: f64,
+    time: impl Fn(f64) -> f64,
+) -> Result<Option<Found>, Status> {
+    let Some(k) = samples.iter().position(|s| s.1 >= level) else { return Ok(None) };
+    if k == 0 {
+        return Ok(Some(Found { x: samples[0].0, value: samples[0].1, iterations: 0 }));
     }
-    let h = x_end / samples as f64;
-    let (mut a, mut b) = ((best.0 - h).max(0.0), (best.0 + h).min(x_end));
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
-    let (mut fc, mut fd) = (f(c)?, f(d)?);
-    for _ in 0..80 {
-        if b - a <= 1e-9 * x_end {
-            break;
-        }
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - r * (b - a);
-            fc = f(c)?;
+    let (lo, hi) = (samples[k - 1], samples[k]);
+    let scale = hi.0.abs().max(hi.0 - lo.0);
+    let settings = RootSettings {
+        x_tolerance: EVENT_TOLERANCE * scale,
+        f_tolerance: 1e-15 * level.abs(),
+        max_iterations: EVENT_ITERATIONS,
+    };
+    let outcome = bracketed_root(f, lo, hi, level, settings)?;
+    checked(outcome, Event::Actuation, time).map(Some)
+}
+
+/// The largest value of `f`: every local maximum of `samples` (ends included) refined by
+/// golden section between its neighbours; the best of them.
+pub fn maximum(
+    mut f: impl FnMut(f64) -> Result<f64, Status>,
+    samples: &[(f64, f64)],
+    time: impl Fn(f64) -> f64,
+) -> Result<Found, Status> {
+    let n = samples.len();
+    let mut best = samples.iter().fold(Found { x: 0.0, value: f64::NEG_INFINITY, iterations: 0 }, |b, s| {
+        if s.1 > b.value {
+            Found { x: s.0, value: s.1, iterations: 0 }
         } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + r * (b - a);
-            fd = f(d)?;
+            b
+        }
+    });
+    // Local maxima: no lower than either neighbour and higher than one (the ends count).
+    let value = |k: usize| samples.get(k).map_or(f64::NEG_INFINITY, |s| s.1);
+    let mut peaks: Vec<usize> = (0..n)
+        .filter(|&k| {
+            let (left, right) = (if k > 0 { value(k - 1) } else { f64::NEG_INFINITY }, value(k + 1));
+            samples[k].1 >= left && samples[k].1 >= right && (samples[k].1 > left || samples[k].1 > right)
+        })
+        .collect();
+    peaks.sort_by(|a, b| samples[*b].1.total_cmp(&samples[*a].1));
+    let mut iterations = 0;
+    for &k in peaks.iter().take(MAXIMA_REFINED) {
+        let (a, b) = (samples[k.saturating_sub(1)].0, samples[(k + 1).min(n - 1)].0);
+        if b <= a {
+            continue;
+        }
+        let tolerance = MAXIMUM_TOLERANCE * b.abs().max(b - a);
+        let found = checked(golden_maximum(&mut f, (a, b), tolerance, EVENT_ITERATIONS)?, Event::MaximumTravel, &time)?;
+        iterations += found.iterations;
+        if found.value > best.value {
+            best = found;
         }
     }
-    Ok(best.1.max(fc).max(fd))
+    Ok(Found { iterations, ..best })
 }
 
 #[cfg(test)]
@@ -112,11 +113,16 @@ mod tests {
 
     #[test]
     fn crossing_and_maximum_of_a_sine() {
-        let f = |x: f64| Ok::<_, ()>(x.sin());
-        let x = first_crossing(f, 3.0, 64, 0.5).unwrap().unwrap();
-        assert!((x - std::f64::consts::FRAC_PI_6).abs() < 1e-13);
-        let m = maximum(f, 3.0, 16).unwrap();
-        assert!((m - 1.0).abs() < 1e-14);
-        assert_eq!(first_crossing(f, 3.0, 64, 1.5).unwrap(), None);
+        let f = |x: f64| Ok::<_, Status>(x.sin());
+        let samples: Vec<(f64, f64)> =
+            (0..=16).map(|k| (3.0 * k as f64 / 16.0, (3.0 * k as f64 / 16.0).sin())).collect();
+        let x = first_crossing(f, &samples, 0.5, |x| x).unwrap().unwrap();
+        assert!((x.x - std::f64::consts::FRAC_PI_6).abs() < 1e-12);
+        let m = maximum(f, &samples, |x| x).unwrap();
+        assert!((m.value - 1.0).abs() < 1e-15 && (m.x - std::f64::consts::FRAC_PI_2).abs() < 1e-6);
+        assert_eq!(first_crossing(f, &samples, 1.5, |x| x).unwrap(), None);
+        // A maximum at the end of the samples is found there.
+        let rising: Vec<(f64, f64)> = (0..=4).map(|k| (k as f64, k as f64)).collect();
+        assert_eq!(maximum(Ok, &rising, |x| x).unwrap().value, 4.0);
     }
 }

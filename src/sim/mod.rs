@@ -1,257 +1,203 @@
-//! Valve simulation: fidelity choice, the models, events and results with status.
+//! Valve simulation: the model choice, the reduced and full models, events, and typed results
+//! with status.
+//!
+//! A run has two stages. [`plan`] solves the reduced model (microseconds), estimates from its
+//! events what it neglects, chooses the models once ([`choice`]) and estimates the work
+//! ([`budget`]); a run over the budget is refused there, before any solving. [`Plan::run`]
+//! then runs the chosen model (reusing the reduced model's answer when that is the choice) and
+//! records what the [`Request`] asks for. [`run`] does both with no request.
 
+pub mod budget;
+pub mod choice;
 pub mod coupled;
+pub mod dynamic;
 pub mod events;
-pub mod hsmac_run;
+pub mod quasi_static;
+pub mod record;
 pub mod reduced;
 pub mod result;
 pub mod spec;
+pub mod strip;
 
 use std::time::Instant;
 
+use crate::flow::fields::exact_snapshot;
+
+pub use budget::BudgetExceeded;
+pub use choice::ModelChoice;
+pub use record::{Recording, Request};
 pub use reduced::ReducedModel;
-pub use result::{BeamModel, Counters, FlowModel, RunResult, SeriesRow, Status};
+pub use result::{BeamModel, Counters, FlowModel, RunResult, SeriesRow, Status, Warning};
 pub use spec::{BeamMode, FeedSide, Fidelity, Gravity, ValveSpec};
 
-/// Why a requested fidelity cannot run on a spec.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum FidelityError {
-    /// The reduced model was asked for a scene it does not represent.
-    #[error("the reduced model cannot represent {0}; use fidelity \"auto\" or \"full\"")]
-    ReducedInexact(String),
-}
-
-/// The models chosen for a spec, and why.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModelChoice {
-    /// Flow model.
-    pub flow: FlowModel,
-    /// Beam model.
-    pub beam: BeamModel,
-    /// Why.
-    pub reason: String,
-}
-
-/// The coupled model re-solves the beam when the wetted length moved by this fraction of the
-/// strip (events are refined by exact solves regardless).
-pub const RESOLVE_FRACTION: f64 = 0.01;
-
-/// Inertia is negligible when the flow's inertia time `ρ k / μ` is below this fraction of
-/// the time to wet the path.
-pub const INERTIA_NEGLIGIBLE: f64 = 1e-6;
-
-/// Whether the requested fidelity can run on `spec` (only a forced reduced model can fail).
-/// Cheap: the design layer calls it to reject a design before any solver runs.
-pub fn check_fidelity(spec: &ValveSpec) -> Result<(), FidelityError> {
-    match (spec.fidelity, reduced_inexact_reason(spec)) {
-        (Fidelity::Reduced, Some(why)) => Err(FidelityError::ReducedInexact(why)),
-        _ => Ok(()),
-    }
-}
-
-/// Which models run on `spec`, and why.
-pub fn choose_models(spec: &ValveSpec) -> Result<ModelChoice, FidelityError> {
-    let inexact = reduced_inexact_reason(spec);
-    let full = |why: String| {
-        let (auto_beam, beam_why) = coupled::beam_mode(spec);
-        let beam = match spec.beam_mode {
-            BeamMode::Auto => auto_beam,
-            BeamMode::QuasiStatic => BeamModel::FdmQuasiStatic,
-            BeamMode::Dynamic => BeamModel::FdmDynamic,
-        };
-        let beam_why = if spec.beam_mode == BeamMode::Auto { beam_why } else { "beam mode requested".into() };
-        Ok(ModelChoice { flow: FlowModel::Hsmac, beam, reason: format!("{why}; {beam_why}") })
-    };
-    match (spec.fidelity, inexact) {
-        (Fidelity::Reduced, Some(why)) => Err(FidelityError::ReducedInexact(why)),
-        (Fidelity::Reduced, None) => choose_reduced("requested"),
-        (Fidelity::Auto, None) => {
-            choose_reduced("auto: sharp front, negligible inertia, no incline, no inlet head, no axial load")
-        }
-        (Fidelity::Auto, Some(why)) => full(format!("auto: full model for {why}")),
-        (Fidelity::Full, _) => full("full model requested".into()),
-    }
-}
-
-fn choose_reduced(why: &str) -> Result<ModelChoice, FidelityError> {
-    Ok(ModelChoice { flow: FlowModel::WashburnExact, beam: BeamModel::ArcExact, reason: why.into() })
-}
-
-/// What the reduced model does not represent in `spec`, if anything.
-pub fn reduced_inexact_reason(spec: &ValveSpec) -> Option<String> {
-    if spec.path_incline != 0.0 {
-        return Some("an inclined feed path".into());
-    }
-    if spec.inlet_pressure != 0.0 {
-        return Some("an inlet pressure head".into());
-    }
-    if spec.axial_tension != 0.0 {
-        return Some("an applied axial load".into());
-    }
-    if spec.dynamic_pressure_scale != 1.0 {
-        return Some("a scaled fluid-conveying term".into());
-    }
-    let inertia = spec
-        .path
-        .segments
-        .iter()
-        .map(|s| s.medium.density * s.medium.permeability / s.medium.viscosity)
-        .fold(0.0, f64::max);
-    let wetting = crate::flow::WashburnPath::new(&spec.path, 0.0).full_wet_time();
-    if inertia > INERTIA_NEGLIGIBLE * wetting {
-        return Some(format!("flow inertia (time rho k / mu = {inertia:.3e} s against {wetting:.3e} s of wetting)"));
-    }
-    None
-}
-
 /// Options of a run.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct RunOptions {
     /// Stop the full model at actuation: the maximum travel is then the largest up to
     /// actuation (the reduced model answers both in closed form and ignores this).
     pub stop_at_actuation: bool,
+    /// What to record besides the result.
+    pub request: Request,
 }
 
-/// Run the simulation of `spec` to `t_end`.
-pub fn run(spec: &ValveSpec) -> Result<RunResult, FidelityError> {
-    run_with(spec, RunOptions::default())
+/// A run that has been planned: its model choice and work estimate, and the reduced model's
+/// answer.
+#[derive(Debug, Clone)]
+pub struct Plan<'a> {
+    spec: &'a ValveSpec,
+    /// The model choice.
+    pub choice: ModelChoice,
+    /// Estimated work, node-steps.
+    pub work: f64,
+    model: ReducedModel,
+    events: reduced::ReducedEvents,
+    started: Instant,
 }
 
-/// Run the simulation of `spec` with `options`.
-pub fn run_with(spec: &ValveSpec, options: RunOptions) -> Result<RunResult, FidelityError> {
-    let start = Instant::now();
-    let choice = choose_models(spec)?;
+/// Plan the run of `spec` with `options`: choose the models and check the work and output
+/// budgets.
+pub fn plan<'a>(spec: &'a ValveSpec, options: &RunOptions) -> Result<Plan<'a>, BudgetExceeded> {
+    let started = Instant::now();
     let model = ReducedModel::new(spec);
-    let mut result = match choice.flow {
-        FlowModel::WashburnExact => {
-            let ev = reduced::events(&model, spec.gap, spec.t_end);
-            RunResult {
-                closes: ev.actuation_time.is_some(),
-                status: ev.status,
-                actuation_time: ev.actuation_time,
-                tip_travel_max: ev.tip_travel_max,
-                full_wet_time: ev.full_wet_time,
-                curvature_wet: model.wet_state().eigencurvature,
-                flow_model: choice.flow,
-                beam_model: choice.beam,
-                fidelity_reason: choice.reason,
-                counters: Counters::default(),
-                wall_time: 0.0,
-                stopped_at_actuation: false,
-            }
-        }
-        FlowModel::Hsmac => {
-            let options = coupled::CoupledOptions {
-                resolve_length: RESOLVE_FRACTION * spec.strip_length,
-                stop_at_actuation: options.stop_at_actuation,
-                record: false,
-            };
-            let run = coupled::run(spec, choice.beam, options);
-            RunResult {
-                closes: run.actuation_time.is_some(),
-                status: run.status,
-                actuation_time: run.actuation_time,
-                tip_travel_max: run.tip_travel_max,
-                full_wet_time: run.flow.full_wet_time,
-                curvature_wet: model.wet_state().eigencurvature,
-                flow_model: choice.flow,
-                beam_model: run.beam_model,
-                fidelity_reason: choice.reason,
-                counters: Counters {
-                    steps: run.flow.counters.steps,
-                    pressure_iterations: run.flow.counters.sweeps,
-                    pressure_corrections: run.flow.counters.corrections,
-                    max_divergence: run.flow.counters.max_divergence,
-                    beam_solves: run.beam_solves,
-                },
-                wall_time: 0.0,
-                stopped_at_actuation: options.stop_at_actuation && run.actuation_time.is_some(),
-            }
-        }
+    let events = reduced::events(&model, spec.gap, spec.t_end);
+    let estimates = choice::estimates(spec, model.front(), model.strip(), &events);
+    let mut choice = choice::choose(spec, estimates);
+    if let Some(w) = front_warning(spec, &model) {
+        choice.warnings.push(w);
+    }
+    let output = budget::OutputSize {
+        series_samples: options.request.series_times.len(),
+        field_times: options.request.field_times.len(),
     };
-    result.counters.beam_solves += model.evaluations.get();
-    result.wall_time = start.elapsed().as_secs_f64();
-    Ok(result)
+    let work = budget::check(spec, &choice, model.is_loaded(), output)?;
+    Ok(Plan { spec, choice, work, model, events, started })
 }
 
-/// The time series of `spec` at `samples + 1` evenly spaced times from 0 to `t_end`.
-pub fn series(spec: &ValveSpec, samples: usize) -> Result<Vec<SeriesRow>, Status> {
-    let model = ReducedModel::new(spec);
-    let choice =
-        choose_models(spec).map_err(|e| Status::NotConverged { what: e.to_string(), residual: f64::NAN, time: 0.0 })?;
-    if choice.flow == FlowModel::Hsmac {
-        return coupled::series(spec, choice.beam, samples);
+/// A warning when the front stops before the end of the path.
+fn front_warning(spec: &ValveSpec, model: &ReducedModel) -> Option<Warning> {
+    let front = model.front();
+    if !front.stalls() {
+        return None;
     }
     let strip_start = spec.path.strip_start();
-    (0..=samples)
-        .map(|k| {
-            let t = spec.t_end * k as f64 / samples as f64;
-            let front = model.front().position_at(t);
-            let l = (front - strip_start).clamp(0.0, spec.strip_length);
-            let travel = model.travel(l).map_err(|e| Status::NotConverged {
-                what: "weight-moment fixed point".into(),
-                residual: e.residual,
-                time: t,
-            })?;
-            Ok(SeriesRow {
-                time: t,
-                front_position: front,
-                wetted_length: l,
-                tip_travel: travel.tip,
-                front_point_travel: travel.front_point,
-            })
-        })
-        .collect()
+    let message = if front.reach() <= strip_start && (strip_start > 0.0 || front.reach() == 0.0) {
+        format!(
+            "the front stops at {:.3} mm along the path and never reaches the strip (the drive P_c + P_in - rho g H falls to zero)",
+            front.reach() * 1e3
+        )
+    } else {
+        format!(
+            "the front stops {:.3} mm into the strip (capillary rise height or suction): the strip never wets fully",
+            (front.reach() - strip_start) * 1e3
+        )
+    };
+    Some(Warning { code: "front-stalls", message, estimated_error: None })
 }
 
-/// Flow fields at `times` from the model that runs on `spec` (HSMAC, or the exact fields of
-/// the reduced model).
-pub fn fields(spec: &ValveSpec, times: &[f64]) -> Result<Vec<crate::flow::hsmac::FlowSnapshot>, Status> {
-    let choice =
-        choose_models(spec).map_err(|e| Status::NotConverged { what: e.to_string(), residual: f64::NAN, time: 0.0 })?;
-    match choice.flow {
-        FlowModel::Hsmac => {
-            let flow = hsmac_run::run_flow(spec, spec.hsmac, times);
-            if !flow.status.is_ok() {
-                return Err(flow.status);
-            }
-            Ok(flow.snapshots)
-        }
-        FlowModel::WashburnExact => Ok(times.iter().map(|&t| hsmac_run::exact_snapshot(spec, t)).collect()),
+/// Run the simulation of `spec` to `t_end` with the default options. A run over the work
+/// budget gives its budget error as a result too, so sweeps never stop on one case.
+pub fn run(spec: &ValveSpec) -> Result<RunResult, BudgetExceeded> {
+    Ok(plan(spec, &RunOptions::default())?.run(&RunOptions::default()).0)
+}
+
+impl Plan<'_> {
+    /// Run the planned model, recording what `options` asks for.
+    pub fn run(self, options: &RunOptions) -> (RunResult, Recording) {
+        let (mut result, recording) = match self.choice.flow {
+            FlowModel::WashburnExact => self.run_reduced(options),
+            FlowModel::Hsmac => self.run_full(options),
+        };
+        result.wall_time = self.started.elapsed().as_secs_f64();
+        (result, recording)
     }
-}
 
-/// The seed's non-dimensional groups (seed Table 1), computed with the bonded section of the
-/// fully wet strip instead of the seed's `Σ E_i I_i`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SeedGroups {
-    /// Hygro-expansion loading `ζ = r_A ε L² / r_F`.
-    pub zeta: f64,
-    /// Mass element `η = m L⁴ / r_F`, s².
-    pub eta: f64,
-    /// Fluidic loading `q = ρ_f g φ A_p L⁴ / r_F`, 1/m.
-    pub fluid_load: f64,
-    /// The transformed-section rigidity `r_F`, N·m².
-    pub bending_rigidity: f64,
-    /// The seed's unbonded-stack rigidity `Σ E_i I_i`, N·m², for comparison.
-    pub unbonded_rigidity: f64,
-}
+    fn base(&self) -> RunResult {
+        RunResult {
+            status: Status::Ok,
+            closes: false,
+            actuation_time: None,
+            tip_travel_max: f64::NAN,
+            full_wet_time: None,
+            uptake_at_actuation: None,
+            curvature_wet: self.model.strip().wet.section.eigencurvature,
+            flow_model: self.choice.flow,
+            beam_model: self.choice.beam,
+            fidelity_reason: self.choice.reason.clone(),
+            warnings: self.choice.warnings.clone(),
+            counters: Counters::default(),
+            wall_time: 0.0,
+            stopped_at_actuation: false,
+        }
+    }
 
-/// The seed's groups of `spec`.
-pub fn seed_groups(spec: &ValveSpec) -> SeedGroups {
-    let lam = &spec.laminate;
-    let wet = lam.section_at(1.0);
-    let l = spec.strip_length;
-    let strain = lam.paper.hygro_strain_at(1.0, &lam.fluid);
-    let paper_area = lam.width * lam.paper.thickness;
-    let unbonded = lam.width / 12.0
-        * (lam.paper.modulus_wet * lam.paper.thickness.powi(3) + lam.tape.modulus * lam.tape.thickness.powi(3));
-    SeedGroups {
-        zeta: wet.axial_rigidity * strain * l * l / wet.bending_rigidity,
-        eta: lam.mass_per_length(1.0) * l.powi(4) / wet.bending_rigidity,
-        fluid_load: lam.fluid.density * crate::materials::GRAVITY * lam.paper.porosity * paper_area * l.powi(4)
-            / wet.bending_rigidity,
-        bending_rigidity: wet.bending_rigidity,
-        unbonded_rigidity: unbonded,
+    fn run_reduced(&self, options: &RunOptions) -> (RunResult, Recording) {
+        let (spec, ev) = (self.spec, &self.events);
+        let uptake = ev.actuation_wetted.map(|l| spec.path.pore_volume_to(spec.path.strip_start() + l));
+        let mut result = RunResult {
+            status: ev.status.clone(),
+            closes: ev.actuation_time.is_some(),
+            actuation_time: ev.actuation_time,
+            tip_travel_max: ev.tip_travel_max,
+            full_wet_time: ev.full_wet_time,
+            uptake_at_actuation: uptake,
+            ..self.base()
+        };
+        let mut recording = Recording::default();
+        for &t in &options.request.series_times {
+            match self.model.sample(t) {
+                Ok(row) => recording.series.push(row),
+                Err(status) if result.status.is_ok() => result.status = status,
+                Err(_) => {}
+            }
+        }
+        if !options.request.field_times.is_empty() {
+            let grid = coupled::flow_grid(spec);
+            let fluid = (spec.laminate.fluid.viscosity, spec.laminate.fluid.density);
+            recording.fields = options
+                .request
+                .field_times
+                .iter()
+                .map(|&t| exact_snapshot(&grid, self.model.front(), fluid, spec.inlet_pressure, t))
+                .collect();
+        }
+        result.counters.beam_solves = self.model.evaluations.get();
+        result.counters.event_iterations = ev.iterations;
+        (result, recording)
+    }
+
+    fn run_full(&self, options: &RunOptions) -> (RunResult, Recording) {
+        let spec = self.spec;
+        let coupled_options = coupled::CoupledOptions {
+            stop_at_actuation: options.stop_at_actuation,
+            series_times: options.request.series_times.clone(),
+            field_times: options.request.field_times.clone(),
+        };
+        let strip = strip::StripModel::new(spec);
+        let run = match self.choice.beam {
+            BeamModel::FdmDynamic => dynamic::run(spec, &strip, &coupled_options),
+            _ => quasi_static::run(spec, &strip, &coupled_options),
+        };
+        let counters = Counters {
+            steps: run.flow.counters.steps,
+            pressure_iterations: run.flow.counters.sweeps,
+            pressure_corrections: run.flow.counters.corrections,
+            max_divergence: run.flow.counters.max_divergence,
+            beam_solves: run.beam_solves + self.model.evaluations.get(),
+            event_iterations: run.event_iterations,
+        };
+        let result = RunResult {
+            status: run.status.clone(),
+            closes: run.actuation_time.is_some(),
+            actuation_time: run.actuation_time,
+            tip_travel_max: run.tip_travel_max,
+            full_wet_time: run.flow.full_wet_time,
+            uptake_at_actuation: run.actuation_time.map(|t| run.flow.volume_at(t)),
+            beam_model: run.beam_model,
+            counters,
+            stopped_at_actuation: run.stopped_at_actuation,
+            ..self.base()
+        };
+        let recording = Recording { series: run.series, fields: run.flow.snapshots };
+        (result, recording)
     }
 }

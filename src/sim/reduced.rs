@@ -1,27 +1,31 @@
 //! The reduced valve model, exact within its assumptions (a sharp wetting front, binary
-//! saturation): the Lucas–Washburn front on the path, and a strip whose wet part has the
-//! Timoshenko curvature at `a = 1` (seed eqs. 9–10). Without gravity the centreline is exact
-//! arcs; with gravity the weight moment is taken on the deformed centreline by fixed-point
-//! iteration ([`crate::beam::determinate`]).
+//! saturation, a quasi-static strip): the Lucas–Washburn front on the path (with inlet head and
+//! inclines), and a strip whose wet part has the Timoshenko curvature at `a = 1` (seed
+//! eqs. 9–10). Without loads the centreline is two circular arcs; with dead loads (weight, an
+//! axial force) it is the large-rotation elastica of [`crate::beam::statics`].
+//!
+//! **Events without loads** are closed forms of the wetted length `l`, with `κ` the wet
+//! curvature and `L` the strip length (the dry part is straight):
+//! - fed at the clamp, `z_tip(l) = (1 − cos κl)/κ + (L − l) sin κl`, with
+//!   `dz/dl = κ (L − l) cos κl`: it rises until `κl = π/2` (or full wetting), and every later
+//!   local maximum, `1/κ + L − l`, is lower, so the first crossing lies on that first rise and
+//!   the maximum over `[0, l_end]` is the larger of `z(min(l_end, π/2κ))` and `z(l_end)`;
+//! - fed at the tip, `z_tip(l) = (1 − cos κl)/κ`: it rises until a half turn `κl = π`, where it
+//!   is `2/κ`, its largest value; the crossing is `l = acos(1 − κ g)/κ`.
+//!
+//! With loads, or with a curved dry part, the travel is sampled and refined by the event
+//! finders. Either way the wetted length maps to time by the exact front formula.
 
-use crate::beam::determinate::{self, LoadedPiece};
-use crate::beam::kinematics::{pose_at, ArcPiece};
+use std::cell::Cell;
+
+use crate::beam::statics::{StaticFailure, StaticShape, StaticSolver};
 use crate::flow::WashburnPath;
+use crate::numerics::root::{bracketed_root, RootSettings};
 
 use super::events;
-use super::result::{SeriesRow, Status};
+use super::result::{BeamFailure, SeriesRow, Status};
 use super::spec::{FeedSide, ValveSpec};
-
-/// Bending properties of the strip in one state (dry or fully wet).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StripState {
-    /// Stress-free curvature, 1/m.
-    pub eigencurvature: f64,
-    /// Bending rigidity, N·m².
-    pub rigidity: f64,
-    /// Load per length toward the tape, N/m.
-    pub load_per_length: f64,
-}
+use super::strip::StripModel;
 
 /// Travel of the two reported points, m, toward the tape side.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,49 +36,36 @@ pub struct Travel {
     pub front_point: f64,
 }
 
-/// A shape that could not be computed: the weight iteration did not converge.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ShapeFailure {
-    /// Largest rotation change left, rad (the iteration's residual).
-    pub residual: f64,
-    /// Wetted length at which it failed, m.
-    pub wetted_length: f64,
-}
-
 /// The reduced model of one valve.
 #[derive(Debug, Clone)]
 pub struct ReducedModel {
     front: WashburnPath,
+    strip: StripModel,
+    statics: StaticSolver,
     strip_start: f64,
-    strip_length: f64,
-    feed_side: FeedSide,
-    wet: StripState,
-    dry: StripState,
-    cells: usize,
     /// Shape evaluations done so far.
-    pub evaluations: std::cell::Cell<u64>,
+    pub evaluations: Cell<u64>,
+}
+
+/// The status of a failed quasi-static shape at time `time`.
+pub fn static_status(failure: StaticFailure, time: f64) -> Status {
+    match failure {
+        StaticFailure::NotConverged { termination, iterations, residual } => {
+            Status::Beam { failure: BeamFailure::Newton { termination, iterations, residual }, time }
+        }
+        StaticFailure::Unstable { compression } => Status::Unstable { load: compression, critical: f64::NAN, time },
+    }
 }
 
 impl ReducedModel {
     /// Build the model of `spec`.
     pub fn new(spec: &ValveSpec) -> Self {
-        let state = |a: f64| {
-            let section = spec.laminate.section_at(a);
-            StripState {
-                eigencurvature: section.eigencurvature,
-                rigidity: section.bending_rigidity,
-                load_per_length: spec.laminate.mass_per_length(a) * spec.gravity.acceleration(),
-            }
-        };
         ReducedModel {
             front: WashburnPath::new(&spec.path, spec.inlet_pressure),
+            strip: StripModel::new(spec),
+            statics: StaticSolver::new(spec.beam_nodes),
             strip_start: spec.path.strip_start(),
-            strip_length: spec.strip_length,
-            feed_side: spec.feed_side,
-            wet: state(1.0),
-            dry: state(0.0),
-            cells: spec.cells.max(1),
-            evaluations: std::cell::Cell::new(0),
+            evaluations: Cell::new(0),
         }
     }
 
@@ -83,80 +74,65 @@ impl ReducedModel {
         &self.front
     }
 
-    /// The fully wet strip state.
-    pub fn wet_state(&self) -> StripState {
-        self.wet
+    /// The strip.
+    pub fn strip(&self) -> &StripModel {
+        &self.strip
     }
 
     /// Wetted strip length at time `t`, m.
     pub fn wetted_length(&self, t: f64) -> f64 {
-        (self.front.position_at(t) - self.strip_start).clamp(0.0, self.strip_length)
+        (self.front.position_at(t) - self.strip_start).clamp(0.0, self.strip.length)
     }
 
-    /// Time at which the strip's wetted length reaches `l`, s.
+    /// Time at which the strip's wetted length reaches `l`, s (infinite if it never does).
     pub fn time_at_wetted_length(&self, l: f64) -> f64 {
-        self.front.time_at(self.strip_start + l.clamp(0.0, self.strip_length))
+        self.front.time_at(self.strip_start + l.clamp(0.0, self.strip.length))
     }
 
-    /// Arc length from the clamp of the wetting front, for wetted length `l`, m.
-    pub fn front_arc_position(&self, l: f64) -> f64 {
-        match self.feed_side {
-            FeedSide::Clamp => l,
-            FeedSide::Tip => self.strip_length - l,
+    /// Time at which liquid reaches the strip, s (infinite if it never does).
+    pub fn strip_start_time(&self) -> f64 {
+        if self.front.reach() <= self.strip_start && self.strip_start > 0.0 {
+            return f64::INFINITY;
         }
+        self.front.time_at(self.strip_start)
     }
 
-    /// Centreline pieces for wetted length `l`.
-    pub fn shape(&self, l: f64) -> Result<Vec<ArcPiece>, ShapeFailure> {
+    /// Whether the shape needs the elastica (dead loads, or a curved dry part).
+    pub fn is_loaded(&self) -> bool {
+        self.strip.has_dead_loads() || self.strip.dry.section.eigencurvature != 0.0
+    }
+
+    /// The quasi-static shape at wetted length `l`.
+    pub fn shape(&self, l: f64) -> Result<StaticShape, StaticFailure> {
         self.evaluations.set(self.evaluations.get() + 1);
-        let l = l.clamp(0.0, self.strip_length);
-        let dry = self.strip_length - l;
-        let (first, second) = match self.feed_side {
-            FeedSide::Clamp => ((l, self.wet), (dry, self.dry)),
-            FeedSide::Tip => ((dry, self.dry), (l, self.wet)),
-        };
-        if self.wet.load_per_length == 0.0 && self.dry.load_per_length == 0.0 {
-            return Ok(vec![
-                ArcPiece { length: first.0, curvature: first.1.eigencurvature },
-                ArcPiece { length: second.0, curvature: second.1.eigencurvature },
-            ]);
-        }
-        // Uniform cells, split at the front so each piece has one state.
-        let h = self.strip_length / self.cells as f64;
-        let mut loaded = Vec::with_capacity(self.cells + 1);
-        for i in 0..self.cells {
-            let (a, b) = (i as f64 * h, (i + 1) as f64 * h);
-            for (lo, hi, state) in [(a, b.min(first.0), first.1), (a.max(first.0), b, second.1)] {
-                if hi > lo {
-                    loaded.push(LoadedPiece {
-                        length: hi - lo,
-                        eigencurvature: state.eigencurvature,
-                        rigidity: state.rigidity,
-                        load_per_length: state.load_per_length,
-                    });
-                }
-            }
-        }
-        let solved = determinate::solve(&loaded);
-        if !solved.converged {
-            return Err(ShapeFailure { residual: solved.residual, wetted_length: l });
-        }
-        Ok(solved.pieces)
+        self.statics.solve(&self.strip.profile(l, 0.0))
     }
 
     /// Travel of the tip and of the front point at wetted length `l`.
-    pub fn travel(&self, l: f64) -> Result<Travel, ShapeFailure> {
-        let pieces = self.shape(l)?;
-        Ok(Travel {
-            tip: pose_at(&pieces, self.strip_length).z,
-            front_point: pose_at(&pieces, self.front_arc_position(l)).z,
-        })
+    pub fn travel(&self, l: f64) -> Result<Travel, StaticFailure> {
+        if !self.is_loaded() {
+            return Ok(self.arc_travel(l));
+        }
+        let shape = self.shape(l)?;
+        Ok(Travel { tip: shape.pose_at(self.strip.length).z, front_point: shape.pose_at(self.strip.front_arc(l)).z })
+    }
+
+    /// The closed-form travel of an unloaded strip with a straight dry part.
+    fn arc_travel(&self, l: f64) -> Travel {
+        self.evaluations.set(self.evaluations.get() + 1);
+        let (k, length) = (self.strip.wet.section.eigencurvature, self.strip.length);
+        let l = l.clamp(0.0, length);
+        let arc = if k == 0.0 { 0.0 } else { 2.0 * (0.5 * k * l).sin().powi(2) / k };
+        match self.strip.feed_side {
+            FeedSide::Clamp => Travel { tip: arc + (length - l) * (k * l).sin(), front_point: arc },
+            FeedSide::Tip => Travel { tip: arc, front_point: 0.0 },
+        }
     }
 
     /// The series sample at time `t`.
-    pub fn sample(&self, t: f64) -> Result<SeriesRow, ShapeFailure> {
+    pub fn sample(&self, t: f64) -> Result<SeriesRow, Status> {
         let l = self.wetted_length(t);
-        let travel = self.travel(l)?;
+        let travel = self.travel(l).map_err(|e| static_status(e, t))?;
         Ok(SeriesRow {
             time: t,
             front_position: self.front.position_at(t),
@@ -170,54 +146,99 @@ impl ReducedModel {
 /// Events of the reduced model up to `t_end`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReducedEvents {
-    /// Status: ok, or not converged (weight iteration).
+    /// Status: ok, or the failure of a shape or an event finder.
     pub status: Status,
     /// First time the tip travel reaches the gap, s.
     pub actuation_time: Option<f64>,
+    /// Wetted strip length at actuation, m.
+    pub actuation_wetted: Option<f64>,
     /// Largest tip travel up to `t_end`, m.
     pub tip_travel_max: f64,
+    /// Time of the largest tip travel, s.
+    pub max_time: f64,
     /// Time the whole path is wet, if by `t_end`, s.
     pub full_wet_time: Option<f64>,
+    /// Iterations of the event refinements.
+    pub iterations: u64,
 }
 
-/// Samples per strip used to bracket events in wetted length (at least this many, or the
-/// cell count if larger).
-pub const EVENT_SAMPLES: usize = 512;
-
-/// Samples used instead when gravity is on, where every sample is an iterative solve; the
-/// travel curve is as smooth, and the crossing and maximum are still refined to tolerance.
-pub const EVENT_SAMPLES_GRAVITY: usize = 128;
+/// Samples of the travel curve used to bracket events when it is not a closed form.
+pub const EVENT_SAMPLES: usize = 128;
 
 /// Actuation time, maximum travel and full-wetting time of `model` up to `t_end`.
-///
-/// The tip travel is a function of the wetted length alone, which grows monotonically in
-/// time, so events are found in wetted length and mapped to time by the exact front formula.
 pub fn events(model: &ReducedModel, gap: f64, t_end: f64) -> ReducedEvents {
     let l_end = model.wetted_length(t_end);
-    let loaded = model.wet.load_per_length != 0.0 || model.dry.load_per_length != 0.0;
-    let samples = if loaded { EVENT_SAMPLES_GRAVITY } else { EVENT_SAMPLES.max(model.cells) };
-    let tip = |l: f64| model.travel(l).map(|t| t.tip);
-    let full_wet = model.front.full_wet_time();
-    let full_wet_time = (full_wet <= t_end).then_some(full_wet);
-    let failed = |e: ShapeFailure| ReducedEvents {
-        status: Status::NotConverged {
-            what: "weight-moment fixed point".into(),
-            residual: e.residual,
-            time: model.time_at_wetted_length(e.wetted_length),
+    let full = model.front.full_wet_time();
+    let full_wet_time = (full <= t_end).then_some(full);
+    let found = if model.is_loaded() { sampled_events(model, gap, l_end) } else { Ok(arc_events(model, gap, l_end)) };
+    let time = |l: f64| if l <= 0.0 { 0.0 } else { model.time_at_wetted_length(l).min(t_end) };
+    match found {
+        Ok((crossing, (l_max, travel_max), iterations)) => ReducedEvents {
+            status: Status::Ok,
+            actuation_time: crossing.map(time),
+            actuation_wetted: crossing,
+            tip_travel_max: travel_max,
+            max_time: time(l_max).min(if l_max >= l_end { t_end } else { f64::INFINITY }),
+            full_wet_time,
+            iterations,
         },
-        actuation_time: None,
-        tip_travel_max: f64::NAN,
-        full_wet_time,
+        Err(status) => ReducedEvents {
+            status,
+            actuation_time: None,
+            actuation_wetted: None,
+            tip_travel_max: f64::NAN,
+            max_time: f64::NAN,
+            full_wet_time,
+            iterations: 0,
+        },
+    }
+}
+
+type Located = (Option<f64>, (f64, f64), u64);
+
+/// Events of an unloaded strip, from the closed forms of the module doc.
+fn arc_events(model: &ReducedModel, gap: f64, l_end: f64) -> Located {
+    let k = model.strip.wet.section.eigencurvature;
+    let tip = |l: f64| model.arc_travel(l).tip;
+    let rise_end = match model.strip.feed_side {
+        FeedSide::Clamp if k > 0.0 => (0.5 * std::f64::consts::PI / k).min(l_end),
+        FeedSide::Tip if k > 0.0 => (std::f64::consts::PI / k).min(l_end),
+        _ => l_end,
     };
-    let crossing = match events::first_crossing(tip, l_end, samples, gap) {
-        Ok(c) => c,
-        Err(e) => return failed(e),
+    let (peak, end) = (tip(rise_end), tip(l_end));
+    let maximum = if end > peak { (l_end, end) } else { (rise_end, peak) };
+    if gap <= 0.0 {
+        return (Some(0.0), maximum, 0);
+    }
+    if peak < gap {
+        return (None, maximum, 0);
+    }
+    let crossing = match model.strip.feed_side {
+        FeedSide::Tip => (1.0 - k * gap).acos() / k,
+        FeedSide::Clamp => {
+            let settings =
+                RootSettings { x_tolerance: 1e-15 * rise_end, f_tolerance: 1e-16 * gap, max_iterations: 200 };
+            let root = bracketed_root(|l| Ok::<f64, ()>(tip(l)), (0.0, 0.0), (rise_end, peak), gap, settings);
+            root.map(|o| o.x).unwrap_or(rise_end)
+        }
     };
-    let tip_travel_max = match events::maximum(tip, l_end, samples) {
-        Ok(m) => m,
-        Err(e) => return failed(e),
-    };
-    // A strip that already touches at zero wetted length (sag under gravity) closes at t = 0.
-    let actuation_time = crossing.map(|l| if l == 0.0 { 0.0 } else { model.time_at_wetted_length(l).min(t_end) });
-    ReducedEvents { status: Status::Ok, actuation_time, tip_travel_max, full_wet_time }
+    (Some(crossing.min(rise_end)), maximum, 0)
+}
+
+/// Events of a loaded strip: sampled in wetted length, refined by the event finders.
+fn sampled_events(model: &ReducedModel, gap: f64, l_end: f64) -> Result<Located, Status> {
+    let time = |l: f64| model.time_at_wetted_length(l);
+    let tip = |l: f64| model.travel(l).map(|t| t.tip).map_err(|e| static_status(e, time(l)));
+    let mut samples = Vec::with_capacity(EVENT_SAMPLES + 1);
+    for i in 0..=EVENT_SAMPLES {
+        let l = l_end * i as f64 / EVENT_SAMPLES as f64;
+        samples.push((l, tip(l)?));
+        if l_end == 0.0 {
+            break;
+        }
+    }
+    let crossing = events::first_crossing(tip, &samples, gap, time)?;
+    let maximum = events::maximum(tip, &samples, time)?;
+    let iterations = (crossing.map_or(0, |c| c.iterations) + maximum.iterations) as u64;
+    Ok((crossing.map(|c| c.x), (maximum.x, maximum.value), iterations))
 }

@@ -1,26 +1,90 @@
-//! Typed results of a valve simulation: small, cheap to stream from many runs.
+//! Typed results of a valve simulation: small, cheap to stream from many runs. Every failure
+//! is a typed variant carrying the solver's counters; [`Status::name`] and [`Status::kind`]
+//! are the machine names of the output contract.
+
+use crate::flow::hsmac::FlowFailure;
+use crate::numerics::Termination;
+
+/// Why a beam solve failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BeamFailure {
+    /// The finite-difference system has a zero pivot at this row.
+    Singular {
+        /// The row.
+        row: usize,
+    },
+    /// Newton's method on the quasi-static strip did not converge.
+    Newton {
+        /// How it ended.
+        termination: Termination,
+        /// Iterations taken.
+        iterations: usize,
+        /// Largest rotation update left, rad.
+        residual: f64,
+    },
+    /// The dead-load moment iteration of the dynamic beam's initial state did not converge.
+    InitialShape {
+        /// Iterations taken.
+        iterations: usize,
+    },
+    /// The dynamic beam's step budget ran out.
+    StepBudget {
+        /// Steps taken.
+        steps: u64,
+    },
+}
+
+/// Which event an event finder was refining.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Event {
+    /// The first time the tip travel reaches the gap.
+    Actuation,
+    /// The largest tip travel.
+    MaximumTravel,
+}
+
+impl Event {
+    /// Machine name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Event::Actuation => "actuation",
+            Event::MaximumTravel => "maximum-travel",
+        }
+    }
+}
 
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Status {
-    /// The solver converged everywhere it was asked to.
+    /// Every solver and event finder converged.
     Ok,
-    /// An iteration did not reach its tolerance.
-    NotConverged {
-        /// What did not converge.
-        what: String,
-        /// Residual reached.
-        residual: f64,
-        /// Simulated time at which it happened, s.
+    /// The flow solver failed.
+    Flow(FlowFailure),
+    /// A beam solve failed.
+    Beam {
+        /// What failed.
+        failure: BeamFailure,
+        /// Simulated time, s.
+        time: f64,
+    },
+    /// An event finder stopped before its tolerance.
+    Event {
+        /// The event.
+        event: Event,
+        /// How the finder ended.
+        termination: Termination,
+        /// Iterations taken.
+        iterations: usize,
+        /// Simulated time near the event, s.
         time: f64,
     },
     /// The beam lost stability (buckling of the cantilever).
     Unstable {
-        /// The compressive load `m_f u² − N` reached, N.
+        /// The largest compression reached, N.
         load: f64,
-        /// The critical load, N.
+        /// The critical compression estimated for it, N (NaN where not known).
         critical: f64,
-        /// Simulated time at which it happened, s.
+        /// Simulated time, s.
         time: f64,
     },
 }
@@ -30,15 +94,94 @@ impl Status {
     pub fn name(&self) -> &'static str {
         match self {
             Status::Ok => "ok",
-            Status::NotConverged { .. } => "not-converged",
             Status::Unstable { .. } => "unstable",
+            _ => "not-converged",
         }
+    }
+
+    /// Machine name of the failure: "flow-pressure", "flow-front", "flow-non-finite",
+    /// "flow-step-budget", "beam-singular", "beam-newton", "beam-initial-shape",
+    /// "beam-step-budget", "event-actuation", "event-maximum-travel", "buckling"; none for ok.
+    pub fn kind(&self) -> Option<&'static str> {
+        Some(match self {
+            Status::Ok => return None,
+            Status::Flow(FlowFailure::PressureNotConverged { .. }) => "flow-pressure",
+            Status::Flow(FlowFailure::FrontNotConverged { .. }) => "flow-front",
+            Status::Flow(FlowFailure::NonFinite { .. }) => "flow-non-finite",
+            Status::Flow(FlowFailure::StepLimit { .. }) => "flow-step-budget",
+            Status::Beam { failure: BeamFailure::Singular { .. }, .. } => "beam-singular",
+            Status::Beam { failure: BeamFailure::Newton { .. }, .. } => "beam-newton",
+            Status::Beam { failure: BeamFailure::InitialShape { .. }, .. } => "beam-initial-shape",
+            Status::Beam { failure: BeamFailure::StepBudget { .. }, .. } => "beam-step-budget",
+            Status::Event { event: Event::Actuation, .. } => "event-actuation",
+            Status::Event { event: Event::MaximumTravel, .. } => "event-maximum-travel",
+            Status::Unstable { .. } => "buckling",
+        })
     }
 
     /// Whether the numbers of the run can be trusted.
     pub fn is_ok(&self) -> bool {
         matches!(self, Status::Ok)
     }
+
+    /// A one-line description of a failed status, with its counters.
+    pub fn detail(&self) -> Option<String> {
+        Some(match self {
+            Status::Ok => return None,
+            Status::Flow(f) => flow_detail(f),
+            Status::Beam { failure, time } => format!("{} at t = {time:.6} s", beam_detail(failure)),
+            Status::Event { event, termination, iterations, time } => format!(
+                "the {} finder stopped ({}) after {iterations} iterations near t = {time:.6} s",
+                event.name(),
+                termination.name()
+            ),
+            Status::Unstable { load, critical, time } => format!(
+                "buckling: compressive load {load:.6e} N reached the critical {critical:.6e} N at t = {time:.6} s"
+            ),
+        })
+    }
+}
+
+fn flow_detail(f: &FlowFailure) -> String {
+    match f {
+        FlowFailure::PressureNotConverged { residual, sweeps, time } => format!(
+            "HSMAC pressure correction did not converge in {sweeps} sweeps at t = {time:.6} s (residual {residual:.3e})"
+        ),
+        FlowFailure::FrontNotConverged { residual, termination, time } => format!(
+            "implicit front volume did not converge ({}) at t = {time:.6} s (residual {residual:.3e})",
+            termination.name()
+        ),
+        FlowFailure::NonFinite { time } => format!("flow produced a non-finite value at t = {time:.6} s"),
+        FlowFailure::StepLimit { steps, time } => {
+            format!("flow step budget ({steps} steps) ran out at t = {time:.6} s; raise t_end_s or coarsen cells")
+        }
+    }
+}
+
+fn beam_detail(f: &BeamFailure) -> String {
+    match f {
+        BeamFailure::Singular { row } => format!("beam factorisation hit a zero pivot at row {row}"),
+        BeamFailure::Newton { termination, iterations, residual } => format!(
+            "quasi-static strip Newton did not converge ({}, {iterations} iterations, update {residual:.3e} rad)",
+            termination.name()
+        ),
+        BeamFailure::InitialShape { iterations } => {
+            format!("initial static shape of the dynamic beam did not converge in {iterations} iterations")
+        }
+        BeamFailure::StepBudget { steps } => format!("dynamic beam step budget ({steps} steps) ran out"),
+    }
+}
+
+/// Something a user should know about a run that did finish: a neglected effect with its
+/// estimated error, a setting that had no effect, a front that stalls.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Warning {
+    /// Machine name, e.g. "inertia-neglected" (the README lists them all).
+    pub code: &'static str,
+    /// What it means for this run.
+    pub message: String,
+    /// The estimated relative error of the affected numbers, where there is one.
+    pub estimated_error: Option<f64>,
 }
 
 /// The flow model that ran.
@@ -63,11 +206,11 @@ impl FlowModel {
 /// The beam model that ran.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BeamModel {
-    /// Exact arcs (with a fixed-point weight moment when gravity is on).
+    /// The exact quasi-static strip: arcs, or the finite-difference elastica under loads.
     ArcExact,
-    /// Finite-difference beam, quasi-static.
+    /// The quasi-static strip coupled to HSMAC (the fluid-conveying load included).
     FdmQuasiStatic,
-    /// Finite-difference beam, Newmark dynamics.
+    /// Finite-difference beam, HHT-α dynamics.
     FdmDynamic,
 }
 
@@ -87,15 +230,17 @@ impl BeamModel {
 pub struct Counters {
     /// Time steps of the flow solver (0 for the closed form).
     pub steps: u64,
-    /// HSMAC sweeps summed over all pressure corrections (0 when every correction started
-    /// converged from the flux-consistent predictor).
+    /// HSMAC sweeps summed over all pressure corrections (0 when every correction is the
+    /// flux-consistent line solution).
     pub pressure_iterations: u64,
     /// Pressure corrections solved (one per implicit front iterate).
     pub pressure_corrections: u64,
     /// Largest divergence residual left after the pressure correction, 1/s.
     pub max_divergence: f64,
-    /// Beam solves (or shape evaluations of the reduced model).
+    /// Beam solves (shape evaluations of the quasi-static strip, or dynamic steps).
     pub beam_solves: u64,
+    /// Iterations of the event finders.
+    pub event_iterations: u64,
 }
 
 /// The outcome of one valve simulation.
@@ -107,18 +252,22 @@ pub struct RunResult {
     pub closes: bool,
     /// First time the tip travel reaches the gap, s.
     pub actuation_time: Option<f64>,
-    /// Largest tip travel up to `t_end`, m.
+    /// Largest tip travel up to `t_end` (or up to actuation when stopped there), m.
     pub tip_travel_max: f64,
     /// Time at which the whole path is wet, s, if by `t_end`.
     pub full_wet_time: Option<f64>,
+    /// Liquid held by the wetted paper (channels included) at actuation, m³.
+    pub uptake_at_actuation: Option<f64>,
     /// Stress-free curvature of the fully wet laminate, 1/m.
     pub curvature_wet: f64,
     /// Flow model that ran.
     pub flow_model: FlowModel,
     /// Beam model that ran.
     pub beam_model: BeamModel,
-    /// Why this fidelity was chosen.
+    /// Why these models were chosen.
     pub fidelity_reason: String,
+    /// What the user should know (empty when there is nothing to say).
+    pub warnings: Vec<Warning>,
     /// Work done.
     pub counters: Counters,
     /// Wall time of the solve, s.

@@ -3,7 +3,7 @@
 
 use crate::flow::hsmac::HsmacSettings;
 use crate::flow::FeedPath;
-use crate::materials::Laminate;
+use crate::materials::{Laminate, GRAVITY};
 
 /// Which end of the strip the liquid enters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -14,54 +14,76 @@ pub enum FeedSide {
     Tip,
 }
 
-/// Direction of gravity, perpendicular to the undeformed strip.
+impl FeedSide {
+    /// Name in files and results: "clamp" or "tip".
+    pub fn name(self) -> &'static str {
+        match self {
+            FeedSide::Clamp => "clamp",
+            FeedSide::Tip => "tip",
+        }
+    }
+}
+
+/// Which way gravity bends the strip: the face that points down when the strip is level.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Gravity {
-    /// No weight (strip vertical in its plane, or weight neglected).
+    /// The strip stands on its edge (its bending plane holds no vertical): the weight does not
+    /// bend it, though it still acts along an inclined strip and its flow.
     None,
-    /// Weight pulls the strip toward its tape side.
+    /// The tape face points down: the weight bends the strip toward the tape side.
     TowardTape,
-    /// Weight pulls the strip away from its tape side.
+    /// The paper face points down: the weight bends the strip away from the tape side.
     AwayFromTape,
 }
 
-impl Gravity {
-    /// Signed gravitational acceleration along `z` (toward the tape), m/s².
-    pub fn acceleration(self) -> f64 {
-        match self {
-            Gravity::None => 0.0,
-            Gravity::TowardTape => crate::materials::GRAVITY,
-            Gravity::AwayFromTape => -crate::materials::GRAVITY,
-        }
-    }
+/// The weight's direction in the strip's frame, per unit mass (m/s²).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Orientation {
+    /// Across the undeformed strip, toward the tape: `±g cos α` (0 on its edge).
+    pub across: f64,
+    /// Along the undeformed strip, from the clamp toward the tip: `−g sin α`, with `α` the
+    /// rise of the tip above the clamp.
+    pub along: f64,
 }
 
 /// Which model to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Fidelity {
-    /// The reduced model wherever it is exact, the full one elsewhere.
+    /// The reduced model wherever its neglected effects are within the error budget.
     Auto,
-    /// Exact Lucas–Washburn front and exact arcs.
+    /// Exact Lucas–Washburn front and the exact quasi-static strip.
     Reduced,
     /// HSMAC flow coupled to the finite-difference beam.
     Full,
 }
 
+impl Fidelity {
+    /// Name in files: "auto", "reduced" or "full".
+    pub fn name(self) -> &'static str {
+        match self {
+            Fidelity::Auto => "auto",
+            Fidelity::Reduced => "reduced",
+            Fidelity::Full => "full",
+        }
+    }
+}
+
 /// Beam mode of the full model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BeamMode {
-    /// Dynamic only when the strip wets within a hundred bending periods.
+    /// Dynamic only where the strip's inertia changes a reported number by more than the
+    /// error budget.
     Auto,
     /// Drop `m ẅ + c ẇ`.
     QuasiStatic,
-    /// Newmark average acceleration.
+    /// HHT-α time stepping of the strip.
     Dynamic,
 }
 
 /// Everything a valve simulation needs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ValveSpec {
-    /// Feed path: channel segments then the strip (last segment).
+    /// Feed path: channel segments then the strip (last segment), each with its incline.
     pub path: FeedPath,
     /// The strip's laminate (paper, tape, fluid, width).
     pub laminate: Laminate,
@@ -71,21 +93,21 @@ pub struct ValveSpec {
     pub feed_side: FeedSide,
     /// Tip travel that closes the valve, m.
     pub gap: f64,
-    /// Gravity across the strip.
+    /// Which way the weight bends the strip.
     pub gravity: Gravity,
     /// Requested fidelity.
     pub fidelity: Fidelity,
     /// End of simulated time, s.
     pub t_end: f64,
-    /// Node count of the flow grid and the beam.
+    /// Cells of the flow grid on the strip.
     pub cells: usize,
+    /// Nodes of the beam (finite-difference beam, and the quasi-static strip under loads).
+    pub beam_nodes: usize,
     /// Reservoir head at the inlet, Pa (gauge).
     pub inlet_pressure: f64,
-    /// Incline of the feed path above horizontal, rad.
-    pub path_incline: f64,
     /// Modal damping ratio of the dynamic beam.
     pub damping_ratio: f64,
-    /// Applied axial tension, N.
+    /// Applied axial tension, N: a dead force at the tip along the undeformed strip.
     pub axial_tension: f64,
     /// Scale of the fluid-conveying term `m_f u²`.
     pub dynamic_pressure_scale: f64,
@@ -93,4 +115,31 @@ pub struct ValveSpec {
     pub hsmac: HsmacSettings,
     /// Beam mode of the full model.
     pub beam_mode: BeamMode,
+    /// Relative error `auto` may accept on every reported number.
+    pub error_budget: f64,
+    /// Largest estimated work of a run, in node-steps (see [`crate::sim::budget`]).
+    pub max_work: f64,
+}
+
+impl ValveSpec {
+    /// Rise of the strip's tip above its clamp, rad: the strip's flow incline, reversed when
+    /// the liquid enters at the tip.
+    pub fn strip_axis_incline(&self) -> f64 {
+        let flow = self.path.strip().incline;
+        match self.feed_side {
+            FeedSide::Clamp => flow,
+            FeedSide::Tip => -flow,
+        }
+    }
+
+    /// The weight's direction in the strip's frame.
+    pub fn orientation(&self) -> Orientation {
+        let alpha = self.strip_axis_incline();
+        let side = match self.gravity {
+            Gravity::None => 0.0,
+            Gravity::TowardTape => 1.0,
+            Gravity::AwayFromTape => -1.0,
+        };
+        Orientation { across: side * GRAVITY * alpha.cos(), along: -GRAVITY * alpha.sin() }
+    }
 }

@@ -1,0 +1,179 @@
+//! The model choice: one decision, with one reason, for the flow model and the beam mode.
+//!
+//! The reduced model is exact for a sharp front on a quasi-static strip: the Lucas–Washburn
+//! front with any inlet head and incline, and the large-rotation elastica under any dead load.
+//! What it neglects is estimated from its own events, each as a relative error of the reported
+//! numbers, and compared with the error budget (`[solver] error_budget`, default 1e-3; brief,
+//! section 6):
+//!
+//! - **flow inertia**: the Bosanquet solution `l² = ψ (t − τ (1 − e^{−t/τ}))`, `τ = ρ k / μ`,
+//!   delays an event at time `t` by about `τ`, a relative error `τ / t`, taken at the earliest
+//!   reported time (actuation, the maximum travel, full wetting);
+//! - **beam dynamics**: the strip lags its quasi-static shape and rings up when the load
+//!   changes fast against its first period `T₁`. Measured against an independent dynamic
+//!   finite-element beam over a range of wetting speeds, the relative error of the actuation
+//!   time follows `e ≈ C (T₁ / t_load)^p` (constants [`DYNAMICS_C`], [`DYNAMICS_P`]), with
+//!   `t_load` the time from the liquid reaching the strip to the event;
+//! - **the fluid-conveying compression** `m_f u²`: its load fraction against buckling (the
+//!   Rayleigh quotient of [`crate::beam::stability::load_fraction`]) at the event is the
+//!   relative change of the travel it causes.
+//!
+//! `auto` runs the reduced model when every estimate is within the budget, and otherwise the
+//! full model, dynamic where the dynamics estimate is over it. An explicit `reduced` always runs
+//! and lists every estimate over the budget as a warning.
+
+use crate::beam::{fdm::NodalBeam, modal, stability};
+use crate::flow::WashburnPath;
+
+use super::reduced::ReducedEvents;
+use super::result::{BeamModel, FlowModel, Warning};
+use super::spec::{BeamMode, Fidelity, ValveSpec};
+use super::strip::StripModel;
+
+/// Coefficient of the fitted dynamics error `e = C (T₁/t_load)^p`.
+pub const DYNAMICS_C: f64 = 0.06;
+/// Exponent of the fitted dynamics error.
+pub const DYNAMICS_P: f64 = 2.0;
+
+/// The relative errors of what the reduced model neglects, for one spec.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimates {
+    /// Flow inertia, `τ / t`.
+    pub inertia: f64,
+    /// The strip's dynamics.
+    pub dynamics: f64,
+    /// The fluid-conveying compression.
+    pub fluid_compression: f64,
+    /// The first bending period of the fully wet strip, s.
+    pub wet_period: f64,
+}
+
+/// The models chosen for a spec, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelChoice {
+    /// Flow model.
+    pub flow: FlowModel,
+    /// Beam model.
+    pub beam: BeamModel,
+    /// Why, in one sentence.
+    pub reason: String,
+    /// What the chosen model neglects beyond the budget, and settings without effect.
+    pub warnings: Vec<Warning>,
+    /// The estimates the choice was made from.
+    pub estimates: Estimates,
+}
+
+/// The inertia time `ρ k / μ` of the slowest-relaxing segment of the path, s.
+pub fn inertia_time(spec: &ValveSpec) -> f64 {
+    spec.path.segments.iter().map(|s| s.medium.density * s.medium.permeability / s.medium.viscosity).fold(0.0, f64::max)
+}
+
+/// The reported times of `events` (actuation, maximum, full wetting), s.
+fn event_times(events: &ReducedEvents) -> Vec<f64> {
+    let mut times: Vec<f64> = events.actuation_time.into_iter().chain(events.full_wet_time).collect();
+    if events.max_time.is_finite() && events.max_time > 0.0 {
+        times.push(events.max_time);
+    }
+    times.retain(|t| *t > 0.0 && t.is_finite());
+    times
+}
+
+/// The estimates of `spec` from the reduced model's `events`.
+pub fn estimates(spec: &ValveSpec, front: &WashburnPath, strip: &StripModel, events: &ReducedEvents) -> Estimates {
+    let times = event_times(events);
+    let earliest = times.iter().copied().fold(f64::INFINITY, f64::min);
+    let inertia = if earliest.is_finite() { inertia_time(spec) / earliest } else { 0.0 };
+    let strip_start = spec.path.strip_start();
+    let reached =
+        if strip_start > 0.0 && front.reach() <= strip_start { f64::INFINITY } else { front.time_at(strip_start) };
+    let period = modal::first_period(&strip.profile(strip.length, 0.0));
+    let dynamics = times
+        .iter()
+        .filter(|t| **t > reached)
+        .map(|t| DYNAMICS_C * (period / (t - reached)).powf(DYNAMICS_P))
+        .fold(0.0, f64::max);
+    let fluid_compression = times
+        .iter()
+        .map(|&t| {
+            let s = front.position_at(t);
+            let profile = strip.profile(s - strip_start, front.flux_at_front(s));
+            stability::load_fraction(&NodalBeam::new(&profile, 64))
+        })
+        .filter(|f| f.is_finite())
+        .fold(0.0, f64::max);
+    Estimates { inertia, dynamics, fluid_compression, wet_period: period }
+}
+
+/// The neglected effects of `estimates` over `budget`, as warnings.
+fn neglected(estimates: &Estimates, budget: f64, beam_too: bool) -> Vec<Warning> {
+    let mut out = Vec::new();
+    let mut add = |code: &'static str, what: &str, e: f64| {
+        if e > budget {
+            out.push(Warning {
+                code,
+                message: format!(
+                    "{what} is neglected, with an estimated relative error of {e:.2e} (budget {budget:.0e})"
+                ),
+                estimated_error: Some(e),
+            });
+        }
+    };
+    add("inertia-neglected", "flow inertia", estimates.inertia);
+    add("fluid-compression-neglected", "the fluid-conveying compression", estimates.fluid_compression);
+    if beam_too {
+        add("dynamics-neglected", "the strip's inertia (beam dynamics)", estimates.dynamics);
+    }
+    out
+}
+
+fn summary(e: &Estimates) -> String {
+    format!(
+        "estimated errors: inertia {:.1e}, beam dynamics {:.1e} (first bending period {:.3e} s), fluid compression {:.1e}",
+        e.inertia, e.dynamics, e.wet_period, e.fluid_compression
+    )
+}
+
+/// The models for `spec`, from the estimates of its reduced events.
+pub fn choose(spec: &ValveSpec, estimates: Estimates) -> ModelChoice {
+    let budget = spec.error_budget;
+    let flow_needed = estimates.inertia > budget || estimates.fluid_compression > budget;
+    let dynamic_needed = estimates.dynamics > budget;
+    let full = match spec.fidelity {
+        Fidelity::Reduced => false,
+        Fidelity::Full => true,
+        Fidelity::Auto => flow_needed || dynamic_needed,
+    };
+    let mut warnings = Vec::new();
+    if !full {
+        if spec.beam_mode == BeamMode::Dynamic {
+            warnings.push(Warning {
+                code: "beam-mode-ignored",
+                message: "beam_mode = \"dynamic\" has no effect: the reduced model's strip is quasi-static".into(),
+                estimated_error: None,
+            });
+        }
+        warnings.extend(neglected(&estimates, budget, true));
+        let why = match spec.fidelity {
+            Fidelity::Reduced => "reduced model requested".to_string(),
+            _ => format!("auto: reduced model, every neglected effect within the {budget:.0e} budget"),
+        };
+        let reason = format!("{why} ({})", summary(&estimates));
+        return ModelChoice { flow: FlowModel::WashburnExact, beam: BeamModel::ArcExact, reason, warnings, estimates };
+    }
+    let (beam, beam_why) = match spec.beam_mode {
+        BeamMode::Auto if dynamic_needed => (BeamModel::FdmDynamic, "dynamic beam for the strip's inertia"),
+        BeamMode::Auto => (BeamModel::FdmQuasiStatic, "quasi-static beam"),
+        BeamMode::QuasiStatic => (BeamModel::FdmQuasiStatic, "quasi-static beam requested"),
+        BeamMode::Dynamic => (BeamModel::FdmDynamic, "dynamic beam requested"),
+    };
+    if beam == BeamModel::FdmQuasiStatic {
+        warnings.extend(neglected(&Estimates { inertia: 0.0, fluid_compression: 0.0, ..estimates }, budget, true));
+    }
+    let why = match spec.fidelity {
+        Fidelity::Full => "full model requested".to_string(),
+        _ if flow_needed => format!("auto: full model, flow effects over the {budget:.0e} budget"),
+        _ => format!("auto: full model, beam dynamics over the {budget:.0e} budget"),
+    };
+    let reason = format!("{why}; {beam_why} ({})", summary(&estimates));
+    ModelChoice { flow: FlowModel::Hsmac, beam, reason, warnings, estimates }
+}

@@ -1,0 +1,123 @@
+//! The full model with a quasi-static strip: HSMAC flow, and after the flow steps the strip's
+//! shape from [`crate::beam::statics`] (the wet and dry sections, the dead loads and the
+//! fluid-conveying compression of the flux through the strip).
+//!
+//! Work a scene does not need is skipped: the beam is solved when the wetted length has moved
+//! by [`RESOLVE_FRACTION`] of the strip (never while the front is still in the channels), and
+//! at the run's start and end. Events are refined from those samples by exact solves at the
+//! flow state interpolated in time, so the skipping costs no accuracy: the actuation by a
+//! bracketed root, the maximum by golden section around every local maximum of the samples,
+//! the run's end included.
+
+use std::cell::Cell;
+
+use crate::beam::statics::StaticSolver;
+use crate::flow::hsmac::HsmacSolver;
+use crate::flow::run::{run_flow, FlowRun, Proceed};
+
+use super::coupled::{self, CoupledOptions, CoupledRun, RESOLVE_FRACTION};
+use super::events;
+use super::reduced::{static_status, Travel};
+use super::result::{BeamModel, Status};
+use super::spec::ValveSpec;
+use super::strip::StripModel;
+
+/// The strip's quasi-static travel at any flow state, counting its solves.
+struct Beam<'a> {
+    strip: &'a StripModel,
+    statics: StaticSolver,
+    solves: Cell<u64>,
+}
+
+impl Beam<'_> {
+    fn travel(&self, l: f64, flux: f64, time: f64) -> Result<Travel, Status> {
+        self.solves.set(self.solves.get() + 1);
+        let shape = self.statics.solve(&self.strip.profile(l, flux)).map_err(|e| static_status(e, time))?;
+        Ok(Travel { tip: shape.pose_at(self.strip.length).z, front_point: shape.pose_at(self.strip.front_arc(l)).z })
+    }
+
+    fn at(&self, spec: &ValveSpec, flow: &FlowRun, t: f64) -> Result<Travel, Status> {
+        self.travel(coupled::wetted(spec, flow.position_at(t)), flow.front_flux_at(t), t)
+    }
+}
+
+/// Run the full model of `spec` with a quasi-static strip.
+pub fn run(spec: &ValveSpec, strip: &StripModel, options: &CoupledOptions) -> CoupledRun {
+    let beam = Beam { strip, statics: StaticSolver::new(spec.beam_nodes), solves: Cell::new(0) };
+    let mut samples: Vec<(f64, f64)> = Vec::new();
+    let mut last_l = f64::NEG_INFINITY;
+    let resolve = RESOLVE_FRACTION * spec.strip_length;
+    let mut observer = |solver: &HsmacSolver| -> Result<Proceed, Status> {
+        let l = coupled::wetted(spec, solver.front_position());
+        if !(samples.is_empty() || (l - last_l).abs() >= resolve || solver.is_full()) {
+            return Ok(Proceed::Continue);
+        }
+        let travel = beam.travel(l, solver.front_flux(), solver.time())?;
+        samples.push((solver.time(), travel.tip));
+        last_l = l;
+        let stop = options.stop_at_actuation && travel.tip >= spec.gap;
+        Ok(if stop { Proceed::Stop } else { Proceed::Continue })
+    };
+    let grid = coupled::flow_grid(spec);
+    let (flow, end) = run_flow(coupled::flow_inputs(spec, &grid, &options.field_times), &mut observer);
+    let mut status = coupled::flow_status(end);
+    let mut result = CoupledRun {
+        flow,
+        status: Status::Ok,
+        beam_model: BeamModel::FdmQuasiStatic,
+        actuation_time: None,
+        tip_travel_max: f64::NAN,
+        stopped_at_actuation: false,
+        beam_solves: 0,
+        event_iterations: 0,
+        series: Vec::new(),
+    };
+    if status.is_ok() {
+        status = events_of(spec, &beam, &mut samples, options, &mut result).err().unwrap_or(Status::Ok);
+    }
+    if status.is_ok() {
+        status = series(spec, &beam, options, &mut result).err().unwrap_or(Status::Ok);
+    }
+    result.status = status;
+    result.beam_solves = beam.solves.get();
+    result
+}
+
+/// The actuation and the maximum travel from the samples, the run's end included.
+fn events_of(
+    spec: &ValveSpec,
+    beam: &Beam,
+    samples: &mut Vec<(f64, f64)>,
+    options: &CoupledOptions,
+    result: &mut CoupledRun,
+) -> Result<(), Status> {
+    let flow = &result.flow;
+    let end = flow.end_time();
+    if samples.last().is_some_and(|s| s.0 < end) {
+        samples.push((end, beam.at(spec, flow, end)?.tip));
+    }
+    let tip = |t: f64| beam.at(spec, flow, t).map(|tr| tr.tip);
+    let crossing = events::first_crossing(tip, samples, spec.gap, |t| t)?;
+    result.actuation_time = crossing.map(|c| c.x);
+    result.stopped_at_actuation = options.stop_at_actuation && crossing.is_some();
+    if result.stopped_at_actuation {
+        // The maximum up to actuation: the samples end where the tip first reached the gap.
+        let t_act = crossing.map_or(end, |c| c.x);
+        samples.retain(|s| s.0 < t_act);
+        samples.push((t_act, spec.gap));
+    }
+    let maximum = events::maximum(tip, samples, |t| t)?;
+    result.tip_travel_max = maximum.value;
+    result.event_iterations = (crossing.map_or(0, |c| c.iterations) + maximum.iterations) as u64;
+    Ok(())
+}
+
+/// The series rows at the requested times, from exact solves at the interpolated flow states.
+fn series(spec: &ValveSpec, beam: &Beam, options: &CoupledOptions, result: &mut CoupledRun) -> Result<(), Status> {
+    let end = result.flow.end_time();
+    for &t in options.series_times.iter().filter(|t| **t <= end) {
+        let travel = beam.at(spec, &result.flow, t)?;
+        result.series.push(coupled::series_row(spec, &result.flow, t, travel));
+    }
+    Ok(())
+}

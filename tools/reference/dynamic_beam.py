@@ -1,0 +1,822 @@
+#!/usr/bin/env python3
+"""Independent reference: dynamic small-rotation Euler-Bernoulli cantilever with a
+moving stress-free curvature (clamp-fed wetting front), vs. the quasi-static model.
+
+Model (SI)
+----------
+Strip L = 20 mm, width w = 4 mm, clamped at x = 0, free at x = L.
+Paper h_p = 220 um, E_dry = 286 MPa, E_wet = 20 MPa, eps_max = 0.008 (wet only),
+basis weight 85 g/m^2, porosity 0.75; tape 58 um, 300 MPa, 1440 kg/m^3; water 998.2.
+Binary saturation: wet on [0, l(t)], l = sqrt(psi t) (until l = L), dry beyond.
+
+  kappa_h = 6 de (1+m)^2 / (h [3(1+m)^2 + (1+mn)(m^2 + 1/(mn))])   (wet; 0 dry)
+            layer 1 = wet paper, 2 = tape, m = h1/h2, n = E1/E2, h = h1 + h2
+  EI      = w (D - S^2/A),  A = sum E_i h_i, S = sum E_i (z1^2-z0^2)/2,
+            D = sum E_i (z1^3 - z0^3)/3   (paper with E_dry or E_wet)
+  m(x)    = w (0.085 + 1440*58e-6 + 998.2*0.75*220e-6 * a)
+  (EI (w'' - kappa_h))'' + m w_tt + c w_t = 0,  c = 2 zeta omega1 m,
+  omega1  = 1.8751^2 sqrt(EI_wet / (m_wet L^4))  (uniform fully wet cantilever).
+
+Discretisation
+--------------
+Cubic Hermite elements (consistent mass).  Element stiffness, mass and the
+curvature load f = int EI kappa_h N'' dx are integrated exactly (Gauss-Legendre,
+4 points, on the wet and the dry part of the element containing the front
+separately), so the matrices vary continuously with l(t).
+
+Time integration: Newmark average acceleration (beta = 1/4, gamma = 1/2) with the
+matrices re-assembled at every step (M(t), C(t) = c0 M(t), K(t), f(t);
+the equation is used as written, m w_tt, i.e. the absorbed water brings no
+momentum flux).  a(0) = 0 (nothing wet at t = 0).
+
+Tip travel (exact inextensible centreline): theta(x) = int_0^x kappa,
+z(L) = int_0^L sin(theta).  A Hermite element cannot carry the curvature jump
+of the exact solution at a front inside an element, so the plain FE curvature
+w_h'' has an O(h) error there (the EI-weighted projection of a step).  This error
+is entirely in the quasi-static part and is removed exactly: with u_s = K^-1 f
+the FE quasi-static solution at the same instant (same matrices), the curvature
+used is  kappa = kappa_h (exact quasi-static) + (u - u_s)''  (the FE dynamic
+part).  For m = c = 0 this gives z = arc formula exactly; the dynamic part
+converges with h and dt (shown by the refinement table).  The small-rotation
+tip deflection is reported the same way: w(L) = kappa_h (l^2/2 + l (L-l))
++ (u - u_s)(L).  (The uncorrected FE values are also kept in the JSON.)
+
+Quasi-static reference: z_qs(l) = R (1 - cos(l/R)) + (L-l) sin(l/R), R = 1/kappa_h.
+
+Actuation: first time z >= gap (3 mm); between steps the crossing is located on
+the quadratic through three consecutive step values.
+
+Writes dynamic_beam.json beside this file.
+"""
+import json
+import math
+import os
+import sys
+import time
+
+import numpy as np
+from scipy.linalg import solveh_banded, cholesky_banded, cho_solve_banded
+from scipy.linalg.lapack import dpbsv
+from scipy.optimize import brentq, minimize_scalar
+from scipy.integrate import solve_ivp
+
+# ----------------------------------------------------------------- parameters
+L = 20e-3
+WIDTH = 4e-3
+H_P, E_DRY, E_WET, EPS = 220e-6, 286e6, 20e6, 0.008
+BASIS, POROSITY = 0.085, 0.75
+H_T, E_T, RHO_T = 58e-6, 300e6, 1440.0
+RHO_W = 998.2
+GAP = 3e-3
+
+
+def timoshenko_kappa(E1, h1, E2, h2, de):
+    m = h1 / h2
+    n = E1 / E2
+    h = h1 + h2
+    return 6 * de * (1 + m) ** 2 / (h * (3 * (1 + m) ** 2 + (1 + m * n) * (m * m + 1 / (m * n))))
+
+
+def bending_stiffness(E_paper):
+    layers = [(E_paper, 0.0, H_P), (E_T, H_P, H_P + H_T)]
+    A = sum(E * (z1 - z0) for E, z0, z1 in layers)
+    S = sum(E * (z1 ** 2 - z0 ** 2) / 2 for E, z0, z1 in layers)
+    D = sum(E * (z1 ** 3 - z0 ** 3) / 3 for E, z0, z1 in layers)
+    return WIDTH * (D - S * S / A)
+
+
+KAPPA = timoshenko_kappa(E_WET, H_P, E_T, H_T, EPS)
+EI_WET = bending_stiffness(E_WET)
+EI_DRY = bending_stiffness(E_DRY)
+M_DRY = WIDTH * (BASIS + RHO_T * H_T)
+M_WET = WIDTH * (BASIS + RHO_T * H_T + RHO_W * POROSITY * H_P)
+BL1 = 1.8751040687119611 ** 2      # first root of cos x cosh x = -1, squared
+OMEGA1 = BL1 * math.sqrt(EI_WET / (M_WET * L ** 4))
+OMEGA1_DRY = BL1 * math.sqrt(EI_DRY / (M_DRY * L ** 4))
+T1 = 2 * math.pi / OMEGA1
+
+
+def z_qs(l):
+    R = 1.0 / KAPPA
+    return R * (1 - math.cos(l / R)) + (L - l) * math.sin(l / R)
+
+
+def w_qs_small(l):
+    return KAPPA * (l * l / 2 + l * (L - l))
+
+
+ZQS_MAX = z_qs(L)
+L_ACT = brentq(lambda l: z_qs(l) - GAP, 0.0, L, xtol=1e-16, rtol=1e-15)
+
+
+def t_qs(psi):
+    return L_ACT ** 2 / psi
+
+
+# ----------------------------------------------------------------- elements
+GX, GW = np.polynomial.legendre.leggauss(4)     # exact to degree 7
+ZX, ZW = np.polynomial.legendre.leggauss(6)     # for the sin(theta) integral
+
+
+def shape(xi, h):
+    xi = np.asarray(xi, dtype=float)
+    N = np.array([1 - 3 * xi ** 2 + 2 * xi ** 3, h * (xi - 2 * xi ** 2 + xi ** 3),
+                  3 * xi ** 2 - 2 * xi ** 3, h * (-xi ** 2 + xi ** 3)])
+    dN = np.array([(-6 * xi + 6 * xi ** 2) / h, 1 - 4 * xi + 3 * xi ** 2,
+                   (6 * xi - 6 * xi ** 2) / h, -2 * xi + 3 * xi ** 2])
+    d2N = np.array([(-6 + 12 * xi) / h ** 2, (-4 + 6 * xi) / h,
+                    (6 - 12 * xi) / h ** 2, (-2 + 6 * xi) / h])
+    return N, dN, d2N
+
+
+def sub_matrices(a, b, h, EI, m, kap):
+    """Exact integrals over xi in [a, b] of one element of length h."""
+    if b <= a:
+        return np.zeros((4, 4)), np.zeros((4, 4)), np.zeros(4)
+    xi = a + (b - a) * (GX + 1) / 2
+    wt = GW * (b - a) / 2 * h
+    N, _, B = shape(xi, h)
+    K = EI * (B * wt) @ B.T
+    M = m * (N * wt) @ N.T
+    f = EI * kap * (B @ wt)
+    return K, M, f
+
+
+def poly_partials(h, EI, m, kap):
+    """Coefficients c_k with int_0^s (...) dxi = sum_k c_k s^k (exact: integrands are
+    polynomials in xi), for K (k = 1..3), M (k = 1..7) and f (k = 1..2)."""
+    # B = B0 + B1 xi ; N = sum_p Np xi^p
+    B0 = np.array([-6 / h ** 2, -4 / h, 6 / h ** 2, -2 / h])
+    B1 = np.array([12 / h ** 2, 6 / h, -12 / h ** 2, 6 / h])
+    Np = [np.array([1, 0, 0, 0.0]), np.array([0, h, 0, 0.0]),
+          np.array([-3, -2 * h, 3, -h]), np.array([2, h, -2, h])]
+    Kc = np.zeros((8, 4, 4))
+    Mc = np.zeros((8, 4, 4))
+    fc = np.zeros((8, 4))
+    Kc[1] = EI * h * np.outer(B0, B0)
+    Kc[2] = EI * h * (np.outer(B0, B1) + np.outer(B1, B0)) / 2
+    Kc[3] = EI * h * np.outer(B1, B1) / 3
+    for p in range(4):
+        for q in range(4):
+            Mc[p + q + 1] += m * h * np.outer(Np[p], Np[q]) / (p + q + 1)
+    fc[1] = EI * kap * h * B0
+    fc[2] = EI * kap * h * B1 / 2
+    return Kc, Mc, fc
+
+
+def solve_spd_banded(ab, b):
+    _, x, info = dpbsv(ab, b, lower=0, overwrite_ab=0, overwrite_b=0)
+    if info != 0:
+        raise RuntimeError("dpbsv info %d" % info)
+    return x
+
+
+class Beam:
+    def __init__(self, nel):
+        self.nel = nel
+        self.h = h = L / nel
+        self.ndof = 2 * nel
+        self.Kw, self.Mw, self.fw = sub_matrices(0, 1, h, EI_WET, M_WET, KAPPA)
+        self.Kd, self.Md, _ = sub_matrices(0, 1, h, EI_DRY, M_DRY, 0.0)
+        self.Kcw, self.Mcw, self.fcw = poly_partials(h, EI_WET, M_WET, KAPPA)
+        self.Kcd, self.Mcd, _ = poly_partials(h, EI_DRY, M_DRY, 0.0)
+        self.dKc = self.Kcw - self.Kcd       # K(s) - K_dry = sum_k dKc[k] s^k
+        self.dMc = self.Mcw - self.Mcd
+        # scatter indices into upper banded storage (u = 3) per element
+        self.scatter = []
+        for e in range(nel):
+            dofs = [2 * e - 2, 2 * e - 1, 2 * e, 2 * e + 1]
+            rows, cols, ii, jj = [], [], [], []
+            for i in range(4):
+                for j in range(4):
+                    gi, gj = dofs[i], dofs[j]
+                    if gi >= 0 and gj >= 0 and gi <= gj:
+                        rows.append(3 + gi - gj)
+                        cols.append(gj)
+                        ii.append(i)
+                        jj.append(j)
+            fdofs = [k for k in range(4) if dofs[k] >= 0]
+            self.scatter.append((np.array(rows), np.array(cols), np.array(ii), np.array(jj),
+                                 np.array(fdofs), np.array([dofs[k] for k in fdofs])))
+        # base matrices with the first k elements wet, the rest dry
+        Kb = np.zeros((4, self.ndof))
+        Mb = np.zeros((4, self.ndof))
+        fb = np.zeros(self.ndof)
+        for e in range(nel):
+            self.add(Kb, self.Kd, e)
+            self.add(Mb, self.Md, e)
+        self.Kbase, self.Mbase, self.fbase = [Kb.copy()], [Mb.copy()], [fb.copy()]
+        for e in range(nel):
+            self.add(Kb, self.Kw - self.Kd, e)
+            self.add(Mb, self.Mw - self.Md, e)
+            self.addv(fb, self.fw, e)
+            self.Kbase.append(Kb.copy())
+            self.Mbase.append(Mb.copy())
+            self.fbase.append(fb.copy())
+        # recovery quadratures and the power-basis coefficients of N (N_i = sum Npm[i,p] xi^p)
+        self.Npm = np.array([[1, 0, -3, 2], [0, h, -2 * h, h], [0, 0, 3, -2], [0, 0, -h, h]], float)
+        gx, gw = np.polynomial.legendre.leggauss(3)
+        self.g3x, self.g3w = (gx + 1) / 2, gw / 2
+        self.g4x, self.g4w = (GX + 1) / 2, GW / 2
+        x5, w5 = np.polynomial.legendre.leggauss(5)
+        self.x5, self.w5 = (x5 + 1) / 2, w5 / 2
+        self.V5 = self.x5[None, :] ** np.arange(7)[:, None]        # (7, 5)
+        self.p1 = np.arange(4) + 1.0
+        self.p2 = np.arange(4) + 2.0
+        ox, ow = np.polynomial.legendre.leggauss(4)
+        self.oq, self.ow = ((ox + 1) / 2)[None, :], (ow / 2)[None, :]
+        # unweighted consistent mass (for the L2 projection of the exact
+        # quasi-static shape), factorised once
+        _, M0e, _ = sub_matrices(0, 1, h, 0.0, 1.0, 0.0)
+        M0 = np.zeros((4, self.ndof))
+        for e in range(nel):
+            self.add(M0, M0e, e)
+        self.M0c = cholesky_banded(M0)
+        Nq, _, _ = shape(self.g4x, h)
+        self.Nq = Nq                                   # (4, 4): N_i at the 4 Gauss points
+        # shape-function slopes at the z-quadrature points
+        self.zxi = (ZX + 1) / 2
+        _, dN, _ = shape(self.zxi, h)
+        self.dN = dN                                   # (4, nq)
+        self.zw = ZW / 2 * h
+        self.xq = (np.arange(nel)[:, None] + self.zxi[None, :]) * h   # (nel, nq)
+
+    def add(self, ab, E, e):
+        r, c, ii, jj, _, _ = self.scatter[e]
+        ab[r, c] += E[ii, jj]
+
+    def addv(self, v, fe, e):
+        _, _, _, _, fl, fg = self.scatter[e]
+        v[fg] += fe[fl]
+
+    def k_force_based(self, s):
+        """Exact (flexibility-based) stiffness of an element whose EI jumps from
+        EI_wet to EI_dry at xi = s: linear internal moment, kappa = M/EI,
+        F = h [[int (1-xi)^2/EI, -int xi(1-xi)/EI], [-.., int xi^2/EI]],
+        K = T^T F^-1 T with the chord-rotation map T.  Equals the Hermite
+        stiffness for uniform EI."""
+        h = self.h
+        iw, idr = 1.0 / EI_WET, 1.0 / EI_DRY
+        r = 1.0 - s
+        Iaa = (1 - r ** 3) / 3 * iw + r ** 3 / 3 * idr
+        Ibb = s ** 3 / 3 * iw + (1 - s ** 3) / 3 * idr
+        Iab = (s * s / 2 - s ** 3 / 3) * iw + (1.0 / 6 - s * s / 2 + s ** 3 / 3) * idr
+        F = h * np.array([[Iaa, -Iab], [-Iab, Ibb]])
+        T = np.array([[1 / h, 1.0, -1 / h, 0.0], [1 / h, 0.0, -1 / h, 1.0]])
+        return T.T @ np.linalg.solve(F, T)
+
+    def assemble(self, l, front="force"):
+        """Banded K, M (upper, u=3) and load f for front position l.
+        front: "force" = flexibility-based stiffness for the element holding the
+        front (represents the curvature jump exactly); "hermite" = Hermite
+        stiffness integrated exactly (cannot carry the jump: O(h) stiffening)."""
+        nel, h = self.nel, self.h
+        if l >= L:
+            return self.Kbase[nel], self.Mbase[nel], self.fbase[nel], nel, 1.0
+        k = min(int(l / h), nel - 1)
+        s = l / h - k
+        if s <= 0.0:
+            return self.Kbase[k], self.Mbase[k], self.fbase[k], k, 0.0
+        K = self.Kbase[k].copy()
+        M = self.Mbase[k].copy()
+        f = self.fbase[k].copy()
+        sp = s ** np.arange(8)
+        if front == "force":
+            self.add(K, self.k_force_based(s) - self.Kd, k)
+        else:
+            self.add(K, np.tensordot(sp, self.dKc, 1), k)
+        self.add(M, np.tensordot(sp, self.dMc, 1), k)
+        self.addv(f, sp @ self.fcw, k)
+        return K, M, f, k, s
+
+    def projected_qs(self, l):
+        """L2 projection onto the FE space of the exact quasi-static deflection
+        w_qs(x) = kappa_h (m x - m^2/2), m = min(x, l) (quadratic on the wet part,
+        linear beyond), integrated exactly (pieces split at the front)."""
+        nel, h = self.nel, self.h
+        s = np.clip(l / h - np.arange(nel), 0.0, 1.0)[:, None]
+        xi = np.concatenate((s * self.g4x, s + (1 - s) * self.g4x), axis=1)      # (nel, 8)
+        wq = np.concatenate((s * self.g4w, (1 - s) * self.g4w), axis=1) * h
+        x = (np.arange(nel)[:, None] + xi) * h
+        mn = np.minimum(x, l)
+        wqs = KAPPA * (mn * x - mn * mn / 2)
+        Nx = np.stack((1 - 3 * xi ** 2 + 2 * xi ** 3, h * (xi - 2 * xi ** 2 + xi ** 3),
+                       3 * xi ** 2 - 2 * xi ** 3, h * (-xi ** 2 + xi ** 3)), axis=2)  # (nel, 8, 4)
+        Qe = np.einsum("ep,epi->ei", wq * wqs, Nx)
+        Qf = np.zeros(2 * nel + 2)
+        Qf[:-2] += Qe[:, 0:2].ravel()
+        Qf[2:] += Qe[:, 2:4].ravel()
+        return cho_solve_banded((self.M0c, False), Qf[2:])
+
+    # ---- equilibrium recovery of the moment and the exact centreline -------------
+    def recover(self, a, v, c0, l):
+        """Tip travel z(L) and small-rotation w(L) from the curvature
+        kappa = kappa_h + M/EI, with the bending moment M recovered exactly from
+        equilibrium, M(x) = -int_x^L (s - x) q(s) ds, q = m (w_tt + c0 w_t) the
+        FE inertia + damping load (free end M = V = 0).  EI, m, kappa_h are
+        piecewise constant with the jump at the front; all integrals are exact
+        on each piece except the final int sin(theta) (Gauss, 4 points/piece)."""
+        nel, h = self.nel, self.h
+        g = a + c0 * v
+        G = np.zeros(2 * nel + 2)
+        G[2:] = g
+        Ge = np.stack((G[0:-2:2], G[1:-2:2], G[2::2], G[3::2]), axis=1)   # (nel, 4)
+        c = Ge @ self.Npm                                     # (nel, 4): P = sum c_p xi^p
+        s = np.clip(l / h - np.arange(nel), 0.0, 1.0)        # wet fraction of each element
+        ma, mb = M_WET, M_DRY
+        pw = np.arange(4)
+        sp1 = s[:, None] ** (pw + 1)
+        sp2 = s[:, None] ** (pw + 2)
+        Q0 = np.sum(c * (ma * sp1 + mb * (1 - sp1)) / (pw + 1), axis=1)
+        Q1 = np.sum(c * (ma * sp2 + mb * (1 - sp2)) / (pw + 2), axis=1)
+        V = np.zeros(nel + 1)
+        V[:-1] = h * np.cumsum(Q0[::-1])[::-1]
+        Mn = np.zeros(nel + 1)
+        Mn[:-1] = -np.cumsum((h * V[1:] + h * h * Q1)[::-1])[::-1]
+
+        def moment(xi):
+            # xi: (nel, ...) local coordinates; returns M(xi) per element
+            shp = xi.shape
+            X = xi.reshape(nel, -1)
+            S = np.broadcast_to(s[:, None], X.shape)
+            mx = np.maximum(X, S)
+            I = np.zeros_like(X)
+            for p in range(4):
+                Gb = (1 - mx ** (p + 2)) / (p + 2) - X * (1 - mx ** (p + 1)) / (p + 1)
+                Ga = (mx ** (p + 2) - X ** (p + 2)) / (p + 2) - X * (mx ** (p + 1) - X ** (p + 1)) / (p + 1)
+                I += c[:, p:p + 1] * (mb * Gb + ma * Ga)
+            M = Mn[1:, None] - (1 - X) * h * V[1:, None] - h * h * I
+            return M.reshape(shp)
+
+        def int_kappa(A, B, wet):
+            # exact int_A^B kappa dxi on one piece (3-point Gauss, M is degree 5)
+            xi = A[..., None] + (B - A)[..., None] * self.g3x
+            M = moment(xi)
+            if wet:
+                k = KAPPA + M / EI_WET
+            else:
+                k = M / EI_DRY
+            return np.sum(k * self.g3w, axis=-1) * (B - A)
+
+        S1 = s[:, None]
+        ones = np.ones_like(S1)
+        zero = np.zeros_like(S1)
+        # node slopes
+        dth = h * (int_kappa(zero, S1, True) + int_kappa(S1, ones, False))[:, 0]
+        thn = np.concatenate(([0.0], np.cumsum(dth)))
+        # outer points: nq on [0, s] and nq on [s, 1]
+        xo = np.concatenate((S1 * self.oq, S1 + (1 - S1) * self.oq), axis=1)
+        wo = np.concatenate((S1 * self.ow, (1 - S1) * self.ow), axis=1) * h
+        lo = np.minimum(xo, S1)
+        th = thn[:-1, None] + h * (int_kappa(np.zeros_like(xo), lo, True)
+                                   + int_kappa(lo, xo, False))
+        return float(np.sum(wo * np.sin(th))), float(np.sum(wo * th))
+
+    def recover_fast(self, a, v, c0, l):
+        """Same quantity as recover(), with the polynomial algebra done in closed
+        form (moment: degree 5, slope: degree 6 per piece); sin(theta) is
+        integrated with 5-point Gauss per piece."""
+        nel, h = self.nel, self.h
+        G = np.zeros(2 * nel + 2)
+        G[2:] = a + c0 * v
+        Ge = np.stack((G[0:-2:2], G[1:-2:2], G[2::2], G[3::2]), axis=1)
+        c = Ge @ self.Npm                                     # (nel, 4)
+        s = np.clip(l / h - np.arange(nel), 0.0, 1.0)
+        ma, mb = M_WET, M_DRY
+        sp1 = s[:, None] ** self.p1
+        sp2 = s[:, None] ** self.p2
+        Q0 = np.sum(c * (ma * sp1 + mb * (1 - sp1)) / self.p1, axis=1)
+        Q1 = np.sum(c * (ma * sp2 + mb * (1 - sp2)) / self.p2, axis=1)
+        V = np.zeros(nel + 1)
+        V[:-1] = h * np.cumsum(Q0[::-1])[::-1]
+        Mn = np.zeros(nel + 1)
+        Mn[:-1] = -np.cumsum((h * V[1:] + h * h * Q1)[::-1])[::-1]
+        wet = s >= 1.0
+        me = np.where(wet, ma, mb)
+        EIe = np.where(wet, EI_WET, EI_DRY)
+        ke = np.where(wet, KAPPA, 0.0)
+        A1 = h * V[1:]
+        A0 = Mn[1:] - A1
+        hm = h * h * me
+        coef = np.zeros((nel, 6))
+        coef[:, 0] = A0 - hm * np.sum(c / self.p2, axis=1)
+        coef[:, 1] = A1 + hm * np.sum(c / self.p1, axis=1)
+        coef[:, 2:] = -hm[:, None] * c / (self.p1 * self.p2)
+        # slope polynomial increments: th(xi) = th_e + sum_j tc[j] xi^j, j = 1..6
+        tc = np.zeros((nel, 7))
+        tc[:, 1:] = h * coef / (EIe[:, None] * np.arange(1, 7))
+        tc[:, 1] += h * ke
+        dth = tc.sum(axis=1)
+        k = int(min(l / h, nel - 1))
+        sk = s[k]
+        front = 0.0 < sk < 1.0
+        if front:
+            ck = c[k]
+            p1, p2 = self.p1, self.p2
+            # wet piece moment coefficients (xi < s)
+            cw = np.zeros(6)
+            cw[0] = (Mn[k + 1] - h * V[k + 1]
+                     - h * h * (mb * np.sum(ck * (1 - sk ** p2) / p2)
+                                + ma * np.sum(ck * sk ** p2 / p2)))
+            cw[1] = (h * V[k + 1]
+                     + h * h * (mb * np.sum(ck * (1 - sk ** p1) / p1)
+                                + ma * np.sum(ck * sk ** p1 / p1)))
+            cw[2:] = -h * h * ma * ck / (p1 * p2)
+            cd = coef[k].copy()
+            cd[0] = Mn[k + 1] - h * V[k + 1] - h * h * mb * np.sum(ck / p2)
+            cd[1] = h * V[k + 1] + h * h * mb * np.sum(ck / p1)
+            cd[2:] = -h * h * mb * ck / (p1 * p2)
+            tw = np.zeros(7)
+            tw[1:] = h * cw / (EI_WET * np.arange(1, 7))
+            tw[1] += h * KAPPA
+            td = np.zeros(7)
+            td[1:] = h * cd / (EI_DRY * np.arange(1, 7))
+            pw7 = np.arange(7)
+            th_s = np.sum(tw * sk ** pw7)                     # increment to xi = s
+            dth[k] = th_s + np.sum(td * (1 - sk ** pw7))
+        thn = np.concatenate(([0.0], np.cumsum(dth)))
+        th = thn[:-1, None] + tc @ self.V5                    # (nel, 5)
+        zsum = h * (np.sin(th) @ self.w5)
+        wsum = h * (th @ self.w5)
+        if front:
+            xa = sk * self.x5
+            xb = sk + (1 - sk) * self.x5
+            tha = thn[k] + (xa[:, None] ** pw7) @ tw
+            thb = thn[k] + th_s + (xb[:, None] ** pw7 - sk ** pw7) @ td
+            zsum[k] = h * (sk * (np.sin(tha) @ self.w5) + (1 - sk) * (np.sin(thb) @ self.w5))
+            wsum[k] = h * (sk * (tha @ self.w5) + (1 - sk) * (thb @ self.w5))
+        return float(zsum.sum()), float(wsum.sum())
+
+    @staticmethod
+    def matvec(ab, x):
+        y = ab[3] * x
+        for k in (1, 2, 3):
+            d = ab[3 - k, k:]
+            y[:-k] += d * x[k:]
+            y[k:] += d * x[:-k]
+        return y
+
+    def nodal(self, d):
+        W = np.concatenate(([0.0], d[0::2]))
+        TH = np.concatenate(([0.0], d[1::2]))
+        return W, TH
+
+    def slope_q(self, W, TH):
+        return np.stack((W[:-1], TH[:-1], W[1:], TH[1:]), axis=1) @ self.dN
+
+    def travel(self, d, l, k, s, base_exact):
+        """z(L) from theta = base + d'  (base: exact quasi-static slope kappa*min(x,l)
+        if base_exact, else 0); d are the reduced DOFs of the FE field added."""
+        W, TH = self.nodal(d)
+        th = self.slope_q(W, TH)
+        if base_exact:
+            th = th + KAPPA * np.minimum(self.xq, l)
+        z = float(np.sum(np.sin(th) @ self.zw))
+        if base_exact and l < L and s > 0.0:
+            # the exact slope has a kink at x = l inside element k: split it
+            h = self.h
+            zk = 0.0
+            xi = np.concatenate((s * (ZX + 1) / 2, s + (1 - s) * (ZX + 1) / 2))
+            wq = np.concatenate((ZW * s, ZW * (1 - s))) * (h / 2)
+            thd = (W[k] * (-6 * xi + 6 * xi * xi) / h + TH[k] * (1 - 4 * xi + 3 * xi * xi)
+                   + W[k + 1] * (6 * xi - 6 * xi * xi) / h + TH[k + 1] * (-2 * xi + 3 * xi * xi))
+            thk = thd + KAPPA * np.minimum((k + xi) * h, l)
+            zk = float(np.sin(thk) @ wq)
+            z += zk - float(np.sum(np.sin(th[k]) * self.zw))
+        return z, W[-1]
+
+
+def crossing(ts, zs, level):
+    """Crossing of level between ts[-2] and ts[-1] on the quadratic through the
+    last three points (linear if fewer)."""
+    if len(ts) < 3:
+        t0, t1 = ts[-2], ts[-1]
+        z0, z1 = zs[-2], zs[-1]
+        return t0 + (level - z0) * (t1 - t0) / (z1 - z0)
+    c = np.polyfit(np.array(ts[-3:]) - ts[-1], np.array(zs[-3:]) - level, 2)
+    g = lambda t: np.polyval(c, t - ts[-1])
+    try:
+        return brentq(g, ts[-2], ts[-1], xtol=1e-15)
+    except ValueError:
+        t0, t1 = ts[-2], ts[-1]
+        return t0 + (level - zs[-2]) * (t1 - t0) / (zs[-1] - zs[-2])
+
+
+def simulate(psi_mm2, zeta=0.05, nel=80, spp=400, spp_late=None, t_stop=None,
+             want_max=True, extras=False, record=False, load="projected", front="force"):
+    """Dynamic run; returns a dict of actuation times and maxima.
+
+    spp: steps per wet first period T1 until actuation + 2 T1; spp_late (if given):
+    steps per T1 after that (Newmark is one-step; the state carries over).
+    extras: also track the uncorrected FE travel and the u - K^-1 f variant.
+    load: "consistent" = f = int EI kappa_h N'' (plain Galerkin);
+          "projected"  = f = K(t) Pi(t), Pi = L2 projection of the exact
+          quasi-static shape (see the module docstring)."""
+    psi = psi_mm2 * 1e-6
+    t_full = L * L / psi
+    t_end = t_full + 40 * T1 if t_stop is None else t_stop
+    beam = Beam(nel)
+    beta, gamma = 0.25, 0.5
+    c0 = 2 * zeta * OMEGA1
+    n = beam.ndof
+    u = np.zeros(n)
+    v = np.zeros(n)
+    a = np.zeros(n)
+    res = {"psi_mm2_s": psi_mm2, "zeta": zeta, "nel": nel, "steps_per_T1": spp, "load": load,
+           "front_element": front,
+           "steps_per_T1_after_actuation": spp_late or spp, "t_end_s": t_end}
+    names = ("z", "w", "zsub", "zraw", "wraw") if extras else ("z", "w")
+    hist = {k: ([0.0], [0.0]) for k in names}
+    tact = {k: None for k in names}
+    zmax = {k: (0.0, 0.0) for k in names}
+    rec = [] if record else None
+    const = {}
+    t = 0.0
+    nstep = 0
+    while t < t_end * (1 - 1e-12):
+        late = spp_late is not None and tact["z"] is not None and t > tact["z"] + 2 * T1
+        dt = T1 / (spp_late if late else spp)
+        dt = min(dt, t_end - t) if t_end - t > 1e-9 * dt else dt
+        t = t + dt
+        nstep += 1
+        l = min(math.sqrt(psi * t), L)
+        if l >= L and dt in const:
+            K, M, f, S = const[dt]
+            k, s = nel, 1.0
+        else:
+            K, M, f, k, s = beam.assemble(l, front)
+            if load == "projected":
+                f = beam.matvec(K, beam.projected_qs(l))
+            S = (1 + gamma * dt * c0) * M + beta * dt * dt * K
+            if l >= L:
+                const[dt] = (K, M, f, S)
+        us = u + dt * v + dt * dt * (0.5 - beta) * a
+        vs = v + dt * (1 - gamma) * a
+        rhs = f - c0 * beam.matvec(M, vs) - beam.matvec(K, us)
+        a = solve_spd_banded(S, rhs)
+        u = us + beta * dt * dt * a
+        v = vs + gamma * dt * a
+        z, wtip = beam.recover(a, v, c0, l)
+        vals = {"z": z, "w": wtip}
+        if extras:
+            u_s = solve_spd_banded(K, f)
+            vals["zsub"], _ = beam.travel(u - u_s, l, k, s, True)
+            vals["zraw"], vals["wraw"] = beam.travel(u, l, k, s, False)
+        if record:
+            rec.append((t, z, wtip) + ((vals["zsub"], vals["zraw"]) if extras else ()))
+        for key in names:
+            val = vals[key]
+            ts, zs = hist[key]
+            ts.append(t)
+            zs.append(val)
+            if len(ts) > 3:
+                del ts[0], zs[0]
+            if tact[key] is None and val >= GAP:
+                tact[key] = crossing(ts, zs, GAP)
+            if val > zmax[key][0]:
+                zmax[key] = (val, t)
+        if not want_max and all(tact[key] is not None for key in names):
+            break
+    res.update({
+        "steps": nstep,
+        "t_act_s": tact["z"], "t_act_small_rotation_s": tact["w"],
+        "z_max_mm": zmax["z"][0] * 1e3 if want_max else None,
+        "t_at_z_max_s": zmax["z"][1] if want_max else None,
+        "w_max_mm": zmax["w"][0] * 1e3 if want_max else None,
+    })
+    if extras:
+        res.update({"t_act_uncorrected_fe_s": tact["zraw"],
+                    "t_act_qs_subtracted_s": tact["zsub"],
+                    "t_act_small_rotation_uncorrected_fe_s": tact["wraw"]})
+    if record:
+        res["record"] = np.array(rec)
+    return res
+
+
+def banded_to_dense(ab):
+    n = ab.shape[1]
+    A = np.diag(ab[3])
+    for k in (1, 2, 3):
+        d = ab[3 - k, k:]
+        A[np.arange(n - k), np.arange(k, n)] = d
+        A[np.arange(k, n), np.arange(n - k)] = d
+    return A
+
+
+def simulate_radau(psi_mm2, zeta=0.05, nel=40, rtol=1e-8, atol_u=1e-12, t_stop=None,
+                   want_max=True, max_sample_per_T1=50):
+    """Same semi-discrete system as simulate(), integrated by Radau IIA (order 5,
+    adaptive, L-stable: scipy solve_ivp) in first-order form y = (u, v):
+        u' = v,   M(t) v' = K(t) Pi(t) - K(t) u - c0 M(t) v.
+    Integrated in two segments, [0, t_full] and [t_full, t_end] (l(t) has a
+    kink at t_full).  Actuation = event z(t) = gap on the dense output.  The
+    max travel is located by sampling the dense output (max_sample_per_T1 per T1)
+    and refining around the best samples with a bounded scalar search."""
+    psi = psi_mm2 * 1e-6
+    t_full = L * L / psi
+    t_end = t_full + 40 * T1 if t_stop is None else t_stop
+    beam = Beam(nel)
+    c0 = 2 * zeta * OMEGA1
+    n = beam.ndof
+    stats = {"nfev": 0, "njev": 0}
+
+    def mats(t):
+        l = min(math.sqrt(psi * max(t, 0.0)), L)
+        K, M, _, k, s = beam.assemble(l, "force")
+        f = beam.matvec(K, beam.projected_qs(l))
+        return l, K, M, f
+
+    def accel(t, u, v, K=None, M=None, f=None):
+        if K is None:
+            _, K, M, f = mats(t)
+        return solve_spd_banded(M, f - beam.matvec(K, u)) - c0 * v
+
+    def rhs(t, y):
+        stats["nfev"] += 1
+        u, v = y[:n], y[n:]
+        return np.concatenate((v, accel(t, u, v)))
+
+    def jac(t, y):
+        stats["njev"] += 1
+        _, K, M, _ = mats(t)
+        MiK = solve_spd_banded(M, banded_to_dense(K))
+        J = np.zeros((2 * n, 2 * n))
+        J[:n, n:] = np.eye(n)
+        J[n:, :n] = -MiK
+        J[n:, n:] = -c0 * np.eye(n)
+        return J
+
+    def travel(t, y):
+        l, K, M, f = mats(t)
+        u, v = y[:n], y[n:]
+        a = solve_spd_banded(M, f - beam.matvec(K, u)) - c0 * v
+        return beam.recover_fast(a, v, c0, l)
+
+    ev_z = lambda t, y: travel(t, y)[0] - GAP
+    ev_w = lambda t, y: travel(t, y)[1] - GAP
+    ev_z.terminal = ev_w.terminal = False
+    ev_z.direction = ev_w.direction = 1.0
+    atol = np.concatenate((np.full(n, atol_u), np.full(n, atol_u * OMEGA1 * 10)))
+    atol[1:n:2] = atol_u / L * 10                     # rotations
+    atol[n + 1::2] = atol_u / L * 10 * OMEGA1 * 10
+    y0 = np.zeros(2 * n)
+    segs = [(0.0, min(t_full, t_end))]
+    if t_end > t_full:
+        segs.append((t_full, t_end))
+    sols = []
+    tz, tw = [], []
+    for (ta, tb) in segs:
+        sol = solve_ivp(rhs, (ta, tb), y0, method="Radau", jac=jac, rtol=rtol, atol=atol,
+                        dense_output=True, events=(ev_z, ev_w), first_step=min(1e-9, tb - ta))
+        if sol.status != 0:
+            raise RuntimeError(sol.message)
+        tz += list(sol.t_events[0])
+        tw += list(sol.t_events[1])
+        sols.append(sol)
+        y0 = sol.y[:, -1]
+    res = {"psi_mm2_s": psi_mm2, "zeta": zeta, "nel": nel, "rtol": rtol, "atol_u_m": atol_u,
+           "integrator": "Radau IIA (scipy solve_ivp)", "t_end_s": t_end,
+           "steps": int(sum(len(so.t) - 1 for so in sols)), "nfev": stats["nfev"],
+           "t_act_s": tz[0] if tz else None, "t_act_small_rotation_s": tw[0] if tw else None}
+    if want_max:
+        best = []
+        for so in sols:
+            ta, tb = so.t[0], so.t[-1]
+            m = max(int((tb - ta) / T1 * max_sample_per_T1), 20)
+            ts = np.linspace(ta, tb, m + 1)
+            Y = so.sol(ts)
+            zs = np.array([travel(t, Y[:, j]) for j, t in enumerate(ts)])
+            best.append((ts, zs, so))
+        out = {}
+        for col, key in ((0, "z"), (1, "w")):
+            cand = []
+            for ts, zs, so in best:
+                order = np.argsort(zs[:, col])[::-1][:3]
+                for j in order:
+                    a_, b_ = ts[max(j - 1, 0)], ts[min(j + 1, len(ts) - 1)]
+                    r = minimize_scalar(lambda t: -travel(t, so.sol(t))[col], bounds=(a_, b_),
+                                        method="bounded", options={"xatol": 1e-10 * max(1, b_)})
+                    cand.append((-r.fun, r.x))
+            out[key] = max(cand)
+        res.update({"z_max_mm": out["z"][0] * 1e3, "t_at_z_max_s": float(out["z"][1]),
+                    "w_max_mm": out["w"][0] * 1e3})
+    return res
+
+
+def static_fe_check(nel, ls):
+    """m = c = 0: FE travel with and without the correction vs. the arc formula."""
+    beam = Beam(nel)
+    out = []
+    for l in ls:
+        K, M, f, k, s = beam.assemble(l)
+        us = solveh_banded(K, f)
+        zraw, _ = beam.travel(us, l, k, s, False)
+        zc, _ = beam.travel(us - us, l, k, s, True)
+        out.append({"l_mm": l * 1e3, "z_exact_mm": z_qs(l) * 1e3,
+                    "z_fe_uncorrected_mm": zraw * 1e3, "z_corrected_mm": zc * 1e3})
+    return out
+
+
+# ----------------------------------------------------------------- driver
+PSIS = [8.344, 20, 50, 90, 100, 200, 500, 2000]
+
+
+def main():
+    quick = "--quick" in sys.argv
+    here = os.path.dirname(os.path.abspath(__file__))
+    NEL, SPP = (40, 200) if quick else (80, 400)
+    t0 = time.time()
+    print("kappa_h = %.6f 1/m   R = %.6f mm" % (KAPPA, 1e3 / KAPPA))
+    print("EI_wet = %.6e N m^2  EI_dry = %.6e N m^2  (ratio %.4f)" % (EI_WET, EI_DRY, EI_DRY / EI_WET))
+    print("m_wet = %.6e kg/m  m_dry = %.6e kg/m" % (M_WET, M_DRY))
+    print("f1_wet = %.6f Hz  f1_dry = %.6f Hz  ratio dry/wet = %.6f  T1 = %.6e s"
+          % (OMEGA1 / 2 / math.pi, OMEGA1_DRY / 2 / math.pi, OMEGA1_DRY / OMEGA1, T1))
+    print("quasi-static: l_act = %.6f mm, max travel z_qs(L) = %.6f mm"
+          % (L_ACT * 1e3, ZQS_MAX * 1e3))
+
+    out = {"parameters": {
+        "L_m": L, "width_m": WIDTH, "h_paper_m": H_P, "E_dry_Pa": E_DRY, "E_wet_Pa": E_WET,
+        "eps_max": EPS, "basis_weight_kg_m2": BASIS, "porosity": POROSITY,
+        "h_tape_m": H_T, "E_tape_Pa": E_T, "rho_tape": RHO_T, "rho_water": RHO_W, "gap_m": GAP},
+        "derived": {"kappa_h_1_m": KAPPA, "EI_wet_Nm2": EI_WET, "EI_dry_Nm2": EI_DRY,
+                    "m_wet_kg_m": M_WET, "m_dry_kg_m": M_DRY,
+                    "f1_wet_Hz": OMEGA1 / 2 / math.pi, "f1_dry_Hz": OMEGA1_DRY / 2 / math.pi,
+                    "omega1_wet_rad_s": OMEGA1, "T1_s": T1,
+                    "dry_to_wet_frequency_ratio": OMEGA1_DRY / OMEGA1,
+                    "l_act_qs_m": L_ACT, "z_qs_max_mm": ZQS_MAX * 1e3},
+        "settings": {"nel": NEL, "steps_per_T1": SPP, "integrator": "Newmark average acceleration",
+                     "mass": "consistent"}}
+
+    # static check of the spatial discretisation
+    ls = [0.5e-3, 1.3e-3, L_ACT, 7.77e-3, 12.1e-3, L]
+    out["static_check"] = {str(n): static_fe_check(n, ls) for n in (20, 80, 320)}
+    print("\nstatic FE check (m = c = 0): z [mm] exact / FE uncorrected at nel = 20, 80, 320")
+    for j, l in enumerate(ls):
+        print("  l = %7.4f mm  exact %.7f  FE %.7f %.7f %.7f  corrected(80) %.7f" % (
+            l * 1e3, z_qs(l) * 1e3, *[out["static_check"][str(n)][j]["z_fe_uncorrected_mm"]
+                                      for n in (20, 80, 320)],
+            out["static_check"]["80"][j]["z_corrected_mm"]))
+
+    # convergence study (actuation only) at psi = 200 and 2000 and 20
+    conv = []
+    settings = [(20, 100), (40, 200), (80, 200), (80, 400), (160, 400), (160, 800)]
+    if quick:
+        settings = [(20, 100), (40, 200)]
+    print("\nrefinement (actuation time only):")
+    print("%8s %5s %5s %14s %14s %14s" % ("psi", "nel", "spp", "t_act [s]", "t_act small",
+                                        "t_act raw FE"))
+    for psi in (20, 200, 2000):
+        for nel, spp in settings:
+            r = simulate(psi, 0.05, nel, spp, t_stop=2 * t_qs(psi * 1e-6) + 3 * T1,
+                         want_max=False)
+            conv.append(r)
+            print("%8g %5d %5d %14.9f %14.9f %14.9f" % (psi, nel, spp, r["t_act_s"],
+                                                      r["t_act_small_rotation_s"],
+                                                      r["t_act_uncorrected_s"]))
+    out["refinement"] = conv
+
+    cases = []
+    print("\nmain cases (nel = %d, %d steps per T1):" % (NEL, SPP))
+    hdr = ("%8s %5s %11s %11s %10s %9s %9s %9s %11s" %
+           ("psi", "zeta", "t_dyn [s]", "t_qs [s]", "rel diff", "t/T1", "zmax dyn",
+            "zmax qs", "t_dyn small"))
+    print(hdr)
+    runs = [(p, 0.05) for p in PSIS] + [(p, z) for p in (200, 50) for z in (0.01, 0.2)]
+    for psi, zeta in runs:
+        r = simulate(psi, zeta, NEL, SPP)
+        tq = t_qs(psi * 1e-6)
+        r["t_act_qs_s"] = tq
+        r["rel_diff"] = abs(r["t_act_s"] - tq) / r["t_act_s"]
+        r["rel_diff_signed_dyn_minus_qs_over_dyn"] = (r["t_act_s"] - tq) / r["t_act_s"]
+        r["periods_to_actuation"] = r["t_act_s"] / T1
+        r["z_qs_max_mm"] = ZQS_MAX * 1e3
+        r["t_full_s"] = (L * L) / (psi * 1e-6)
+        cases.append(r)
+        print("%8g %5.2f %11.7f %11.7f %10.3e %9.3f %9.5f %9.5f %11.7f" % (
+            psi, zeta, r["t_act_s"], tq, r["rel_diff"], r["periods_to_actuation"],
+            r["z_max_mm"], ZQS_MAX * 1e3, r["t_act_small_rotation_s"]))
+        sys.stdout.flush()
+    out["cases"] = cases
+
+    # fit e = C r^p over zeta = 0.05 cases with 1e-6 < e < 0.5
+    pts = [(T1 / c["t_act_s"], c["rel_diff"]) for c in cases
+           if c["zeta"] == 0.05 and 1e-6 < c["rel_diff"] < 0.5]
+    fit = None
+    if len(pts) >= 2:
+        x = np.log([p[0] for p in pts])
+        y = np.log([p[1] for p in pts])
+        p, lnC = np.polyfit(x, y, 1)
+        C = math.exp(lnC)
+        r3 = (1e-3 / C) ** (1 / p)
+        fit = {"C": C, "p": p, "r_at_e_1e-3": r3, "periods_at_e_1e-3": 1 / r3,
+               "points_r_e": pts}
+        print("\nfit e = C r^p (r = T1/t_dyn): C = %.4g, p = %.4f; e = 1e-3 at r = %.4g "
+              "(t_act = %.3g T1)" % (C, p, r3, 1 / r3))
+    out["fit"] = fit
+    with open(os.path.join(here, "dynamic_beam.json"), "w") as fh:
+        json.dump(out, fh, indent=1)
+    print("wrote %s  (%.0f s)" % (os.path.join(here, "dynamic_beam.json"), time.time() - t0))
+
+
+if __name__ == "__main__":
+    main()
