@@ -13,8 +13,9 @@
 //! so modes far above the step's resolution (`ω Δt ≫ 1`, excited whenever the wetting front
 //! crosses a node) keep ringing. A small `α` (default [`DEFAULT_ALPHA`]) damps them and keeps
 //! second order. Its damping of a well-resolved mode is tiny: the algorithmic damping ratio
-//! grows like `α (ωΔt)³/8` for small `ωΔt` — about 1.5e-4 … in fact `2e-5` at 40 steps per
-//! period with `α = 0.05` (see the tests against the amplification matrix).
+//! of the amplification matrix is 2.2e-5 at 40 steps per period with `α = 0.05` (1.7e-4 at
+//! 20, 0.023 at 2), so the first mode keeps the damping ratio asked for (`tests/regression.rs`
+//! checks the spectral radius against an independent evaluation of the matrix).
 //!
 //! [`sdof_step`] applies the same formulas to one degree of freedom `m ü + c u̇ + k u = f`,
 //! which the tests compare with the method's amplification matrix and with closed forms.

@@ -7,8 +7,9 @@
 //! section 6):
 //!
 //! - **flow inertia**: the Bosanquet solution `l² = ψ (t − τ (1 − e^{−t/τ}))`, `τ = ρ k / μ`,
-//!   delays an event at time `t` by about `τ`, a relative error `τ / t`, taken at the earliest
-//!   reported time (actuation, the maximum travel, full wetting);
+//!   delays an event at time `t` by about `τ`, a relative error `τ / t`; the seed's momentum
+//!   balance, which HSMAC integrates, moves it by up to `(2 + ln(t/τ)) τ` ([`inertia_error`]),
+//!   taken at the earliest reported time (actuation, the maximum travel, full wetting);
 //! - **beam dynamics**: the strip lags its quasi-static shape and rings up when the load
 //!   changes fast against its first period `T₁`. Measured against an independent dynamic
 //!   finite-element beam over a range of wetting speeds, the relative error of the actuation
@@ -63,6 +64,18 @@ pub struct ModelChoice {
     pub estimates: Estimates,
 }
 
+/// The relative delay of an event at time `t` from flow inertia of time `τ`. The Bosanquet
+/// equation, `ρ d(l u)/dt = P − μ l u / k`, delays it by `τ`; the momentum balance HSMAC
+/// integrates (seed eq. 6 over the wet column, `ρ l du/dt`) lets a column started at rest
+/// from a short length accelerate sooner, moving the event by up to `(2 + ln(t/τ)) τ`
+/// (measured against an RK4 solution of it: 12.8 τ at `t/τ = 6·10⁴`). The larger is taken.
+pub fn inertia_error(tau: f64, t: f64) -> f64 {
+    if tau <= 0.0 {
+        return 0.0;
+    }
+    tau / t * (2.0 + (t / tau).max(1.0).ln())
+}
+
 /// The inertia time `ρ k / μ` of the slowest-relaxing segment of the path, s.
 pub fn inertia_time(spec: &ValveSpec) -> f64 {
     spec.path.segments.iter().map(|s| s.medium.density * s.medium.permeability / s.medium.viscosity).fold(0.0, f64::max)
@@ -82,7 +95,7 @@ fn event_times(events: &ReducedEvents) -> Vec<f64> {
 pub fn estimates(spec: &ValveSpec, front: &WashburnPath, strip: &StripModel, events: &ReducedEvents) -> Estimates {
     let times = event_times(events);
     let earliest = times.iter().copied().fold(f64::INFINITY, f64::min);
-    let inertia = if earliest.is_finite() { inertia_time(spec) / earliest } else { 0.0 };
+    let inertia = if earliest.is_finite() { inertia_error(inertia_time(spec), earliest) } else { 0.0 };
     let strip_start = spec.path.strip_start();
     let reached =
         if strip_start > 0.0 && front.reach() <= strip_start { f64::INFINITY } else { front.time_at(strip_start) };
@@ -96,7 +109,10 @@ pub fn estimates(spec: &ValveSpec, front: &WashburnPath, strip: &StripModel, eve
         .iter()
         .map(|&t| {
             let s = front.position_at(t);
-            let profile = strip.profile(s - strip_start, front.flux_at_front(s));
+            // The fluid's compression alone (the dead loads are in the reduced model).
+            let mut profile = strip.profile(s - strip_start, front.flux_at_front(s));
+            profile.tip_force = [0.0, 0.0];
+            profile.pieces.iter_mut().for_each(|p| (p.load, p.load_along) = (0.0, 0.0));
             stability::load_fraction(&NodalBeam::new(&profile, 64))
         })
         .filter(|f| f.is_finite())

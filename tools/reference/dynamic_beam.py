@@ -57,8 +57,7 @@ import time
 import numpy as np
 from scipy.linalg import solveh_banded, cholesky_banded, cho_solve_banded
 from scipy.linalg.lapack import dpbsv
-from scipy.optimize import brentq, minimize_scalar
-from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 
 # ----------------------------------------------------------------- parameters
 L = 20e-3
@@ -502,12 +501,15 @@ def crossing(ts, zs, level):
         return t0 + (level - zs[-2]) * (t1 - t0) / (zs[-1] - zs[-2])
 
 
-def simulate(psi_mm2, zeta=0.05, nel=80, spp=400, spp_late=None, t_stop=None,
+def simulate(psi_mm2, zeta=0.05, nel=40, spp=12800, spp_min=200, t_stop=None,
              want_max=True, extras=False, record=False, load="projected", front="force"):
     """Dynamic run; returns a dict of actuation times and maxima.
 
-    spp: steps per wet first period T1 until actuation + 2 T1; spp_late (if given):
-    steps per T1 after that (Newmark is one-step; the state carries over).
+    Step size dt(t) = min(T1/spp_min, (T1/spp) exp(zeta omega1 t / 2)): fine while
+    the higher modes excited at the start (they all decay as exp(-zeta omega1 t)
+    under mass-proportional damping) are alive, coarser later; the accumulated
+    phase error of mode n times its amplitude is then bounded by its value at
+    constant dt = T1/spp at t = 1/(zeta omega1).
     extras: also track the uncorrected FE travel and the u - K^-1 f variant.
     load: "consistent" = f = int EI kappa_h N'' (plain Galerkin);
           "projected"  = f = K(t) Pi(t), Pi = L2 projection of the exact
@@ -524,7 +526,7 @@ def simulate(psi_mm2, zeta=0.05, nel=80, spp=400, spp_late=None, t_stop=None,
     a = np.zeros(n)
     res = {"psi_mm2_s": psi_mm2, "zeta": zeta, "nel": nel, "steps_per_T1": spp, "load": load,
            "front_element": front,
-           "steps_per_T1_after_actuation": spp_late or spp, "t_end_s": t_end}
+           "min_steps_per_T1": spp_min, "t_end_s": t_end}
     names = ("z", "w", "zsub", "zraw", "wraw") if extras else ("z", "w")
     hist = {k: ([0.0], [0.0]) for k in names}
     tact = {k: None for k in names}
@@ -534,29 +536,28 @@ def simulate(psi_mm2, zeta=0.05, nel=80, spp=400, spp_late=None, t_stop=None,
     t = 0.0
     nstep = 0
     while t < t_end * (1 - 1e-12):
-        late = spp_late is not None and tact["z"] is not None and t > tact["z"] + 2 * T1
-        dt = T1 / (spp_late if late else spp)
+        dt = min(T1 / spp_min, T1 / spp * math.exp(zeta * OMEGA1 * t / 2))
         dt = min(dt, t_end - t) if t_end - t > 1e-9 * dt else dt
         t = t + dt
         nstep += 1
         l = min(math.sqrt(psi * t), L)
-        if l >= L and dt in const:
-            K, M, f, S = const[dt]
+        if l >= L and "full" in const:
+            K, M, f = const["full"]
             k, s = nel, 1.0
         else:
             K, M, f, k, s = beam.assemble(l, front)
             if load == "projected":
                 f = beam.matvec(K, beam.projected_qs(l))
-            S = (1 + gamma * dt * c0) * M + beta * dt * dt * K
             if l >= L:
-                const[dt] = (K, M, f, S)
+                const["full"] = (K, M, f)
+        S = (1 + gamma * dt * c0) * M + beta * dt * dt * K
         us = u + dt * v + dt * dt * (0.5 - beta) * a
         vs = v + dt * (1 - gamma) * a
         rhs = f - c0 * beam.matvec(M, vs) - beam.matvec(K, us)
         a = solve_spd_banded(S, rhs)
         u = us + beta * dt * dt * a
         v = vs + gamma * dt * a
-        z, wtip = beam.recover(a, v, c0, l)
+        z, wtip = beam.recover_fast(a, v, c0, l)
         vals = {"z": z, "w": wtip}
         if extras:
             u_s = solve_spd_banded(K, f)
@@ -593,116 +594,6 @@ def simulate(psi_mm2, zeta=0.05, nel=80, spp=400, spp_late=None, t_stop=None,
     return res
 
 
-def banded_to_dense(ab):
-    n = ab.shape[1]
-    A = np.diag(ab[3])
-    for k in (1, 2, 3):
-        d = ab[3 - k, k:]
-        A[np.arange(n - k), np.arange(k, n)] = d
-        A[np.arange(k, n), np.arange(n - k)] = d
-    return A
-
-
-def simulate_radau(psi_mm2, zeta=0.05, nel=40, rtol=1e-8, atol_u=1e-12, t_stop=None,
-                   want_max=True, max_sample_per_T1=50):
-    """Same semi-discrete system as simulate(), integrated by Radau IIA (order 5,
-    adaptive, L-stable: scipy solve_ivp) in first-order form y = (u, v):
-        u' = v,   M(t) v' = K(t) Pi(t) - K(t) u - c0 M(t) v.
-    Integrated in two segments, [0, t_full] and [t_full, t_end] (l(t) has a
-    kink at t_full).  Actuation = event z(t) = gap on the dense output.  The
-    max travel is located by sampling the dense output (max_sample_per_T1 per T1)
-    and refining around the best samples with a bounded scalar search."""
-    psi = psi_mm2 * 1e-6
-    t_full = L * L / psi
-    t_end = t_full + 40 * T1 if t_stop is None else t_stop
-    beam = Beam(nel)
-    c0 = 2 * zeta * OMEGA1
-    n = beam.ndof
-    stats = {"nfev": 0, "njev": 0}
-
-    def mats(t):
-        l = min(math.sqrt(psi * max(t, 0.0)), L)
-        K, M, _, k, s = beam.assemble(l, "force")
-        f = beam.matvec(K, beam.projected_qs(l))
-        return l, K, M, f
-
-    def accel(t, u, v, K=None, M=None, f=None):
-        if K is None:
-            _, K, M, f = mats(t)
-        return solve_spd_banded(M, f - beam.matvec(K, u)) - c0 * v
-
-    def rhs(t, y):
-        stats["nfev"] += 1
-        u, v = y[:n], y[n:]
-        return np.concatenate((v, accel(t, u, v)))
-
-    def jac(t, y):
-        stats["njev"] += 1
-        _, K, M, _ = mats(t)
-        MiK = solve_spd_banded(M, banded_to_dense(K))
-        J = np.zeros((2 * n, 2 * n))
-        J[:n, n:] = np.eye(n)
-        J[n:, :n] = -MiK
-        J[n:, n:] = -c0 * np.eye(n)
-        return J
-
-    def travel(t, y):
-        l, K, M, f = mats(t)
-        u, v = y[:n], y[n:]
-        a = solve_spd_banded(M, f - beam.matvec(K, u)) - c0 * v
-        return beam.recover_fast(a, v, c0, l)
-
-    ev_z = lambda t, y: travel(t, y)[0] - GAP
-    ev_w = lambda t, y: travel(t, y)[1] - GAP
-    ev_z.terminal = ev_w.terminal = False
-    ev_z.direction = ev_w.direction = 1.0
-    atol = np.concatenate((np.full(n, atol_u), np.full(n, atol_u * OMEGA1 * 10)))
-    atol[1:n:2] = atol_u / L * 10                     # rotations
-    atol[n + 1::2] = atol_u / L * 10 * OMEGA1 * 10
-    y0 = np.zeros(2 * n)
-    segs = [(0.0, min(t_full, t_end))]
-    if t_end > t_full:
-        segs.append((t_full, t_end))
-    sols = []
-    tz, tw = [], []
-    for (ta, tb) in segs:
-        sol = solve_ivp(rhs, (ta, tb), y0, method="Radau", jac=jac, rtol=rtol, atol=atol,
-                        dense_output=True, events=(ev_z, ev_w), first_step=min(1e-9, tb - ta))
-        if sol.status != 0:
-            raise RuntimeError(sol.message)
-        tz += list(sol.t_events[0])
-        tw += list(sol.t_events[1])
-        sols.append(sol)
-        y0 = sol.y[:, -1]
-    res = {"psi_mm2_s": psi_mm2, "zeta": zeta, "nel": nel, "rtol": rtol, "atol_u_m": atol_u,
-           "integrator": "Radau IIA (scipy solve_ivp)", "t_end_s": t_end,
-           "steps": int(sum(len(so.t) - 1 for so in sols)), "nfev": stats["nfev"],
-           "t_act_s": tz[0] if tz else None, "t_act_small_rotation_s": tw[0] if tw else None}
-    if want_max:
-        best = []
-        for so in sols:
-            ta, tb = so.t[0], so.t[-1]
-            m = max(int((tb - ta) / T1 * max_sample_per_T1), 20)
-            ts = np.linspace(ta, tb, m + 1)
-            Y = so.sol(ts)
-            zs = np.array([travel(t, Y[:, j]) for j, t in enumerate(ts)])
-            best.append((ts, zs, so))
-        out = {}
-        for col, key in ((0, "z"), (1, "w")):
-            cand = []
-            for ts, zs, so in best:
-                order = np.argsort(zs[:, col])[::-1][:3]
-                for j in order:
-                    a_, b_ = ts[max(j - 1, 0)], ts[min(j + 1, len(ts) - 1)]
-                    r = minimize_scalar(lambda t: -travel(t, so.sol(t))[col], bounds=(a_, b_),
-                                        method="bounded", options={"xatol": 1e-10 * max(1, b_)})
-                    cand.append((-r.fun, r.x))
-            out[key] = max(cand)
-        res.update({"z_max_mm": out["z"][0] * 1e3, "t_at_z_max_s": float(out["z"][1]),
-                    "w_max_mm": out["w"][0] * 1e3})
-    return res
-
-
 def static_fe_check(nel, ls):
     """m = c = 0: FE travel with and without the correction vs. the arc formula."""
     beam = Beam(nel)
@@ -721,10 +612,47 @@ def static_fe_check(nel, ls):
 PSIS = [8.344, 20, 50, 90, 100, 200, 500, 2000]
 
 
+def bmac_probe(exe, cases):
+    """Run the bmac binary (fidelity = full, grade whatman-41) on each case; design
+    files are written to a fresh directory under /tmp."""
+    import subprocess
+    import tempfile
+    d = tempfile.mkdtemp(prefix="bmac_ref_probe_", dir="/tmp")
+    base = os.path.join(d, "base.toml")
+    subprocess.run([exe, "init", base], check=True, capture_output=True)
+    tmpl = open(base).read()
+    rows = []
+    for c in cases:
+        for mode in ("dynamic", "quasi-static"):
+            if mode == "quasi-static" and c["zeta"] != 0.05:
+                continue
+            txt = tmpl
+            txt = txt.replace("# washburn_mm2_per_s = 8.344", "washburn_mm2_per_s = %r #" % c["psi_mm2_s"])
+            txt = txt.replace('fidelity = "auto"', 'fidelity = "full"')
+            txt = txt.replace('# beam_mode = "auto"', 'beam_mode = "%s" #' % mode)
+            txt = txt.replace("# damping_ratio = 0.05", "damping_ratio = %r #" % c["zeta"])
+            f = os.path.join(d, "psi%g_%s_z%g.toml" % (c["psi_mm2_s"], mode, c["zeta"]))
+            open(f, "w").write(txt)
+            p = subprocess.run([exe, "run", f, "--format", "json"], capture_output=True, text=True)
+            j = json.loads(p.stdout)
+            ref_t = c["t_act_s"] if mode == "dynamic" else c["t_act_qs_s"]
+            ref_z = c["z_max_mm"] if mode == "dynamic" else c["z_qs_max_mm"]
+            rows.append({"psi_mm2_s": c["psi_mm2_s"], "zeta": c["zeta"], "mode": mode,
+                         "bmac_actuation_time_s": j.get("actuation_time_s"),
+                         "bmac_tip_travel_max_mm": j.get("tip_travel_max_mm"),
+                         "bmac_full_wet_time_s": j.get("full_wet_time_s"),
+                         "bmac_beam_model": j.get("beam_model"),
+                         "ref_actuation_time_s": ref_t, "ref_tip_travel_max_mm": ref_z,
+                         "ref_t_act_uncertainty_rel": c.get("t_act_uncertainty_rel"),
+                         "rel_diff_t_act": j["actuation_time_s"] / ref_t - 1,
+                         "rel_diff_z_max": j["tip_travel_max_mm"] / ref_z - 1})
+    return {"bmac": exe, "design_dir": d, "rows": rows}
+
+
 def main():
     quick = "--quick" in sys.argv
     here = os.path.dirname(os.path.abspath(__file__))
-    NEL, SPP = (40, 200) if quick else (80, 400)
+    NEL, SPP, SPP_CHECK = (20, 1600, 800) if quick else (40, 12800, 6400)
     t0 = time.time()
     print("kappa_h = %.6f 1/m   R = %.6f mm" % (KAPPA, 1e3 / KAPPA))
     print("EI_wet = %.6e N m^2  EI_dry = %.6e N m^2  (ratio %.4f)" % (EI_WET, EI_DRY, EI_DRY / EI_WET))
@@ -744,62 +672,80 @@ def main():
                     "omega1_wet_rad_s": OMEGA1, "T1_s": T1,
                     "dry_to_wet_frequency_ratio": OMEGA1_DRY / OMEGA1,
                     "l_act_qs_m": L_ACT, "z_qs_max_mm": ZQS_MAX * 1e3},
-        "settings": {"nel": NEL, "steps_per_T1": SPP, "integrator": "Newmark average acceleration",
-                     "mass": "consistent"}}
+        "settings": {"nel": NEL, "steps_per_T1_initial": SPP, "min_steps_per_T1": 200,
+                     "check_run_steps_per_T1_initial": SPP_CHECK,
+                     "integrator": "Newmark average acceleration, dt(t) = min(T1/200, "
+                                   "T1/spp exp(zeta omega1 t/2))",
+                     "mass": "consistent", "front_element": "flexibility-based stiffness",
+                     "load": "K(t) Pi(t), Pi = L2 projection of the exact quasi-static shape",
+                     "travel": "exact centreline from kappa = kappa_h + M/EI, M from equilibrium"}}
 
-    # static check of the spatial discretisation
+    # static check of the plain FE spatial discretisation
     ls = [0.5e-3, 1.3e-3, L_ACT, 7.77e-3, 12.1e-3, L]
     out["static_check"] = {str(n): static_fe_check(n, ls) for n in (20, 80, 320)}
-    print("\nstatic FE check (m = c = 0): z [mm] exact / FE uncorrected at nel = 20, 80, 320")
+    print("\nplain FE, static (m = c = 0), front inside an element: z [mm]")
+    print("  %9s %11s %11s %11s %11s" % ("l [mm]", "exact", "nel=20", "nel=80", "nel=320"))
     for j, l in enumerate(ls):
-        print("  l = %7.4f mm  exact %.7f  FE %.7f %.7f %.7f  corrected(80) %.7f" % (
+        print("  %9.4f %11.7f %11.7f %11.7f %11.7f" % (
             l * 1e3, z_qs(l) * 1e3, *[out["static_check"][str(n)][j]["z_fe_uncorrected_mm"]
-                                      for n in (20, 80, 320)],
-            out["static_check"]["80"][j]["z_corrected_mm"]))
+                                      for n in (20, 80, 320)]))
 
-    # convergence study (actuation only) at psi = 200 and 2000 and 20
+    # refinement (actuation time only)
     conv = []
-    settings = [(20, 100), (40, 200), (80, 200), (80, 400), (160, 400), (160, 800)]
     if quick:
-        settings = [(20, 100), (40, 200)]
-    print("\nrefinement (actuation time only):")
-    print("%8s %5s %5s %14s %14s %14s" % ("psi", "nel", "spp", "t_act [s]", "t_act small",
-                                        "t_act raw FE"))
-    for psi in (20, 200, 2000):
-        for nel, spp in settings:
-            r = simulate(psi, 0.05, nel, spp, t_stop=2 * t_qs(psi * 1e-6) + 3 * T1,
-                         want_max=False)
+        plan = [(200, 20, 800), (200, 20, 1600)]
+    else:
+        plan = ([(200, n, p) for n, p in ((20, 3200), (40, 3200), (20, 6400), (40, 6400),
+                                          (80, 6400), (20, 12800), (40, 12800), (40, 25600))]
+                + [(2000, n, p) for n, p in ((40, 3200), (40, 6400), (20, 12800), (40, 12800),
+                                             (40, 25600), (40, 51200))]
+                + [(20, 40, p) for p in (1600, 3200, 6400, 12800)])
+    print("\nrefinement (actuation only; zeta = 0.05):")
+    print("%8s %5s %6s %14s %14s" % ("psi", "nel", "spp", "t_act [s]", "t_act small-rot"))
+    for psi, nel, spp in plan:
+        r = simulate(psi, 0.05, nel, spp, t_stop=2 * t_qs(psi * 1e-6) + 3 * T1, want_max=False)
+        conv.append(r)
+        print("%8g %5d %6d %14.9f %14.9f" % (psi, nel, spp, r["t_act_s"],
+                                           r["t_act_small_rotation_s"]))
+        sys.stdout.flush()
+    if not quick:
+        for load, front in (("consistent", "hermite"), ("consistent", "force")):
+            r = simulate(200, 0.05, 40, 6400, t_stop=0.1, want_max=False, load=load, front=front)
             conv.append(r)
-            print("%8g %5d %5d %14.9f %14.9f %14.9f" % (psi, nel, spp, r["t_act_s"],
-                                                      r["t_act_small_rotation_s"],
-                                                      r["t_act_uncorrected_s"]))
+            print("   psi 200, nel 40, spp 6400, plain Galerkin load, %s front element: "
+                  "t_act = %.9f" % (front, r["t_act_s"]))
     out["refinement"] = conv
 
     cases = []
-    print("\nmain cases (nel = %d, %d steps per T1):" % (NEL, SPP))
-    hdr = ("%8s %5s %11s %11s %10s %9s %9s %9s %11s" %
-           ("psi", "zeta", "t_dyn [s]", "t_qs [s]", "rel diff", "t/T1", "zmax dyn",
-            "zmax qs", "t_dyn small"))
-    print(hdr)
+    print("\nmain cases (nel = %d, %d steps per T1 initially; check run at %d):"
+          % (NEL, SPP, SPP_CHECK))
+    print("%8s %5s %11s %10s %11s %10s %8s %8s %10s %10s" % (
+        "psi", "zeta", "t_dyn [s]", "+-rel", "t_qs [s]", "rel diff", "t_dyn/T1", "r=T1/t",
+        "zmax dyn", "t_dyn(w)"))
     runs = [(p, 0.05) for p in PSIS] + [(p, z) for p in (200, 50) for z in (0.01, 0.2)]
     for psi, zeta in runs:
         r = simulate(psi, zeta, NEL, SPP)
+        chk = simulate(psi, zeta, NEL, SPP_CHECK, t_stop=r["t_act_s"] + 3 * T1, want_max=False)
         tq = t_qs(psi * 1e-6)
+        r["t_act_check_s"] = chk["t_act_s"]
+        r["t_act_uncertainty_rel"] = abs(chk["t_act_s"] / r["t_act_s"] - 1)
         r["t_act_qs_s"] = tq
         r["rel_diff"] = abs(r["t_act_s"] - tq) / r["t_act_s"]
         r["rel_diff_signed_dyn_minus_qs_over_dyn"] = (r["t_act_s"] - tq) / r["t_act_s"]
         r["periods_to_actuation"] = r["t_act_s"] / T1
+        r["r_T1_over_t_act"] = T1 / r["t_act_s"]
         r["z_qs_max_mm"] = ZQS_MAX * 1e3
         r["t_full_s"] = (L * L) / (psi * 1e-6)
         cases.append(r)
-        print("%8g %5.2f %11.7f %11.7f %10.3e %9.3f %9.5f %9.5f %11.7f" % (
-            psi, zeta, r["t_act_s"], tq, r["rel_diff"], r["periods_to_actuation"],
-            r["z_max_mm"], ZQS_MAX * 1e3, r["t_act_small_rotation_s"]))
+        print("%8g %5.2f %11.7f %10.1e %11.7f %10.3e %8.3f %8.4f %10.5f %10.7f" % (
+            psi, zeta, r["t_act_s"], r["t_act_uncertainty_rel"], tq, r["rel_diff"],
+            r["periods_to_actuation"], r["r_T1_over_t_act"], r["z_max_mm"],
+            r["t_act_small_rotation_s"]))
         sys.stdout.flush()
     out["cases"] = cases
 
-    # fit e = C r^p over zeta = 0.05 cases with 1e-6 < e < 0.5
-    pts = [(T1 / c["t_act_s"], c["rel_diff"]) for c in cases
+    # fit e = C r^p over the zeta = 0.05 cases with 1e-6 < e < 0.5
+    pts = [(T1 / c["t_act_s"], c["rel_diff"], c["psi_mm2_s"]) for c in cases
            if c["zeta"] == 0.05 and 1e-6 < c["rel_diff"] < 0.5]
     fit = None
     if len(pts) >= 2:
@@ -808,14 +754,29 @@ def main():
         p, lnC = np.polyfit(x, y, 1)
         C = math.exp(lnC)
         r3 = (1e-3 / C) ** (1 / p)
-        fit = {"C": C, "p": p, "r_at_e_1e-3": r3, "periods_at_e_1e-3": 1 / r3,
-               "points_r_e": pts}
-        print("\nfit e = C r^p (r = T1/t_dyn): C = %.4g, p = %.4f; e = 1e-3 at r = %.4g "
-              "(t_act = %.3g T1)" % (C, p, r3, 1 / r3))
+        fit = {"C": C, "p": p, "r_at_e_1e-3": r3, "t_act_over_T1_at_e_1e-3": 1 / r3,
+               "points_r_e_psi": pts,
+               "residuals_log": list(y - (lnC + p * x))}
+        print("\nfit e = C r^p (r = T1/t_dyn, zeta = 0.05, %d points): C = %.4g, p = %.4f; "
+              "e = 1e-3 at r = %.4g (t_act = %.1f T1)" % (len(pts), C, p, r3, 1 / r3))
     out["fit"] = fit
-    with open(os.path.join(here, "dynamic_beam.json"), "w") as fh:
-        json.dump(out, fh, indent=1)
-    print("wrote %s  (%.0f s)" % (os.path.join(here, "dynamic_beam.json"), time.time() - t0))
+    if "--bmac" in sys.argv:
+        exe = sys.argv[sys.argv.index("--bmac") + 1]
+        pr = bmac_probe(exe, cases)
+        out["bmac_probe"] = pr
+        print("\nbmac probe (%s):" % exe)
+        print("%8s %5s %13s %12s %12s %10s %10s %10s" % ("psi", "zeta", "mode", "bmac t_act",
+                                                       "ref t_act", "rel", "bmac zmax", "rel"))
+        for q in pr["rows"]:
+            flag = " *" if abs(q["rel_diff_t_act"]) > 1e-3 or abs(q["rel_diff_z_max"]) > 1e-3 else ""
+            print("%8g %5.2f %13s %12.7f %12.7f %10.2e %10.5f %10.2e%s" % (
+                q["psi_mm2_s"], q["zeta"], q["mode"], q["bmac_actuation_time_s"],
+                q["ref_actuation_time_s"], q["rel_diff_t_act"], q["bmac_tip_travel_max_mm"],
+                q["rel_diff_z_max"], flag))
+    name = "dynamic_beam_quick.json" if quick else "dynamic_beam.json"
+    with open(os.path.join(here, name), "w") as fh:
+        json.dump(out, fh, indent=1, default=float)
+    print("wrote %s  (%.0f s)" % (os.path.join(here, name), time.time() - t0))
 
 
 if __name__ == "__main__":
