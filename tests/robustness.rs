@@ -21,21 +21,41 @@ fn numeric_lines(text: &str) -> Vec<(usize, String)> {
         .collect()
 }
 
-fn check_result(label: &str, r: &sim::RunResult) {
-    if r.status.is_ok() {
-        assert!(r.tip_travel_max.is_finite(), "{label}: travel {}", r.tip_travel_max);
-        assert!(r.curvature_wet.is_finite(), "{label}");
-        if let Some(t) = r.actuation_time {
-            assert!(t.is_finite() && t >= 0.0, "{label}: actuation {t}");
-        }
-        if let Some(t) = r.full_wet_time {
-            assert!(t.is_finite() && t > 0.0, "{label}: wetting {t}");
-        }
+/// An ok run reports finite numbers within physical bounds (a point of an inextensible strip
+/// of length L moves at most 2L; events lie in [0, t_end]); a failed one a typed status with
+/// its counters. Returns the failure kind, if any.
+fn check_result(label: &str, spec: &sim::ValveSpec, r: &sim::RunResult) -> Option<&'static str> {
+    assert!(r.curvature_wet.is_finite(), "{label}");
+    if !r.status.is_ok() {
+        let detail = r.status.detail().unwrap_or_default();
+        assert!(r.status.kind().is_some() && detail.contains("t = "), "{label}: {:?}", r.status);
+        return r.status.kind();
     }
+    assert!(r.tip_travel_max.is_finite(), "{label}: travel {}", r.tip_travel_max);
+    assert!(r.tip_travel_max.abs() <= 2.0 * spec.strip_length * (1.0 + 1e-12), "{label}: {}", r.tip_travel_max);
+    if let Some(t) = r.actuation_time {
+        assert!(t.is_finite() && (0.0..=spec.t_end).contains(&t), "{label}: actuation {t}");
+        assert!(r.tip_travel_max >= spec.gap * (1.0 - 1e-9), "{label}: closes below the gap");
+    } else {
+        assert!(r.tip_travel_max < spec.gap, "{label}: reaches the gap but never closes");
+    }
+    if let Some(t) = r.full_wet_time {
+        assert!(t.is_finite() && t > 0.0 && t <= spec.t_end, "{label}: wetting {t}");
+    }
+    None
 }
 
-fn sweep(text: &str, fidelity: &str) -> (usize, usize) {
-    let (mut rejected, mut ran) = (0, 0);
+/// Rejected with a located error, refused by the work budget, ran, and the failures by kind.
+#[derive(Debug, Default)]
+struct Tally {
+    rejected: usize,
+    refused: usize,
+    ran: usize,
+    failures: Vec<(String, &'static str)>,
+}
+
+fn sweep(text: &str, fidelity: &str) -> Tally {
+    let mut tally = Tally::default();
     let lines: Vec<&str> = text.lines().collect();
     for (i, key) in numeric_lines(text) {
         if key == "schema_version" {
@@ -51,21 +71,30 @@ fn sweep(text: &str, fidelity: &str) -> (usize, usize) {
                 Err(e) => {
                     let msg = e.to_string();
                     assert!(msg.contains("test.toml:"), "{label}: unlocated error {msg}");
-                    rejected += 1;
+                    tally.rejected += 1;
                 }
                 Ok(d) => {
                     let mut spec = d.spec;
                     spec.cells = spec.cells.min(60);
+                    spec.beam_nodes = spec.beam_nodes.min(60);
                     match sim::run(&spec) {
-                        Ok(r) => check_result(&label, &r),
-                        Err(e) => panic!("{label}: a validated design failed to choose a model: {e}"),
+                        Ok(r) => {
+                            if let Some(kind) = check_result(&label, &spec, &r) {
+                                tally.failures.push((label, kind));
+                            }
+                            tally.ran += 1;
+                        }
+                        Err(e) => {
+                            let msg = e.to_string();
+                            assert!(msg.contains("max_work") || msg.contains("MB"), "{label}: {msg}");
+                            tally.refused += 1;
+                        }
                     }
-                    ran += 1;
                 }
             }
         }
     }
-    (rejected, ran)
+    tally
 }
 
 /// The seed design with every property written out, so that each can be swept.
@@ -86,18 +115,38 @@ fn explicit_seed() -> String {
         + "\n[load]\ndynamic_pressure_scale = 1.0\n"
 }
 
+fn report(name: &str, t: &Tally) {
+    println!(
+        "{name}: {} rejected with a located error, {} refused by the budget, {} ran",
+        t.rejected, t.refused, t.ran
+    );
+    for (label, kind) in &t.failures {
+        println!("  {label}: {kind}");
+    }
+}
+
 #[test]
 fn extreme_values_are_rejected_or_run_cleanly() {
-    let text = explicit_seed();
-    let (rejected, ran) = sweep(&text, "auto");
-    println!("reduced: {rejected} rejected with a located error, {ran} ran");
-    assert!(rejected > 0 && ran > 0);
+    let t = sweep(&explicit_seed(), "auto");
+    report("auto", &t);
+    // Every one of the 13 extremes of the 24 numeric keys is accounted for.
+    assert_eq!(t.rejected + t.refused + t.ran, 24 * 13);
+    assert!(t.rejected > 100 && t.ran > 100, "{t:?}");
+    // A run that fails is a strip buckling under a huge fluid-conveying compression (a wicking
+    // rate of 1e9 mm²/s, or its term scaled by 1e9); nothing else fails.
+    assert!(t.failures.iter().all(|(_, kind)| *kind == "buckling"), "{t:?}");
+    assert_eq!(t.failures.len(), 2, "{t:?}");
 }
 
 #[test]
 fn extreme_values_in_the_full_model() {
-    let text = explicit_seed().replace("gravity = \"none\"", "gravity = \"toward-tape\"");
-    let (rejected, ran) = sweep(&text, "full");
-    println!("full: {rejected} rejected with a located error, {ran} ran");
-    assert!(rejected > 0 && ran > 0);
+    let t = sweep(&explicit_seed().replace("gravity = \"none\"", "gravity = \"toward-tape\""), "full");
+    report("full", &t);
+    assert_eq!(t.rejected + t.refused + t.ran, 24 * 13);
+    assert!(t.rejected > 100 && t.ran > 100, "{t:?}");
+    // Besides those two, only a 100 m strip hanging under its own weight fails (the Newton
+    // iteration of a strip folded far past a half turn), with a typed status.
+    let allowed =
+        |label: &str, kind: &str| kind == "buckling" || (kind == "beam-newton" && label.starts_with("length_mm = 1e5"));
+    assert!(t.failures.iter().all(|(label, kind)| allowed(label, kind)), "{t:?}");
 }

@@ -69,6 +69,9 @@ pub enum StaticFailure {
     Unstable {
         /// Largest compression in the strip, N (0 if the loss comes from transverse loads).
         compression: f64,
+        /// That compression scaled to the critical load factor of its distribution (the
+        /// Rayleigh quotient with the cantilever's buckling mode), N.
+        critical: f64,
     },
 }
 
@@ -101,38 +104,22 @@ impl StaticSolver {
             return Ok(closed_form(profile));
         }
         let grid = Nodes::new(profile, self.nodes);
-        let mut x = self.initial_guess(&grid, profile);
-        let mut iterations = 0;
-        let mut step = f64::INFINITY;
-        while iterations < MAX_NEWTON {
-            let (jacobian, residual) = assemble(&grid, &x);
-            let lu = jacobian.factor().map_err(|_| StaticFailure::Unstable { compression: grid.max_compression })?;
-            if iterations == 0 || step > ROTATION_TOLERANCE {
-                let mut dx: Vec<f64> = residual.iter().map(|r| -r).collect();
-                lu.solve(&mut dx);
-                step = (0..grid.s.len()).map(|k| dx[2 * k].abs()).fold(0.0, f64::max);
-                if !step.is_finite() {
-                    return Err(StaticFailure::NotConverged {
-                        termination: Termination::NonFinite,
-                        iterations,
-                        residual: step,
-                    });
-                }
-                // Rotations move by at most a quarter turn per iteration.
-                let scale = (0.5 / step).min(1.0);
-                x.iter_mut().zip(&dx).for_each(|(xi, d)| *xi += scale * d);
-                iterations += 1;
-                continue;
-            }
-            if lu.info.det_sign != self.reference_sign(&grid) {
-                return Err(StaticFailure::Unstable { compression: grid.max_compression });
-            }
-            let shape = grid.shape(&x, iterations);
-            let theta = x.iter().step_by(2).copied().collect();
-            *self.last.borrow_mut() = Some(Previous { s: grid.s.clone(), theta, moment: shape.moment.clone() });
-            return Ok(shape);
+        let unstable = || {
+            let fraction = grid.load_fraction();
+            StaticFailure::Unstable { compression: grid.max_compression, critical: grid.max_compression / fraction }
+        };
+        let (x, iterations, det_sign) = match newton(&grid, self.initial_guess(&grid, profile)) {
+            Ok(solved) => solved,
+            Err(StaticFailure::NotConverged { .. }) if grid.load_fraction() >= 1.0 => return Err(unstable()),
+            Err(e) => return Err(e),
+        };
+        if det_sign != self.reference_sign(&grid) {
+            return Err(unstable());
         }
-        Err(StaticFailure::NotConverged { termination: Termination::IterationLimit, iterations, residual: step })
+        let shape = grid.shape(&x, iterations);
+        let theta = x.iter().step_by(2).copied().collect();
+        *self.last.borrow_mut() = Some(Previous { s: grid.s.clone(), theta, moment: shape.moment.clone() });
+        Ok(shape)
     }
 
     /// The previous solution on the new nodes, or the stress-free arcs.
@@ -171,6 +158,37 @@ impl StaticSolver {
         *self.reference_sign.borrow_mut() = Some((n, sign));
         sign
     }
+}
+
+/// Newton's method on the box scheme from `x`: the solution, the iterations, and the
+/// determinant sign of the Jacobian at the solution (0 if singular).
+fn newton(grid: &Nodes, mut x: Vec<f64>) -> Result<(Vec<f64>, usize, i8), StaticFailure> {
+    let mut step = f64::INFINITY;
+    for iterations in 0..=MAX_NEWTON {
+        let (jacobian, residual) = assemble(grid, &x);
+        let Ok(lu) = jacobian.factor() else { return Ok((x, iterations, 0)) };
+        if step <= ROTATION_TOLERANCE {
+            return Ok((x, iterations, lu.info.det_sign));
+        }
+        let mut dx: Vec<f64> = residual.iter().map(|r| -r).collect();
+        lu.solve(&mut dx);
+        step = (0..grid.s.len()).map(|k| dx[2 * k].abs()).fold(0.0, f64::max);
+        if !step.is_finite() {
+            return Err(StaticFailure::NotConverged {
+                termination: Termination::NonFinite,
+                iterations,
+                residual: step,
+            });
+        }
+        // Rotations move by at most half a radian per iteration.
+        let scale = (0.5 / step).min(1.0);
+        x.iter_mut().zip(&dx).for_each(|(xi, d)| *xi += scale * d);
+    }
+    Err(StaticFailure::NotConverged {
+        termination: Termination::IterationLimit,
+        iterations: MAX_NEWTON,
+        residual: step,
+    })
 }
 
 /// The stress-free shape: one arc per piece.
@@ -216,6 +234,26 @@ impl Nodes {
             max_compression = max_compression.max(piece.compression - v0[0]).max(piece.compression - v1[0]);
         }
         Nodes { s, section, resultant, max_compression }
+    }
+
+    /// The load factor `1/λ` of the compression: the larger of the Rayleigh quotient
+    /// `∫ P φ'² / ∫ EI φ''²` with the uniform cantilever's buckling mode `φ = 1 − cos(πs/2L)`
+    /// (1 at the Euler load of a uniform strip) and the local factor of a compressed stretch
+    /// at the clamp (a fast front's compression acts on a short wet part only).
+    fn load_fraction(&self) -> f64 {
+        let length = self.s[self.s.len() - 1];
+        let k = std::f64::consts::PI / (2.0 * length);
+        let (mut axial, mut bending, mut local) = (0.0, 0.0, 0.0f64);
+        for (i, w) in self.s.windows(2).enumerate() {
+            let (h, mid) = (w[1] - w[0], 0.5 * (w[0] + w[1]));
+            let compression = -0.5 * (self.resultant[i][0] + self.resultant[i][2]);
+            axial += compression * (k * (k * mid).sin()).powi(2) * h;
+            bending += self.section[i].1 * (k * k * (k * mid).cos()).powi(2) * h;
+            // A compressed stretch from the clamp buckles on its own when its compression
+            // reaches π² EI / (4 s²), s its distance from the clamp.
+            local = local.max(compression * 4.0 * w[1] * w[1] / (std::f64::consts::PI.powi(2) * self.section[i].1));
+        }
+        (axial / bending).max(local).max(0.0)
     }
 
     /// The shape of solved unknowns `x`.

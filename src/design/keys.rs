@@ -74,6 +74,9 @@ pub const OTHER: [(&str, Key, Option<f64>); 16] = [
     ("load", key("dynamic_pressure_scale", 1.0, rules::SCALE), Some(1.0)),
 ];
 
+/// The shortest channel that is not zero, mm (the shortest length of the length rule).
+pub const CHANNEL_MIN_MM: f64 = 1e-6;
+
 /// `[[feed.channel]]` numeric keys.
 pub const CHANNEL: [Key; 3] = [
     key("length_mm", 1e-3, rules::CHANNEL_LENGTH_MM),

@@ -365,6 +365,14 @@ impl Resolver<'_> {
             let [length_key, width_key, incline_key] = keys::CHANNEL;
             let length =
                 self.pick(&["feed", "channel", &idx, "length_mm"], &length_key, Some(ch.length_mm), None, None)?;
+            if length > 0.0 && ch.length_mm < keys::CHANNEL_MIN_MM {
+                let message = format!(
+                    "must be zero (no channel) or at least {} mm (a nanometre), but is {}",
+                    keys::CHANNEL_MIN_MM,
+                    fmt_value(ch.length_mm)
+                );
+                return Err(self.file.error(&["feed", "channel", &idx, "length_mm"], message, None));
+            }
             let width = self.pick(&["feed", "channel", &idx, "width_mm"], &width_key, Some(ch.width_mm), None, None)?;
             let incline = match ch.incline_deg {
                 Some(v) => {

@@ -11,7 +11,7 @@
 use crate::beam::dynamics::{damping_per_mass, Newmark};
 use crate::beam::fdm::{self, NodalBeam, SolveTerms, StripShape};
 use crate::beam::profile::StripProfile;
-use crate::beam::statics::StaticSolver;
+use crate::beam::statics::{StaticShape, StaticSolver};
 use crate::beam::{modal, stability};
 use crate::flow::hsmac::HsmacSolver;
 use crate::flow::run::{run_flow, Proceed};
@@ -28,9 +28,6 @@ pub const STEPS_PER_PERIOD: f64 = 40.0;
 pub const MAX_STEPS: u64 = 2_000_000;
 /// Bending periods simulated after the flow has stopped, for the ring-down.
 pub const RING_DOWN_PERIODS: f64 = 40.0;
-/// Tolerance on the tip position change of the initial shape's moment iteration, relative to
-/// the strip length.
-pub const INITIAL_TOLERANCE: f64 = 1e-12;
 
 fn singular(row: usize, time: f64) -> Status {
     Status::Beam { failure: BeamFailure::Singular { row }, time }
@@ -43,30 +40,23 @@ fn lagged_moment(profile: &StripProfile, beam: &NodalBeam, shape: &StripShape, d
     exact.iter().zip(&linear).map(|(e, l)| e - l).collect()
 }
 
-/// The static deflection and shape of `profile` on `nodes` nodes, the dead-load moment taken
-/// on the deformed centreline by fixed-point iteration.
-fn initial_state(profile: &StripProfile, nodes: usize) -> Result<(Vec<f64>, StripShape), Status> {
+/// The static deflection and shape of `profile` on `nodes` nodes in the finite-difference
+/// beam's terms: the dead-load moment is taken on the exact quasi-static centreline `exact`,
+/// and the axial forces' linear part, carried by the beam's `(P w')'` term, is subtracted on
+/// the beam's own deflection (two passes make it consistent to second order).
+fn initial_state(profile: &StripProfile, nodes: usize, exact: &StaticShape) -> Result<(Vec<f64>, StripShape), Status> {
     let beam = NodalBeam::new(profile, nodes);
-    let mut sol = fdm::solve(&beam, &SolveTerms::default()).map_err(|e| singular(e.row, 0.0))?;
-    let mut shape = StripShape::new(profile, &beam, &sol);
-    if !profile.is_loaded() {
-        return Ok((sol.deflection, shape));
-    }
-    let length = profile.length();
-    let mut tip = shape.pose_at(length);
-    for _ in 0..200 {
-        let moment = lagged_moment(profile, &beam, &shape, &sol.deflection);
-        let terms = SolveTerms { external_moment: Some(moment), ..SolveTerms::default() };
-        sol = fdm::solve(&beam, &terms).map_err(|e| singular(e.row, 0.0))?;
-        shape = StripShape::new(profile, &beam, &sol);
-        let next = shape.pose_at(length);
-        let change = (next.x - tip.x).hypot(next.z - tip.z);
-        tip = next;
-        if change <= INITIAL_TOLERANCE * length {
-            return Ok((sol.deflection, shape));
+    let solve = |terms: &SolveTerms| fdm::solve(&beam, terms).map_err(|e| singular(e.row, 0.0));
+    let mut sol = solve(&SolveTerms::default())?;
+    if profile.is_loaded() {
+        let on_exact = StripShape { pieces: exact.pieces.clone() };
+        for _ in 0..2 {
+            let moment = lagged_moment(profile, &beam, &on_exact, &sol.deflection);
+            sol = solve(&SolveTerms { external_moment: Some(moment), ..SolveTerms::default() })?;
         }
     }
-    Err(Status::Beam { failure: BeamFailure::InitialShape { iterations: 200 }, time: 0.0 })
+    let shape = StripShape::new(profile, &beam, &sol);
+    Ok((sol.deflection, shape))
 }
 
 /// The dynamic beam's state and the events and records seen so far.
@@ -156,8 +146,8 @@ impl Tracker<'_> {
 /// The tracker at rest in the static shape of the initial state (nothing wet on the strip).
 fn start<'a>(spec: &ValveSpec, strip: &'a StripModel, options: &CoupledOptions) -> Result<Tracker<'a>, Status> {
     let initial = strip.profile(0.0, 0.0);
-    StaticSolver::new(spec.beam_nodes).solve(&initial).map_err(|e| static_status(e, 0.0))?;
-    let (w0, shape) = initial_state(&initial, spec.beam_nodes)?;
+    let exact = StaticSolver::new(spec.beam_nodes).solve(&initial).map_err(|e| static_status(e, 0.0))?;
+    let (w0, shape) = initial_state(&initial, spec.beam_nodes, &exact)?;
     let unloaded = NodalBeam::new(
         &StripProfile::new(
             initial

@@ -53,7 +53,7 @@ pub fn static_status(failure: StaticFailure, time: f64) -> Status {
         StaticFailure::NotConverged { termination, iterations, residual } => {
             Status::Beam { failure: BeamFailure::Newton { termination, iterations, residual }, time }
         }
-        StaticFailure::Unstable { compression } => Status::Unstable { load: compression, critical: f64::NAN, time },
+        StaticFailure::Unstable { compression, critical } => Status::Unstable { load: compression, critical, time },
     }
 }
 
