@@ -3,6 +3,7 @@
 pub mod atomic;
 pub mod csv;
 pub mod json;
+pub mod plot;
 pub mod table;
 
 pub use atomic::write_atomic;
