@@ -5,5 +5,6 @@ pub mod csv;
 pub mod json;
 pub mod plot;
 pub mod table;
+pub mod vtk;
 
 pub use atomic::write_atomic;
