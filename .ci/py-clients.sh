@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Python clients for the VTK output tests (meshio, pyvista, imageio), in a cached virtual
+# environment under target/ (ignored by git). Idempotent: an existing, working venv is reused.
+# Usage: bash .ci/py-clients.sh [VENV_DIR]   (default: target/py-clients)
+# tests/vtk_clients.rs runs tests/clients/check_vtk.py with this venv when it exists.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+venv="${1:-target/py-clients}"
+stamp="$venv/.bmac-clients-ok"
+packages=(meshio pyvista imageio)
+if [ -f "$stamp" ] && "$venv/bin/python" -c "import meshio, pyvista, imageio" 2>/dev/null; then
+    echo "py-clients: reusing $venv"
+    exit 0
+fi
+rm -rf "$venv"
+mkdir -p "$(dirname "$venv")"
+python3 -m venv "$venv"
+"$venv/bin/pip" install --quiet --disable-pip-version-check --upgrade pip
+"$venv/bin/pip" install --quiet --disable-pip-version-check "${packages[@]}"
+"$venv/bin/python" -c "import meshio, pyvista, imageio, vtk; print('py-clients: meshio', meshio.__version__, 'pyvista', pyvista.__version__, 'vtk', vtk.vtkVersion.GetVTKVersion(), 'imageio', imageio.__version__)"
+touch "$stamp"
