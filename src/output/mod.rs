@@ -3,6 +3,8 @@
 pub mod atomic;
 pub mod csv;
 pub mod json;
+pub mod plot;
 pub mod table;
+pub mod vtk;
 
 pub use atomic::write_atomic;
