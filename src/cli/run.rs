@@ -50,7 +50,7 @@ fn options(args: &RunArgs, t_end: f64) -> Result<RunOptions, CliError> {
     let series_times = if args.series.is_some() { Request::series(t_end, args.series_samples) } else { Vec::new() };
     Ok(RunOptions {
         stop_at_actuation: args.stop_at_actuation,
-        request: Request { series_times, field_times: args.field_times.clone() },
+        request: Request { series_times, field_times: args.field_times.clone(), ..Request::default() },
     })
 }
 

@@ -31,6 +31,8 @@ pub struct OutputSize {
     pub series_samples: usize,
     /// Field snapshots (each one row per flow cell).
     pub field_times: usize,
+    /// Strip frames (each about 100 bytes per beam node).
+    pub frames: usize,
 }
 
 /// A run refused before it started.
@@ -112,10 +114,14 @@ pub fn check(
         return Err(BudgetExceeded::Work { estimate: work, limit: spec.max_work, seconds, what, advice });
     }
     let cells = crate::flow::grid::Grid::new(&spec.path, spec.cells).cells.len() as f64;
-    let bytes = output.series_samples as f64 * 160.0 + output.field_times as f64 * cells * 160.0;
+    let bytes = output.series_samples as f64 * 160.0
+        + output.field_times as f64 * cells * 160.0
+        + output.frames as f64 * spec.beam_nodes as f64 * 120.0;
     if bytes > MAX_OUTPUT_BYTES {
         let advice = if output.series_samples as f64 * 160.0 > 0.5 * bytes {
             "lower --series-samples".to_string()
+        } else if output.frames as f64 * spec.beam_nodes as f64 * 120.0 > 0.5 * bytes {
+            "ask for fewer frames (--vtk-every, --vtk-frames) or lower [solver] beam_nodes".to_string()
         } else {
             "ask for fewer --field-times or lower [solver] cells".to_string()
         };

@@ -5,6 +5,7 @@ use crate::flow::grid::Grid;
 use crate::flow::hsmac::{FlowConditions, FlowSnapshot};
 use crate::flow::run::{FlowEnd, FlowInputs, FlowRun};
 
+use super::frames::StripFrame;
 use super::reduced::Travel;
 use super::result::{BeamModel, SeriesRow, Status};
 use super::spec::ValveSpec;
@@ -22,6 +23,10 @@ pub struct CoupledOptions {
     pub series_times: Vec<f64>,
     /// Times of flow fields to record, s.
     pub field_times: Vec<f64>,
+    /// Times of strip frames to record, s.
+    pub frame_times: Vec<f64>,
+    /// Record a frame at the actuation time too.
+    pub frame_at_actuation: bool,
 }
 
 /// The outcome of a coupled run.
@@ -45,6 +50,8 @@ pub struct CoupledRun {
     pub event_iterations: u64,
     /// Series rows at the requested times.
     pub series: Vec<SeriesRow>,
+    /// Strip frames at the requested times.
+    pub frames: Vec<StripFrame>,
 }
 
 /// The grid of `spec`'s flow.
@@ -103,4 +110,22 @@ pub fn flow_only(spec: &ValveSpec, field_times: &[f64]) -> (FlowRun, Status) {
     let mut observer = |_: &crate::flow::hsmac::HsmacSolver| Ok::<_, Status>(crate::flow::run::Proceed::Continue);
     let (flow, end) = crate::flow::run::run_flow(flow_inputs(spec, &grid, field_times), &mut observer);
     (flow, flow_status(end))
+}
+
+/// The saturation of the strip's paper at arc length `s` at time `t`, from the HSMAC grid: 1
+/// behind the front cell, its fraction in it, 0 ahead.
+pub fn strip_saturation(spec: &ValveSpec, flow: &FlowRun, t: f64, s: f64) -> f64 {
+    let path_position = spec.path.strip_start()
+        + match spec.feed_side {
+            super::spec::FeedSide::Clamp => s,
+            super::spec::FeedSide::Tip => spec.strip_length - s,
+        };
+    let cells = &flow.grid.cells;
+    let (front, a) = flow.grid.locate(flow.volume_at(t));
+    let i = cells.partition_point(|c| c.start + c.length <= path_position).min(cells.len() - 1);
+    match i.cmp(&front) {
+        std::cmp::Ordering::Less => 1.0,
+        std::cmp::Ordering::Equal => a,
+        std::cmp::Ordering::Greater => 0.0,
+    }
 }

@@ -17,6 +17,7 @@ use crate::flow::hsmac::HsmacSolver;
 use crate::flow::run::{run_flow, Proceed};
 
 use super::coupled::{self, CoupledOptions, CoupledRun};
+use super::frames;
 use super::reduced::{static_status, Travel};
 use super::result::{BeamFailure, BeamModel, Status};
 use super::spec::ValveSpec;
@@ -73,6 +74,10 @@ struct Tracker<'a> {
     last: (f64, Travel),
     pending: std::iter::Peekable<std::vec::IntoIter<f64>>,
     recorded: Vec<(f64, Travel)>,
+    laminate: &'a crate::materials::Laminate,
+    frame_pending: std::iter::Peekable<std::vec::IntoIter<f64>>,
+    frame_at_actuation: bool,
+    frames: Vec<frames::StripFrame>,
 }
 
 impl Tracker<'_> {
@@ -96,13 +101,41 @@ impl Tracker<'_> {
             critical: b.critical,
             time: t,
         })?;
-        self.shape = StripShape::new(&profile, &beam, &sol);
-        let travel = Travel {
-            tip: self.shape.pose_at(self.strip.length).z,
-            front_point: self.shape.pose_at(self.strip.front_arc(l)).z,
-        };
+        let shape = StripShape::new(&profile, &beam, &sol);
+        let travel =
+            Travel { tip: shape.pose_at(self.strip.length).z, front_point: shape.pose_at(self.strip.front_arc(l)).z };
+        self.record_frames(t, l, &profile, &shape, travel);
+        self.shape = shape;
         self.observe(t, travel);
         Ok(())
+    }
+
+    /// Frames at the requested times in `(t₀, t]` (and at a crossing of the gap, when asked):
+    /// the new shape's stations, each moved to its linear interpolation in time with the old
+    /// shape at the same arc length.
+    fn record_frames(&mut self, t: f64, l: f64, profile: &StripProfile, shape: &StripShape, travel: Travel) {
+        let (t0, before) = self.last;
+        let mut times = Vec::new();
+        while let Some(tau) = self.frame_pending.next_if(|&tau| tau <= t) {
+            times.push(tau);
+        }
+        if self.frame_at_actuation && self.actuation_time.is_none() && travel.tip >= self.gap && travel.tip > before.tip
+        {
+            times.push(t0 + (t - t0) * (self.gap - before.tip) / (travel.tip - before.tip));
+        }
+        times.sort_by(f64::total_cmp);
+        for tau in times {
+            let r = if t > t0 { (tau - t0) / (t - t0) } else { 1.0 };
+            let wet = |s: f64| if self.strip.is_wet(s, l) { 1.0 } else { 0.0 };
+            let mut frame = frames::frame(self.laminate, profile, &shape.pieces, self.nodes, (tau, l), wet);
+            for station in &mut frame.stations {
+                let old = self.shape.pose_at(station.s);
+                station.x = old.x + r * (station.x - old.x);
+                station.z = old.z + r * (station.z - old.z);
+                station.theta = old.theta + r * (station.theta - old.theta);
+            }
+            self.frames.push(frame);
+        }
     }
 
     /// Events and records between the last step and this one (linear in between: the steps
@@ -144,7 +177,7 @@ impl Tracker<'_> {
 }
 
 /// The tracker at rest in the static shape of the initial state (nothing wet on the strip).
-fn start<'a>(spec: &ValveSpec, strip: &'a StripModel, options: &CoupledOptions) -> Result<Tracker<'a>, Status> {
+fn start<'a>(spec: &'a ValveSpec, strip: &'a StripModel, options: &CoupledOptions) -> Result<Tracker<'a>, Status> {
     let initial = strip.profile(0.0, 0.0);
     let exact = StaticSolver::new(spec.beam_nodes).solve(&initial).map_err(|e| static_status(e, 0.0))?;
     let (w0, shape) = initial_state(&initial, spec.beam_nodes, &exact)?;
@@ -176,6 +209,10 @@ fn start<'a>(spec: &ValveSpec, strip: &'a StripModel, options: &CoupledOptions) 
         last: (0.0, travel),
         pending: pending.into_iter().peekable(),
         recorded: Vec::new(),
+        laminate: &spec.laminate,
+        frame_pending: options.frame_times.clone().into_iter().peekable(),
+        frame_at_actuation: options.frame_at_actuation,
+        frames: Vec::new(),
     };
     tracker.observe(0.0, travel);
     Ok(tracker)
@@ -219,6 +256,7 @@ pub fn run(spec: &ValveSpec, strip: &StripModel, options: &CoupledOptions) -> Co
         beam_solves: tracker.steps,
         event_iterations: 0,
         series,
+        frames: tracker.frames,
     }
 }
 
@@ -248,5 +286,6 @@ fn failed(flow: crate::flow::run::FlowRun, status: Status) -> CoupledRun {
         beam_solves: 0,
         event_iterations: 0,
         series: Vec::new(),
+        frames: Vec::new(),
     }
 }

@@ -12,6 +12,7 @@ pub mod choice;
 pub mod coupled;
 pub mod dynamic;
 pub mod events;
+pub mod frames;
 pub mod quasi_static;
 pub mod record;
 pub mod reduced;
@@ -68,6 +69,7 @@ pub fn plan<'a>(spec: &'a ValveSpec, options: &RunOptions) -> Result<Plan<'a>, B
     let output = budget::OutputSize {
         series_samples: options.request.series_times.len(),
         field_times: options.request.field_times.len(),
+        frames: options.request.frame_times.len() + usize::from(options.request.frame_at_actuation),
     };
     let work = budget::check(spec, &choice, model.is_loaded(), output)?;
     Ok(Plan { spec, choice, work, model, events, started })
@@ -143,6 +145,17 @@ impl Plan<'_> {
             ..self.base()
         };
         let mut recording = Recording::default();
+        let frame_times = record::with_time(
+            &options.request.frame_times,
+            ev.actuation_time.filter(|_| options.request.frame_at_actuation),
+        );
+        for &t in &frame_times {
+            match self.reduced_frame(t) {
+                Ok(frame) => recording.frames.push(frame),
+                Err(status) if result.status.is_ok() => result.status = status,
+                Err(_) => {}
+            }
+        }
         for &t in &options.request.series_times {
             match self.model.sample(t) {
                 Ok(row) => recording.series.push(row),
@@ -165,12 +178,39 @@ impl Plan<'_> {
         (result, recording)
     }
 
+    /// The reduced model's strip frame at time `t`.
+    fn reduced_frame(&self, t: f64) -> Result<frames::StripFrame, Status> {
+        let (spec, strip) = (self.spec, self.model.strip());
+        let l = self.model.wetted_length(t);
+        let profile = strip.profile(l, 0.0);
+        let pieces = if self.model.is_loaded() {
+            self.model.shape(l).map_err(|e| reduced::static_status(e, t))?.pieces
+        } else {
+            profile
+                .pieces
+                .iter()
+                .map(|p| crate::beam::ArcPiece { length: p.length, curvature: p.eigencurvature })
+                .collect()
+        };
+        let wet = |s: f64| strip.is_wet(s, l);
+        Ok(frames::frame(
+            &spec.laminate,
+            &profile,
+            &pieces,
+            spec.beam_nodes,
+            (t, l),
+            |s| if wet(s) { 1.0 } else { 0.0 },
+        ))
+    }
+
     fn run_full(&self, options: &RunOptions) -> (RunResult, Recording) {
         let spec = self.spec;
         let coupled_options = coupled::CoupledOptions {
             stop_at_actuation: options.stop_at_actuation,
             series_times: options.request.series_times.clone(),
             field_times: options.request.field_times.clone(),
+            frame_times: options.request.frame_times.clone(),
+            frame_at_actuation: options.request.frame_at_actuation,
         };
         let strip = strip::StripModel::new(spec);
         let run = match self.choice.beam {
@@ -197,7 +237,7 @@ impl Plan<'_> {
             stopped_at_actuation: run.stopped_at_actuation,
             ..self.base()
         };
-        let recording = Recording { series: run.series, fields: run.flow.snapshots };
+        let recording = Recording { series: run.series, fields: run.flow.snapshots, frames: run.frames };
         (result, recording)
     }
 }

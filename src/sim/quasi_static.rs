@@ -11,12 +11,15 @@
 
 use std::cell::Cell;
 
-use crate::beam::statics::StaticSolver;
+use crate::beam::profile::StripProfile;
+use crate::beam::statics::{StaticShape, StaticSolver};
 use crate::flow::hsmac::HsmacSolver;
 use crate::flow::run::{run_flow, FlowRun, Proceed};
 
 use super::coupled::{self, CoupledOptions, CoupledRun, RESOLVE_FRACTION};
 use super::events;
+use super::frames;
+use super::record::with_time;
 use super::reduced::{static_status, Travel};
 use super::result::{BeamModel, Status};
 use super::spec::ValveSpec;
@@ -30,9 +33,15 @@ struct Beam<'a> {
 }
 
 impl Beam<'_> {
-    fn travel(&self, l: f64, flux: f64, time: f64) -> Result<Travel, Status> {
+    fn shape(&self, l: f64, flux: f64, time: f64) -> Result<(StripProfile, StaticShape), Status> {
         self.solves.set(self.solves.get() + 1);
-        let shape = self.statics.solve(&self.strip.profile(l, flux)).map_err(|e| static_status(e, time))?;
+        let profile = self.strip.profile(l, flux);
+        let shape = self.statics.solve(&profile).map_err(|e| static_status(e, time))?;
+        Ok((profile, shape))
+    }
+
+    fn travel(&self, l: f64, flux: f64, time: f64) -> Result<Travel, Status> {
+        let (_, shape) = self.shape(l, flux, time)?;
         Ok(Travel { tip: shape.pose_at(self.strip.length).z, front_point: shape.pose_at(self.strip.front_arc(l)).z })
     }
 
@@ -71,12 +80,16 @@ pub fn run(spec: &ValveSpec, strip: &StripModel, options: &CoupledOptions) -> Co
         beam_solves: 0,
         event_iterations: 0,
         series: Vec::new(),
+        frames: Vec::new(),
     };
     if status.is_ok() {
         status = events_of(spec, &beam, &mut samples, options, &mut result).err().unwrap_or(Status::Ok);
     }
     if status.is_ok() {
         status = series(spec, &beam, options, &mut result).err().unwrap_or(Status::Ok);
+    }
+    if status.is_ok() {
+        status = frames_of(spec, &beam, options, &mut result).err().unwrap_or(Status::Ok);
     }
     result.status = status;
     result.beam_solves = beam.solves.get();
@@ -118,6 +131,19 @@ fn series(spec: &ValveSpec, beam: &Beam, options: &CoupledOptions, result: &mut 
     for &t in options.series_times.iter().filter(|t| **t <= end) {
         let travel = beam.at(spec, &result.flow, t)?;
         result.series.push(coupled::series_row(spec, &result.flow, t, travel));
+    }
+    Ok(())
+}
+
+/// The strip frames at the requested times (and at actuation), from exact solves.
+fn frames_of(spec: &ValveSpec, beam: &Beam, options: &CoupledOptions, result: &mut CoupledRun) -> Result<(), Status> {
+    let times = with_time(&options.frame_times, result.actuation_time.filter(|_| options.frame_at_actuation));
+    let flow = &result.flow;
+    for &t in times.iter().filter(|t| **t <= flow.end_time()) {
+        let l = coupled::wetted(spec, flow.position_at(t));
+        let (profile, shape) = beam.shape(l, flow.front_flux_at(t), t)?;
+        let saturation = |s: f64| coupled::strip_saturation(spec, flow, t, s);
+        result.frames.push(frames::frame(&spec.laminate, &profile, &shape.pieces, spec.beam_nodes, (t, l), saturation));
     }
     Ok(())
 }

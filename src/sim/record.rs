@@ -3,6 +3,7 @@
 
 use crate::flow::hsmac::FlowSnapshot;
 
+use super::frames::StripFrame;
 use super::result::SeriesRow;
 
 /// The outputs to record.
@@ -12,6 +13,10 @@ pub struct Request {
     pub series_times: Vec<f64>,
     /// Times of the flow fields, s.
     pub field_times: Vec<f64>,
+    /// Times of strip frames, s, increasing.
+    pub frame_times: Vec<f64>,
+    /// Add a frame at the actuation time, if the valve closes.
+    pub frame_at_actuation: bool,
 }
 
 impl Request {
@@ -22,7 +27,10 @@ impl Request {
 
     /// Whether anything is asked for.
     pub fn is_empty(&self) -> bool {
-        self.series_times.is_empty() && self.field_times.is_empty()
+        self.series_times.is_empty()
+            && self.field_times.is_empty()
+            && self.frame_times.is_empty()
+            && !self.frame_at_actuation
     }
 }
 
@@ -33,4 +41,18 @@ pub struct Recording {
     pub series: Vec<SeriesRow>,
     /// Flow fields at the requested times.
     pub fields: Vec<FlowSnapshot>,
+    /// Strip frames at the requested times (and at actuation when asked), in time order.
+    pub frames: Vec<StripFrame>,
+}
+
+/// Insert `time` into sorted `times` unless an equal time is there already.
+pub fn with_time(times: &[f64], time: Option<f64>) -> Vec<f64> {
+    let mut out = times.to_vec();
+    if let Some(t) = time {
+        if !out.iter().any(|x| (x - t).abs() <= 1e-12 * t.abs().max(1e-300)) {
+            let k = out.partition_point(|x| *x < t);
+            out.insert(k, t);
+        }
+    }
+    out
 }

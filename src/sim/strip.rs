@@ -67,6 +67,14 @@ impl StripModel {
         }
     }
 
+    /// Whether arc length `s` is wet when the wetted length is `l`.
+    pub fn is_wet(&self, s: f64, l: f64) -> bool {
+        match self.feed_side {
+            FeedSide::Clamp => s < l,
+            FeedSide::Tip => s > self.length - l,
+        }
+    }
+
     /// Whether any dead load acts (weight or an axial force).
     pub fn has_dead_loads(&self) -> bool {
         self.weight != [0.0, 0.0] || self.axial_tension != 0.0

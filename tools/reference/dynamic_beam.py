@@ -19,32 +19,53 @@ Binary saturation: wet on [0, l(t)], l = sqrt(psi t) (until l = L), dry beyond.
 
 Discretisation
 --------------
-Cubic Hermite elements (consistent mass).  Element stiffness, mass and the
-curvature load f = int EI kappa_h N'' dx are integrated exactly (Gauss-Legendre,
-4 points, on the wet and the dry part of the element containing the front
-separately), so the matrices vary continuously with l(t).
+Cubic Hermite elements, consistent mass (integrated exactly, the element holding
+the front split at the front).  Three measures make the fixed-mesh solution
+converge although the front moves through elements and the curvature jumps
+there (EI jumps by 5.8x, kappa_h from 43 to 0):
 
-Time integration: Newmark average acceleration (beta = 1/4, gamma = 1/2) with the
-matrices re-assembled at every step (M(t), C(t) = c0 M(t), K(t), f(t);
-the equation is used as written, m w_tt, i.e. the absorbed water brings no
-momentum flux).  a(0) = 0 (nothing wet at t = 0).
+1. Front element stiffness: flexibility-based (linear internal moment,
+   kappa = M/EI exactly, F = h int b b^T / EI, K = T^T F^-1 T).  It equals the
+   Hermite stiffness for uniform EI and is exact for nodal loads with the EI
+   jump; the Hermite stiffness of that element is O(h) too stiff.
+2. Load: instead of the consistent f = int EI kappa_h N'' (whose static
+   solution K^-1 f is the Ritz projection of the exact quasi-static shape, with
+   kinks in time at every node crossing -> spurious velocity kicks), the load is
+   f = K(t) Pi(t), Pi = L2 projection onto the FE space of the exact quasi-static
+   deflection w_qs = kappa_h (min(x,l) x - min(x,l)^2/2).  Pi is C^4 in l.
+   Since EI (w_qs'' - kappa_h) = 0, the elastic force K (u - Pi) acts on the
+   dynamic part only, as in the continuum.
+3. Travel: the curvature is recovered from equilibrium, kappa = kappa_h + M/EI,
+   M(x) = -int_x^L (s - x) m (w_tt + c0 w_t) ds (free end M = V = 0), from the FE
+   acceleration and velocity fields, with exact piecewise polynomial integrals
+   (pieces split at the front); then theta = int kappa, z = int sin(theta)
+   (5-point Gauss per piece).  For m = c = 0 this is the arc formula exactly.
+   The small-rotation tip deflection is w(L) = int theta.
 
-Tip travel (exact inextensible centreline): theta(x) = int_0^x kappa,
-z(L) = int_0^L sin(theta).  A Hermite element cannot carry the curvature jump
-of the exact solution at a front inside an element, so the plain FE curvature
-w_h'' has an O(h) error there (the EI-weighted projection of a step).  This error
-is entirely in the quasi-static part and is removed exactly: with u_s = K^-1 f
-the FE quasi-static solution at the same instant (same matrices), the curvature
-used is  kappa = kappa_h (exact quasi-static) + (u - u_s)''  (the FE dynamic
-part).  For m = c = 0 this gives z = arc formula exactly; the dynamic part
-converges with h and dt (shown by the refinement table).  The small-rotation
-tip deflection is reported the same way: w(L) = kappa_h (l^2/2 + l (L-l))
-+ (u - u_s)(L).  (The uncorrected FE values are also kept in the JSON.)
+The plain Galerkin FE (consistent load, Hermite front element, z from w_h'') is
+kept as options (load="consistent", front="hermite") and its static O(h) error
+is printed (static_check).
+
+Time integration: Newmark average acceleration (beta = 1/4, gamma = 1/2), matrices
+re-assembled every step (M(t), C(t) = c0 M(t), K(t), f(t); the equation is used
+as written, m w_tt: the absorbed water brings no momentum flux), a(0) = 0.
+The sqrt(t) start (infinite front speed at t = 0) excites the higher bending
+modes with tip amplitudes ~ n^-3 (tens of um for mode 2); under mass-
+proportional damping every mode decays only as exp(-zeta omega1 t), so their
+phase must be resolved: dt(t) = min(T1/200, (T1/spp) exp(zeta omega1 t / 2)),
+spp = 12800 (production), and every case is re-run with spp = 6400 to give
+the quoted uncertainty.  Mesh: 40 elements (20..80 agree to < 1e-5 with the
+measures above).
 
 Quasi-static reference: z_qs(l) = R (1 - cos(l/R)) + (L-l) sin(l/R), R = 1/kappa_h.
 
 Actuation: first time z >= gap (3 mm); between steps the crossing is located on
-the quadratic through three consecutive step values.
+the quadratic through three consecutive step values.  Max travel: largest step
+value over [0, t_full + 40 T1].
+
+Optional: --bmac PATH runs that binary (fidelity = full) on every case, design
+files in a fresh /tmp directory, and stores the comparison under "bmac_probe".
+--quick: coarse settings, writes dynamic_beam_quick.json.
 
 Writes dynamic_beam.json beside this file.
 """
@@ -106,6 +127,7 @@ def w_qs_small(l):
 
 ZQS_MAX = z_qs(L)
 L_ACT = brentq(lambda l: z_qs(l) - GAP, 0.0, L, xtol=1e-16, rtol=1e-15)
+L_ACT_SMALL = brentq(lambda l: w_qs_small(l) - GAP, 0.0, L, xtol=1e-16, rtol=1e-15)
 
 
 def t_qs(psi):
@@ -595,16 +617,18 @@ def simulate(psi_mm2, zeta=0.05, nel=40, spp=12800, spp_min=200, t_stop=None,
 
 
 def static_fe_check(nel, ls):
-    """m = c = 0: FE travel with and without the correction vs. the arc formula."""
+    """m = c = 0: plain Galerkin FE (Hermite stiffness, consistent curvature load,
+    travel from the FE slope w_h') vs. the arc formula, and the same with the
+    flexibility-based front element."""
     beam = Beam(nel)
     out = []
     for l in ls:
-        K, M, f, k, s = beam.assemble(l)
+        K, M, f, k, s = beam.assemble(l, "hermite")
         us = solveh_banded(K, f)
         zraw, _ = beam.travel(us, l, k, s, False)
-        zc, _ = beam.travel(us - us, l, k, s, True)
         out.append({"l_mm": l * 1e3, "z_exact_mm": z_qs(l) * 1e3,
-                    "z_fe_uncorrected_mm": zraw * 1e3, "z_corrected_mm": zc * 1e3})
+                    "z_fe_uncorrected_mm": zraw * 1e3})
+    return out
     return out
 
 
@@ -671,7 +695,9 @@ def main():
                     "f1_wet_Hz": OMEGA1 / 2 / math.pi, "f1_dry_Hz": OMEGA1_DRY / 2 / math.pi,
                     "omega1_wet_rad_s": OMEGA1, "T1_s": T1,
                     "dry_to_wet_frequency_ratio": OMEGA1_DRY / OMEGA1,
-                    "l_act_qs_m": L_ACT, "z_qs_max_mm": ZQS_MAX * 1e3},
+                    "l_act_qs_m": L_ACT, "z_qs_max_mm": ZQS_MAX * 1e3,
+                    "l_act_qs_small_rotation_m": L_ACT_SMALL,
+                    "w_qs_small_rotation_max_mm": w_qs_small(L) * 1e3},
         "settings": {"nel": NEL, "steps_per_T1_initial": SPP, "min_steps_per_T1": 200,
                      "check_run_steps_per_T1_initial": SPP_CHECK,
                      "integrator": "Newmark average acceleration, dt(t) = min(T1/200, "
@@ -730,6 +756,7 @@ def main():
         r["t_act_check_s"] = chk["t_act_s"]
         r["t_act_uncertainty_rel"] = abs(chk["t_act_s"] / r["t_act_s"] - 1)
         r["t_act_qs_s"] = tq
+        r["t_act_qs_small_rotation_s"] = L_ACT_SMALL ** 2 / (psi * 1e-6)
         r["rel_diff"] = abs(r["t_act_s"] - tq) / r["t_act_s"]
         r["rel_diff_signed_dyn_minus_qs_over_dyn"] = (r["t_act_s"] - tq) / r["t_act_s"]
         r["periods_to_actuation"] = r["t_act_s"] / T1
