@@ -19,3 +19,4 @@ pub mod flow;
 pub mod materials;
 pub mod output;
 pub mod sim;
+pub mod sweep;

@@ -1,0 +1,340 @@
+//! The metrics a sweep reports per case, objectives and constraints over them, and the
+//! feasibility of a case.
+//!
+//! Every metric is a CSV column named with its unit. A metric is *missing* when the case has no
+//! value for it (a valve that never closes has no actuation time, error or uptake) or when the
+//! value is not finite; a missing metric violates every constraint on it and makes the case
+//! infeasible for every objective on it.
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+
+/// A per-case metric.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Deserialize, Serialize)]
+pub enum Metric {
+    /// Time from liquid contact to the tip closing the gap, s.
+    #[serde(rename = "actuation_time_s")]
+    ActuationTimeS,
+    /// `|actuation_time_s − target.actuation_time_s|`, s.
+    #[serde(rename = "actuation_error_s")]
+    ActuationErrorS,
+    /// Largest tip travel toward the tape side, mm.
+    #[serde(rename = "tip_travel_max_mm")]
+    TipTravelMaxMm,
+    /// `tip_travel_max_mm − valve.gap_mm`, mm.
+    #[serde(rename = "margin_mm")]
+    MarginMm,
+    /// Liquid held by the wetted paper, channels included, at actuation, µL.
+    #[serde(rename = "uptake_ul")]
+    UptakeUl,
+    /// Strip length × width, mm².
+    #[serde(rename = "strip_area_mm2")]
+    StripAreaMm2,
+    /// Length of the feed path, channels and strip, mm.
+    #[serde(rename = "path_length_mm")]
+    PathLengthMm,
+    /// Time until the whole path is wet, s.
+    #[serde(rename = "full_wet_time_s")]
+    FullWetTimeS,
+}
+
+impl Metric {
+    /// Every metric, in CSV column order.
+    pub const ALL: [Metric; 8] = [
+        Metric::ActuationTimeS,
+        Metric::ActuationErrorS,
+        Metric::TipTravelMaxMm,
+        Metric::MarginMm,
+        Metric::UptakeUl,
+        Metric::StripAreaMm2,
+        Metric::PathLengthMm,
+        Metric::FullWetTimeS,
+    ];
+
+    /// The name as written in files and CSV headers.
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::ActuationTimeS => "actuation_time_s",
+            Metric::ActuationErrorS => "actuation_error_s",
+            Metric::TipTravelMaxMm => "tip_travel_max_mm",
+            Metric::MarginMm => "margin_mm",
+            Metric::UptakeUl => "uptake_ul",
+            Metric::StripAreaMm2 => "strip_area_mm2",
+            Metric::PathLengthMm => "path_length_mm",
+            Metric::FullWetTimeS => "full_wet_time_s",
+        }
+    }
+
+    /// The unit, as a table prints it.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Metric::ActuationTimeS | Metric::ActuationErrorS | Metric::FullWetTimeS => "s",
+            Metric::TipTravelMaxMm | Metric::MarginMm | Metric::PathLengthMm => "mm",
+            Metric::UptakeUl => "µL",
+            Metric::StripAreaMm2 => "mm²",
+        }
+    }
+
+    /// Whether the metric exists only for a case that closes (the time metrics, and the
+    /// uptake, which is taken at actuation).
+    pub fn needs_actuation(self) -> bool {
+        matches!(self, Metric::ActuationTimeS | Metric::ActuationErrorS | Metric::UptakeUl)
+    }
+
+    /// The metric named `name`, if any.
+    pub fn parse(name: &str) -> Option<Metric> {
+        Metric::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// Every metric name, for messages and suggestions.
+    pub fn names() -> impl Iterator<Item = &'static str> {
+        Metric::ALL.into_iter().map(Metric::name)
+    }
+}
+
+impl fmt::Display for Metric {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Metric {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Metric, String> {
+        Metric::parse(s).ok_or_else(|| {
+            let hint = crate::design::error::nearest(s, Metric::names())
+                .map(|n| format!("; did you mean `{n}`?"))
+                .unwrap_or_else(|| format!(" (metrics: {})", Metric::names().collect::<Vec<_>>().join(", ")));
+            format!("unknown metric `{s}`{hint}")
+        })
+    }
+}
+
+/// Whether an objective is minimised or maximised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Sense {
+    Min,
+    Max,
+}
+
+impl Sense {
+    /// `value` as a quantity to minimise: itself for `min`, negated for `max` (and `-0` as
+    /// `0`, so that equal values compare equal in every ordering).
+    pub fn to_min(self, value: f64) -> f64 {
+        match self {
+            Sense::Min => value + 0.0,
+            Sense::Max => -value + 0.0,
+        }
+    }
+
+    /// The name as written in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Sense::Min => "min",
+            Sense::Max => "max",
+        }
+    }
+}
+
+impl FromStr for Sense {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Sense, String> {
+        match s {
+            "min" => Ok(Sense::Min),
+            "max" => Ok(Sense::Max),
+            _ => Err(format!("unknown sense `{s}`: expected `min` or `max`")),
+        }
+    }
+}
+
+/// One case's metrics; `None` where the case has no value.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct CaseMetrics {
+    pub actuation_time_s: Option<f64>,
+    pub actuation_error_s: Option<f64>,
+    pub tip_travel_max_mm: Option<f64>,
+    pub margin_mm: Option<f64>,
+    pub uptake_ul: Option<f64>,
+    pub strip_area_mm2: Option<f64>,
+    pub path_length_mm: Option<f64>,
+    pub full_wet_time_s: Option<f64>,
+}
+
+impl CaseMetrics {
+    /// The value of `metric`, if present and finite.
+    pub fn get(&self, metric: Metric) -> Option<f64> {
+        let v = match metric {
+            Metric::ActuationTimeS => self.actuation_time_s,
+            Metric::ActuationErrorS => self.actuation_error_s,
+            Metric::TipTravelMaxMm => self.tip_travel_max_mm,
+            Metric::MarginMm => self.margin_mm,
+            Metric::UptakeUl => self.uptake_ul,
+            Metric::StripAreaMm2 => self.strip_area_mm2,
+            Metric::PathLengthMm => self.path_length_mm,
+            Metric::FullWetTimeS => self.full_wet_time_s,
+        };
+        v.filter(|x| x.is_finite())
+    }
+
+    /// Set `metric` to `value`.
+    pub fn set(&mut self, metric: Metric, value: Option<f64>) {
+        let slot = match metric {
+            Metric::ActuationTimeS => &mut self.actuation_time_s,
+            Metric::ActuationErrorS => &mut self.actuation_error_s,
+            Metric::TipTravelMaxMm => &mut self.tip_travel_max_mm,
+            Metric::MarginMm => &mut self.margin_mm,
+            Metric::UptakeUl => &mut self.uptake_ul,
+            Metric::StripAreaMm2 => &mut self.strip_area_mm2,
+            Metric::PathLengthMm => &mut self.path_length_mm,
+            Metric::FullWetTimeS => &mut self.full_wet_time_s,
+        };
+        *slot = value;
+    }
+}
+
+/// `[target]`: the actuation time the sweep aims for.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Target {
+    /// Target actuation time, s.
+    pub actuation_time_s: f64,
+    /// Half-width of the acceptable window, s, if given.
+    pub window_s: Option<f64>,
+}
+
+impl Target {
+    /// `actuation_error_s` of a case closing at `actuation_time_s`: `|t − target|`.
+    pub fn error(&self, actuation_time_s: f64) -> f64 {
+        (actuation_time_s - self.actuation_time_s).abs()
+    }
+
+    /// Whether a case closing at `actuation_time_s` closes inside target ± window (a case
+    /// that never closes, or a target without a window, is not in the window).
+    pub fn in_window(&self, actuation_time_s: Option<f64>) -> bool {
+        match (actuation_time_s, self.window_s) {
+            (Some(t), Some(w)) if t.is_finite() => self.error(t) <= w,
+            _ => false,
+        }
+    }
+}
+
+/// `[[objective]]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Objective {
+    pub metric: Metric,
+    pub sense: Sense,
+}
+
+/// `[[constraint]]`: `min ≤ metric ≤ max`, either bound optional (at least one given).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Constraint {
+    pub metric: Metric,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+}
+
+impl Constraint {
+    /// Whether `metrics` satisfies the constraint; a missing metric does not.
+    pub fn holds(&self, metrics: &CaseMetrics) -> bool {
+        match metrics.get(self.metric) {
+            None => false,
+            Some(v) => self.min.is_none_or(|lo| v >= lo) && self.max.is_none_or(|hi| v <= hi),
+        }
+    }
+}
+
+/// Whether a case is feasible, and why not.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize)]
+pub struct Feasibility {
+    /// Every constraint holds and every objective's metric is present.
+    pub feasible: bool,
+    /// The metrics of the violated constraints, in file order, then those of objectives
+    /// whose metric is missing (each once).
+    pub violated: Vec<Metric>,
+}
+
+impl Feasibility {
+    /// The violated names joined with `;` (the CSV `violated` column).
+    pub fn violated_names(&self) -> String {
+        self.violated.iter().map(|m| m.name()).collect::<Vec<_>>().join(";")
+    }
+}
+
+/// Evaluate the constraints and objectives of a sweep on one case.
+pub fn evaluate(constraints: &[Constraint], objectives: &[Objective], metrics: &CaseMetrics) -> Feasibility {
+    let mut violated: Vec<Metric> = Vec::new();
+    let mut push = |m: Metric| {
+        if !violated.contains(&m) {
+            violated.push(m);
+        }
+    };
+    for c in constraints.iter().filter(|c| !c.holds(metrics)) {
+        push(c.metric);
+    }
+    for o in objectives.iter().filter(|o| metrics.get(o.metric).is_none()) {
+        push(o.metric);
+    }
+    Feasibility { feasible: violated.is_empty(), violated }
+}
+
+/// The objective values of a feasible case in objective order, or `None` if it is
+/// infeasible (the row the Pareto sort and the selection rules take).
+pub fn objective_row(constraints: &[Constraint], objectives: &[Objective], metrics: &CaseMetrics) -> Option<Vec<f64>> {
+    if !evaluate(constraints, objectives, metrics).feasible {
+        return None;
+    }
+    objectives.iter().map(|o| metrics.get(o.metric)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip() {
+        for m in Metric::ALL {
+            assert_eq!(Metric::parse(m.name()), Some(m));
+            assert_eq!(m.name().parse::<Metric>(), Ok(m));
+            let toml = format!("metric = \"{}\"", m.name());
+            #[derive(Deserialize)]
+            struct T {
+                metric: Metric,
+            }
+            assert_eq!(toml::from_str::<T>(&toml).unwrap().metric, m);
+        }
+        let e = "actuation_tiem_s".parse::<Metric>().unwrap_err();
+        assert!(e.contains("did you mean `actuation_time_s`?"), "{e}");
+    }
+
+    #[test]
+    fn constraints_and_missing_metrics() {
+        let m = CaseMetrics { margin_mm: Some(0.4), uptake_ul: Some(2.0), ..Default::default() };
+        let c = [
+            Constraint { metric: Metric::MarginMm, min: Some(0.5), max: None },
+            Constraint { metric: Metric::UptakeUl, min: None, max: Some(2.0) },
+        ];
+        let o = [Objective { metric: Metric::ActuationErrorS, sense: Sense::Min }];
+        let f = evaluate(&c, &o, &m);
+        assert!(!f.feasible);
+        assert_eq!(f.violated, vec![Metric::MarginMm, Metric::ActuationErrorS]);
+        assert_eq!(f.violated_names(), "margin_mm;actuation_error_s");
+        let ok = CaseMetrics { margin_mm: Some(0.5), uptake_ul: Some(2.0), actuation_error_s: Some(1.0), ..m };
+        assert!(evaluate(&c, &o, &ok).feasible);
+        assert_eq!(objective_row(&c, &o, &ok), Some(vec![1.0]));
+        let nan = CaseMetrics { margin_mm: Some(f64::NAN), ..ok };
+        assert_eq!(evaluate(&c, &o, &nan).violated, vec![Metric::MarginMm]);
+    }
+
+    #[test]
+    fn target_window() {
+        let t = Target { actuation_time_s: 120.0, window_s: Some(10.0) };
+        assert_eq!(t.error(105.0), 15.0);
+        assert!(t.in_window(Some(130.0)));
+        assert!(!t.in_window(Some(130.5)));
+        assert!(!t.in_window(None));
+    }
+}
