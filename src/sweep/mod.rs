@@ -17,11 +17,13 @@
 //!    their case indices) goes to [`rank`], which gives the Pareto ranks, the ranked order and
 //!    the selected design under the sweep's [`SelectRule`].
 
+pub mod case_id;
 pub mod metrics;
 pub mod parse;
 pub mod sample;
 pub mod schema;
 
+pub use case_id::case_id;
 pub use metrics::{evaluate, CaseMetrics, Constraint, Feasibility, Metric, Objective, Sense, Target};
 pub use parse::{load, parse, validate, Domain, KeyCatalog, Param, ParamValue, SelectRule, Sweep};
 pub use sample::{Case, Plan, MAX_CASES};

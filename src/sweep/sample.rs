@@ -20,8 +20,9 @@
 //! (hi − lo)·u`, or with `scale = "log"` to `lo·(hi/lo)^u` (log-uniform; `u = 0` gives `lo`
 //! and `u = 1` gives `hi` exactly); `values` of length `m` to the choice `values[⌊u·m⌋]`.
 
+use super::case_id::case_id;
 use super::parse::{Domain, Param, ParamValue, Sweep};
-use super::schema::{Sampler, Scale};
+use super::schema::{Sampler, Scale, SWEEP_SCHEMA_VERSION};
 
 /// The largest plan: a grid or `samples` beyond this is an error.
 pub const MAX_CASES: u64 = 100_000_000;
@@ -192,6 +193,11 @@ impl Plan {
     /// The parameters of `case` with their keys, in parameter order.
     pub fn named<'a>(&'a self, case: &'a Case) -> Vec<(&'a str, &'a ParamValue)> {
         self.keys().zip(&case.values).collect()
+    }
+
+    /// The stable id of `case` (see [`case_id`](super::case_id::case_id)).
+    pub fn case_id(&self, case: &Case, base_hash: &str) -> String {
+        case_id(SWEEP_SCHEMA_VERSION, base_hash, &self.named(case))
     }
 }
 
