@@ -19,12 +19,16 @@
 
 pub mod case_id;
 pub mod metrics;
+pub mod pareto;
 pub mod parse;
 pub mod sample;
 pub mod schema;
+pub mod select;
 
 pub use case_id::case_id;
 pub use metrics::{evaluate, CaseMetrics, Constraint, Feasibility, Metric, Objective, Sense, Target};
+pub use pareto::{ranks, ObjectiveTable};
 pub use parse::{load, parse, validate, Domain, KeyCatalog, Param, ParamValue, SelectRule, Sweep};
 pub use sample::{Case, Plan, MAX_CASES};
 pub use schema::{Sampler, Scale, SWEEP_SCHEMA_VERSION};
+pub use select::{rank, Ranking};
