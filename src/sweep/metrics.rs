@@ -229,6 +229,16 @@ pub struct Objective {
     pub sense: Sense,
 }
 
+impl FromStr for Objective {
+    type Err = String;
+
+    /// `metric:sense`, as `bmac sweep rank --objective actuation_error_s:min` takes it.
+    fn from_str(s: &str) -> Result<Objective, String> {
+        let (metric, sense) = s.split_once(':').ok_or_else(|| format!("`{s}` is not `metric:min` or `metric:max`"))?;
+        Ok(Objective { metric: metric.trim().parse()?, sense: sense.trim().parse()? })
+    }
+}
+
 /// `[[constraint]]`: `min ≤ metric ≤ max`, either bound optional (at least one given).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Constraint {
@@ -327,6 +337,15 @@ mod tests {
         assert_eq!(objective_row(&c, &o, &ok), Some(vec![1.0]));
         let nan = CaseMetrics { margin_mm: Some(f64::NAN), ..ok };
         assert_eq!(evaluate(&c, &o, &nan).violated, vec![Metric::MarginMm]);
+    }
+
+    #[test]
+    fn objective_flags() {
+        let o: Objective = "uptake_ul:max".parse().unwrap();
+        assert_eq!(o, Objective { metric: Metric::UptakeUl, sense: Sense::Max });
+        assert!("uptake_ul".parse::<Objective>().unwrap_err().contains("metric:min"));
+        assert!("uptake:min".parse::<Objective>().unwrap_err().contains("did you mean `uptake_ul`?"));
+        assert!("uptake_ul:least".parse::<Objective>().unwrap_err().contains("`min` or `max`"));
     }
 
     #[test]

@@ -5,7 +5,7 @@
 //!
 //! The flow a `bmac sweep` command follows:
 //!
-//! 1. [`load`] (or [`parse`]) the sweep file into a [`Sweep`]; [`validate`] its keys and values
+//! 1. [`load`] (or [`parse()`]) the sweep file into a [`Sweep`]; [`validate`] its keys and values
 //!    against the base design (resolved from [`Sweep::base_path`]) through a [`KeyCatalog`].
 //!    Every error is a located [`DesignError`](crate::design::DesignError).
 //! 2. [`Sweep::plan`] gives the [`Plan`]: `plan.len()` cases, case `k` by `plan.case(k)` on

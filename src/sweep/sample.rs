@@ -195,7 +195,7 @@ impl Plan {
         self.keys().zip(&case.values).collect()
     }
 
-    /// The stable id of `case` (see [`case_id`](super::case_id::case_id)).
+    /// The stable id of `case` (see [`case_id`]).
     pub fn case_id(&self, case: &Case, base_hash: &str) -> String {
         case_id(SWEEP_SCHEMA_VERSION, base_hash, &self.named(case))
     }

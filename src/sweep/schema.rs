@@ -4,7 +4,7 @@
 //! untagged enum, so that serde reports unknown keys and variants with their spans (and
 //! [`SourceFile::toml_error`](crate::design::SourceFile::toml_error) adds "did you mean").
 //! Parameter lists (`values`, `linspace`, `logspace`, `range`) are read as raw TOML values and
-//! checked element by element in [`parse`](super::parse), so that a bad element is reported at
+//! checked element by element in [`parse`](mod@super::parse), so that a bad element is reported at
 //! its own line and column.
 
 use serde::{Deserialize, Serialize};
