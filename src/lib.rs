@@ -20,3 +20,4 @@ pub mod materials;
 pub mod numerics;
 pub mod output;
 pub mod sim;
+pub mod sweep;
