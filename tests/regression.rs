@@ -135,7 +135,7 @@ fn work_budget_refuses_oversized_runs_up_front() {
     assert!(err.contains("node-steps") && err.contains("max_work") && err.contains("beam_nodes"), "{err}");
     // So is a series that would not fit in memory.
     let seed = common::shipped("seed-bmac.toml").spec;
-    let request = sim::Request { series_times: vec![0.0; 100_000_000], field_times: Vec::new() };
+    let request = sim::Request { series_times: vec![0.0; 100_000_000], ..Default::default() };
     let err = sim::plan(&seed, &sim::RunOptions { request, ..Default::default() }).unwrap_err().to_string();
     assert!(err.contains("MB") && err.contains("--series-samples"), "{err}");
 }

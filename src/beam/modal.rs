@@ -13,6 +13,10 @@ pub const BETA_L: f64 = 1.875_104_068_711_961;
 /// The first bending frequency of `profile`, rad/s.
 pub fn first_frequency(profile: &StripProfile) -> f64 {
     let length = profile.length();
+    if let [p] = profile.pieces.as_slice() {
+        // Uniform: the quotient with the exact mode is `(βL)² √(EI / (m L⁴))`.
+        return BETA_L * BETA_L * (p.rigidity / (p.mass * length.powi(4))).sqrt();
+    }
     let beta = BETA_L / length;
     let sigma = (BETA_L.cosh() + BETA_L.cos()) / (BETA_L.sinh() + BETA_L.sin());
     let shape = |s: f64| {

@@ -43,6 +43,24 @@ pub fn load_fraction(beam: &NodalBeam) -> f64 {
     (axial / bending).max(0.0)
 }
 
+/// The load fraction `1/λ` of a profile's fluid compression alone, in closed form: with
+/// `φ = 1 − cos(ks)`, `k = π/2L`, each piece adds `P k² ∫ sin² ks` to the numerator and
+/// `EI k⁴ ∫ cos² ks` to the denominator.
+pub fn fluid_load_fraction(profile: &super::profile::StripProfile) -> f64 {
+    let length = profile.length();
+    let k = std::f64::consts::PI / (2.0 * length);
+    // ∫ sin² ks ds and ∫ cos² ks ds from a to b.
+    let sin2 = |a: f64, b: f64| 0.5 * (b - a) - ((2.0 * k * b).sin() - (2.0 * k * a).sin()) / (4.0 * k);
+    let (mut axial, mut bending, mut start) = (0.0, 0.0, 0.0);
+    for p in &profile.pieces {
+        let end = start + p.length;
+        axial += p.compression * k * k * sin2(start, end);
+        bending += p.rigidity * k.powi(4) * (p.length - sin2(start, end));
+        start = end;
+    }
+    (axial / bending).max(0.0)
+}
+
 /// Check `beam` (solved with pivot facts `info`) against buckling. `unloaded_sign` is the
 /// determinant sign of the same system without compression.
 pub fn check(beam: &NodalBeam, info: &FactorInfo, unloaded_sign: i8) -> Result<(), Buckling> {

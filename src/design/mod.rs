@@ -1,6 +1,7 @@
 //! Design files: TOML schema, the materials catalog, the key table, validation with source
 //! spans, and the resolution of a design into the solver's typed inputs.
 
+pub mod apply;
 pub mod catalog;
 pub mod error;
 pub mod keys;

@@ -78,7 +78,7 @@ impl RunReport {
                 (FlowModel::WashburnExact, BeamModel::ArcExact) => "reduced",
                 _ => "full",
             },
-            fidelity_reason: result.fidelity_reason.clone(),
+            fidelity_reason: result.fidelity_reason.to_string(),
             flow_model: result.flow_model.name(),
             beam_model: result.beam_model.name(),
             status: result.status.name(),

@@ -113,7 +113,11 @@ pub fn check(
         let seconds = work * SECONDS_PER_NODE_STEP;
         return Err(BudgetExceeded::Work { estimate: work, limit: spec.max_work, seconds, what, advice });
     }
-    let cells = crate::flow::grid::Grid::new(&spec.path, spec.cells).cells.len() as f64;
+    let cells = if output.field_times > 0 {
+        crate::flow::grid::Grid::new(&spec.path, spec.cells).cells.len() as f64
+    } else {
+        0.0
+    };
     let bytes = output.series_samples as f64 * 160.0
         + output.field_times as f64 * cells * 160.0
         + output.frames as f64 * spec.beam_nodes as f64 * 120.0;

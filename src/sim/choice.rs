@@ -16,14 +16,14 @@
 //!   time follows `e ≈ C (T₁ / t_load)^p` (constants [`DYNAMICS_C`], [`DYNAMICS_P`]), with
 //!   `t_load` the time from the liquid reaching the strip to the event;
 //! - **the fluid-conveying compression** `m_f u²`: its load fraction against buckling (the
-//!   Rayleigh quotient of [`crate::beam::stability::load_fraction`]) at the event is the
+//!   Rayleigh quotient of [`crate::beam::stability::fluid_load_fraction`]) at the event is the
 //!   relative change of the travel it causes.
 //!
 //! `auto` runs the reduced model when every estimate is within the budget, and otherwise the
 //! full model, dynamic where the dynamics estimate is over it. An explicit `reduced` always runs
 //! and lists every estimate over the budget as a warning.
 
-use crate::beam::{fdm::NodalBeam, modal, stability};
+use crate::beam::{modal, stability};
 use crate::flow::WashburnPath;
 
 use super::reduced::ReducedEvents;
@@ -49,6 +49,54 @@ pub struct Estimates {
     pub wet_period: f64,
 }
 
+/// Why the models were chosen; formatted only when shown (a sweep of a million cases never
+/// formats it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reason {
+    /// The requested fidelity.
+    pub fidelity: Fidelity,
+    /// Whether the full model runs.
+    pub full: bool,
+    /// Whether flow effects are over the budget.
+    pub flow_needed: bool,
+    /// The beam mode requested.
+    pub beam_mode: BeamMode,
+    /// The beam model chosen.
+    pub beam: BeamModel,
+    /// The error budget.
+    pub budget: f64,
+    /// The estimates.
+    pub estimates: Estimates,
+}
+
+impl std::fmt::Display for Reason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let budget = self.budget;
+        match (self.fidelity, self.full, self.flow_needed) {
+            (Fidelity::Reduced, _, _) => write!(f, "reduced model requested")?,
+            (Fidelity::Full, _, _) => write!(f, "full model requested")?,
+            (_, false, _) => write!(f, "auto: reduced model, every neglected effect within the {budget:.0e} budget")?,
+            (_, true, true) => write!(f, "auto: full model, flow effects over the {budget:.0e} budget")?,
+            (_, true, false) => write!(f, "auto: full model, beam dynamics over the {budget:.0e} budget")?,
+        }
+        if self.full {
+            let beam = match (self.beam_mode, self.beam) {
+                (BeamMode::Auto, BeamModel::FdmDynamic) => "dynamic beam for the strip's inertia",
+                (BeamMode::Auto, _) => "quasi-static beam",
+                (BeamMode::QuasiStatic, _) => "quasi-static beam requested",
+                (BeamMode::Dynamic, _) => "dynamic beam requested",
+            };
+            write!(f, "; {beam}")?;
+        }
+        let e = &self.estimates;
+        write!(
+            f,
+            " (estimated errors: inertia {:.1e}, beam dynamics {:.1e} (first bending period {:.3e} s), fluid compression {:.1e})",
+            e.inertia, e.dynamics, e.wet_period, e.fluid_compression
+        )
+    }
+}
+
 /// The models chosen for a spec, and why.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelChoice {
@@ -56,8 +104,8 @@ pub struct ModelChoice {
     pub flow: FlowModel,
     /// Beam model.
     pub beam: BeamModel,
-    /// Why, in one sentence.
-    pub reason: String,
+    /// Why.
+    pub reason: Reason,
     /// What the chosen model neglects beyond the budget, and settings without effect.
     pub warnings: Vec<Warning>,
     /// The estimates the choice was made from.
@@ -110,10 +158,7 @@ pub fn estimates(spec: &ValveSpec, front: &WashburnPath, strip: &StripModel, eve
         .map(|&t| {
             let s = front.position_at(t);
             // The fluid's compression alone (the dead loads are in the reduced model).
-            let mut profile = strip.profile(s - strip_start, front.flux_at_front(s));
-            profile.tip_force = [0.0, 0.0];
-            profile.pieces.iter_mut().for_each(|p| (p.load, p.load_along) = (0.0, 0.0));
-            stability::load_fraction(&NodalBeam::new(&profile, 64))
+            stability::fluid_load_fraction(&strip.profile(s - strip_start, front.flux_at_front(s)))
         })
         .filter(|f| f.is_finite())
         .fold(0.0, f64::max);
@@ -142,13 +187,6 @@ fn neglected(estimates: &Estimates, budget: f64, beam_too: bool) -> Vec<Warning>
     out
 }
 
-fn summary(e: &Estimates) -> String {
-    format!(
-        "estimated errors: inertia {:.1e}, beam dynamics {:.1e} (first bending period {:.3e} s), fluid compression {:.1e}",
-        e.inertia, e.dynamics, e.wet_period, e.fluid_compression
-    )
-}
-
 /// The models for `spec`, from the estimates of its reduced events.
 pub fn choose(spec: &ValveSpec, estimates: Estimates) -> ModelChoice {
     let budget = spec.error_budget;
@@ -159,37 +197,25 @@ pub fn choose(spec: &ValveSpec, estimates: Estimates) -> ModelChoice {
         Fidelity::Full => true,
         Fidelity::Auto => flow_needed || dynamic_needed,
     };
+    let (flow, beam) = match (full, spec.beam_mode) {
+        (false, _) => (FlowModel::WashburnExact, BeamModel::ArcExact),
+        (true, BeamMode::Auto) if dynamic_needed => (FlowModel::Hsmac, BeamModel::FdmDynamic),
+        (true, BeamMode::Dynamic) => (FlowModel::Hsmac, BeamModel::FdmDynamic),
+        (true, _) => (FlowModel::Hsmac, BeamModel::FdmQuasiStatic),
+    };
     let mut warnings = Vec::new();
-    if !full {
-        if spec.beam_mode == BeamMode::Dynamic {
-            warnings.push(Warning {
-                code: "beam-mode-ignored",
-                message: "beam_mode = \"dynamic\" has no effect: the reduced model's strip is quasi-static".into(),
-                estimated_error: None,
-            });
-        }
-        warnings.extend(neglected(&estimates, budget, true));
-        let why = match spec.fidelity {
-            Fidelity::Reduced => "reduced model requested".to_string(),
-            _ => format!("auto: reduced model, every neglected effect within the {budget:.0e} budget"),
-        };
-        let reason = format!("{why} ({})", summary(&estimates));
-        return ModelChoice { flow: FlowModel::WashburnExact, beam: BeamModel::ArcExact, reason, warnings, estimates };
+    if !full && spec.beam_mode == BeamMode::Dynamic {
+        warnings.push(Warning {
+            code: "beam-mode-ignored",
+            message: "beam_mode = \"dynamic\" has no effect: the reduced model's strip is quasi-static".into(),
+            estimated_error: None,
+        });
     }
-    let (beam, beam_why) = match spec.beam_mode {
-        BeamMode::Auto if dynamic_needed => (BeamModel::FdmDynamic, "dynamic beam for the strip's inertia"),
-        BeamMode::Auto => (BeamModel::FdmQuasiStatic, "quasi-static beam"),
-        BeamMode::QuasiStatic => (BeamModel::FdmQuasiStatic, "quasi-static beam requested"),
-        BeamMode::Dynamic => (BeamModel::FdmDynamic, "dynamic beam requested"),
-    };
-    if beam == BeamModel::FdmQuasiStatic {
-        warnings.extend(neglected(&Estimates { inertia: 0.0, fluid_compression: 0.0, ..estimates }, budget, true));
+    let neglected_flow = if full { Estimates { inertia: 0.0, fluid_compression: 0.0, ..estimates } } else { estimates };
+    if beam != BeamModel::FdmDynamic {
+        warnings.extend(neglected(&neglected_flow, budget, true));
     }
-    let why = match spec.fidelity {
-        Fidelity::Full => "full model requested".to_string(),
-        _ if flow_needed => format!("auto: full model, flow effects over the {budget:.0e} budget"),
-        _ => format!("auto: full model, beam dynamics over the {budget:.0e} budget"),
-    };
-    let reason = format!("{why}; {beam_why} ({})", summary(&estimates));
-    ModelChoice { flow: FlowModel::Hsmac, beam, reason, warnings, estimates }
+    let reason =
+        Reason { fidelity: spec.fidelity, full, flow_needed, beam_mode: spec.beam_mode, beam, budget, estimates };
+    ModelChoice { flow, beam, reason, warnings, estimates }
 }

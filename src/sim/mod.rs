@@ -124,7 +124,7 @@ impl Plan<'_> {
             curvature_wet: self.model.strip().wet.section.eigencurvature,
             flow_model: self.choice.flow,
             beam_model: self.choice.beam,
-            fidelity_reason: self.choice.reason.clone(),
+            fidelity_reason: self.choice.reason,
             warnings: self.choice.warnings.clone(),
             counters: Counters::default(),
             wall_time: 0.0,

@@ -264,8 +264,8 @@ pub struct RunResult {
     pub flow_model: FlowModel,
     /// Beam model that ran.
     pub beam_model: BeamModel,
-    /// Why these models were chosen.
-    pub fidelity_reason: String,
+    /// Why these models were chosen (formatted when shown).
+    pub fidelity_reason: super::choice::Reason,
     /// What the user should know (empty when there is nothing to say).
     pub warnings: Vec<Warning>,
     /// Work done.
