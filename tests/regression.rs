@@ -218,21 +218,47 @@ fn auto_includes_the_beam_dynamics() {
     let t = auto.actuation_time.unwrap();
     println!("psi 200: auto actuation {t:.5} s ({})", auto.fidelity_reason);
     assert!(rel(t, 0.0537) < 5e-3, "{t}");
+    // The seed strip: the quasi-static error (measured against the dynamic beam: 1.6e-4 at
+    // ζ = 0.05, 2.8e-3 at ζ = 0.01) is within the budget at ζ = 0.05 and not at ζ = 0.01.
+    let seed = |zeta: f64| {
+        let text =
+            seed_with("fidelity = \"auto\"", &format!("fidelity = \"full\"\ncells = 100\ndamping_ratio = {zeta}"));
+        parse(&text).unwrap().spec
+    };
+    for (zeta, measured) in [(0.05, 1.6e-4), (0.01, 2.8e-3)] {
+        let r = sim::run(&seed(zeta)).unwrap();
+        let estimate = r.fidelity_reason.estimates.dynamics;
+        assert!(estimate >= measured && estimate < 5.0 * measured, "zeta {zeta}: estimate {estimate}");
+        let expected = if measured > 1e-3 { "fdm-dynamic" } else { "fdm-quasi-static" };
+        assert_eq!(r.beam_model.name(), expected, "zeta {zeta}");
+    }
+    // The measured error itself, at ζ = 0.05: quasi-static against dynamic.
+    let mut quasi = seed(0.05);
+    quasi.beam_mode = sim::BeamMode::QuasiStatic;
+    let mut dynamic = quasi.clone();
+    dynamic.beam_mode = sim::BeamMode::Dynamic;
+    let (tq, td) =
+        (sim::run(&quasi).unwrap().actuation_time.unwrap(), sim::run(&dynamic).unwrap().actuation_time.unwrap());
+    assert!((rel(tq, td) - 1.585e-4).abs() < 2e-5, "{}", rel(tq, td));
 }
 
 #[test]
 fn axial_load_moment_on_the_deformed_centreline() {
     // statics.py cases 2 and 3: the exact elastica of the seed strip under a dead axial tip
     // load (kept along the undeformed strip). Maximum over the wetting, fed at the clamp.
+    // (At -2 mN the strip closes early enough that `auto` runs the dynamic beam; the exact
+    // quasi-static strip is the reduced model's.)
     for (n, z_max) in [(1e-3, 5.76843e-3), (-1e-3, 12.01316e-3), (-2e-3, 15.29996e-3)] {
-        let r = sim::run(&parse(&seed_with_axial(n, "")).unwrap().spec).unwrap();
+        let text = seed_with_axial(n, "").replace("fidelity = \"auto\"", "fidelity = \"reduced\"");
+        let r = sim::run(&parse(&text).unwrap().spec).unwrap();
         println!("N = {n:e} N: max travel {:.6} mm (reference {:.5})", r.tip_travel_max * 1e3, z_max * 1e3);
         assert!(r.status.is_ok(), "{:?}", r.status);
         assert!(rel(r.tip_travel_max, z_max) < 2e-5, "{n}: {}", r.tip_travel_max);
     }
     // Past the wet strip's Euler load the pre-curved strip is still stable (1.01 P_e: 15.77733).
     let wet_euler = 2.2324651e-3;
-    let r = sim::run(&parse(&seed_with_axial(-1.01 * wet_euler, "")).unwrap().spec).unwrap();
+    let text = seed_with_axial(-1.01 * wet_euler, "").replace("fidelity = \"auto\"", "fidelity = \"reduced\"");
+    let r = sim::run(&parse(&text).unwrap().spec).unwrap();
     assert!(r.status.is_ok() && rel(r.tip_travel_max, 15.77733e-3) < 2e-5, "{:?} {}", r.status, r.tip_travel_max);
     // The small-load limit: dz/dN at N = 0 is -3088.2249 mm/N (the linear response).
     let z = |n: f64| {
@@ -259,7 +285,7 @@ fn axial_load_moment_on_the_deformed_centreline() {
         other => panic!("{other:?}"),
     }
     // The full model gives the same elastica.
-    let text = seed_with_axial(-1e-3, "").replace("fidelity = \"auto\"", "fidelity = \"full\"");
+    let text = seed_with_axial(-1e-3, "").replace("fidelity = \"auto\"", "fidelity = \"full\"\nbeam_mode = \"quasi-static\"");
     let full = sim::run(&parse(&text).unwrap().spec).unwrap();
     assert!(rel(full.tip_travel_max, 12.01316e-3) < 2e-4, "{}", full.tip_travel_max);
 }

@@ -10,11 +10,13 @@
 //!   delays an event at time `t` by about `τ`, a relative error `τ / t`; the seed's momentum
 //!   balance, which HSMAC integrates, moves it by up to `(2 + ln(t/τ)) τ` ([`inertia_error`]),
 //!   taken at the earliest reported time (actuation, the maximum travel, full wetting);
-//! - **beam dynamics**: the strip lags its quasi-static shape and rings up when the load
-//!   changes fast against its first period `T₁`. Measured against an independent dynamic
-//!   finite-element beam over a range of wetting speeds, the relative error of the actuation
-//!   time follows `e ≈ C (T₁ / t_load)^p` (constants [`DYNAMICS_C`], [`DYNAMICS_P`]), with
-//!   `t_load` the time from the liquid reaching the strip to the event;
+//! - **beam dynamics**: the strip's first mode (period `T₁`, damping ratio `ζ`) driven by a
+//!   load that grows like the front, `√t`, lags the quasi-static shape by `2ζ/ω₁` and carries
+//!   the transient its abrupt start excites, of relative size `√(r/2π)` decaying as
+//!   `e^{−2πζ/r}`, with `r = T₁ / t_load` and `t_load` the time from the liquid reaching the
+//!   strip to the event. [`dynamics_error`] is their sum, the transient counted twice;
+//!   against the dynamic beam over ψ = 8.3 … 500 mm²/s and ζ = 0.01 … 0.2 it bounds the
+//!   measured actuation error within a factor 0.8 to 5 (docs/model.md has the table);
 //! - **the fluid-conveying compression** `m_f u²`: its load fraction against buckling (the
 //!   Rayleigh quotient of [`crate::beam::stability::fluid_load_fraction`]) at the event is the
 //!   relative change of the travel it causes.
@@ -31,10 +33,17 @@ use super::result::{BeamModel, FlowModel, Warning};
 use super::spec::{BeamMode, Fidelity, ValveSpec};
 use super::strip::StripModel;
 
-/// Coefficient of the fitted dynamics error `e = C (T₁/t_load)^p`.
-pub const DYNAMICS_C: f64 = 0.06;
-/// Exponent of the fitted dynamics error.
-pub const DYNAMICS_P: f64 = 2.0;
+/// The relative error of a quasi-static strip for an event `t_load` after the liquid reached
+/// it, for a first period `period` and damping ratio `zeta`: the lag `ζ r / 2π` plus twice
+/// the start-up transient `√(r/2π) e^{−2πζ/r}`, `r = period / t_load`.
+pub fn dynamics_error(period: f64, t_load: f64, zeta: f64) -> f64 {
+    if t_load <= 0.0 {
+        return 0.0;
+    }
+    let r = period / t_load;
+    let tau = 2.0 * std::f64::consts::PI;
+    zeta * r / tau + 2.0 * (r / tau).sqrt() * (-tau * zeta / r).exp()
+}
 
 /// The relative errors of what the reduced model neglects, for one spec.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -151,7 +160,7 @@ pub fn estimates(spec: &ValveSpec, front: &WashburnPath, strip: &StripModel, eve
     let dynamics = times
         .iter()
         .filter(|t| **t > reached)
-        .map(|t| DYNAMICS_C * (period / (t - reached)).powf(DYNAMICS_P))
+        .map(|t| dynamics_error(period, t - reached, spec.damping_ratio))
         .fold(0.0, f64::max);
     let fluid_compression = times
         .iter()

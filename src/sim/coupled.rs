@@ -54,6 +54,24 @@ pub struct CoupledRun {
     pub frames: Vec<StripFrame>,
 }
 
+impl CoupledRun {
+    /// A run of `beam_model` over `flow` ending with `status`, before any event was found.
+    pub fn new(flow: FlowRun, status: Status, beam_model: BeamModel) -> CoupledRun {
+        CoupledRun {
+            flow,
+            status,
+            beam_model,
+            actuation_time: None,
+            tip_travel_max: f64::NAN,
+            stopped_at_actuation: false,
+            beam_solves: 0,
+            event_iterations: 0,
+            series: Vec::new(),
+            frames: Vec::new(),
+        }
+    }
+}
+
 /// The grid of `spec`'s flow.
 pub fn flow_grid(spec: &ValveSpec) -> Grid {
     Grid::new(&spec.path, spec.cells)

@@ -24,7 +24,7 @@ use super::spec::ValveSpec;
 use super::strip::StripModel;
 
 /// HHT-α steps per first bending period.
-pub const STEPS_PER_PERIOD: f64 = 40.0;
+pub const STEPS_PER_PERIOD: f64 = 80.0;
 /// Step budget of a run; past it the run stops with a typed failure.
 pub const MAX_STEPS: u64 = 2_000_000;
 /// Bending periods simulated after the flow has stopped, for the ring-down.
@@ -226,7 +226,7 @@ pub fn run(spec: &ValveSpec, strip: &StripModel, options: &CoupledOptions) -> Co
         Err(status) => {
             let mut nothing = |_: &HsmacSolver| Ok::<Proceed, Status>(Proceed::Stop);
             let (flow, _) = run_flow(coupled::flow_inputs(spec, &grid, &[]), &mut nothing);
-            return failed(flow, status);
+            return CoupledRun::new(flow, status, BeamModel::FdmDynamic);
         }
     };
     let mut prev: Option<(f64, f64, f64)> = None;
@@ -273,19 +273,4 @@ fn ring_down(spec: &ValveSpec, tracker: &mut Tracker, last: Option<(f64, f64, f6
         tracker.step(t, l, 0.0)?;
     }
     Ok(())
-}
-
-fn failed(flow: crate::flow::run::FlowRun, status: Status) -> CoupledRun {
-    CoupledRun {
-        flow,
-        status,
-        beam_model: BeamModel::FdmDynamic,
-        actuation_time: None,
-        tip_travel_max: f64::NAN,
-        stopped_at_actuation: false,
-        beam_solves: 0,
-        event_iterations: 0,
-        series: Vec::new(),
-        frames: Vec::new(),
-    }
 }

@@ -70,18 +70,7 @@ pub fn run(spec: &ValveSpec, strip: &StripModel, options: &CoupledOptions) -> Co
     let grid = coupled::flow_grid(spec);
     let (flow, end) = run_flow(coupled::flow_inputs(spec, &grid, &options.field_times), &mut observer);
     let mut status = coupled::flow_status(end);
-    let mut result = CoupledRun {
-        flow,
-        status: Status::Ok,
-        beam_model: BeamModel::FdmQuasiStatic,
-        actuation_time: None,
-        tip_travel_max: f64::NAN,
-        stopped_at_actuation: false,
-        beam_solves: 0,
-        event_iterations: 0,
-        series: Vec::new(),
-        frames: Vec::new(),
-    };
+    let mut result = CoupledRun::new(flow, Status::Ok, BeamModel::FdmQuasiStatic);
     if status.is_ok() {
         status = events_of(spec, &beam, &mut samples, options, &mut result).err().unwrap_or(Status::Ok);
     }

@@ -673,6 +673,33 @@ def bmac_probe(exe, cases):
     return {"bmac": exe, "design_dir": d, "rows": rows}
 
 
+def fit_rule(cases, verbose=False):
+    """e = |t_dyn - t_qs|/t_dyn against r = T1/t_dyn, e ~ C r^p (least squares in
+    log-log) over the zeta = 0.05 cases with 1e-6 < e < 0.5 (as specified), and,
+    because e(r) is not monotone at large r (psi = 2000 crosses near t_qs after an
+    overshoot), also over the cases with r < 1 only and with r < 0.2 only."""
+    out = {}
+    for key, rmax in (("all", None), ("r_below_1", 1.0), ("r_below_0.2", 0.2)):
+        pts = [(T1 / c["t_act_s"], c["rel_diff"], c["psi_mm2_s"]) for c in cases
+               if c["zeta"] == 0.05 and 1e-6 < c["rel_diff"] < 0.5
+               and (rmax is None or T1 / c["t_act_s"] < rmax)]
+        if len(pts) < 2:
+            continue
+        x = np.log([p[0] for p in pts])
+        y = np.log([p[1] for p in pts])
+        p, lnC = np.polyfit(x, y, 1)
+        C = math.exp(lnC)
+        r3 = (1e-3 / C) ** (1 / p)
+        out[key] = {"C": C, "p": p, "r_at_e_1e-3": r3, "t_act_over_T1_at_e_1e-3": 1 / r3,
+                    "points_r_e_psi": pts, "residuals_log": [float(v) for v in y - (lnC + p * x)]}
+        if verbose:
+            print("fit e = C r^p (r = T1/t_dyn, zeta = 0.05, %s, %d points: psi %s): C = %.4g, "
+                  "p = %.4f; e = 1e-3 at r = %.4g (t_act = %.1f T1); max |log resid| = %.2f"
+                  % (key, len(pts), ",".join("%g" % q[2] for q in pts), C, p, r3, 1 / r3,
+                     max(abs(v) for v in out[key]["residuals_log"])))
+    return out
+
+
 def main():
     quick = "--quick" in sys.argv
     here = os.path.dirname(os.path.abspath(__file__))
@@ -771,22 +798,7 @@ def main():
         sys.stdout.flush()
     out["cases"] = cases
 
-    # fit e = C r^p over the zeta = 0.05 cases with 1e-6 < e < 0.5
-    pts = [(T1 / c["t_act_s"], c["rel_diff"], c["psi_mm2_s"]) for c in cases
-           if c["zeta"] == 0.05 and 1e-6 < c["rel_diff"] < 0.5]
-    fit = None
-    if len(pts) >= 2:
-        x = np.log([p[0] for p in pts])
-        y = np.log([p[1] for p in pts])
-        p, lnC = np.polyfit(x, y, 1)
-        C = math.exp(lnC)
-        r3 = (1e-3 / C) ** (1 / p)
-        fit = {"C": C, "p": p, "r_at_e_1e-3": r3, "t_act_over_T1_at_e_1e-3": 1 / r3,
-               "points_r_e_psi": pts,
-               "residuals_log": list(y - (lnC + p * x))}
-        print("\nfit e = C r^p (r = T1/t_dyn, zeta = 0.05, %d points): C = %.4g, p = %.4f; "
-              "e = 1e-3 at r = %.4g (t_act = %.1f T1)" % (len(pts), C, p, r3, 1 / r3))
-    out["fit"] = fit
+    out["fit"] = fit_rule(cases, verbose=True)
     if "--bmac" in sys.argv:
         exe = sys.argv[sys.argv.index("--bmac") + 1]
         pr = bmac_probe(exe, cases)
