@@ -285,7 +285,8 @@ fn axial_load_moment_on_the_deformed_centreline() {
         other => panic!("{other:?}"),
     }
     // The full model gives the same elastica.
-    let text = seed_with_axial(-1e-3, "").replace("fidelity = \"auto\"", "fidelity = \"full\"\nbeam_mode = \"quasi-static\"");
+    let text =
+        seed_with_axial(-1e-3, "").replace("fidelity = \"auto\"", "fidelity = \"full\"\nbeam_mode = \"quasi-static\"");
     let full = sim::run(&parse(&text).unwrap().spec).unwrap();
     assert!(rel(full.tip_travel_max, 12.01316e-3) < 2e-4, "{}", full.tip_travel_max);
 }

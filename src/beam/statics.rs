@@ -89,13 +89,13 @@ struct Previous {
 pub struct StaticSolver {
     nodes: usize,
     last: RefCell<Option<Previous>>,
-    reference_sign: RefCell<Option<(usize, i8)>>,
+    reference_sign: RefCell<Vec<(usize, i8)>>,
 }
 
 impl StaticSolver {
     /// A solver on `nodes` uniform nodes (at least 3), plus the profile's piece boundaries.
     pub fn new(nodes: usize) -> StaticSolver {
-        StaticSolver { nodes: nodes.max(3), last: RefCell::new(None), reference_sign: RefCell::new(None) }
+        StaticSolver { nodes: nodes.max(3), last: RefCell::new(None), reference_sign: RefCell::new(Vec::new()) }
     }
 
     /// The shape of `profile`.
@@ -144,18 +144,16 @@ impl StaticSolver {
         x
     }
 
-    /// The determinant sign of the unloaded system of this size (cached).
+    /// The determinant sign of the unloaded system of this size (cached per size).
     fn reference_sign(&self, grid: &Nodes) -> i8 {
         let n = grid.s.len();
-        if let Some((m, sign)) = *self.reference_sign.borrow() {
-            if m == n {
-                return sign;
-            }
+        if let Some(&(_, sign)) = self.reference_sign.borrow().iter().find(|(m, _)| *m == n) {
+            return sign;
         }
         let unloaded = Nodes { resultant: vec![[0.0; 4]; n - 1], ..grid.clone() };
         let (j, _) = assemble(&unloaded, &vec![0.0; 2 * n]);
         let sign = j.factor().map(|lu| lu.info.det_sign).unwrap_or(1);
-        *self.reference_sign.borrow_mut() = Some((n, sign));
+        self.reference_sign.borrow_mut().push((n, sign));
         sign
     }
 }
@@ -164,12 +162,9 @@ impl StaticSolver {
 /// determinant sign of the Jacobian at the solution (0 if singular).
 fn newton(grid: &Nodes, mut x: Vec<f64>) -> Result<(Vec<f64>, usize, i8), StaticFailure> {
     let mut step = f64::INFINITY;
-    for iterations in 0..=MAX_NEWTON {
+    for iterations in 1..=MAX_NEWTON {
         let (jacobian, residual) = assemble(grid, &x);
         let Ok(lu) = jacobian.factor() else { return Ok((x, iterations, 0)) };
-        if step <= ROTATION_TOLERANCE {
-            return Ok((x, iterations, lu.info.det_sign));
-        }
         let mut dx: Vec<f64> = residual.iter().map(|r| -r).collect();
         lu.solve(&mut dx);
         step = (0..grid.s.len()).map(|k| dx[2 * k].abs()).fold(0.0, f64::max);
@@ -183,6 +178,10 @@ fn newton(grid: &Nodes, mut x: Vec<f64>) -> Result<(Vec<f64>, usize, i8), Static
         // Rotations move by at most half a radian per iteration.
         let scale = (0.5 / step).min(1.0);
         x.iter_mut().zip(&dx).for_each(|(xi, d)| *xi += scale * d);
+        if step <= ROTATION_TOLERANCE {
+            // The Jacobian a tolerance away from the solution has its determinant's sign.
+            return Ok((x, iterations, lu.info.det_sign));
+        }
     }
     Err(StaticFailure::NotConverged {
         termination: Termination::IterationLimit,
