@@ -87,7 +87,14 @@ fn literal_baseline(spec: &ValveSpec) -> (f64, f64, f64) {
         3,
     );
     let beam = NodalBeam::new(&strip.profile(0.01, 0.0), spec.cells);
-    let dense = median(|| timed(|| drop(std::hint::black_box(dense_solve(&beam)))), 5);
+    let dense = median(
+        || {
+            timed(|| {
+                std::hint::black_box(dense_solve(&beam));
+            })
+        },
+        5,
+    );
     let banded =
         median(|| timed(|| drop(std::hint::black_box(fdm::solve(&beam, &SolveTerms::default()).expect("solves")))), 51);
     (per_step, dense, banded)
