@@ -27,7 +27,12 @@ fn median_time(mut f: impl FnMut(), budget_s: f64) -> f64 {
 
 /// The closed form's row: its time to evaluate and its error against `l² = ψ t`.
 fn reduced_row(spec: &bmac::sim::ValveSpec, psi: f64, exact_full: f64) {
-    let reduced = median_time(|| drop(std::hint::black_box(WashburnPath::new(&spec.path, 0.0).full_wet_time())), 0.5);
+    let reduced = median_time(
+        || {
+            std::hint::black_box(WashburnPath::new(&spec.path, 0.0).full_wet_time());
+        },
+        0.5,
+    );
     let w = WashburnPath::new(&spec.path, 0.0);
     let front = analytic::washburn_front(psi, 1.0);
     println!(
