@@ -324,3 +324,64 @@ fn dynamic_step_follows_the_fastest_mode_and_settings_without_effect_warn() {
     let r = sim::run(&parse(&text).unwrap().spec).unwrap();
     assert!(r.warnings.iter().any(|w| w.code == "beam-mode-ignored"), "{:?}", r.warnings);
 }
+
+#[test]
+fn output_paths_print_errors_once_and_failed_reports_always() {
+    use assert_cmd::Command;
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, seed_with("length_mm = 20.0", "length_mm = -20.0")).unwrap();
+    let out = Command::cargo_bin("bmac").unwrap().arg("run").arg(&bad).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(stderr.matches("must be positive and finite").count(), 1, "{stderr}");
+    assert_eq!(stderr.matches("ERROR").count(), 1, "{stderr}");
+    // A failed run (a dry strip compressed past its Euler load) prints its report with --series.
+    let buckled = dir.path().join("buckled.toml");
+    std::fs::write(&buckled, seed_with_axial(-0.02, "")).unwrap();
+    let series = dir.path().join("s.csv");
+    let out =
+        Command::cargo_bin("bmac").unwrap().arg("run").arg(&buckled).arg("--series").arg(&series).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("status            unstable"), "{stdout}");
+    // An unwritable output folder is refused before any solving (a run would take seconds).
+    let full = dir.path().join("full.toml");
+    std::fs::write(&full, seed_with("fidelity = \"auto\"", "fidelity = \"full\"\ncells = 20000")).unwrap();
+    let started = std::time::Instant::now();
+    let out = Command::cargo_bin("bmac")
+        .unwrap()
+        .arg("run")
+        .arg(&full)
+        .arg("--series")
+        .arg(dir.path().join("no-such-folder").join("s.csv"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot write"));
+    assert!(out.stdout.is_empty());
+    println!("refused in {:.3} s", started.elapsed().as_secs_f64());
+    // --series and --fields come from one run: the series row at a field time has the front
+    // the fields show.
+    let seed = common::design_path("seed-bmac.toml");
+    let (s, f) = (dir.path().join("a.csv"), dir.path().join("b.csv"));
+    let out = Command::cargo_bin("bmac")
+        .unwrap()
+        .arg("run")
+        .arg(&seed)
+        .args(["--series-samples", "300", "--field-times", "24"])
+        .arg("--series")
+        .arg(&s)
+        .arg("--fields")
+        .arg(&f)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let rows = std::fs::read_to_string(&s).unwrap();
+    let at_24 = rows.lines().find(|l| l.starts_with("2.400000000e1")).expect("a row at 24 s");
+    let front: f64 = at_24.split(',').nth(1).unwrap().parse().unwrap();
+    let fields = std::fs::read_to_string(&f).unwrap();
+    let wet: f64 = fields.lines().skip(1).map(|l| l.split(',').nth(3).unwrap().parse::<f64>().unwrap()).sum();
+    // The CSV carries ten significant digits.
+    assert!((wet * 0.1 - front).abs() < 1e-6, "{} mm wet in the fields, front {front} mm", wet * 0.1);
+}
