@@ -41,7 +41,7 @@ fn missing_file() {
 fn toml_syntax_error() {
     let dir = tempfile::tempdir().unwrap();
     let text = common::seed_with("[strip]", "[strip");
-    assert_bad(dir.path(), &text, 7, "table header");
+    assert_bad(dir.path(), &text, 7, "unclosed table");
 }
 
 #[test]

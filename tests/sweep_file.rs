@@ -344,7 +344,7 @@ fn schema_version() {
 #[test]
 fn toml_syntax_error() {
     let text = edit("[target]", "[target");
-    assert_bad(&text, (14, 8), "", &["invalid table header"]);
+    assert_bad(&text, (14, 8), "", &["unclosed table"]);
 }
 
 // ---- validation against the base design ----------------------------------------------------

@@ -77,13 +77,13 @@ pub struct SourceFile {
     pub name: String,
     /// The file's text.
     pub text: String,
-    doc: Option<toml_edit::ImDocument<String>>,
+    doc: Option<toml_edit::Document<String>>,
 }
 
 impl SourceFile {
     /// Wrap `text` under `name`.
     pub fn new(name: impl Into<String>, text: String) -> SourceFile {
-        let doc = toml_edit::ImDocument::parse(text.clone()).ok();
+        let doc = toml_edit::Document::parse(text.clone()).ok();
         SourceFile { name: name.into(), text, doc }
     }
 
@@ -144,7 +144,34 @@ impl SourceFile {
             (false, true) => message.replacen("unknown field", "unknown key", 1),
             _ => message,
         };
+        if message == "duplicate key" {
+            if let Some(s) = &span {
+                return self.duplicate_key(s.clone());
+            }
+        }
         self.error_at(span, &key, message, "here", help)
+    }
+
+    /// toml 1.x reports a duplicate key without naming it (the document does not parse, so
+    /// the span index is empty): name the key and its table from the text.
+    fn duplicate_key(&self, span: Range<usize>) -> DesignError {
+        let line_start = self.text[..span.start].rfind('\n').map_or(0, |i| i + 1);
+        let line = &self.text[line_start..];
+        let name = line.split(['=', '\n']).next().unwrap_or("").trim().trim_matches('"').to_string();
+        let table = self.text[..line_start]
+            .lines()
+            .rev()
+            .find_map(|l| {
+                l.trim().strip_prefix('[').map(|t| t.trim_start_matches('[').trim_end_matches(']').trim().to_string())
+            })
+            .unwrap_or_default();
+        let key = if table.is_empty() { name.clone() } else { format!("{table}.{name}") };
+        let message = if table.is_empty() {
+            format!("duplicate key `{name}`")
+        } else {
+            format!("duplicate key `{name}` in table `{table}`")
+        };
+        self.error_at(Some(span), &key, message, "written again here", Some("keep one of them".into()))
     }
 
     fn line_col(&self, offset: usize) -> (usize, usize) {
