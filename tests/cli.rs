@@ -159,8 +159,11 @@ fn series_csv_has_units_and_is_not_overwritten() {
     bmac().arg("run").arg(&seed).arg("--series").arg(&series).arg("--series-samples").arg("300").assert().code(0);
     let text = std::fs::read_to_string(&series).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next().unwrap(), "time_s,front_position_mm,wetted_length_mm,tip_travel_mm,front_point_travel_mm");
-    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    assert_eq!(
+        lines.next().unwrap(),
+        "time_s,front_position_mm,wetted_length_mm,tip_travel_mm,front_point_travel_mm,design_hash,bmac_version"
+    );
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').take(5).map(|x| x.parse().unwrap()).collect()).collect();
     assert_eq!(rows.len(), 301);
     // Row at t = 1 s (t_end 300 s, 300 intervals): front at √(8.344 · 1) mm.
     assert!((rows[1][0] - 1.0).abs() < 1e-12);
@@ -253,8 +256,11 @@ fn fields_csv_at_requested_times() {
         .code(0);
     let text = std::fs::read_to_string(&fields).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next().unwrap(), "time_s,x_mm,pressure_pa,saturation,darcy_velocity_mm_per_s");
-    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    assert_eq!(
+        lines.next().unwrap(),
+        "time_s,x_mm,pressure_pa,saturation,darcy_velocity_mm_per_s,design_hash,bmac_version"
+    );
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').take(5).map(|x| x.parse().unwrap()).collect()).collect();
     assert_eq!(rows.len(), 4 * 200);
     // At 48 s the strip is full: saturation 1 everywhere, no flow.
     assert!(rows[600..].iter().all(|r| r[3] == 1.0 && r[4] == 0.0));

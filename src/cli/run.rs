@@ -64,19 +64,17 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
         check_writable(path, args.force)?;
     }
     let (result, recording) = plan.run(&options);
-    let report = RunReport::new(
-        &design.name,
-        &design.spec,
-        &result,
-        &seed_groups(&design.spec.laminate, design.spec.strip_length),
-    );
+    let hash = design.inputs.hash();
+    let groups = seed_groups(&design.spec.laminate, design.spec.strip_length);
+    let report = RunReport::new(&design.name, &hash, &design.spec, &result, &groups);
+    let from = csv::Provenance { design_hash: &hash };
     if let Some(path) = &args.series {
-        let bytes = csv::series_csv(&recording.series)
+        let bytes = csv::series_csv(&recording.series, from)
             .map_err(|e| CliError::Failed(format!("cannot format the series: {e}")))?;
         write_atomic(path, &bytes, args.force)?;
     }
     if let Some(path) = &args.fields {
-        let bytes = csv::fields_csv(&recording.fields)
+        let bytes = csv::fields_csv(&recording.fields, from)
             .map_err(|e| CliError::Failed(format!("cannot format the fields: {e}")))?;
         write_atomic(path, &bytes, args.force)?;
     }

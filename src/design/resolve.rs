@@ -123,6 +123,15 @@ pub struct SolverInputs {
 }
 
 impl DesignInputs {
+    /// A hash of every resolved input (16 hex digits): equal for designs that describe the
+    /// same valve and solver settings however they are written (comments, order, catalog or
+    /// explicit values), different otherwise. Numbers enter exactly (shortest round-trip form).
+    pub fn hash(&self) -> String {
+        use sha2::{Digest, Sha256};
+        let digest = Sha256::digest(format!("bmac-design/1\n{self:?}").as_bytes());
+        digest[..8].iter().map(|b| format!("{b:02x}")).collect()
+    }
+
     /// The solver inputs of this design.
     pub fn spec(&self) -> ValveSpec {
         let fluid = self.fluid;

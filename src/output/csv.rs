@@ -4,11 +4,26 @@ use crate::flow::hsmac::FlowSnapshot;
 use crate::sim::SeriesRow;
 
 /// Column headers of the series CSV.
-pub const SERIES_HEADERS: [&str; 5] =
-    ["time_s", "front_position_mm", "wetted_length_mm", "tip_travel_mm", "front_point_travel_mm"];
+pub const SERIES_HEADERS: [&str; 7] = [
+    "time_s",
+    "front_position_mm",
+    "wetted_length_mm",
+    "tip_travel_mm",
+    "front_point_travel_mm",
+    "design_hash",
+    "bmac_version",
+];
+
+/// Where a table comes from: the design's hash and the bmac version, repeated on every row so
+/// that any row traces back to its inputs.
+#[derive(Debug, Clone, Copy)]
+pub struct Provenance<'a> {
+    /// `DesignInputs::hash` of the design.
+    pub design_hash: &'a str,
+}
 
 /// The series as CSV text.
-pub fn series_csv(rows: &[SeriesRow]) -> Result<Vec<u8>, csv::Error> {
+pub fn series_csv(rows: &[SeriesRow], from: Provenance) -> Result<Vec<u8>, csv::Error> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(SERIES_HEADERS)?;
     for r in rows {
@@ -18,16 +33,19 @@ pub fn series_csv(rows: &[SeriesRow]) -> Result<Vec<u8>, csv::Error> {
             format!("{:.9e}", r.wetted_length * 1e3),
             format!("{:.9e}", r.tip_travel * 1e3),
             format!("{:.9e}", r.front_point_travel * 1e3),
+            from.design_hash.to_string(),
+            env!("CARGO_PKG_VERSION").to_string(),
         ])?;
     }
     w.into_inner().map_err(|e| csv::Error::from(e.into_error()))
 }
 
 /// Column headers of the fields CSV (one row per cell and time).
-pub const FIELD_HEADERS: [&str; 5] = ["time_s", "x_mm", "pressure_pa", "saturation", "darcy_velocity_mm_per_s"];
+pub const FIELD_HEADERS: [&str; 7] =
+    ["time_s", "x_mm", "pressure_pa", "saturation", "darcy_velocity_mm_per_s", "design_hash", "bmac_version"];
 
 /// Pressure, saturation and Darcy velocity (mean of the cell's two faces) per cell and time.
-pub fn fields_csv(snapshots: &[FlowSnapshot]) -> Result<Vec<u8>, csv::Error> {
+pub fn fields_csv(snapshots: &[FlowSnapshot], from: Provenance) -> Result<Vec<u8>, csv::Error> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(FIELD_HEADERS)?;
     for s in snapshots {
@@ -39,6 +57,8 @@ pub fn fields_csv(snapshots: &[FlowSnapshot]) -> Result<Vec<u8>, csv::Error> {
                 format!("{:.9e}", s.pressure[i]),
                 format!("{:.9e}", s.saturation[i]),
                 format!("{:.9e}", u * 1e3),
+                from.design_hash.to_string(),
+                env!("CARGO_PKG_VERSION").to_string(),
             ])?;
         }
     }

@@ -22,6 +22,7 @@ pub struct WarningReport {
 pub struct RunReport {
     pub schema: &'static str,
     pub bmac_version: &'static str,
+    pub design_hash: String,
     pub name: String,
     pub closes: bool,
     pub actuation_time_s: Option<f64>,
@@ -55,8 +56,9 @@ pub struct RunReport {
 }
 
 impl RunReport {
-    /// The report of `result` for design `name` with inputs `spec` and the seed's groups.
-    pub fn new(name: &str, spec: &ValveSpec, result: &RunResult, groups: &SeedGroups) -> RunReport {
+    /// The report of `result` for design `name` (hash `design_hash`) with inputs `spec` and the
+    /// seed's groups.
+    pub fn new(name: &str, design_hash: &str, spec: &ValveSpec, result: &RunResult, groups: &SeedGroups) -> RunReport {
         let finite = |x: f64| x.is_finite().then_some(x);
         let warnings = result
             .warnings
@@ -66,6 +68,7 @@ impl RunReport {
         RunReport {
             schema: RUN_SCHEMA,
             bmac_version: env!("CARGO_PKG_VERSION"),
+            design_hash: design_hash.to_string(),
             name: name.to_string(),
             closes: result.closes,
             actuation_time_s: result.actuation_time,
