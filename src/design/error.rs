@@ -71,6 +71,9 @@ impl DesignError {
     }
 }
 
+/// The largest design, catalog or sweep file read, bytes.
+pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
+
 /// The text of a design or catalog file, with a span index of its keys for error reports.
 pub struct SourceFile {
     /// The name errors use for the file.
@@ -88,10 +91,36 @@ impl SourceFile {
     }
 
     /// Read the file at `path`.
+    ///
+    /// Files over [`MAX_FILE_BYTES`] are refused before they are read; a file that is not
+    /// UTF-8 is an error at the line and column of its first bad byte.
     pub fn read(path: &Path) -> Result<SourceFile, DesignError> {
-        let text =
-            std::fs::read_to_string(path).map_err(|source| DesignError::Io { path: path.to_path_buf(), source })?;
-        Ok(SourceFile::new(path.display().to_string(), text))
+        let io = |source| DesignError::Io { path: path.to_path_buf(), source };
+        let size = std::fs::metadata(path).map_err(io)?.len();
+        let name = path.display().to_string();
+        if size > MAX_FILE_BYTES {
+            let message = format!("is {size} bytes, over the limit of {MAX_FILE_BYTES} bytes for a design file");
+            return Err(SourceFile::new(name, String::new()).error_at(None, "", message, "", None));
+        }
+        let bytes = std::fs::read(path).map_err(io)?;
+        match String::from_utf8(bytes) {
+            Ok(text) => Ok(SourceFile::new(name, text)),
+            Err(e) => Err(Self::not_utf8(name, e)),
+        }
+    }
+
+    /// The error of a file that is not UTF-8, at its first bad byte (shown in the valid text
+    /// before it).
+    fn not_utf8(name: String, e: std::string::FromUtf8Error) -> DesignError {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.into_bytes();
+        let valid = String::from_utf8_lossy(&bytes[..at]).into_owned();
+        let line_start = valid.rfind('\n').map_or(0, |i| i + 1);
+        let key = valid[line_start..].split('=').next().unwrap_or("").trim().to_string();
+        let message = format!("is not UTF-8 text: byte 0x{:02x} cannot start a character", bytes[at]);
+        let file = SourceFile::new(name, valid);
+        let span = at..at;
+        file.error_at(Some(span), &key, message, "the text ends here", Some("save the file as UTF-8".into()))
     }
 
     /// An error at `span` (a byte range) about `key`.
@@ -138,7 +167,10 @@ impl SourceFile {
     pub fn toml_error(&self, e: &toml::de::Error) -> DesignError {
         let span = e.span();
         let message = e.message().trim().to_string();
-        let key = span.as_ref().map(|s| self.key_path_at(s.start)).unwrap_or_default();
+        let mut key = span.as_ref().map(|s| self.key_path_at(s.start)).unwrap_or_default();
+        if let Some(field) = message.strip_prefix("missing field `").and_then(|m| m.split('`').next()) {
+            key = if key.is_empty() { field.to_string() } else { format!("{key}.{field}") };
+        }
         let help = suggestion(&message, span.as_ref().map(|s| &self.text[s.clone()]));
         let message = match (&key.is_empty(), message.starts_with("unknown field")) {
             (false, true) => message.replacen("unknown field", "unknown key", 1),

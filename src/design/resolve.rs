@@ -377,7 +377,7 @@ impl Resolver<'_> {
             if length > 0.0 && ch.length_mm < keys::CHANNEL_MIN_MM {
                 let message = format!(
                     "must be zero (no channel) or at least {} mm (a nanometre), but is {}",
-                    keys::CHANNEL_MIN_MM,
+                    fmt_value(keys::CHANNEL_MIN_MM),
                     fmt_value(ch.length_mm)
                 );
                 return Err(self.file.error(&["feed", "channel", &idx, "length_mm"], message, None));
