@@ -107,6 +107,25 @@ pub fn maximum(
     Ok(Found { iterations, ..best })
 }
 
+/// The first crossing of `level` and the largest value of `f`, from `samples`. A crossing
+/// the samples miss because it lies inside a refined maximum (the samples all below `level`,
+/// the maximum between two of them above it) is found too, bracketed by that maximum.
+pub fn crossing_and_maximum(
+    mut f: impl FnMut(f64) -> Result<f64, Status>,
+    samples: &[(f64, f64)],
+    level: f64,
+    time: impl Fn(f64) -> f64,
+) -> Result<(Option<Found>, Found), Status> {
+    let crossing = first_crossing(&mut f, samples, level, &time)?;
+    let best = maximum(&mut f, samples, &time)?;
+    if crossing.is_some() || best.value < level {
+        return Ok((crossing, best));
+    }
+    let mut before: Vec<(f64, f64)> = samples.iter().copied().filter(|s| s.0 < best.x).collect();
+    before.push((best.x, best.value));
+    Ok((first_crossing(f, &before, level, time)?, best))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -121,6 +140,10 @@ mod tests {
         let m = maximum(f, &samples, |x| x).unwrap();
         assert!((m.value - 1.0).abs() < 1e-15 && (m.x - std::f64::consts::FRAC_PI_2).abs() < 1e-6);
         assert_eq!(first_crossing(f, &samples, 1.5, |x| x).unwrap(), None);
+        // A peak between two samples that both stay below the level still crosses it.
+        let coarse = [(0.0, 0.0), (3.0, 3f64.sin())];
+        let (crossing, best) = crossing_and_maximum(f, &coarse, 0.99, |x| x).unwrap();
+        assert!((crossing.unwrap().x - 0.99f64.asin()).abs() < 1e-12 && best.value > 0.99);
         // A maximum at the end of the samples is found there.
         let rising: Vec<(f64, f64)> = (0..=4).map(|k| (k as f64, k as f64)).collect();
         assert_eq!(maximum(Ok, &rising, |x| x).unwrap().value, 4.0);

@@ -99,7 +99,7 @@ fn events_of(
         samples.push((end, beam.at(spec, flow, end)?.tip));
     }
     let tip = |t: f64| beam.at(spec, flow, t).map(|tr| tr.tip);
-    let crossing = events::first_crossing(tip, samples, spec.gap, |t| t)?;
+    let (crossing, mut maximum) = events::crossing_and_maximum(tip, samples, spec.gap, |t| t)?;
     result.actuation_time = crossing.map(|c| c.x);
     result.stopped_at_actuation = options.stop_at_actuation && crossing.is_some();
     if result.stopped_at_actuation {
@@ -107,8 +107,8 @@ fn events_of(
         let t_act = crossing.map_or(end, |c| c.x);
         samples.retain(|s| s.0 < t_act);
         samples.push((t_act, spec.gap));
+        maximum = events::maximum(tip, samples, |t| t)?;
     }
-    let maximum = events::maximum(tip, samples, |t| t)?;
     result.tip_travel_max = maximum.value;
     result.event_iterations = (crossing.map_or(0, |c| c.iterations) + maximum.iterations) as u64;
     Ok(())

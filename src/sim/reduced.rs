@@ -237,8 +237,7 @@ fn sampled_events(model: &ReducedModel, gap: f64, l_end: f64) -> Result<Located,
             break;
         }
     }
-    let crossing = events::first_crossing(tip, &samples, gap, time)?;
-    let maximum = events::maximum(tip, &samples, time)?;
+    let (crossing, maximum) = events::crossing_and_maximum(tip, &samples, gap, time)?;
     let iterations = (crossing.map_or(0, |c| c.iterations) + maximum.iterations) as u64;
     Ok((crossing.map(|c| c.x), (maximum.x, maximum.value), iterations))
 }
