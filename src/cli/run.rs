@@ -1,15 +1,25 @@
 //! `bmac run DESIGN.toml`: plan the run (model choice and budgets), check the outputs can be
 //! written, run it once recording what was asked for, write the outputs, print the report.
+//!
+//! The outputs share one recording: the series, field and frame times of `--series`,
+//! `--fields`, `--vtk` and `--plot` are merged into one request, and each output takes back
+//! exactly its own times (the CSV files are the same with or without `--vtk`/`--plot`).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 
 use super::{load_catalog, to_json, Cli, CliError, Format, Outcome};
+use crate::flow::WashburnPath;
 use crate::materials::section::seed_groups;
+use crate::output::animation::{self, AnimationOptions, FrameSpacing};
 use crate::output::atomic::check_writable;
+use crate::output::folder::check_folder;
+use crate::output::plot::PlotError;
+use crate::output::run_plots::{self, RunPlotData, PLOT_STEMS};
+use crate::output::vtk::{Compression, VtkError};
 use crate::output::{csv, json::RunReport, table::run_summary, write_atomic};
-use crate::sim::{self, Request, RunOptions};
+use crate::sim::{self, FlowModel, Request, RunOptions, ValveSpec};
 
 /// Arguments of `bmac run`.
 #[derive(Debug, Args)]
@@ -35,53 +45,268 @@ pub struct RunArgs {
     /// maximum travel is then the largest up to actuation, and the series ends there.
     #[arg(long)]
     pub stop_at_actuation: bool,
+    /// Write a VTK animation into this folder: `strip.pvd` (open it in ParaView or pyvista),
+    /// one `strip_NNNNNN.vtu` per frame, and the pad the tip closes on, `strip_pad.vtu`.
+    #[arg(long, value_name = "DIR")]
+    pub vtk: Option<PathBuf>,
+    /// Number of animation frames, evenly spaced over [0, --vtk-until], both ends included
+    /// [default: 100]. The actuation time is always added as a frame when the valve closes.
+    #[arg(long, value_name = "N", requires = "vtk", conflicts_with = "vtk_every")]
+    pub vtk_frames: Option<usize>,
+    /// A frame every SECONDS from 0 to --vtk-until, instead of --vtk-frames.
+    #[arg(long, value_name = "SECONDS", requires = "vtk")]
+    pub vtk_every: Option<f64>,
+    /// End of the animation, s [default: the design's t_end_s].
+    #[arg(long, value_name = "SECONDS", requires = "vtk")]
+    pub vtk_until: Option<f64>,
+    /// Compress the `.vtu` arrays with zlib (smaller files, slower to write; every client
+    /// reads both).
+    #[arg(long, requires = "vtk")]
+    pub vtk_zlib: bool,
+    /// Write plots into this folder, each as SVG and PNG: tip travel, front position with the
+    /// Lucas-Washburn curve, centreline shapes, and saturation along the path.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
     /// Overwrite existing output files.
     #[arg(long)]
     pub force: bool,
 }
 
-fn options(args: &RunArgs, t_end: f64) -> Result<RunOptions, CliError> {
+/// Default number of animation frames.
+pub const DEFAULT_VTK_FRAMES: usize = 100;
+/// Shapes and saturation profiles in the plots: this many intervals over the wetting.
+const PLOT_PROFILES: usize = 6;
+/// Samples of the plotted time series.
+const PLOT_SAMPLES: usize = 400;
+/// zlib level of `--vtk-zlib`.
+const VTK_ZLIB_LEVEL: u32 = 6;
+
+/// The times each output asks for, and the merged request.
+#[derive(Debug, Clone, PartialEq, Default)]
+struct Times {
+    /// `--series` rows.
+    csv_series: Vec<f64>,
+    /// `--fields` snapshots.
+    csv_fields: Vec<f64>,
+    /// `--vtk` frames (the actuation frame comes on top).
+    vtk_frames: Vec<f64>,
+    /// The plots' time axis, shapes and saturation profiles.
+    plot: Option<PlotTimes>,
+}
+
+#[derive(Debug, Clone, PartialEq, Default)]
+struct PlotTimes {
+    range: (f64, f64),
+    series: Vec<f64>,
+    shapes: Vec<f64>,
+    fields: Vec<f64>,
+}
+
+/// Sorted union of time lists, exact duplicates dropped.
+fn union(lists: &[&[f64]]) -> Vec<f64> {
+    let mut out: Vec<f64> = lists.iter().flat_map(|l| l.iter().copied()).collect();
+    out.sort_by(f64::total_cmp);
+    out.dedup();
+    out
+}
+
+fn contains(sorted: &[f64], t: f64) -> bool {
+    sorted.binary_search_by(|x| x.total_cmp(&t)).is_ok()
+}
+
+/// `n + 1` evenly spaced times over `[a, b]`.
+fn spaced(a: f64, b: f64, n: usize) -> Vec<f64> {
+    (0..=n).map(|k| a + (b - a) * k as f64 / n as f64).collect()
+}
+
+/// The plots' times: from the exact Lucas–Washburn front of the design's path (the flow
+/// layer's closed form), the time the strip starts to wet and the time it is wet through, so
+/// that the shapes and profiles spread over the wetting and the time axis ends soon after it
+/// (not at a `t_end` that may be minutes later). The same front is the reference curve.
+fn plot_times(spec: &ValveSpec) -> PlotTimes {
+    let t_end = spec.t_end;
+    let front = WashburnPath::new(&spec.path, spec.inlet_pressure);
+    let wet = front.full_wet_time();
+    let t_wet = if wet.is_finite() && wet > 0.0 { wet.min(t_end) } else { t_end };
+    let start = front.time_at(spec.path.strip_start());
+    let t_start = if start.is_finite() && start < t_wet { start } else { 0.0 };
+    let end = if wet.is_finite() { (1.25 * wet).min(t_end) } else { t_end };
+    PlotTimes {
+        range: (0.0, end),
+        series: spaced(0.0, end, PLOT_SAMPLES),
+        shapes: spaced(t_start, t_wet, PLOT_PROFILES),
+        fields: spaced(0.0, t_wet, PLOT_PROFILES),
+    }
+}
+
+fn times(args: &RunArgs, spec: &ValveSpec) -> Result<Times, CliError> {
+    let t_end = spec.t_end;
     if args.series_samples == 0 {
         return Err(CliError::Usage("--series-samples must be at least 1, but is 0".into()));
     }
     if let Some(bad) = args.field_times.iter().find(|t| !(t.is_finite() && **t >= 0.0 && **t <= t_end)) {
         return Err(CliError::Usage(format!("--field-times must lie in [0, t_end_s = {t_end}], but one is {bad}")));
     }
-    let series_times = if args.series.is_some() { Request::series(t_end, args.series_samples) } else { Vec::new() };
-    Ok(RunOptions {
-        stop_at_actuation: args.stop_at_actuation,
-        request: Request { series_times, field_times: args.field_times.clone(), ..Request::default() },
+    let vtk_frames = if args.vtk.is_some() {
+        let until = args.vtk_until.unwrap_or(t_end);
+        if !(until.is_finite() && until > 0.0 && until <= t_end) {
+            return Err(CliError::Usage(format!("--vtk-until must lie in (0, t_end_s = {t_end}], but is {until}")));
+        }
+        let spacing = match args.vtk_every {
+            Some(dt) => FrameSpacing::Every(dt),
+            None => FrameSpacing::Count(args.vtk_frames.unwrap_or(DEFAULT_VTK_FRAMES)),
+        };
+        animation::frame_times(until, spacing).map_err(|e| CliError::Usage(format!("--vtk: {e}")))?
+    } else {
+        Vec::new()
+    };
+    Ok(Times {
+        csv_series: if args.series.is_some() { Request::series(t_end, args.series_samples) } else { Vec::new() },
+        csv_fields: union(&[&args.field_times]),
+        vtk_frames,
+        plot: args.plot.is_some().then(|| plot_times(spec)),
     })
+}
+
+fn options(args: &RunArgs, times: &Times) -> RunOptions {
+    let none = PlotTimes::default();
+    let plot = times.plot.as_ref().unwrap_or(&none);
+    RunOptions {
+        stop_at_actuation: args.stop_at_actuation,
+        request: Request {
+            series_times: union(&[&times.csv_series, &plot.series]),
+            field_times: union(&[&times.csv_fields, &plot.fields]),
+            frame_times: union(&[&times.vtk_frames, &plot.shapes]),
+            frame_at_actuation: args.vtk.is_some() || args.plot.is_some(),
+        },
+    }
+}
+
+fn vtk_error(e: VtkError) -> CliError {
+    match e {
+        VtkError::Write(w) => CliError::Write(w),
+        other => CliError::Failed(format!("cannot write the VTK animation: {other}")),
+    }
+}
+
+fn plot_error(e: PlotError) -> CliError {
+    match e {
+        PlotError::Write(w) => CliError::Write(w),
+        other => CliError::Failed(format!("cannot write the plots: {other}")),
+    }
+}
+
+/// Check every output can be written, before solving.
+fn check_outputs(args: &RunArgs, stem: &str) -> Result<(), CliError> {
+    for path in args.series.iter().chain(args.fields.iter()) {
+        check_writable(path, args.force)?;
+    }
+    if let Some(dir) = &args.vtk {
+        check_folder(dir, args.force, |d| animation::animation_files(d, stem))?;
+    }
+    if let Some(dir) = &args.plot {
+        check_folder(dir, args.force, |d| {
+            PLOT_STEMS
+                .iter()
+                .flat_map(|s| [d.join(format!("{s}.svg")), d.join(format!("{s}.png"))])
+                .filter(|p| p.exists())
+                .collect()
+        })?;
+    }
+    Ok(())
 }
 
 /// Run the command.
 pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
     let catalog = load_catalog(cli)?;
     let design = crate::design::load(&args.design, &catalog)?;
-    let options = options(args, design.spec.t_end)?;
-    let plan = sim::plan(&design.spec, &options)?;
-    for path in args.series.iter().chain(args.fields.iter()) {
-        check_writable(path, args.force)?;
-    }
-    let (result, recording) = plan.run(&options);
-    let report = RunReport::new(
-        &design.name,
-        &design.spec,
-        &result,
-        &seed_groups(&design.spec.laminate, design.spec.strip_length),
+    let spec = &design.spec;
+    let times = times(args, spec)?;
+    let options = options(args, &times);
+    let plan = sim::plan(spec, &options)?;
+    let anim_options = AnimationOptions::new(
+        if args.vtk_zlib { Compression::Zlib { level: VTK_ZLIB_LEVEL } } else { Compression::None },
+        args.force,
     );
+    check_outputs(args, &anim_options.vtk.stem)?;
+    let (result, recording) = plan.run(&options);
+    let report = RunReport::new(&design.name, spec, &result, &seed_groups(&spec.laminate, spec.strip_length));
+    let mut notes = Vec::new();
     if let Some(path) = &args.series {
-        let bytes = csv::series_csv(&recording.series)
-            .map_err(|e| CliError::Failed(format!("cannot format the series: {e}")))?;
+        let rows: Vec<_> = recording.series.iter().filter(|r| contains(&times.csv_series, r.time)).copied().collect();
+        let bytes = csv::series_csv(&rows).map_err(|e| CliError::Failed(format!("cannot format the series: {e}")))?;
         write_atomic(path, &bytes, args.force)?;
     }
     if let Some(path) = &args.fields {
-        let bytes = csv::fields_csv(&recording.fields)
-            .map_err(|e| CliError::Failed(format!("cannot format the fields: {e}")))?;
+        let fields: Vec<_> = recording.fields.iter().filter(|f| contains(&times.csv_fields, f.time)).cloned().collect();
+        let bytes = csv::fields_csv(&fields).map_err(|e| CliError::Failed(format!("cannot format the fields: {e}")))?;
         write_atomic(path, &bytes, args.force)?;
     }
+    let actuation = result.actuation_time;
+    let is_actuation = |t: f64| actuation == Some(t);
+    if let Some(dir) = &args.vtk {
+        let frames: Vec<_> =
+            recording.frames.iter().filter(|f| contains(&times.vtk_frames, f.time) || is_actuation(f.time)).collect();
+        if frames.is_empty() {
+            notes.push("vtk animation     none: the run stopped before its first frame".to_string());
+        } else {
+            let summary =
+                animation::write_run_animation(dir, spec, actuation, &frames, &anim_options).map_err(vtk_error)?;
+            if args.force {
+                animation::remove_stale_frames(&summary, &anim_options.vtk.stem)
+                    .map_err(|e| CliError::Failed(format!("cannot remove old frames in {}: {e}", dir.display())))?;
+            }
+            let (first, last) = (summary.frames[0].0, summary.frames[summary.frames.len() - 1].0);
+            notes.push(format!(
+                "vtk animation     {} frames, t = {} .. {}: {}",
+                summary.frames.len(),
+                run_plots::fmt_seconds(first),
+                run_plots::fmt_seconds(last),
+                summary.pvd.display()
+            ));
+            let after = times.vtk_frames.iter().filter(|&&t| t > last).count();
+            if after > 0 {
+                notes.push(format!(
+                    "                  {after} later requested times have no frame: the run ended before them (the full model stops once the strip is wet and at rest)"
+                ));
+            }
+        }
+    }
+    if let (Some(dir), Some(pt)) = (&args.plot, &times.plot) {
+        let frames: Vec<_> =
+            recording.frames.iter().filter(|f| contains(&pt.shapes, f.time) || is_actuation(f.time)).collect();
+        let fields: Vec<_> = recording.fields.iter().filter(|f| contains(&pt.fields, f.time)).cloned().collect();
+        let front = WashburnPath::new(&spec.path, spec.inlet_pressure);
+        let reference: Vec<(f64, f64)> = pt.series.iter().map(|&t| (t, front.position_at(t))).collect();
+        let data = RunPlotData {
+            design: &design.name,
+            series: &recording.series,
+            reference_front: &reference,
+            front_model: match result.flow_model {
+                FlowModel::Hsmac => "HSMAC, full model",
+                FlowModel::WashburnExact => "reduced model",
+            },
+            reference_name: "Lucas-Washburn (exact)",
+            frames: &frames,
+            fields: &fields,
+            gap: spec.gap,
+            actuation_time: actuation,
+            strip_start: spec.path.strip_start(),
+            path_length: spec.path.length(),
+            time_range: Some(pt.range),
+        };
+        let files = run_plots::write_run_plots(dir, &data, args.force).map_err(plot_error)?;
+        notes.push(format!("plots             {} files in {}", files.len(), display_dir(dir)));
+    }
     let stdout = match args.format {
-        Format::Text => run_summary(&report),
+        Format::Text => {
+            let mut s = run_summary(&report);
+            for n in &notes {
+                s.push_str(n);
+                s.push('\n');
+            }
+            s
+        }
         Format::Json => to_json(&report),
     };
     let error = (!result.status.is_ok()).then(|| {
@@ -91,4 +316,8 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
         ))
     });
     Ok(Outcome { stdout, error })
+}
+
+fn display_dir(dir: &Path) -> String {
+    dir.display().to_string()
 }

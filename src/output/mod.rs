@@ -1,9 +1,13 @@
-//! Results to the outside world: readable summaries, JSON, CSV, and atomic file writes.
+//! Results to the outside world: readable summaries, JSON, CSV, plots, VTK animations, and
+//! atomic file writes.
 
+pub mod animation;
 pub mod atomic;
 pub mod csv;
+pub mod folder;
 pub mod json;
 pub mod plot;
+pub mod run_plots;
 pub mod table;
 pub mod vtk;
 
