@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Python clients for the VTK output tests (meshio, pyvista, imageio), in a cached virtual
 # environment under target/ (ignored by git). Idempotent: an existing, working venv is reused.
-# Usage: bash .ci/py-clients.sh [VENV_DIR]   (default: target/py-clients)
-# tests/vtk_clients.rs runs tests/clients/check_vtk.py with this venv when it exists.
+# Usage: bash .ci/py-clients.sh [VENV_DIR]   (default: $BMAC_PY_CLIENTS, else target/py-clients)
+# tests/vtk_clients.rs and tests/run_animation.rs run tests/clients/check_vtk.py with this venv
+# when it exists (they look in the same place: $BMAC_PY_CLIENTS, else target/py-clients).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-venv="${1:-target/py-clients}"
+venv="${1:-${BMAC_PY_CLIENTS:-target/py-clients}}"
 stamp="$venv/.bmac-clients-ok"
 packages=(meshio pyvista imageio)
 if [ -f "$stamp" ] && "$venv/bin/python" -c "import meshio, pyvista, imageio" 2>/dev/null; then

@@ -1,7 +1,8 @@
 //! `bmac run --vtk DIR` end to end (issue 9): real runs of the seed design with the reduced
 //! model, the full quasi-static model and the full dynamic model, read back with vtkio and,
 //! when the Python clients' virtual environment exists (`bash .ci/py-clients.sh`), with meshio
-//! and pyvista through `tests/clients/check_vtk.py`.
+//! and pyvista through `tests/clients/check_vtk.py` (`BMAC_REQUIRE_PY_CLIENTS=1`, as `.ci/run`
+//! sets it, turns a missing environment into a failure instead of a skip).
 //!
 //! Checked on every frame: array names, hexahedra with positive corner Jacobians, the time in
 //! the file equal to the `.pvd`'s, and the tip (`TipPosition`) equal to the `--series` row of
@@ -144,6 +145,9 @@ fn python() -> Option<PathBuf> {
     let py = venv.join("bin/python");
     if py.exists() {
         return Some(py);
+    }
+    if std::env::var_os("BMAC_REQUIRE_PY_CLIENTS").is_some() {
+        panic!("BMAC_REQUIRE_PY_CLIENTS is set but there are no Python clients at {}", venv.display());
     }
     use std::io::Write as _;
     let _ = writeln!(
