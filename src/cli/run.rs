@@ -78,8 +78,9 @@ pub const DEFAULT_VTK_FRAMES: usize = 100;
 const PLOT_PROFILES: usize = 6;
 /// Samples of the plotted time series.
 const PLOT_SAMPLES: usize = 400;
-/// zlib level of `--vtk-zlib`.
-const VTK_ZLIB_LEVEL: u32 = 6;
+/// zlib level of `--vtk-zlib`: level 1 encodes a 200-node frame in about 2.6 ms against 13 ms
+/// at level 6, for files 10 % larger (`cargo bench --bench run_outputs`).
+const VTK_ZLIB_LEVEL: u32 = 1;
 
 /// The times each output asks for, and the merged request.
 #[derive(Debug, Clone, PartialEq, Default)]
