@@ -5,7 +5,7 @@
 //! `--fields`, `--vtk` and `--plot` are merged into one request, and each output takes back
 //! exactly its own times (the CSV files are the same with or without `--vtk`/`--plot`).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::Args;
 
@@ -268,7 +268,7 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
             let after = times.vtk_frames.iter().filter(|&&t| t > last).count();
             if after > 0 {
                 notes.push(format!(
-                    "                  {after} later requested times have no frame: the run ended before them (the full model stops once the strip is wet and at rest)"
+                    "                  {after} later requested times have no frame: the run ended before them (the full model stops once the strip is wet and at rest, or at actuation with --stop-at-actuation)"
                 ));
             }
         }
@@ -297,7 +297,7 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
             time_range: Some(pt.range),
         };
         let files = run_plots::write_run_plots(dir, &data, args.force).map_err(plot_error)?;
-        notes.push(format!("plots             {} files in {}", files.len(), display_dir(dir)));
+        notes.push(format!("plots             {} files in {}", files.len(), dir.display()));
     }
     let stdout = match args.format {
         Format::Text => {
@@ -317,8 +317,4 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
         ))
     });
     Ok(Outcome { stdout, error })
-}
-
-fn display_dir(dir: &Path) -> String {
-    dir.display().to_string()
 }
