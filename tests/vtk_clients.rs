@@ -21,6 +21,8 @@ fn python() -> Option<PathBuf> {
     let py = venv.join("bin/python");
     if py.exists() {
         Some(py)
+    } else if std::env::var_os("BMAC_REQUIRE_PY_CLIENTS").is_some() {
+        panic!("BMAC_REQUIRE_PY_CLIENTS is set but there are no Python clients at {}", venv.display());
     } else {
         // Straight to the process's stderr, past the test harness's capture, so it shows.
         use std::io::Write as _;

@@ -19,7 +19,7 @@
 //! Boundary rows use ghost nodes: the clamp's `w' = 0` as `w₋₁ = w₁`; the tip's `M = 0` and
 //! transverse force `M' + P w' = −F_tip` by central differences through the ghost node.
 //! The interleaved unknowns `[w₀, M₀, w₁, M₁, …]` give a band of five diagonals each side,
-//! factorised in O(n) ([`super::banded`]).
+//! factorised in O(n) ([`crate::numerics::banded`]).
 //!
 //! **Sharp fronts.** Properties come from a piecewise-constant [`StripProfile`]; every node
 //! takes the average over its dual cell of `κ_h`, of the compliance `1/EI` and of the masses,

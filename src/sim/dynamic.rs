@@ -78,6 +78,7 @@ struct Tracker<'a> {
     frame_pending: std::iter::Peekable<std::vec::IntoIter<f64>>,
     frame_at_actuation: bool,
     frames: Vec<frames::StripFrame>,
+    last_wetted: f64,
 }
 
 impl Tracker<'_> {
@@ -106,6 +107,7 @@ impl Tracker<'_> {
             Travel { tip: shape.pose_at(self.strip.length).z, front_point: shape.pose_at(self.strip.front_arc(l)).z };
         self.record_frames(t, l, &profile, &shape, travel);
         self.shape = shape;
+        self.last_wetted = l;
         self.observe(t, travel);
         Ok(())
     }
@@ -162,7 +164,25 @@ impl Tracker<'_> {
         self.last = (t, travel);
     }
 
-    /// Steps from `(t0, front0, flux0)` to `(t, front, flux)` at 40 per current period.
+    /// After the ring-down the strip is at rest in its last shape: the records asked for up to
+    /// `t_end` take it.
+    fn hold(&mut self, t_end: f64) {
+        let (t, travel) = self.last;
+        while let Some(tau) = self.pending.next_if(|&tau| tau <= t_end) {
+            self.recorded.push((tau, travel));
+        }
+        let times: Vec<f64> = std::iter::from_fn(|| self.frame_pending.next_if(|&tau| tau <= t_end)).collect();
+        debug_assert!(times.first().is_none_or(|&first| first >= t));
+        let l = self.last_wetted;
+        let profile = self.strip.profile(l, 0.0);
+        let wet = |s: f64| if self.strip.is_wet(s, l) { 1.0 } else { 0.0 };
+        for tau in times {
+            let frame = frames::frame(self.laminate, &profile, &self.shape.pieces, self.nodes, (tau, l), wet);
+            self.frames.push(frame);
+        }
+    }
+
+    /// Steps from `(t0, front0, flux0)` to `(t, front, flux)` at 80 per current period.
     fn advance(&mut self, spec: &ValveSpec, from: (f64, f64, f64), to: (f64, f64, f64)) -> Result<(), Status> {
         let ((t0, f0, q0), (t1, f1, q1)) = (from, to);
         let period = modal::first_period(&self.strip.profile(coupled::wetted(spec, f0), q0));
@@ -213,6 +233,7 @@ fn start<'a>(spec: &'a ValveSpec, strip: &'a StripModel, options: &CoupledOption
         frame_pending: options.frame_times.clone().into_iter().peekable(),
         frame_at_actuation: options.frame_at_actuation,
         frames: Vec::new(),
+        last_wetted: 0.0,
     };
     tracker.observe(0.0, travel);
     Ok(tracker)
@@ -244,6 +265,9 @@ pub fn run(spec: &ValveSpec, strip: &StripModel, options: &CoupledOptions) -> Co
     let stopped = options.stop_at_actuation && tracker.actuation_time.is_some();
     if status.is_ok() && !stopped {
         status = ring_down(spec, &mut tracker, prev).err().unwrap_or(Status::Ok);
+        if status.is_ok() {
+            tracker.hold(spec.t_end);
+        }
     }
     let series = tracker.recorded.iter().map(|&(t, travel)| coupled::series_row(spec, &flow, t, travel)).collect();
     CoupledRun {

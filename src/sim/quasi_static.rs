@@ -116,7 +116,7 @@ fn events_of(
 
 /// The series rows at the requested times, from exact solves at the interpolated flow states.
 fn series(spec: &ValveSpec, beam: &Beam, options: &CoupledOptions, result: &mut CoupledRun) -> Result<(), Status> {
-    let end = result.flow.end_time();
+    let end = horizon(spec, result);
     for &t in options.series_times.iter().filter(|t| **t <= end) {
         let travel = beam.at(spec, &result.flow, t)?;
         result.series.push(coupled::series_row(spec, &result.flow, t, travel));
@@ -127,12 +127,22 @@ fn series(spec: &ValveSpec, beam: &Beam, options: &CoupledOptions, result: &mut 
 /// The strip frames at the requested times (and at actuation), from exact solves.
 fn frames_of(spec: &ValveSpec, beam: &Beam, options: &CoupledOptions, result: &mut CoupledRun) -> Result<(), Status> {
     let times = with_time(&options.frame_times, result.actuation_time.filter(|_| options.frame_at_actuation));
-    let flow = &result.flow;
-    for &t in times.iter().filter(|t| **t <= flow.end_time()) {
+    let (flow, end) = (&result.flow, horizon(spec, result));
+    for &t in times.iter().filter(|t| **t <= end) {
         let l = coupled::wetted(spec, flow.position_at(t));
         let (profile, shape) = beam.shape(l, flow.front_flux_at(t), t)?;
         let saturation = |s: f64| coupled::strip_saturation(spec, flow, t, s);
         result.frames.push(frames::frame(&spec.laminate, &profile, &shape.pieces, spec.beam_nodes, (t, l), saturation));
     }
     Ok(())
+}
+
+/// The last time the run's records reach: `t_end` when the flow ran to its end (a full path
+/// stays full and still: its state holds), the flow's end when the run stopped at actuation.
+fn horizon(spec: &ValveSpec, result: &CoupledRun) -> f64 {
+    if result.stopped_at_actuation {
+        result.flow.end_time()
+    } else {
+        spec.t_end
+    }
 }
