@@ -13,6 +13,7 @@
 
 pub mod analytic;
 pub mod beam;
+pub mod calibrate;
 pub mod cli;
 pub mod design;
 pub mod flow;

@@ -1,6 +1,7 @@
 //! Command-line interface: clap definitions and one module per subcommand.
 
 pub mod check;
+pub mod fit;
 pub mod init;
 pub mod materials;
 pub mod run;
@@ -44,6 +45,8 @@ pub enum Command {
     Init(init::InitArgs),
     /// List the materials catalog.
     Materials(materials::MaterialsArgs),
+    /// Calibrate a paper from measurements: a wetting front or a deflection curve.
+    Fit(fit::FitArgs),
 }
 
 /// A failed command. [`CliError::exit_code`] is the one place that maps failures to exit
@@ -111,6 +114,7 @@ pub fn execute(cli: &Cli) -> Result<Outcome, CliError> {
         Command::Check(args) => check::execute(cli, args).map(Outcome::from),
         Command::Init(args) => init::execute(args).map(Outcome::from),
         Command::Materials(args) => materials::execute(cli, args).map(Outcome::from),
+        Command::Fit(args) => fit::execute(cli, args),
     }
 }
 

@@ -1,0 +1,269 @@
+//! Nonlinear least squares for the calibration fits: Levenberg–Marquardt from the
+//! `levenberg-marquardt` crate (a port of MINPACK's `lmder` on nalgebra), with the Jacobian by
+//! central differences, and the statistics of the optimum.
+//!
+//! **Parameters.** Every fitted parameter is positive, so the optimiser works on `x = ln p`:
+//! a step can never leave the positive range, and the scaling of parameters of very different
+//! magnitudes (a strain of 0.008, a modulus of 2·10⁷ Pa) is uniform. A parameter set the
+//! model rejects (a wet modulus above the dry one) gets large residuals, so the trust region
+//! shrinks away from it instead of stopping the fit.
+//!
+//! **Intervals.** At the optimum `p̂` the Jacobian `J = ∂r/∂p` (in the parameters themselves,
+//! not their logarithms) gives the asymptotic covariance `C = s² (JᵀJ)⁻¹`, with the residual
+//! variance `s² = Σ r² / (n − k)` for `n` rows and `k` parameters. The 95 % interval of
+//! parameter `i` is `p̂ᵢ ± t₀.₉₇₅,ₙ₋ₖ √Cᵢᵢ` (Student's t: with 20 rows and one parameter the
+//! factor is 2.09, not 1.96), and the correlation matrix is `Cᵢⱼ / √(Cᵢᵢ Cⱼⱼ)`. A parameter whose
+//! Jacobian column is zero (the data do not depend on it) is reported as not identifiable and
+//! held at its starting value.
+
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
+use nalgebra::{DMatrix, DVector, Dyn, Owned};
+use statrs::distribution::{ContinuousCDF, StudentsT};
+
+/// A model of the observations: the predicted value of every row for parameters `p`, or why
+/// `p` is not a valid parameter set.
+pub trait Model {
+    /// Predictions for `params`, one per row.
+    fn predict(&self, params: &[f64]) -> Result<Vec<f64>, String>;
+}
+
+impl<F: Fn(&[f64]) -> Result<Vec<f64>, String>> Model for F {
+    fn predict(&self, params: &[f64]) -> Result<Vec<f64>, String> {
+        self(params)
+    }
+}
+
+/// The result of a fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fit {
+    /// Fitted values (held values for parameters that are not identifiable).
+    pub values: Vec<f64>,
+    /// Standard errors (NaN where not identifiable).
+    pub std_errors: Vec<f64>,
+    /// 95 % confidence intervals `(lo, hi)` (NaN where not identifiable).
+    pub ci95: Vec<(f64, f64)>,
+    /// Whether the data depend on each parameter at all.
+    pub identifiable: Vec<bool>,
+    /// Correlation matrix of the parameters (NaN rows and columns where not identifiable).
+    pub correlation: Vec<Vec<f64>>,
+    /// Residuals `observed − predicted` at the optimum, one per row.
+    pub residuals: Vec<f64>,
+    /// Residual standard deviation `s = √(Σ r² / (n − k))`.
+    pub residual_std: f64,
+    /// Degrees of freedom `n − k`.
+    pub dof: usize,
+    /// Student's t quantile used for the intervals.
+    pub t_quantile: f64,
+    /// How the optimiser ended (its termination reason).
+    pub termination: String,
+    /// Model evaluations of the optimiser.
+    pub evaluations: usize,
+}
+
+/// Why a fit failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FitError {
+    /// Fewer rows than parameters plus two.
+    #[error(
+        "{rows} data rows are too few to fit {parameters} parameter(s) with an interval: at least {needed} are needed"
+    )]
+    TooFewRows {
+        /// Rows given.
+        rows: usize,
+        /// Parameters fitted.
+        parameters: usize,
+        /// Rows needed.
+        needed: usize,
+    },
+    /// The model rejected the starting parameters.
+    #[error("the model cannot be evaluated at the starting parameters: {0}")]
+    Start(String),
+    /// The optimiser failed.
+    #[error("the least-squares fit did not converge: {0}")]
+    NotConverged(String),
+    /// No parameter can be identified from the data.
+    #[error("the data do not depend on any of the fitted parameters")]
+    NothingToFit,
+}
+
+/// The least-squares problem in log parameters, for the crate's optimiser.
+struct Problem<'a, M: Model> {
+    model: &'a M,
+    observed: &'a [f64],
+    /// Starting values (kept for the parameters not fitted).
+    base: Vec<f64>,
+    /// Indices of the fitted parameters.
+    free: Vec<usize>,
+    /// Log of the fitted parameters.
+    x: DVector<f64>,
+    /// Residual of a row where the model rejects the parameters.
+    penalty: f64,
+}
+
+impl<M: Model> Problem<'_, M> {
+    fn params_at(&self, x: &DVector<f64>) -> Vec<f64> {
+        let mut p = self.base.clone();
+        for (k, &i) in self.free.iter().enumerate() {
+            p[i] = x[k].exp();
+        }
+        p
+    }
+
+    fn residuals_at(&self, x: &DVector<f64>) -> DVector<f64> {
+        match self.model.predict(&self.params_at(x)) {
+            Ok(pred) if pred.iter().all(|v| v.is_finite()) => {
+                DVector::from_iterator(self.observed.len(), self.observed.iter().zip(&pred).map(|(o, p)| o - p))
+            }
+            _ => DVector::from_element(self.observed.len(), self.penalty),
+        }
+    }
+}
+
+impl<M: Model> LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, M> {
+    type ResidualStorage = Owned<f64, Dyn>;
+    type JacobianStorage = Owned<f64, Dyn, Dyn>;
+    type ParameterStorage = Owned<f64, Dyn>;
+
+    fn set_params(&mut self, x: &DVector<f64>) {
+        self.x.copy_from(x);
+    }
+
+    fn params(&self) -> DVector<f64> {
+        self.x.clone()
+    }
+
+    fn residuals(&self) -> Option<DVector<f64>> {
+        Some(self.residuals_at(&self.x))
+    }
+
+    fn jacobian(&self) -> Option<DMatrix<f64>> {
+        let (n, k) = (self.observed.len(), self.free.len());
+        let mut jac = DMatrix::zeros(n, k);
+        for j in 0..k {
+            let h = 1e-6;
+            let (mut up, mut down) = (self.x.clone(), self.x.clone());
+            up[j] += h;
+            down[j] -= h;
+            let diff = (self.residuals_at(&up) - self.residuals_at(&down)) / (2.0 * h);
+            jac.set_column(j, &diff);
+        }
+        Some(jac)
+    }
+}
+
+/// Jacobian of the predictions in the parameters themselves at `p`, by central differences
+/// with a relative step (columns of zero where the model does not depend on a parameter).
+fn jacobian_in_parameters(model: &impl Model, p: &[f64], rows: usize) -> Result<DMatrix<f64>, String> {
+    let mut jac = DMatrix::zeros(rows, p.len());
+    for j in 0..p.len() {
+        let h = 1e-6 * p[j].abs().max(f64::MIN_POSITIVE);
+        let (mut up, mut down) = (p.to_vec(), p.to_vec());
+        up[j] += h;
+        down[j] -= h;
+        let (fu, fd) = (model.predict(&up)?, model.predict(&down)?);
+        for i in 0..rows {
+            jac[(i, j)] = (fu[i] - fd[i]) / (2.0 * h);
+        }
+    }
+    Ok(jac)
+}
+
+/// Fit `model` to `observed` from `start` (all positive). `fit_mask[i]` says whether parameter
+/// `i` is fitted (otherwise it is held at its start value).
+pub fn fit(model: &impl Model, observed: &[f64], start: &[f64], fit_mask: &[bool]) -> Result<Fit, FitError> {
+    let n = observed.len();
+    let requested = fit_mask.iter().filter(|f| **f).count();
+    if n < requested + 2 {
+        return Err(FitError::TooFewRows { rows: n, parameters: requested, needed: requested + 2 });
+    }
+    let first = model.predict(start).map_err(FitError::Start)?;
+    // Which parameters the data depend on at all, at the start: a zero column cannot be fitted.
+    let jac0 = jacobian_in_parameters(model, start, n).map_err(FitError::Start)?;
+    let scale = observed.iter().chain(&first).fold(0.0_f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE);
+    let identifiable: Vec<bool> = (0..start.len())
+        .map(|j| {
+            let sensitivity = jac0.column(j).amax() * start[j].abs();
+            fit_mask[j] && sensitivity > 1e-9 * scale
+        })
+        .collect();
+    let free: Vec<usize> = (0..start.len()).filter(|&j| identifiable[j]).collect();
+    if free.is_empty() {
+        return Err(FitError::NothingToFit);
+    }
+    let x0 = DVector::from_iterator(free.len(), free.iter().map(|&i| start[i].ln()));
+    let penalty = 1e6 * scale;
+    let problem = Problem { model, observed, base: start.to_vec(), free: free.clone(), x: x0, penalty };
+    let (problem, report) = LevenbergMarquardt::new().with_patience(400).minimize(problem);
+    let termination = format!("{:?}", report.termination);
+    if !report.termination.was_successful() {
+        return Err(FitError::NotConverged(termination));
+    }
+    let values = problem.params_at(&problem.x);
+    let predicted = model.predict(&values).map_err(FitError::NotConverged)?;
+    let residuals: Vec<f64> = observed.iter().zip(&predicted).map(|(o, p)| o - p).collect();
+    let k = free.len();
+    let dof = n - k;
+    let ssr: f64 = residuals.iter().map(|r| r * r).sum();
+    let variance = ssr / dof as f64;
+    let t_quantile = StudentsT::new(0.0, 1.0, dof as f64).map(|d| d.inverse_cdf(0.975)).unwrap_or(f64::NAN);
+
+    // Covariance from the Jacobian in the parameters at the optimum.
+    let full = jacobian_in_parameters(model, &values, n).map_err(FitError::NotConverged)?;
+    let jac = DMatrix::from_fn(n, k, |i, j| full[(i, free[j])]);
+    let normal = jac.transpose() * &jac;
+    let inverse = normal.clone().try_inverse().unwrap_or_else(|| DMatrix::from_element(k, k, f64::NAN));
+    let cov = inverse * variance;
+    let m = start.len();
+    let (mut std_errors, mut ci95) = (vec![f64::NAN; m], vec![(f64::NAN, f64::NAN); m]);
+    let mut correlation = vec![vec![f64::NAN; m]; m];
+    for (a, &i) in free.iter().enumerate() {
+        let se = cov[(a, a)].sqrt();
+        std_errors[i] = se;
+        ci95[i] = (values[i] - t_quantile * se, values[i] + t_quantile * se);
+        for (b, &j) in free.iter().enumerate() {
+            correlation[i][j] = cov[(a, b)] / (cov[(a, a)] * cov[(b, b)]).sqrt();
+        }
+    }
+    Ok(Fit {
+        values,
+        std_errors,
+        ci95,
+        identifiable,
+        correlation,
+        residuals,
+        residual_std: variance.sqrt(),
+        dof,
+        t_quantile,
+        termination,
+        evaluations: report.number_of_evaluations,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn straight_line_through_exact_data_and_its_interval() {
+        // y = a x + b with a = 2, b = 3, and a small alternating residual.
+        let xs: Vec<f64> = (0..10).map(|i| i as f64).collect();
+        let obs: Vec<f64> =
+            xs.iter().enumerate().map(|(i, x)| 2.0 * x + 3.0 + if i % 2 == 0 { 0.01 } else { -0.01 }).collect();
+        let model = |p: &[f64]| Ok(xs.iter().map(|x| p[0] * x + p[1]).collect());
+        let f = fit(&model, &obs, &[1.0, 1.0], &[true, true]).unwrap();
+        assert!((f.values[0] - 2.0).abs() < 1e-2 && (f.values[1] - 3.0).abs() < 3e-2, "{:?}", f.values);
+        assert!(f.ci95[0].0 < 2.0 && f.ci95[0].1 > 2.0);
+        assert!(f.correlation[0][1] < -0.5, "slope and intercept anti-correlate: {:?}", f.correlation);
+        assert_eq!(f.dof, 8);
+    }
+
+    #[test]
+    fn a_parameter_the_data_ignore_is_held() {
+        let model = |p: &[f64]| Ok(vec![p[0], 2.0 * p[0], 3.0 * p[0], 4.0 * p[0]]);
+        let f = fit(&model, &[1.1, 2.0, 2.9, 4.1], &[0.5, 7.0], &[true, true]).unwrap();
+        assert_eq!(f.identifiable, vec![true, false]);
+        assert_eq!(f.values[1], 7.0);
+        assert!(f.std_errors[1].is_nan());
+        assert!(matches!(fit(&model, &[1.0], &[0.5, 7.0], &[true, false]), Err(FitError::TooFewRows { .. })));
+    }
+}

@@ -1,0 +1,631 @@
+//! `bmac fit wetting|deflection DATA.csv`: calibrate a paper from measurements (the fitting
+//! itself is [`crate::calibrate`]); print the fitted values with their 95 % intervals and
+//! correlations, and optionally write a catalog entry and a plot of the fit with its residuals.
+
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Subcommand, ValueEnum};
+use serde::Serialize;
+
+use super::{load_catalog, to_json, Cli, CliError, Format, Outcome};
+use crate::calibrate::data::{self, DataError, Rule};
+use crate::calibrate::deflection::{self, Abscissa, DeflectionModel, Parameter, Point, Sign};
+use crate::calibrate::entry::{self, Fitted};
+use crate::calibrate::{wetting, Fit, FitError};
+use crate::design::Catalog;
+use crate::materials::{Fluid, Paper};
+use crate::output::atomic::check_writable;
+use crate::output::plot::{write_chart, LineChart, RefLine, Series};
+use crate::output::write_atomic;
+
+/// Arguments of `bmac fit`.
+#[derive(Debug, Args)]
+pub struct FitArgs {
+    /// What to fit.
+    #[command(subcommand)]
+    pub what: FitCommand,
+}
+
+/// The fits.
+#[derive(Debug, Subcommand)]
+pub enum FitCommand {
+    /// The Lucas–Washburn coefficient from a wetting front (columns `time_s`, `front_mm`).
+    Wetting(WettingArgs),
+    /// The hygro strain (and optionally A and the wet modulus) from a deflection curve
+    /// (columns `wetted_length_mm` or `time_s`, and `deflection_mm`).
+    Deflection(DeflectionArgs),
+}
+
+/// Options shared by the fits.
+#[derive(Debug, Args)]
+pub struct CommonArgs {
+    /// The measurements (CSV with a header row).
+    pub data: PathBuf,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Write a plot of the fit and of its residuals (SVG and PNG) into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// Write a catalog file with the calibrated paper (load it with `--catalog FILE`).
+    #[arg(long, value_name = "FILE", requires = "name")]
+    pub write_catalog: Option<PathBuf>,
+    /// Name of the calibrated paper in the catalog file.
+    #[arg(long, value_name = "NAME")]
+    pub name: Option<String>,
+    /// Overwrite existing output files.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Arguments of `bmac fit wetting`.
+#[derive(Debug, Args)]
+pub struct WettingArgs {
+    #[command(flatten)]
+    pub common: CommonArgs,
+    /// A design whose paper and fluid the measurement used (the catalog entry starts from its
+    /// paper, and `ψ` is converted to water at 20 °C from its fluid).
+    #[arg(long, value_name = "D.toml", conflicts_with_all = ["paper", "fluid"])]
+    pub design: Option<PathBuf>,
+    /// Without --design: the catalog paper the catalog entry starts from.
+    #[arg(long, value_name = "GRADE", default_value = "whatman-41")]
+    pub paper: String,
+    /// Without --design: the catalog fluid of the measurement.
+    #[arg(long, value_name = "KIND", default_value = "water-20c")]
+    pub fluid: String,
+}
+
+/// The sign convention of deflection data.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SignArg {
+    /// Negative if every value is <= 0 (with a warning), else positive.
+    Auto,
+    /// Positive toward the tape side.
+    Positive,
+    /// Negative toward the tape side (seed Table 3).
+    Negative,
+}
+
+/// The measured point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PointArg {
+    /// The free end.
+    Tip,
+    /// The strip point at the wetting front.
+    Front,
+}
+
+/// Arguments of `bmac fit deflection`.
+#[derive(Debug, Args)]
+pub struct DeflectionArgs {
+    #[command(flatten)]
+    pub common: CommonArgs,
+    /// The design of the measured strip (geometry, tape, feed, loads; the starting values).
+    #[arg(long, value_name = "D.toml")]
+    pub design: PathBuf,
+    /// Which point was measured.
+    #[arg(long, value_enum)]
+    pub point: PointArg,
+    /// Sign convention of `deflection_mm`.
+    #[arg(long, value_enum, default_value_t = SignArg::Auto)]
+    pub sign: SignArg,
+    /// Extra parameters to fit besides hygro_strain_max: `A` (hygro_strain_exponent),
+    /// `modulus_wet` (modulus_wet_mpa), comma-separated.
+    #[arg(long, value_name = "A,modulus_wet", value_delimiter = ',')]
+    pub fit: Vec<String>,
+}
+
+/// Run `bmac fit`.
+pub fn execute(cli: &Cli, args: &FitArgs) -> Result<Outcome, CliError> {
+    let catalog = load_catalog(cli)?;
+    match &args.what {
+        FitCommand::Wetting(a) => fit_wetting(&catalog, a),
+        FitCommand::Deflection(a) => fit_deflection(&catalog, a),
+    }
+}
+
+fn data_error(e: DataError) -> CliError {
+    CliError::Usage(e.to_string())
+}
+
+fn fit_error(e: FitError, file: &Path) -> CliError {
+    match e {
+        FitError::NotConverged(_) => CliError::Failed(format!("{}: {e}", file.display())),
+        _ => CliError::Usage(format!("{}: {e}", file.display())),
+    }
+}
+
+/// Refuse existing outputs before fitting.
+fn check_outputs(common: &CommonArgs, stems: &[&str]) -> Result<(), CliError> {
+    if let Some(name) = &common.name {
+        if !entry::valid_name(name) {
+            return Err(CliError::Usage(format!("--name must be letters, digits, '-' or '_', but is `{name}`")));
+        }
+    }
+    if let Some(path) = &common.write_catalog {
+        check_writable(path, common.force)?;
+    }
+    if let Some(dir) = &common.plot {
+        for stem in stems {
+            for ext in ["svg", "png"] {
+                let path = dir.join(format!("{stem}.{ext}"));
+                if path.exists() && !common.force {
+                    return Err(crate::output::atomic::WriteError::Exists(path).into());
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// One parameter in a report.
+#[derive(Debug, Serialize)]
+struct ParameterReport {
+    name: &'static str,
+    unit: &'static str,
+    value: f64,
+    start: f64,
+    identifiable: bool,
+    std_error: Option<f64>,
+    ci95: Option<[f64; 2]>,
+}
+
+/// What every fit reports besides its main value.
+#[derive(Debug, Serialize)]
+struct Statistics {
+    rows: usize,
+    dof: usize,
+    residual_std_mm: f64,
+    rms_residual_mm: f64,
+    max_abs_residual_mm: f64,
+    t_quantile: f64,
+    /// Parameter names, the order of `correlation`.
+    correlation_names: Vec<&'static str>,
+    correlation: Vec<Vec<Option<f64>>>,
+    termination: String,
+    evaluations: usize,
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+fn statistics(fit: &Fit, names: Vec<&'static str>) -> Statistics {
+    let n = fit.residuals.len();
+    Statistics {
+        rows: n,
+        dof: fit.dof,
+        residual_std_mm: fit.residual_std,
+        rms_residual_mm: (fit.residuals.iter().map(|r| r * r).sum::<f64>() / n as f64).sqrt(),
+        max_abs_residual_mm: fit.residuals.iter().fold(0.0, |m, r| m.max(r.abs())),
+        t_quantile: fit.t_quantile,
+        correlation_names: names,
+        correlation: fit.correlation.iter().map(|row| row.iter().map(|v| finite(*v)).collect()).collect(),
+        termination: fit.termination.clone(),
+        evaluations: fit.evaluations,
+    }
+}
+
+fn parameter_report(fit: &Fit, i: usize, name: &'static str, unit: &'static str, start: f64) -> ParameterReport {
+    ParameterReport {
+        name,
+        unit,
+        value: fit.values[i],
+        start,
+        identifiable: fit.identifiable[i],
+        std_error: finite(fit.std_errors[i]),
+        ci95: fit.identifiable[i].then_some([fit.ci95[i].0, fit.ci95[i].1]),
+    }
+}
+
+/// The catalog and plot files written, for the report.
+#[derive(Debug, Default, Serialize)]
+struct Written {
+    catalog: Option<String>,
+    plots: Vec<String>,
+}
+
+#[derive(Debug, Serialize)]
+struct WettingReport {
+    schema: &'static str,
+    kind: &'static str,
+    data: String,
+    /// ψ of the measured liquid, mm²/s.
+    washburn_mm2_per_s: f64,
+    ci95: [f64; 2],
+    std_error: f64,
+    fluid: String,
+    /// ψ converted to water at 20 °C (the catalog's reference), mm²/s.
+    washburn_water_mm2_per_s: f64,
+    parameters: Vec<ParameterReport>,
+    statistics: Statistics,
+    warnings: Vec<String>,
+    written: Written,
+}
+
+/// `ψ` of `fluid` converted to water at 20 °C: `ψ ∝ σ cos θ / μ` (brief, section 2).
+fn to_water(washburn: f64, fluid: &Fluid) -> f64 {
+    let w = crate::materials::WATER_20C;
+    washburn
+        * (w.surface_tension / (fluid.surface_tension * fluid.contact_angle.cos()))
+        * (fluid.viscosity / w.viscosity)
+}
+
+fn fit_wetting(catalog: &Catalog, args: &WettingArgs) -> Result<Outcome, CliError> {
+    let common = &args.common;
+    check_outputs(common, &["fit-wetting", "fit-wetting-residuals"])?;
+    let (design, paper, fluid, base_name, fluid_name) = match &args.design {
+        Some(path) => {
+            let d = crate::design::load(path, catalog)?;
+            let (p, f) = (d.inputs.paper, d.inputs.fluid);
+            let name = format!("the paper of design {}", path.display());
+            let fluid_name = format!("the fluid of design {}", path.display());
+            (Some(d), p, f, name, fluid_name)
+        }
+        None => {
+            let paper = catalog_paper(catalog, &args.paper)?;
+            let fluid = catalog_fluid(catalog, &args.fluid)?;
+            (None, paper, fluid, format!("catalog paper {}", args.paper), args.fluid.clone())
+        }
+    };
+    let columns: [(&[&str], Rule); 2] = [(&["time_s"], Rule::NonNegative), (&["front_mm"], Rule::NonNegative)];
+    let table = data::read(&common.data, &columns, 3).map_err(data_error)?;
+    let (times, fronts) = (table.column("time_s"), table.column("front_mm"));
+    if let Some(i) = times.windows(2).position(|w| w[1] < w[0]) {
+        return Err(data_error(table.error_at(
+            i + 1,
+            "time_s",
+            format!("times must not decrease, but {} follows {}", times[i + 1], times[i]),
+        )));
+    }
+    let result = wetting::fit_wetting(times, fronts).map_err(|e| fit_error(e, &common.data))?;
+    let fit = &result.fit;
+    let water = to_water(result.washburn_mm2_per_s, &fluid);
+    let mut warnings = Vec::new();
+    if fit.residual_std > 0.1 * fronts.iter().fold(0.0_f64, |m, v| m.max(*v)) {
+        warnings.push(format!(
+            "the residuals are large ({:.3} mm against a largest front of {:.3} mm): the front may not follow l = sqrt(psi t) (an offset in time, a width change, evaporation)",
+            fit.residual_std,
+            fronts.iter().fold(0.0_f64, |m, v| m.max(*v))
+        ));
+    }
+    let mut written = Written::default();
+    if let (Some(path), Some(name)) = (&common.write_catalog, &common.name) {
+        let (lo, hi) = result.ci95;
+        let source = format!(
+            "bmac fit wetting on {}: {:.6} mm2/s (95 % interval {lo:.6} .. {hi:.6}) in {fluid_name}, converted to water at 20 C",
+            common.data.display(),
+            result.washburn_mm2_per_s
+        );
+        let fitted = [Fitted { key: "washburn_mm2_per_s", value: water, source }];
+        let description = format!("{} calibrated by bmac fit wetting on {}", base_name, common.data.display());
+        let text = entry::paper_entry(name, &description, &paper, &base_name, design.as_ref(), &fitted);
+        write_atomic(path, text.as_bytes(), common.force)?;
+        written.catalog = Some(path.display().to_string());
+    }
+    if let Some(dir) = &common.plot {
+        let t_max = times.iter().fold(0.0_f64, |m, v| m.max(*v));
+        let curve: Vec<(f64, f64)> = (0..=200)
+            .map(|k| {
+                let t = t_max * k as f64 / 200.0;
+                (t, wetting::front_mm(result.washburn_mm2_per_s, t))
+            })
+            .collect();
+        let data_points: Vec<(f64, f64)> = times.iter().copied().zip(fronts.iter().copied()).collect();
+        let chart = LineChart::new(
+            format!("Wetting front: psi = {:.4} mm^2/s", result.washburn_mm2_per_s),
+            "time (s)",
+            "front (mm)",
+        )
+        .with_series(Series::markers("measured", data_points))
+        .with_series(Series::line("fit l = sqrt(psi t)", curve));
+        let residuals: Vec<(f64, f64)> = times.iter().copied().zip(fit.residuals.iter().copied()).collect();
+        written.plots = plots(dir, "fit-wetting", chart, "time (s)", residuals, common.force)?;
+    }
+    let names = vec!["washburn_mm2_per_s"];
+    let report = WettingReport {
+        schema: "bmac.fit-wetting/1",
+        kind: "wetting",
+        data: common.data.display().to_string(),
+        washburn_mm2_per_s: result.washburn_mm2_per_s,
+        ci95: [result.ci95.0, result.ci95.1],
+        std_error: fit.std_errors[0],
+        fluid: fluid_name,
+        washburn_water_mm2_per_s: water,
+        parameters: vec![parameter_report(fit, 0, "washburn_mm2_per_s", "mm2/s", fit.values[0])],
+        statistics: statistics(fit, names),
+        warnings,
+        written,
+    };
+    Ok(Outcome::from(match common.format {
+        Format::Json => to_json(&report),
+        Format::Text => wetting_text(&report),
+    }))
+}
+
+fn catalog_paper(catalog: &Catalog, name: &str) -> Result<Paper, CliError> {
+    let entry = catalog
+        .paper
+        .get(name)
+        .ok_or_else(|| CliError::Usage(format!("unknown paper `{name}` (see `bmac materials`)")))?;
+    let values = entry.values();
+    let mut si = [0.0; 9];
+    for (k, (key, v)) in crate::design::keys::PAPER.iter().zip(values).enumerate() {
+        si[k] = v.value * key.to_si;
+    }
+    Ok(Paper::from_si(si))
+}
+
+fn catalog_fluid(catalog: &Catalog, name: &str) -> Result<Fluid, CliError> {
+    let entry = catalog
+        .fluid
+        .get(name)
+        .ok_or_else(|| CliError::Usage(format!("unknown fluid `{name}` (see `bmac materials`)")))?;
+    let mut si = [0.0; 5];
+    for (k, (key, v)) in crate::design::keys::FLUID.iter().zip(entry.values()).enumerate() {
+        si[k] = v.value * key.to_si;
+    }
+    Ok(Fluid::from_si(si))
+}
+
+/// Write the fit chart and its residual chart into `dir`.
+fn plots(
+    dir: &Path,
+    stem: &str,
+    chart: LineChart,
+    x_label: &str,
+    residuals: Vec<(f64, f64)>,
+    force: bool,
+) -> Result<Vec<String>, CliError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| CliError::Failed(format!("cannot create the plot directory {}: {e}", dir.display())))?;
+    let residual_chart = LineChart::new(format!("{} - residuals", chart.title), x_label, "measured - fit (mm)")
+        .with_series(Series::markers("residual", residuals))
+        .with_hline(RefLine::new(0.0, "zero"));
+    let mut out = Vec::new();
+    for (s, c) in [(stem.to_string(), chart), (format!("{stem}-residuals"), residual_chart)] {
+        let paths = write_chart(dir, &s, &c.into(), force)
+            .map_err(|e| CliError::Failed(format!("cannot write the plot: {e}")))?;
+        out.extend(paths.iter().map(|p| p.display().to_string()));
+    }
+    Ok(out)
+}
+
+fn interval(ci: Option<[f64; 2]>) -> String {
+    match ci {
+        Some([lo, hi]) => format!("95 % interval [{lo:.6}, {hi:.6}]"),
+        None => "not identifiable from these data (held at its design value)".into(),
+    }
+}
+
+fn common_text(out: &mut String, parameters: &[ParameterReport], s: &Statistics, warnings: &[String], w: &Written) {
+    for p in parameters {
+        out.push_str(&format!("{:<24} {:>14.6e} {:<6} {}\n", p.name, p.value, p.unit, interval(p.ci95)));
+    }
+    out.push_str(&format!(
+        "rows {}  dof {}  residual std {:.4} mm  rms {:.4} mm  max |residual| {:.4} mm  (t quantile {:.3}, {})\n",
+        s.rows, s.dof, s.residual_std_mm, s.rms_residual_mm, s.max_abs_residual_mm, s.t_quantile, s.termination
+    ));
+    if s.correlation_names.len() > 1 {
+        out.push_str("correlation:\n");
+        for (name, row) in s.correlation_names.iter().zip(&s.correlation) {
+            let cells: Vec<String> =
+                row.iter().map(|v| v.map_or_else(|| "     -".to_string(), |v| format!("{v:>6.3}"))).collect();
+            out.push_str(&format!("  {name:<24} {}\n", cells.join(" ")));
+        }
+    }
+    for warning in warnings {
+        out.push_str(&format!("warning: {warning}\n"));
+    }
+    if let Some(c) = &w.catalog {
+        out.push_str(&format!("wrote catalog entry {c}\n"));
+    }
+    for p in &w.plots {
+        out.push_str(&format!("wrote {p}\n"));
+    }
+}
+
+fn wetting_text(r: &WettingReport) -> String {
+    let mut out = format!(
+        "{}: washburn_mm2_per_s = {:.6} mm2/s, 95 % interval [{:.6}, {:.6}] ({}); {:.6} mm2/s for water at 20 C\n",
+        r.data, r.washburn_mm2_per_s, r.ci95[0], r.ci95[1], r.fluid, r.washburn_water_mm2_per_s
+    );
+    common_text(&mut out, &r.parameters, &r.statistics, &r.warnings, &r.written);
+    out
+}
+
+#[derive(Debug, Serialize)]
+struct DeflectionReport {
+    schema: &'static str,
+    kind: &'static str,
+    data: String,
+    design: String,
+    point: &'static str,
+    /// Whether the data were negated into bmac's convention (positive toward the tape).
+    negated: bool,
+    abscissa: String,
+    hygro_strain_max: f64,
+    ci95: [f64; 2],
+    std_error: f64,
+    parameters: Vec<ParameterReport>,
+    statistics: Statistics,
+    warnings: Vec<String>,
+    written: Written,
+}
+
+fn fit_deflection(catalog: &Catalog, args: &DeflectionArgs) -> Result<Outcome, CliError> {
+    let common = &args.common;
+    check_outputs(common, &["fit-deflection", "fit-deflection-residuals"])?;
+    let mut parameters = vec![Parameter::HygroStrainMax];
+    for name in &args.fit {
+        let p = Parameter::parse(name).ok_or_else(|| {
+            CliError::Usage(format!(
+                "--fit takes A (hygro_strain_exponent) and modulus_wet (modulus_wet_mpa), but one is `{name}`"
+            ))
+        })?;
+        if !parameters.contains(&p) {
+            parameters.push(p);
+        }
+    }
+    parameters.sort_by_key(|p| Parameter::ALL.iter().position(|q| q == p));
+    let design = crate::design::load(&args.design, catalog)?;
+    let columns: [(&[&str], Rule); 2] =
+        [(&["wetted_length_mm", "time_s"], Rule::NonNegative), (&["deflection_mm"], Rule::Finite)];
+    let table = data::read(&common.data, &columns, parameters.len() + 2).map_err(data_error)?;
+    let x_name = table.names[0].clone();
+    let x = table.column(&x_name).to_vec();
+    let abscissa = if x_name == "time_s" {
+        Abscissa::Time(x.clone())
+    } else {
+        let length_mm = design.spec.strip_length * 1e3;
+        if let Some(i) = x.iter().position(|l| *l > length_mm * (1.0 + 1e-12)) {
+            return Err(data_error(table.error_at(
+                i,
+                &x_name,
+                format!("the wetted length must not exceed the strip's {length_mm} mm, but is {}", x[i]),
+            )));
+        }
+        Abscissa::WettedLength(x.iter().map(|l| l * 1e-3).collect())
+    };
+    let mut deflections = table.column("deflection_mm").to_vec();
+    let sign = match args.sign {
+        SignArg::Auto => Sign::Auto,
+        SignArg::Positive => Sign::Positive,
+        SignArg::Negative => Sign::Negative,
+    };
+    let (negated, sign_warning) = deflection::orient(&mut deflections, sign);
+    let mut warnings: Vec<String> = sign_warning.into_iter().collect();
+    let point = match args.point {
+        PointArg::Tip => Point::Tip,
+        PointArg::Front => Point::Front,
+    };
+    if point == Point::Front && design.spec.feed_side == crate::sim::FeedSide::Tip {
+        warnings.push("fed at the tip, the point at the front does not move (the dry part by the clamp stays straight): use --point tip".into());
+    }
+    let model = DeflectionModel { design: &design, catalog, point, parameters: parameters.clone() };
+    let result = deflection::fit_deflection(&model, &abscissa, &deflections).map_err(|e| fit_error(e, &common.data))?;
+    let fit = &result.fit;
+    let names: Vec<&'static str> = parameters.iter().map(|p| p.name()).collect();
+    for (i, p) in parameters.iter().enumerate() {
+        if !fit.identifiable[i] {
+            let why = match p {
+                Parameter::Exponent => "behind bmac's sharp front the paper is saturated (a = 1), so eps_h = eps_max a^A does not depend on A",
+                _ => "the modelled deflection does not change with it",
+            };
+            warnings.push(format!(
+                "{} cannot be fitted from deflection data: {why}; it is held at {}",
+                p.name(),
+                fit.values[i]
+            ));
+        }
+    }
+    for i in 0..parameters.len() {
+        for j in (i + 1)..parameters.len() {
+            let c = fit.correlation[i][j];
+            if c.abs() > 0.95 {
+                warnings.push(format!(
+                    "{} and {} are correlated at {c:.3}: these data cannot separate them (see the correlation matrix)",
+                    names[i], names[j]
+                ));
+            }
+        }
+    }
+    let point_name = point.name();
+    let units: Vec<&'static str> =
+        parameters.iter().map(|p| if *p == Parameter::ModulusWet { "MPa" } else { "-" }).collect();
+    let mut written = Written::default();
+    if let (Some(path), Some(name)) = (&common.write_catalog, &common.name) {
+        let fitted: Vec<Fitted> = parameters
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| fit.identifiable[*i])
+            .map(|(i, p)| Fitted {
+                key: p.name(),
+                value: fit.values[i],
+                source: format!(
+                    "bmac fit deflection on {} ({} point, design {}): {:.6e} (95 % interval {:.6e} .. {:.6e})",
+                    common.data.display(),
+                    point_name,
+                    args.design.display(),
+                    fit.values[i],
+                    fit.ci95[i].0,
+                    fit.ci95[i].1
+                ),
+            })
+            .collect();
+        let grade = design.catalog_entries.iter().find(|(s, _)| s == "paper").map(|(_, n)| n.clone());
+        let base_name = grade.map_or_else(|| "the design's paper".to_string(), |g| format!("catalog paper {g}"));
+        let description = format!("{base_name} calibrated by bmac fit deflection on {}", common.data.display());
+        let text = entry::paper_entry(name, &description, &design.inputs.paper, &base_name, Some(&design), &fitted);
+        write_atomic(path, text.as_bytes(), common.force)?;
+        written.catalog = Some(path.display().to_string());
+    }
+    if let Some(dir) = &common.plot {
+        written.plots = deflection_plots(dir, &model, &result, &x, &x_name, &deflections, common.force)?;
+    }
+    let parameter_reports: Vec<ParameterReport> = parameters
+        .iter()
+        .enumerate()
+        .map(|(i, p)| parameter_report(fit, i, p.name(), units[i], p.value_in(&design)))
+        .collect();
+    let report = DeflectionReport {
+        schema: "bmac.fit-deflection/1",
+        kind: "deflection",
+        data: common.data.display().to_string(),
+        design: args.design.display().to_string(),
+        point: point_name,
+        negated,
+        abscissa: x_name,
+        hygro_strain_max: fit.values[0],
+        ci95: [fit.ci95[0].0, fit.ci95[0].1],
+        std_error: fit.std_errors[0],
+        parameters: parameter_reports,
+        statistics: statistics(fit, names),
+        warnings,
+        written,
+    };
+    Ok(Outcome::from(match common.format {
+        Format::Json => to_json(&report),
+        Format::Text => {
+            let mut out = format!(
+                "{}: hygro_strain_max = {:.6e}, 95 % interval [{:.6e}, {:.6e}] ({} point, design {}{})\n",
+                report.data,
+                report.hygro_strain_max,
+                report.ci95[0],
+                report.ci95[1],
+                point_name,
+                report.design,
+                if negated { ", data negated" } else { "" }
+            );
+            common_text(&mut out, &report.parameters, &report.statistics, &report.warnings, &report.written);
+            out
+        }
+    }))
+}
+
+fn deflection_plots(
+    dir: &Path,
+    model: &DeflectionModel,
+    result: &deflection::DeflectionFit,
+    x: &[f64],
+    x_name: &str,
+    deflections: &[f64],
+    force: bool,
+) -> Result<Vec<String>, CliError> {
+    let time = x_name == "time_s";
+    let x_max = x.iter().fold(0.0_f64, |m, v| m.max(*v));
+    let xs: Vec<f64> = (0..=200).map(|k| x_max * k as f64 / 200.0).collect();
+    let lengths =
+        if time { model.wetted_lengths(&Abscissa::Time(xs.clone())) } else { xs.iter().map(|l| l * 1e-3).collect() };
+    let curve = model.travel_mm(&result.fit.values, &lengths).map_err(CliError::Failed)?;
+    let x_label = if time { "time (s)" } else { "wetted length (mm)" };
+    let chart = LineChart::new(
+        format!("Deflection of the {} point: eps_max = {:.5}", model.point.name(), result.fit.values[0]),
+        x_label,
+        "travel toward the tape (mm)",
+    )
+    .with_series(Series::markers("measured", x.iter().copied().zip(deflections.iter().copied()).collect()))
+    .with_series(Series::line("fit (reduced model)", xs.into_iter().zip(curve).collect()));
+    let residuals = x.iter().copied().zip(result.fit.residuals.iter().copied()).collect();
+    plots(dir, "fit-deflection", chart, x_label, residuals, force)
+}
