@@ -4,6 +4,7 @@ pub mod check;
 pub mod fit;
 pub mod init;
 pub mod materials;
+pub mod reproduce;
 pub mod run;
 
 use std::path::PathBuf;
@@ -47,6 +48,8 @@ pub enum Command {
     Materials(materials::MaterialsArgs),
     /// Calibrate a paper from measurements: a wetting front or a deflection curve.
     Fit(fit::FitArgs),
+    /// Rerun the seed paper's results (Table 3, Fig. 7, Figs. 10-13, Table 1) beside its numbers.
+    Reproduce(reproduce::ReproduceArgs),
 }
 
 /// A failed command. [`CliError::exit_code`] is the one place that maps failures to exit
@@ -115,6 +118,7 @@ pub fn execute(cli: &Cli) -> Result<Outcome, CliError> {
         Command::Init(args) => init::execute(args).map(Outcome::from),
         Command::Materials(args) => materials::execute(cli, args).map(Outcome::from),
         Command::Fit(args) => fit::execute(cli, args),
+        Command::Reproduce(args) => reproduce::execute(args),
     }
 }
 
