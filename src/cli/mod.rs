@@ -1,8 +1,10 @@
 //! Command-line interface: clap definitions and one module per subcommand.
 
 pub mod check;
+pub mod fit;
 pub mod init;
 pub mod materials;
+pub mod reproduce;
 pub mod run;
 
 use std::path::PathBuf;
@@ -44,6 +46,10 @@ pub enum Command {
     Init(init::InitArgs),
     /// List the materials catalog.
     Materials(materials::MaterialsArgs),
+    /// Calibrate a paper from measurements: a wetting front or a deflection curve.
+    Fit(fit::FitArgs),
+    /// Rerun the seed paper's results (Table 3, Fig. 7, Figs. 10-13, Table 1) beside its numbers.
+    Reproduce(reproduce::ReproduceArgs),
 }
 
 /// A failed command. [`CliError::exit_code`] is the one place that maps failures to exit
@@ -111,6 +117,8 @@ pub fn execute(cli: &Cli) -> Result<Outcome, CliError> {
         Command::Check(args) => check::execute(cli, args).map(Outcome::from),
         Command::Init(args) => init::execute(args).map(Outcome::from),
         Command::Materials(args) => materials::execute(cli, args).map(Outcome::from),
+        Command::Fit(args) => fit::execute(cli, args),
+        Command::Reproduce(args) => reproduce::execute(args),
     }
 }
 
