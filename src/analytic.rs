@@ -84,11 +84,13 @@ pub fn table3_rms(mut model: impl FnMut(f64) -> f64) -> f64 {
     (sum / SEED_TABLE3.len() as f64).sqrt()
 }
 
-/// Front position with flow inertia: the momentum balance of seed eq. 6 integrated over the
-/// wet length `l` of a uniform strip, `ρ l du/dt = P − μ l u / k`, `dl/dt = u / φ`, from
-/// `l(0) = l0`, `u(0) = 0` (the Bosanquet regime; Washburn takes over after `ρ k / μ`).
+/// Front position with flow inertia: Bosanquet's momentum balance of the liquid column of a
+/// uniform strip, `ρ d(l u)/dt = P − μ l u / k`, `dl/dt = u / φ` (`u` the Darcy velocity), from
+/// `l(0) = l0`, `u(0) = 0`; for `l0 → 0` its solution is `l² = ψ (t − τ (1 − e^{−t/τ}))`,
+/// `τ = ρ k / μ`.
 ///
-/// Integrated by classical RK4 with `steps` equal steps to `time`; returns `l(time)`, m.
+/// Integrated by classical RK4 with `steps` equal steps to `time` in `(y = l u, l)`; returns
+/// `l(time)`, m.
 #[allow(clippy::too_many_arguments)]
 pub fn inertial_front(
     density: f64,
@@ -100,18 +102,23 @@ pub fn inertial_front(
     time: f64,
     steps: usize,
 ) -> f64 {
-    let rhs = |l: f64, u: f64| ((drive - viscosity * l * u / permeability) / (density * l), u / porosity);
+    let rhs = |y: f64, l: f64| ((drive - viscosity * y / permeability) / density, y / (l * porosity));
     let h = time / steps as f64;
-    let (mut u, mut l) = (0.0, l0);
+    let (mut y, mut l) = (0.0, l0);
     for _ in 0..steps {
-        let (a1, b1) = rhs(l, u);
-        let (a2, b2) = rhs(l + 0.5 * h * b1, u + 0.5 * h * a1);
-        let (a3, b3) = rhs(l + 0.5 * h * b2, u + 0.5 * h * a2);
-        let (a4, b4) = rhs(l + h * b3, u + h * a3);
-        u += h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+        let (a1, b1) = rhs(y, l);
+        let (a2, b2) = rhs(y + 0.5 * h * a1, l + 0.5 * h * b1);
+        let (a3, b3) = rhs(y + 0.5 * h * a2, l + 0.5 * h * b2);
+        let (a4, b4) = rhs(y + h * a3, l + h * b3);
+        y += h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
         l += h / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4);
     }
     l
+}
+
+/// Bosanquet's front for a column started at zero length, `l = √(ψ (t − τ (1 − e^{−t/τ})))`, m.
+pub fn bosanquet_front(washburn: f64, tau: f64, time: f64) -> f64 {
+    (washburn * (time - tau * (1.0 - (-time / tau).exp()))).max(0.0).sqrt()
 }
 
 /// Tip deflection of a cantilever under a uniform load `q`, `q L⁴ / 8EI`, m.

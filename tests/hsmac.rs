@@ -106,13 +106,18 @@ fn pressure_is_linear_behind_the_front_and_atmospheric_ahead() {
     let (flow, _) = coupled::flow_only(&spec, &[8.0, 24.0, 32.0]);
     assert_eq!(flow.snapshots.len(), 3);
     let pc = spec.path.segments[0].medium.capillary_pressure;
+    let (m, area) = (spec.path.segments[0].medium, spec.path.segments[0].area());
     for snap in &flow.snapshots {
-        let front = flow.position_at(snap.time);
         let mut wet = 0;
+        let front = flow.position_at(snap.time);
+        // Linear from the inlet to the front, less the momentum the joining liquid takes there,
+        // ρ Q²/(φ A²) (1.3e-7 of P_c at 8 s); to round-off otherwise.
+        let q = snap.darcy_velocity[0] * area;
+        let joining = m.density * q * q / (m.porosity * area * area);
         for (x, p) in snap.centres.iter().zip(&snap.pressure) {
             if *x < front {
-                let linear = -pc * x / front;
-                assert!((p - linear).abs() < 1e-9 * pc, "t {} x {x}: {p} vs {linear}", snap.time);
+                let linear = -(pc - joining) * x / front;
+                assert!((p - linear).abs() < 1e-9 * pc + joining, "t {} x {x}: {p} vs {linear}", snap.time);
                 wet += 1;
             } else {
                 assert_eq!(*p, 0.0);
@@ -294,4 +299,41 @@ fn hsmac_fields_match_the_exact_fields() {
         assert!((wet_h - wet_e).abs() <= front_gap + 1e-9, "t {t}: wet cells {wet_h} vs {wet_e}");
         assert!(rel(wet_h, wet_e) < 1e-3, "t {t}: wet cells {wet_h} vs {wet_e}");
     }
+}
+
+#[test]
+fn inertial_start_converges_to_bosanquet_whatever_the_initial_length() {
+    // A coarse paper (k = 5e-10 m², τ = ρk/μ = 0.5 ms) and a 2 mm strip: the front reaches
+    // 0.1 mm about 2.4 τ in (Washburn: 1.2 ms), where inertia still holds it back by a third.
+    let text = seed_with("grade = \"whatman-41\"", "grade = \"whatman-41\"\npermeability_m2 = 5e-10")
+        .replace("length_mm = 20.0", "length_mm = 2.0");
+    let mut spec = parse(&text).unwrap().spec;
+    spec.t_end = 0.05;
+    let m = spec.path.segments[0].medium;
+    let (psi, tau) = (m.washburn(), m.density * m.permeability / m.viscosity);
+    let (s, t_ref) = (1e-4, {
+        // Bosanquet: the time at which l = 0.1 mm, by bisection of the closed form.
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if analytic::bosanquet_front(psi, tau, mid) < 1e-4 {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        hi
+    });
+    let arrival = |cells: usize, fill: f64| {
+        let mut sp = spec.clone();
+        sp.cells = cells;
+        sp.hsmac.initial_fill = fill;
+        coupled::flow_only(&sp, &[]).0.time_at_position(s).unwrap()
+    };
+    let errors: Vec<f64> = [100, 200, 400, 800].iter().map(|&n| rel(arrival(n, 1e-3), t_ref)).collect();
+    println!("Bosanquet arrival at 0.1 mm {t_ref:.6e} s (Washburn {:.6e} s); HSMAC errors {errors:?}", s * s / psi);
+    // Falls with the cells (measured order about 1), and the initial wet length does not matter.
+    assert!(errors.windows(2).all(|w| w[1] < w[0]), "{errors:?}");
+    assert!(errors[3] < 2e-3, "{errors:?}");
+    assert!(rel(arrival(400, 1e-2), arrival(400, 1e-3)) < 1e-3);
 }

@@ -385,3 +385,19 @@ fn output_paths_print_errors_once_and_failed_reports_always() {
     // The CSV carries ten significant digits.
     assert!((wet * 0.1 - front).abs() < 1e-6, "{} mm wet in the fields, front {front} mm", wet * 0.1);
 }
+
+#[test]
+fn full_model_enters_a_paper_of_higher_capillary_pressure() {
+    // Valve B's neck is Whatman 1 (P_c larger than Grade 41's): where the front enters it the
+    // flux jumps up, so the implicit front's first bound did not bracket (flow-front,
+    // bracket-lost, at 12.2 s). The reduced model's exact actuation is 298.5306 s.
+    let text = std::fs::read_to_string(common::design_path("assay-valve-b-substrate.toml"))
+        .unwrap()
+        .replace("t_end_s = 900.0", "t_end_s = 900.0\nfidelity = \"full\"");
+    let full = sim::run(&parse(&text).unwrap().spec).unwrap();
+    assert!(full.status.is_ok(), "{:?}", full.status);
+    let reduced = sim::run(&common::shipped("assay-valve-b-substrate.toml").spec).unwrap();
+    let e = rel(full.actuation_time.unwrap(), reduced.actuation_time.unwrap());
+    // Measured 5.1e-5 at 200 cells (the HSMAC front).
+    assert!(e < 2e-4, "{e}");
+}

@@ -28,6 +28,12 @@
 //! `predictor = false` the seed's literal iteration runs instead: sweeps warm-started from the
 //! previous step's pressures, O(cells) each (kept for benchmarks and stability tests).
 //!
+//! **Column momentum.** The liquid that joins the column at the front starts from rest, so the
+//! column's momentum balance is Bosanquet's `d(L Q)/dt = ΔP − R Q`: besides `L dQ/dt` it pays
+//! `Q dL/dt = ρ Q² / (φ A_f²)` at the front. Without it (the seed's `ρ ∂u/∂t` alone) the start
+//! depends on the arbitrary initial wet length and does not converge as the grid refines; with
+//! it the front follows `l² = ψ (t − τ (1 − e^{−t/τ}))`, `τ = ρk/μ`, whatever that length.
+//!
 //! **VOF.** The front cell holds a fraction. The liquid volume `V` advances by the trapezoidal
 //! rule `V' = V + ½(Q_f + Q_f') Δt` (implicit in the front position, solved by a bracketed
 //! Illinois iteration), so volume is conserved to round-off, the front never runs backwards
@@ -269,7 +275,8 @@ impl HsmacSolver {
             flux: 0.0,
             last_solve: None,
             literal,
-            last_dt: tau / 10.0,
+            // A first step that refines with the grid (a tenth of the inertia time at 100 cells).
+            last_dt: tau * 10.0 / n as f64,
             full: false,
             counters: FlowCounters::default(),
             grid,
@@ -348,7 +355,7 @@ impl HsmacSolver {
         let cell = &self.grid.cells[f];
         let (r, l, head) = self.sums.wet(cell, f, a, &self.cond);
         let drive = self.cond.inlet_pressure + cell.capillary_pressure + head + l * self.flux / dt;
-        let q = drive / (l / dt + r);
+        let q = drive / (l / dt + r + self.joining(cell));
         if !q.is_finite() {
             return Err(FlowFailure::NonFinite { time: self.time });
         }
@@ -356,6 +363,13 @@ impl HsmacSolver {
         // The front cannot recede: pin it, with the liquid at rest.
         let q = q.max(0.0);
         Ok(Solved { inflow: q, front_flux: q })
+    }
+
+    /// The momentum the liquid joining the column at the front takes from rest, per unit of
+    /// flux: `ρ Q⁰ / (φ A²)` (Bosanquet's `ρ d(l u)/dt` less the column's own `ρ l du/dt`),
+    /// linearised about the last flux.
+    fn joining(&self, front: &Cell) -> f64 {
+        self.cond.density * self.flux.max(0.0) / (front.porosity * front.area * front.area)
     }
 
     fn solve(&mut self, f: usize, a: f64, dt: f64) -> Result<Solved, FlowFailure> {
@@ -404,9 +418,21 @@ impl HsmacSolver {
         if g_lo >= 0.0 {
             return Ok((v0, s_lo));
         }
-        // Q falls as V grows, so V⁰ − g(V⁰) brackets the root from above.
-        let hi = v0 - g_lo;
-        let (g_hi, s_hi) = eval(self, hi)?;
+        // V⁰ − g(V⁰) brackets the root from above where Q falls as V grows; where it does not
+        // (the front enters a paper of higher capillary pressure) step the bound on by the same
+        // map until it brackets, or the path is full.
+        let (mut hi, (mut g_hi, mut s_hi)) = (v0 - g_lo, eval(self, v0 - g_lo)?);
+        for _ in 0..100 {
+            if g_hi >= 0.0 || hi >= total {
+                break;
+            }
+            hi = (hi - g_hi).min(total);
+            (g_hi, s_hi) = eval(self, hi)?;
+        }
+        if g_hi < 0.0 {
+            // Full within the step: the commit shortens the step to end when it is.
+            return Ok((total, s_hi));
+        }
         let tol = 1e-13 * total.max(f64::MIN_POSITIVE);
         if g_hi.abs() <= tol {
             return Ok((hi, s_hi));
@@ -485,6 +511,7 @@ impl HsmacSolver {
     /// Face coefficients for a front at (f, a): `denom = L/Δt + r`, `rhs = L Q⁰/Δt + ρ g_x d`.
     fn coefficients(&mut self, f: usize, a: f64, dt: f64) {
         let (mu, rho) = (self.cond.viscosity, self.cond.density);
+        let joining = self.joining(&self.grid.cells[f]);
         let old_front = self.front_cell();
         let cells = &self.grid.cells;
         let lit = self.literal.as_mut().expect("literal state");
@@ -498,7 +525,7 @@ impl HsmacSolver {
                 head += rho * c.gravity_along * len;
             }
             let q_old = lit.flux[i.min(old_front)];
-            lit.denom[i] = l / dt + r;
+            lit.denom[i] = l / dt + r + if i == f { joining } else { 0.0 };
             lit.rhs[i] = l * q_old / dt + head;
             lit.head[i] = head;
         }

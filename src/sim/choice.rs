@@ -7,9 +7,9 @@
 //! section 6):
 //!
 //! - **flow inertia**: the Bosanquet solution `l² = ψ (t − τ (1 − e^{−t/τ}))`, `τ = ρ k / μ`,
-//!   delays an event at time `t` by about `τ`, a relative error `τ / t`; the seed's momentum
-//!   balance, which HSMAC integrates, moves it by up to `(2 + ln(t/τ)) τ` ([`inertia_error`]),
-//!   taken at the earliest reported time (actuation, the maximum travel, full wetting);
+//!   which HSMAC integrates, delays an event at time `t` by about `τ`, a relative error `τ/t`
+//!   ([`inertia_error`]), taken at the earliest reported time (actuation, the maximum travel,
+//!   full wetting);
 //! - **beam dynamics**: the strip's first mode (period `T₁`, damping ratio `ζ`) driven by a
 //!   load that grows like the front, `√t`, lags the quasi-static shape by `2ζ/ω₁` and carries
 //!   the transient its abrupt start excites, of relative size `√(r/2π)` decaying as
@@ -121,16 +121,15 @@ pub struct ModelChoice {
     pub estimates: Estimates,
 }
 
-/// The relative delay of an event at time `t` from flow inertia of time `τ`. The Bosanquet
-/// equation, `ρ d(l u)/dt = P − μ l u / k`, delays it by `τ`; the momentum balance HSMAC
-/// integrates (seed eq. 6 over the wet column, `ρ l du/dt`) lets a column started at rest
-/// from a short length accelerate sooner, moving the event by up to `(2 + ln(t/τ)) τ`
-/// (measured against an RK4 solution of it: 12.8 τ at `t/τ = 6·10⁴`). The larger is taken.
+/// The relative delay of an event at time `t` from flow inertia of time `τ`: Bosanquet's
+/// column, `ρ d(l u)/dt = P − μ l u / k`, reaches a length at `t + τ (1 − e^{−t/τ})`, a
+/// relative delay of about `τ/t`; half as much again is allowed for a path of several
+/// segments, each relaxing on its own.
 pub fn inertia_error(tau: f64, t: f64) -> f64 {
-    if tau <= 0.0 {
+    if tau <= 0.0 || t <= 0.0 {
         return 0.0;
     }
-    tau / t * (2.0 + (t / tau).max(1.0).ln())
+    1.5 * tau * (1.0 - (-t / tau).exp()) / t
 }
 
 /// The inertia time `ρ k / μ` of the slowest-relaxing segment of the path, s.
