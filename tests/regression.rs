@@ -232,14 +232,15 @@ fn auto_includes_the_beam_dynamics() {
         let expected = if measured > 1e-3 { "fdm-dynamic" } else { "fdm-quasi-static" };
         assert_eq!(r.beam_model.name(), expected, "zeta {zeta}");
     }
-    // The measured error itself, at ζ = 0.05: quasi-static against dynamic.
+    // The measured error itself, at ζ = 0.05: quasi-static against dynamic; the independent
+    // finite-element beam (dynamic_beam.py) gives 1.57e-4, bmac at 100 cells 1.3e-4.
     let mut quasi = seed(0.05);
     quasi.beam_mode = sim::BeamMode::QuasiStatic;
     let mut dynamic = quasi.clone();
     dynamic.beam_mode = sim::BeamMode::Dynamic;
     let (tq, td) =
         (sim::run(&quasi).unwrap().actuation_time.unwrap(), sim::run(&dynamic).unwrap().actuation_time.unwrap());
-    assert!((rel(tq, td) - 1.585e-4).abs() < 2e-5, "{}", rel(tq, td));
+    assert!((rel(tq, td) - 1.57e-4).abs() < 4e-5, "{}", rel(tq, td));
 }
 
 #[test]

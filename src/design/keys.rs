@@ -66,7 +66,7 @@ pub const OTHER: [(&str, Key, Option<f64>); 16] = [
     ("solver", key("damping_ratio", 1.0, rules::DAMPING), Some(0.05)),
     ("solver", key("omega", 1.0, rules::RELAXATION), Some(1.0)),
     ("solver", key("divergence_tolerance", 1.0, rules::TOLERANCE), Some(1e-12)),
-    ("solver", key("max_cell_fraction", 1.0, rules::CELL_FRACTION), Some(0.5)),
+    ("solver", key("max_cell_fraction", 1.0, rules::CELL_FRACTION), Some(0.125)),
     ("solver", key("max_step_s", 1.0, rules::TIME_S), Some(f64::INFINITY)),
     ("solver", key("error_budget", 1.0, rules::BUDGET), Some(1e-3)),
     ("solver", key("max_work", 1.0, rules::POSITIVE), Some(crate::sim::budget::DEFAULT_MAX_WORK)),

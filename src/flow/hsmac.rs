@@ -41,7 +41,7 @@
 //!
 //! **Time step.** Adaptive: at most `max_cell_fraction` of the front cell per step, growing
 //! by at most `growth` per step (by default `1 + 20 · max_cell_fraction / cells`), starting at
-//! a tenth of the inertia time `ρ k / μ`.
+//! `10 τ / cells` (`τ = ρ k / μ`), so that every step limit refines with the grid.
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the stencils of seed eqs. 17–20
 
@@ -82,7 +82,7 @@ impl Default for HsmacSettings {
             omega: 1.0,
             divergence_tolerance: 1e-12,
             max_sweeps: 200_000,
-            max_cell_fraction: 0.5,
+            max_cell_fraction: 0.125,
             max_step: f64::INFINITY,
             fixed_step: None,
             growth: None,
