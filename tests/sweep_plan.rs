@@ -197,8 +197,9 @@ fn case_ids_are_stable_and_sensitive() {
     let (a, b, c) = (n(20.0), n(12.5), grade.clone());
     let params = [("strip.length_mm", &a), ("feed.channel[0].length_mm", &b), ("paper.grade", &c)];
     let id = case_id(1, "abc123", &params);
-    // Pinned: SHA-256 of the canonical text, computed independently (Python's hashlib).
-    assert_eq!(id, "1a1024db39e4d661");
+    // Pinned: SHA-256 of the canonical text, computed independently (Python's hashlib, with
+    // numbers as Python's repr, which is the same shortest round-trip form as ryu's).
+    assert_eq!(id, "8b60f02c2b2e496f");
     assert_eq!(id.len(), 16);
     assert!(id.chars().all(|ch| ch.is_ascii_hexdigit() && !ch.is_ascii_uppercase()));
     assert_eq!(case_id(1, "abc123", &params), id, "stable across calls");

@@ -9,7 +9,7 @@
 //! bmac-case
 //! schema_version=1
 //! base=<byte length>:<base hash>
-//! <key>=n:<number>            numbers as `{:.16e}` (17 significant digits, `-0` as `0`)
+//! <key>=n:<number>            numbers in their shortest round-trip form (ryu), `-0` as `0`
 //! <key>=s:<byte length>:<name>
 //! ```
 //!
@@ -22,10 +22,11 @@ use sha2::{Digest, Sha256};
 
 use super::parse::ParamValue;
 
-/// A number as the case id hashes it: 17 significant digits in scientific form, `-0` as `0`
-/// (so two numbers share a form exactly when they are equal).
+/// A number as the case id hashes it: the shortest text that reads back to the same `f64`
+/// (ryu's, the same on every platform), `-0` as `0`, so two numbers share a form exactly when
+/// they are equal.
 pub fn canonical_number(x: f64) -> String {
-    format!("{:.16e}", x + 0.0)
+    ryu::Buffer::new().format(x + 0.0).to_string()
 }
 
 /// The id of a case: 16 lowercase hex characters.
@@ -43,7 +44,7 @@ pub fn case_id(schema_version: u32, base_hash: &str, params: &[(&str, &ParamValu
     for (key, value) in sorted {
         line.clear();
         let _ = match value {
-            ParamValue::Number(x) => writeln!(line, "{key}=n:{:.16e}", x + 0.0),
+            ParamValue::Number(x) => writeln!(line, "{key}=n:{}", canonical_number(*x)),
             ParamValue::Name(s) => writeln!(line, "{key}=s:{}:{s}", s.len()),
         };
         hasher.update(line.as_bytes());
@@ -55,15 +56,86 @@ pub fn case_id(schema_version: u32, base_hash: &str, params: &[(&str, &ParamValu
         .collect()
 }
 
+/// Case ids of one plan computed fast: the hash state after the fixed head (schema version
+/// and base) is kept, the keys are sorted once, and the text of a case is built in a reused
+/// buffer. [`CaseIds::id`] equals [`case_id`] of the same case.
+#[derive(Debug, Clone)]
+pub struct CaseIds {
+    head: Sha256,
+    /// Parameter indices in key order.
+    order: Vec<usize>,
+    keys: Vec<String>,
+}
+
+impl CaseIds {
+    /// Ids of cases over `keys` (in parameter order) of a base with hash `base_hash`.
+    pub fn new(schema_version: u32, base_hash: &str, keys: &[&str]) -> CaseIds {
+        let mut head = Sha256::new();
+        head.update(format!("bmac-case\nschema_version={schema_version}\nbase={}:", base_hash.len()).as_bytes());
+        head.update(base_hash.as_bytes());
+        head.update(b"\n");
+        let mut order: Vec<usize> = (0..keys.len()).collect();
+        order.sort_by(|&a, &b| keys[a].cmp(keys[b]));
+        CaseIds { head, order, keys: keys.iter().map(|k| k.to_string()).collect() }
+    }
+
+    /// The id of the case with `values` (in parameter order), as 16 ASCII hex digits;
+    /// `line` is scratch space.
+    pub fn id(&self, values: &[ParamValue], line: &mut String) -> [u8; 16] {
+        use std::fmt::Write;
+        assert_eq!(values.len(), self.keys.len(), "one value per key");
+        let mut hasher = self.head.clone();
+        let mut number = ryu::Buffer::new();
+        for &i in &self.order {
+            line.clear();
+            let key = &self.keys[i];
+            line.push_str(key);
+            let _ = match &values[i] {
+                ParamValue::Number(x) => writeln!(line, "=n:{}", number.format(x + 0.0)),
+                ParamValue::Name(s) => writeln!(line, "=s:{}:{s}", s.len()),
+            };
+            hasher.update(line.as_bytes());
+        }
+        const HEX: &[u8; 16] = b"0123456789abcdef";
+        let digest = hasher.finalize();
+        let mut out = [0u8; 16];
+        for (j, b) in digest[..8].iter().enumerate() {
+            out[2 * j] = HEX[usize::from(b >> 4)];
+            out[2 * j + 1] = HEX[usize::from(b & 15)];
+        }
+        out
+    }
+
+    /// [`CaseIds::id`] as a `String`.
+    pub fn id_string(&self, values: &[ParamValue]) -> String {
+        let id = self.id(values, &mut String::new());
+        id.iter().map(|&b| b as char).collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn canonical_numbers() {
-        assert_eq!(canonical_number(15.0), "1.5000000000000000e1");
+        assert_eq!(canonical_number(15.0), "15.0");
         assert_eq!(canonical_number(-0.0), canonical_number(0.0));
-        assert_eq!(canonical_number(0.1 + 0.2), "3.0000000000000004e-1");
+        assert_eq!(canonical_number(0.1 + 0.2), "0.30000000000000004");
         assert_ne!(canonical_number(0.1 + 0.2), canonical_number(0.3));
+        assert_eq!(canonical_number(1e-300), "1e-300");
+    }
+
+    #[test]
+    fn fast_ids_equal_case_id() {
+        let keys = ["strip.length_mm", "paper.grade", "feed.channel[0].length_mm"];
+        let ids = CaseIds::new(1, "base-hash", &keys);
+        for values in [
+            vec![ParamValue::Number(15.0), ParamValue::Name("whatman-1".into()), ParamValue::Number(0.0)],
+            vec![ParamValue::Number(-0.0), ParamValue::Name("".into()), ParamValue::Number(1e-300)],
+        ] {
+            let named: Vec<(&str, &ParamValue)> = keys.iter().copied().zip(&values).collect();
+            assert_eq!(ids.id_string(&values), case_id(1, "base-hash", &named));
+        }
     }
 }

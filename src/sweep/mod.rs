@@ -17,13 +17,18 @@
 //!    their case indices) goes to [`rank`], which gives the Pareto ranks, the ranked order and
 //!    the selected design under the sweep's [`SelectRule`].
 
+pub mod base;
 pub mod case_id;
+pub mod engine;
 pub mod metrics;
 pub mod pareto;
 pub mod parse;
+pub mod results;
+pub mod run;
 pub mod sample;
 pub mod schema;
 pub mod select;
+pub mod size;
 
 pub use case_id::case_id;
 pub use metrics::{evaluate, CaseMetrics, Constraint, Feasibility, Metric, Objective, Sense, Target};
@@ -31,4 +36,4 @@ pub use pareto::{ranks, ObjectiveTable};
 pub use parse::{load, parse, validate, Domain, KeyCatalog, Param, ParamValue, SelectRule, Sweep};
 pub use sample::{Case, Plan, MAX_CASES};
 pub use schema::{Sampler, Scale, SWEEP_SCHEMA_VERSION};
-pub use select::{rank, Ranking};
+pub use select::{rank, top, Ranking, Top};

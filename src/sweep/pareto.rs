@@ -30,7 +30,9 @@ pub struct ObjectiveTable {
     /// Costs (values turned to minimisation), row-major; rows of absent cases are NaN.
     costs: Vec<f64>,
     present: Vec<bool>,
-    cases: Vec<u64>,
+    /// Case indices (a plan has at most [`MAX_CASES`](super::MAX_CASES) < 2³² cases, so
+    /// four bytes each keep a million-case table small).
+    cases: Vec<u32>,
 }
 
 impl ObjectiveTable {
@@ -58,7 +60,14 @@ impl ObjectiveTable {
             None => self.costs.extend(std::iter::repeat_n(f64::NAN, m)),
         }
         self.present.push(row.is_some());
-        self.cases.push(case);
+        self.cases.push(u32::try_from(case).expect("a case index below 2^32"));
+    }
+
+    /// Reserve room for `additional` more rows.
+    pub fn reserve(&mut self, additional: usize) {
+        self.costs.reserve(additional * self.senses.len());
+        self.present.reserve(additional);
+        self.cases.reserve(additional);
     }
 
     /// Add a case from its metrics: feasible when every constraint holds and every
@@ -101,7 +110,7 @@ impl ObjectiveTable {
 
     /// The case index of row `i`.
     pub fn case(&self, i: usize) -> u64 {
-        self.cases[i]
+        u64::from(self.cases[i])
     }
 
     /// The objective values of row `i` as given, or `None` if absent.
@@ -151,25 +160,31 @@ pub(crate) fn lex(a: &[f64], b: &[f64]) -> Ordering {
 
 /// The Pareto rank of every row: `Some(1)` for the first front, …, `None` for absent rows.
 pub fn ranks(table: &ObjectiveTable) -> Vec<Option<u32>> {
-    let mut rank = vec![None; table.len()];
-    let mut order: Vec<usize> = table.present_rows().collect();
+    ranks_compact(table).into_iter().map(|r| (r > 0).then_some(r)).collect()
+}
+
+/// [`ranks`] in four bytes a row: the rank, or 0 for an absent row (what a sweep of a million
+/// cases keeps in memory).
+pub fn ranks_compact(table: &ObjectiveTable) -> Vec<u32> {
+    let mut rank = vec![0u32; table.len()];
+    let mut order: Vec<u32> = table.present_rows().map(|i| i as u32).collect();
     if table.objectives() == 0 {
         for i in order {
-            rank[i] = Some(1);
+            rank[i as usize] = 1;
         }
         return rank;
     }
-    order.sort_by(|&a, &b| lex(table.cost(a), table.cost(b)).then(a.cmp(&b)));
+    order.sort_unstable_by(|&a, &b| lex(table.cost(a as usize), table.cost(b as usize)).then(a.cmp(&b)));
     let small = table.objectives() <= 2;
     // Front members, in insertion order (for two objectives only the last is used).
-    let mut fronts: Vec<Vec<usize>> = Vec::new();
+    let mut fronts: Vec<Vec<u32>> = Vec::new();
     for &p in &order {
-        let cp = table.cost(p);
-        let dominated_by = |front: &Vec<usize>| -> bool {
+        let cp = table.cost(p as usize);
+        let dominated_by = |front: &Vec<u32>| -> bool {
             if small {
-                dominates_costs(table.cost(*front.last().expect("fronts are non-empty")), cp)
+                dominates_costs(table.cost(*front.last().expect("fronts are non-empty") as usize), cp)
             } else {
-                front.iter().rev().any(|&q| dominates_costs(table.cost(q), cp))
+                front.iter().rev().any(|&q| dominates_costs(table.cost(q as usize), cp))
             }
         };
         let (mut lo, mut hi) = (0, fronts.len());
@@ -188,7 +203,7 @@ pub fn ranks(table: &ObjectiveTable) -> Vec<Option<u32>> {
             fronts[lo].clear();
         }
         fronts[lo].push(p);
-        rank[p] = Some(lo as u32 + 1);
+        rank[p as usize] = lo as u32 + 1;
     }
     rank
 }

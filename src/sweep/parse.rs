@@ -234,8 +234,41 @@ pub fn validate(sweep: &Sweep, file: &SourceFile, catalog: &dyn KeyCatalog) -> R
                 ));
             }
         }
+        // The rules are intervals, but a few keys also take whole numbers only (`solver.cells`)
+        // or exclude a gap (a channel is zero or at least a nanometre long): check the interior
+        // values of a grid axis too, up to a size where that costs nothing noticeable.
+        if let Domain::Linspace { count, .. } | Domain::Logspace { count, .. } = &p.domain {
+            let list = p.domain.list_name();
+            if *count <= INTERIOR_CHECK_LIMIT {
+                for j in 1..count.saturating_sub(1) {
+                    let value = p.domain.grid_value(j);
+                    if let Err(rule) = catalog.check(&p.key, &value) {
+                        return Err(file.error(
+                            &["vary", &i, list],
+                            format!("value {j} of the {list} of `{}` is {value}: {rule}", p.key),
+                            None,
+                        ));
+                    }
+                }
+            }
+        }
     }
     Ok(())
+}
+
+/// Grid axes up to this many values have every value checked by [`validate`].
+const INTERIOR_CHECK_LIMIT: u64 = 100_000;
+
+impl Domain {
+    /// The name of the domain's list in the file (`values`, `linspace`, …).
+    pub fn list_name(&self) -> &'static str {
+        match self {
+            Domain::Values(_) => "values",
+            Domain::Linspace { .. } => "linspace",
+            Domain::Logspace { .. } => "logspace",
+            Domain::Range { .. } => "range",
+        }
+    }
 }
 
 fn check_version(file: &SourceFile) -> Result<(), DesignError> {

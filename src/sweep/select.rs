@@ -26,7 +26,7 @@
 
 use std::cmp::Ordering;
 
-use super::pareto::{lex, ranks, ObjectiveTable};
+use super::pareto::{lex, ranks, ranks_compact, ObjectiveTable};
 use super::parse::SelectRule;
 
 /// The ranking of an [`ObjectiveTable`]'s rows.
@@ -102,6 +102,92 @@ pub fn rank(table: &ObjectiveTable, rule: &SelectRule) -> Ranking {
         .then(a.cmp(&b))
     });
     Ranking { ranks, scores, order }
+}
+
+/// The head of a ranking: what [`top`] gives without ordering every row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Top {
+    /// Pareto rank per row, 0 for an infeasible row (see
+    /// [`ranks_compact`](super::pareto::ranks_compact)).
+    pub ranks: Vec<u32>,
+    /// The first rows of the ranked order, exactly `Ranking::order[..k]` of [`rank`].
+    pub rows: Vec<usize>,
+    /// The rule's score of each of `rows` (as [`Ranking::scores`]).
+    pub scores: Vec<Option<f64>>,
+}
+
+impl Top {
+    /// The row of the selected design, if any case is feasible.
+    pub fn selected(&self) -> Option<usize> {
+        self.rows.first().copied().filter(|&i| self.ranks[i] > 0)
+    }
+
+    /// The number of feasible rows (with a rank) in the whole table.
+    pub fn feasible(&self) -> usize {
+        self.ranks.iter().filter(|&&r| r > 0).count()
+    }
+}
+
+/// The first `k` rows of [`rank`]'s order (all rows when `k` is at least the table's length),
+/// with the ranks of every row. It orders only the fronts the first `k` rows come from, so a
+/// sweep of a million cases needs four bytes a row beyond its table.
+pub fn top(table: &ObjectiveTable, rule: &SelectRule, k: usize) -> Top {
+    let ranks = ranks_compact(table);
+    let max_rank = ranks.iter().copied().max().unwrap_or(0) as usize;
+    let mut counts = vec![0usize; max_rank + 1];
+    for &r in &ranks {
+        counts[r as usize] += 1;
+    }
+    // The fronts 1..=last hold the first k feasible rows.
+    let (mut last, mut taken) = (0usize, 0usize);
+    while last < max_rank && taken < k {
+        last += 1;
+        taken += counts[last];
+    }
+    drop(counts);
+    let mut rows: Vec<usize> = (0..table.len()).filter(|&i| ranks[i] > 0 && ranks[i] as usize <= last).collect();
+    let mut score = vec![None; rows.len()];
+    match rule {
+        SelectRule::Lexicographic => {}
+        SelectRule::Weighted(w) => {
+            assert_eq!(w.len(), table.objectives(), "one weight per objective");
+            let all: Vec<usize> = table.present_rows().collect();
+            let n = Normaliser::over(table, &all);
+            for (s, &i) in score.iter_mut().zip(&rows) {
+                *s = Some(n.normalise(table.cost(i)).iter().zip(w).map(|(x, w)| x * w).sum());
+            }
+        }
+        SelectRule::Knee => {
+            for r in 1..=last as u32 {
+                let at: Vec<usize> = (0..rows.len()).filter(|&j| ranks[rows[j]] == r).collect();
+                let front: Vec<usize> = at.iter().map(|&j| rows[j]).collect();
+                for (&j, d) in at.iter().zip(knee_distances(table, &front)) {
+                    score[j] = Some(d);
+                }
+            }
+        }
+    }
+    let mut idx: Vec<usize> = (0..rows.len()).collect();
+    idx.sort_by(|&x, &y| {
+        let (a, b) = (rows[x], rows[y]);
+        let within = match rule {
+            SelectRule::Lexicographic => lex(table.cost(a), table.cost(b)),
+            SelectRule::Weighted(_) => cmp_f64(score[x], score[y]),
+            SelectRule::Knee => cmp_f64(score[y], score[x]),
+        };
+        ranks[a].cmp(&ranks[b]).then(within).then(table.case(a).cmp(&table.case(b))).then(a.cmp(&b))
+    });
+    idx.truncate(k);
+    let mut scores: Vec<Option<f64>> = idx.iter().map(|&j| score[j]).collect();
+    rows = idx.iter().map(|&j| rows[j]).collect();
+    if rows.len() < k {
+        let mut rest: Vec<usize> = (0..table.len()).filter(|&i| ranks[i] == 0).collect();
+        rest.sort_by(|&a, &b| table.case(a).cmp(&table.case(b)).then(a.cmp(&b)));
+        rest.truncate(k - rows.len());
+        scores.extend(std::iter::repeat_n(None, rest.len()));
+        rows.extend(rest);
+    }
+    Top { ranks, rows, scores }
 }
 
 fn cmp_f64(a: Option<f64>, b: Option<f64>) -> Ordering {

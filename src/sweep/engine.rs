@@ -1,0 +1,425 @@
+//! Running the cases of a plan: apply each case's values to the resolved base (no TOML),
+//! plan and run it, compute its metrics and feasibility, and write its row.
+//!
+//! A case costs about a microsecond with the reduced model, so the machinery around it is kept
+//! as small: the base is resolved once, each worker reuses one copy of the inputs and one value
+//! buffer, case ids reuse the hash state of their fixed head, numbers are formatted by ryu
+//! (shortest round trip), and a block of rows goes into one byte buffer. A row depends only
+//! on its case, so blocks computed on any number of threads give the same bytes (apart from
+//! `wall_time_s`).
+
+use std::time::Instant;
+
+use super::base::{apply_order, key_value};
+use super::case_id::CaseIds;
+use super::metrics::{evaluate, CaseMetrics, Constraint, Metric, Objective, Target};
+use super::parse::{ParamValue, Sweep};
+use super::results::{put_csv_text, put_json_text, Columns, FileFormat};
+use super::sample::Plan;
+use super::schema::SWEEP_SCHEMA_VERSION;
+use crate::design::apply::KeyedDesign;
+use crate::design::DesignInputs;
+use crate::sim::{self, BeamModel, FlowModel, RunOptions};
+
+/// The status of a case whose values the design rejects (e.g. a wet modulus above the dry
+/// one after a grade swap).
+pub const STATUS_INVALID: &str = "invalid";
+/// The status of a case refused for its work or output budget before solving.
+pub const STATUS_OVER_BUDGET: &str = "over-budget";
+
+/// What one case gave.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseResult {
+    /// The case's index in the plan.
+    pub index: u64,
+    /// The metrics (run metrics only for a case whose status is `ok`).
+    pub metrics: CaseMetrics,
+    /// Whether the valve closes.
+    pub closes: bool,
+    /// Whether it closes inside target ± window; `None` without a window.
+    pub in_window: Option<bool>,
+    /// Feasible: the run is ok, every constraint holds, every objective has its metric.
+    pub feasible: bool,
+    /// Violated constraints and missing objective metrics (`status` first for a failed run).
+    pub violated: Vec<&'static str>,
+    /// `reduced` or `full`; `None` when the case did not run.
+    pub fidelity: Option<&'static str>,
+    /// The beam model that ran.
+    pub beam_model: Option<&'static str>,
+    /// `ok`, `not-converged`, `unstable`, [`STATUS_OVER_BUDGET`] or [`STATUS_INVALID`].
+    pub status: &'static str,
+    /// What went wrong, for a case that is not ok.
+    pub message: Option<String>,
+    /// Codes of the run's warnings.
+    pub warnings: Vec<&'static str>,
+    /// Wall time of the case (applying its values, planning, running), s.
+    pub wall_time: f64,
+}
+
+/// Per-worker scratch space, reused from case to case.
+pub struct Scratch {
+    values: Vec<ParamValue>,
+    inputs: DesignInputs,
+    line: String,
+    ryu: ryu::Buffer,
+}
+
+/// Rows of consecutive cases, and what ranking needs of them.
+#[derive(Debug, Clone, Default)]
+pub struct Block {
+    /// The rows, each ending in a newline.
+    pub bytes: Vec<u8>,
+    /// The feasible cases' indices.
+    pub feasible: Vec<u64>,
+    /// Their objective values, objective by objective.
+    pub values: Vec<f64>,
+    /// How the cases ended.
+    pub counts: Counts,
+}
+
+/// How many cases ended how.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Counts {
+    pub cases: u64,
+    pub ok: u64,
+    pub not_converged: u64,
+    pub unstable: u64,
+    pub over_budget: u64,
+    pub invalid: u64,
+    pub closes: u64,
+    pub feasible: u64,
+}
+
+impl Counts {
+    /// Add `other`.
+    pub fn add(&mut self, other: &Counts) {
+        self.cases += other.cases;
+        self.ok += other.ok;
+        self.not_converged += other.not_converged;
+        self.unstable += other.unstable;
+        self.over_budget += other.over_budget;
+        self.invalid += other.invalid;
+        self.closes += other.closes;
+        self.feasible += other.feasible;
+    }
+
+    fn count(&mut self, r: &CaseResult) {
+        self.cases += 1;
+        match r.status {
+            "ok" => self.ok += 1,
+            "unstable" => self.unstable += 1,
+            STATUS_OVER_BUDGET => self.over_budget += 1,
+            STATUS_INVALID => self.invalid += 1,
+            _ => self.not_converged += 1,
+        }
+        self.closes += u64::from(r.closes);
+        self.feasible += u64::from(r.feasible);
+    }
+}
+
+/// Runs the cases of one sweep on one base design.
+pub struct Engine<'a> {
+    plan: &'a Plan,
+    keyed: KeyedDesign<'a>,
+    order: Vec<usize>,
+    options: RunOptions,
+    target: Option<Target>,
+    constraints: Vec<Constraint>,
+    objectives: Vec<Objective>,
+    ids: CaseIds,
+    format: FileFormat,
+    columns: Columns,
+    /// Per column, its JSON key with quotes and colon (`"case_id":`).
+    json_keys: Vec<String>,
+    /// The constant `bmac_version` and `design_hash` fields, with the separators around them.
+    constant: Vec<u8>,
+}
+
+impl<'a> Engine<'a> {
+    /// An engine for `sweep`'s `plan` on the resolved base `keyed`, whose hash is `base_hash`.
+    pub fn new(
+        sweep: &Sweep,
+        plan: &'a Plan,
+        keyed: KeyedDesign<'a>,
+        base_hash: &str,
+        options: RunOptions,
+        format: FileFormat,
+    ) -> Engine<'a> {
+        let keys: Vec<&str> = plan.keys().collect();
+        let columns = Columns::for_keys(keys.iter().copied());
+        let json_keys = columns
+            .names
+            .iter()
+            .map(|n| {
+                let mut b = Vec::new();
+                put_json_text(&mut b, n);
+                b.push(b':');
+                String::from_utf8(b).expect("JSON text is UTF-8")
+            })
+            .collect();
+        let mut engine = Engine {
+            plan,
+            keyed,
+            order: apply_order(plan.params()),
+            options,
+            target: sweep.target,
+            constraints: sweep.constraints.clone(),
+            objectives: sweep.objectives.clone(),
+            ids: CaseIds::new(SWEEP_SCHEMA_VERSION, base_hash, &keys),
+            format,
+            columns,
+            json_keys,
+            constant: Vec::new(),
+        };
+        let version = env!("CARGO_PKG_VERSION");
+        let mut constant = Vec::new();
+        match format {
+            FileFormat::Csv => {
+                constant.extend_from_slice(format!(",{version},{base_hash},").as_bytes());
+            }
+            FileFormat::Jsonl => {
+                let at = engine.columns.tail("bmac_version");
+                constant.push(b',');
+                constant.extend_from_slice(engine.json_keys[at].as_bytes());
+                put_json_text(&mut constant, version);
+                constant.push(b',');
+                constant.extend_from_slice(engine.json_keys[at + 1].as_bytes());
+                put_json_text(&mut constant, base_hash);
+                constant.push(b',');
+                constant.extend_from_slice(engine.json_keys[at + 2].as_bytes());
+            }
+        }
+        engine.constant = constant;
+        engine
+    }
+
+    /// The plan.
+    pub fn plan(&self) -> &Plan {
+        self.plan
+    }
+
+    /// The format of the rows.
+    pub fn format(&self) -> FileFormat {
+        self.format
+    }
+
+    /// The case ids.
+    pub fn ids(&self) -> &CaseIds {
+        &self.ids
+    }
+
+    /// The columns of the rows.
+    pub fn columns(&self) -> &Columns {
+        &self.columns
+    }
+
+    /// The objectives (the order of [`Block::values`]).
+    pub fn objectives(&self) -> &[Objective] {
+        &self.objectives
+    }
+
+    /// Fresh scratch space for one worker.
+    pub fn scratch(&self) -> Scratch {
+        Scratch {
+            values: Vec::with_capacity(self.plan.params().len()),
+            inputs: self.keyed.design.inputs.clone(),
+            line: String::with_capacity(128),
+            ryu: ryu::Buffer::new(),
+        }
+    }
+
+    /// Run case `k` (its values are left in the scratch space).
+    pub fn run_case(&self, k: u64, s: &mut Scratch) -> CaseResult {
+        let started = Instant::now();
+        self.plan.fill(k, &mut s.values);
+        s.inputs.clone_from(&self.keyed.design.inputs);
+        let mut r = CaseResult {
+            index: k,
+            metrics: CaseMetrics::default(),
+            closes: false,
+            in_window: None,
+            feasible: false,
+            violated: Vec::new(),
+            fidelity: None,
+            beam_model: None,
+            status: STATUS_INVALID,
+            message: None,
+            warnings: Vec::new(),
+            wall_time: 0.0,
+        };
+        let params = self.plan.params();
+        for &i in &self.order {
+            if let Err(m) = self.keyed.apply(&mut s.inputs, &params[i].key, key_value(&s.values[i])) {
+                r.message = Some(format!("`{}` = {}: {m}", params[i].key, s.values[i]));
+                self.finish(&mut r, started);
+                return r;
+            }
+        }
+        let spec = s.inputs.spec();
+        r.metrics.strip_area_mm2 = Some(spec.strip_length * spec.laminate.width * 1e6);
+        r.metrics.path_length_mm = Some(spec.path.segments.iter().map(|seg| seg.length * 1e3).sum());
+        match sim::plan(&spec, &self.options) {
+            Err(e) => {
+                r.status = STATUS_OVER_BUDGET;
+                r.message = Some(e.to_string());
+            }
+            Ok(p) => {
+                let (result, _) = p.run(&self.options);
+                r.fidelity = Some(match (result.flow_model, result.beam_model) {
+                    (FlowModel::WashburnExact, BeamModel::ArcExact) => "reduced",
+                    _ => "full",
+                });
+                r.beam_model = Some(result.beam_model.name());
+                r.status = result.status.name();
+                r.warnings = result.warnings.iter().map(|w| w.code).collect();
+                if result.status.is_ok() {
+                    let m = &mut r.metrics;
+                    r.closes = result.closes;
+                    m.actuation_time_s = result.actuation_time;
+                    m.actuation_error_s = self.target.as_ref().and_then(|t| result.actuation_time.map(|a| t.error(a)));
+                    let travel = result.tip_travel_max * 1e3;
+                    if travel.is_finite() {
+                        m.tip_travel_max_mm = Some(travel);
+                        m.margin_mm = Some(travel - spec.gap * 1e3);
+                    }
+                    m.uptake_ul = result.uptake_at_actuation.map(|v| v * 1e9);
+                    m.full_wet_time_s = result.full_wet_time;
+                    r.in_window = self.target.filter(|t| t.window_s.is_some()).map(|t| t.in_window(m.actuation_time_s));
+                } else {
+                    let kind = result.status.kind().unwrap_or("failed");
+                    let detail = result.status.detail().unwrap_or_default();
+                    r.message = Some(format!("{kind}: {detail}"));
+                }
+            }
+        }
+        self.finish(&mut r, started);
+        r
+    }
+
+    fn finish(&self, r: &mut CaseResult, started: Instant) {
+        let ok = r.status == "ok";
+        let f = evaluate(&self.constraints, &self.objectives, &r.metrics);
+        if !ok {
+            r.violated.push("status");
+        }
+        r.violated.extend(f.violated.iter().map(|m| m.name()));
+        r.feasible = ok && f.feasible;
+        if let Some(m) = &mut r.message {
+            if m.contains(['\n', '\r']) {
+                *m = m.replace(['\n', '\r'], " ");
+            }
+        }
+        r.wall_time = started.elapsed().as_secs_f64();
+    }
+
+    /// Run the cases `cases` (in order) and write their rows.
+    pub fn run_block(&self, cases: &[u64]) -> Block {
+        let mut s = self.scratch();
+        let mut block = Block { bytes: Vec::with_capacity(cases.len() * 320), ..Block::default() };
+        for &k in cases {
+            let r = self.run_case(k, &mut s);
+            self.write_row(&r, &mut s, &mut block.bytes);
+            block.counts.count(&r);
+            if r.feasible {
+                block.feasible.push(k);
+                block.values.extend(self.objectives.iter().map(|o| r.metrics.get(o.metric).expect("feasible")));
+            }
+        }
+        block
+    }
+
+    /// Write the row of `r` (whose case's values are in `s`) to `out`, with an empty
+    /// `pareto_rank` (the ranks are filled in once every case has run).
+    pub fn write_row(&self, r: &CaseResult, s: &mut Scratch, out: &mut Vec<u8>) {
+        let id = self.ids.id(&s.values, &mut s.line);
+        let json = self.format == FileFormat::Jsonl;
+        let mut col = 0usize;
+        let sep = |out: &mut Vec<u8>, col: &mut usize| {
+            if json {
+                out.push(if *col == 0 { b'{' } else { b',' });
+                out.extend_from_slice(self.json_keys[*col].as_bytes());
+            } else if *col > 0 {
+                out.push(b',');
+            }
+            *col += 1;
+        };
+        let null: &[u8] = if json { b"null" } else { b"" };
+        sep(out, &mut col);
+        if json {
+            out.push(b'"');
+            out.extend_from_slice(&id);
+            out.push(b'"');
+        } else {
+            out.extend_from_slice(&id);
+        }
+        sep(out, &mut col);
+        out.extend_from_slice(r.index.to_string().as_bytes());
+        for v in &s.values {
+            sep(out, &mut col);
+            match v {
+                ParamValue::Number(x) => out.extend_from_slice(s.ryu.format_finite(*x + 0.0).as_bytes()),
+                ParamValue::Name(n) if json => put_json_text(out, n),
+                ParamValue::Name(n) => put_csv_text(out, n),
+            }
+        }
+        for m in Metric::ALL {
+            sep(out, &mut col);
+            match r.metrics.get(m) {
+                Some(x) => out.extend_from_slice(s.ryu.format_finite(x + 0.0).as_bytes()),
+                None => out.extend_from_slice(null),
+            }
+        }
+        let boolean = |b: bool| -> &'static [u8] {
+            if b {
+                b"true"
+            } else {
+                b"false"
+            }
+        };
+        sep(out, &mut col);
+        out.extend_from_slice(boolean(r.closes));
+        sep(out, &mut col);
+        out.extend_from_slice(r.in_window.map_or(null, boolean));
+        sep(out, &mut col);
+        out.extend_from_slice(boolean(r.feasible));
+        let text = |out: &mut Vec<u8>, t: &str| {
+            if json {
+                put_json_text(out, t)
+            } else {
+                put_csv_text(out, t)
+            }
+        };
+        let list = |out: &mut Vec<u8>, items: &[&str]| {
+            if items.is_empty() {
+                out.extend_from_slice(null);
+            } else {
+                text(out, &items.join(";"));
+            }
+        };
+        sep(out, &mut col);
+        list(out, &r.violated);
+        sep(out, &mut col);
+        out.extend_from_slice(null); // pareto_rank
+        for v in [r.fidelity, r.beam_model, Some(r.status)] {
+            sep(out, &mut col);
+            match v {
+                Some(t) => text(out, t),
+                None => out.extend_from_slice(null),
+            }
+        }
+        sep(out, &mut col);
+        match &r.message {
+            Some(m) => text(out, m),
+            None => out.extend_from_slice(null),
+        }
+        sep(out, &mut col);
+        list(out, &r.warnings);
+        // bmac_version, design_hash and the separator (and key) of wall_time_s.
+        out.extend_from_slice(&self.constant);
+        out.extend_from_slice(s.ryu.format_finite(r.wall_time).as_bytes());
+        if json {
+            out.push(b'}');
+        }
+        out.push(b'\n');
+    }
+}
