@@ -462,8 +462,8 @@ fn value_out_of_its_physical_range() {
 #[test]
 fn shipped_sweeps_parse_and_validate() {
     for (sweep_path, base, cases) in [
-        ("templates/sweep.toml", "templates/delay-channel.toml", 36 * 3),
-        ("designs/sweep-delay-channel.toml", "designs/assay-valve-b-substrate.toml", 36 * 4),
+        ("templates/sweep.toml", "templates/delay-channel.toml", 41 * 3),
+        ("designs/sweep-delay-channel.toml", "designs/assay-valve-b-substrate.toml", 41 * 4),
     ] {
         let (s, file) = sweep::load(&root(sweep_path)).unwrap_or_else(|e| panic!("{sweep_path}: {e}"));
         sweep::validate(&s, &file, &base_keys(base)).unwrap_or_else(|e| panic!("{sweep_path}: {e}"));

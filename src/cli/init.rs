@@ -1,4 +1,4 @@
-//! `bmac init [--template NAME] PATH`: write a commented starter design.
+//! `bmac init [--template NAME] PATH`: write a commented starter design (or sweep file).
 
 use std::path::PathBuf;
 
@@ -8,12 +8,17 @@ use super::CliError;
 use crate::output::write_atomic;
 
 /// Starter files, from `templates/`: (name, description, text).
-pub const TEMPLATES: [(&str, &str, &str); 2] = [
+pub const TEMPLATES: [(&str, &str, &str); 3] = [
     ("basic", "one strip fed at the clamp, no delay channel", include_str!("../../templates/basic.toml")),
     (
         "delay-channel",
         "a strip fed through a delay channel of two widths",
         include_str!("../../templates/delay-channel.toml"),
+    ),
+    (
+        "sweep",
+        "a sweep file: vary the delay channel and the strip, rank the cases (base valve.toml beside it)",
+        include_str!("../../templates/sweep.toml"),
     ),
 ];
 
@@ -22,7 +27,7 @@ pub const TEMPLATES: [(&str, &str, &str); 2] = [
 pub struct InitArgs {
     /// Where to write the design file.
     pub path: PathBuf,
-    /// Template name (basic, delay-channel).
+    /// Template name (basic, delay-channel, sweep).
     #[arg(long, default_value = "basic")]
     pub template: String,
     /// Overwrite an existing file.

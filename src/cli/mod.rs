@@ -4,6 +4,8 @@ pub mod check;
 pub mod init;
 pub mod materials;
 pub mod run;
+pub mod size;
+pub mod sweep;
 
 use std::path::PathBuf;
 
@@ -44,6 +46,10 @@ pub enum Command {
     Init(init::InitArgs),
     /// List the materials catalog.
     Materials(materials::MaterialsArgs),
+    /// Design-space sweeps: run, check, plan, merge and rank.
+    Sweep(sweep::SweepArgs),
+    /// Find the value of one numeric key that makes the valve close at a target time.
+    Size(size::SizeArgs),
 }
 
 /// A failed command. [`CliError::exit_code`] is the one place that maps failures to exit
@@ -111,6 +117,8 @@ pub fn execute(cli: &Cli) -> Result<Outcome, CliError> {
         Command::Check(args) => check::execute(cli, args).map(Outcome::from),
         Command::Init(args) => init::execute(args).map(Outcome::from),
         Command::Materials(args) => materials::execute(cli, args).map(Outcome::from),
+        Command::Sweep(args) => sweep::execute(cli, args),
+        Command::Size(args) => size::execute(cli, args),
     }
 }
 

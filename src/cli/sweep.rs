@@ -1,0 +1,850 @@
+//! `bmac sweep run|check|plan|merge|rank`: design-space sweeps (issue 13).
+//!
+//! Every subcommand that reads a sweep file checks it whole, against its base design, before
+//! anything runs or is written: a bad file exits 2 with its line and column.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Subcommand, ValueEnum};
+use serde_json::{json, Map, Value};
+
+use super::{load_catalog, to_json, Cli, CliError, Format, Outcome};
+use crate::design::{Catalog, Design, SourceFile};
+use crate::output::atomic::check_writable;
+use crate::output::write_atomic;
+use crate::sim::RunOptions;
+use crate::sweep::base::{base_hash, BaseKeys};
+use crate::sweep::case_id::CaseIds;
+use crate::sweep::engine::Engine;
+use crate::sweep::results::{push_csv_text, Columns, FileFormat};
+use crate::sweep::run::{self, peak_memory, MergeSettings, PipelineError, Ranked, RankedRow, RunSettings};
+use crate::sweep::size::g;
+use crate::sweep::{self, Constraint, Domain, Metric, Objective, Plan, SelectRule, Sweep, SWEEP_SCHEMA_VERSION};
+
+/// Arguments of `bmac sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(subcommand)]
+    pub command: SweepCommand,
+}
+
+/// The sweep subcommands.
+#[derive(Debug, Subcommand)]
+pub enum SweepCommand {
+    /// Run every case of a sweep (or of one shard) and write one row per case.
+    Run(RunArgs),
+    /// Check a sweep file against its base design; print the plan's size and first cases.
+    Check(CheckArgs),
+    /// Write the plan: every case's index, id and parameter values, as CSV.
+    Plan(PlanArgs),
+    /// Join shard results: drop repeated cases, recompute the Pareto ranks over the union,
+    /// and list the plan's cases that no shard holds (exit 1 when any are missing).
+    Merge(MergeArgs),
+    /// Rank saved results and print the ranked table.
+    Rank(RankArgs),
+}
+
+/// The format of a results file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RowFormat {
+    /// Comma-separated values with a header line.
+    Csv,
+    /// One JSON object per line.
+    Jsonl,
+}
+
+/// The format of a ranked table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum TableFormat {
+    /// Aligned text.
+    #[default]
+    Text,
+    /// CSV: position, score, then the results columns.
+    Csv,
+    /// One JSON document.
+    Json,
+}
+
+/// Arguments of `bmac sweep run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// The sweep file.
+    pub sweep: PathBuf,
+    /// Where to write the results (one row per case).
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Format of the results; by default JSON lines for a `.jsonl` file, CSV otherwise.
+    #[arg(long, value_enum)]
+    pub format: Option<RowFormat>,
+    /// Worker threads (default: the machine's cores). Results do not depend on it.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Run only shard I of N (0-based): the cases I, I + N, I + 2N, …
+    #[arg(long, value_name = "I/N", conflicts_with = "shard_from_env")]
+    pub shard: Option<String>,
+    /// Take the shard index from this environment variable (e.g. SLURM_ARRAY_TASK_ID, 0-based).
+    #[arg(long, value_name = "VAR", requires = "shards")]
+    pub shard_from_env: Option<String>,
+    /// The number of shards, with --shard-from-env.
+    #[arg(long, value_name = "N", requires = "shard_from_env")]
+    pub shards: Option<u64>,
+    /// Skip the cases already in --out (or in the partial file a killed run left).
+    #[arg(long)]
+    pub resume: bool,
+    /// Overwrite an existing output (and drop a killed run's partial file).
+    #[arg(long)]
+    pub force: bool,
+    /// Stop full-model runs at actuation (the margin is then the travel up to actuation).
+    #[arg(long)]
+    pub stop_at_actuation: bool,
+    /// Rows of the ranked table to print.
+    #[arg(long, default_value_t = 10, value_name = "K")]
+    pub top: usize,
+}
+
+/// Arguments of `bmac sweep check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// The sweep file.
+    pub sweep: PathBuf,
+    /// How many of the first cases to print.
+    #[arg(long, default_value_t = 10, value_name = "N")]
+    pub first: u64,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+/// Arguments of `bmac sweep plan`.
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// The sweep file.
+    pub sweep: PathBuf,
+    /// Where to write the plan (CSV: case_index, case_id, then each varied key).
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Overwrite an existing file.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Arguments of `bmac sweep merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shard results (all CSV or all JSON lines); the first copy of a case wins.
+    #[arg(required = true, value_name = "PART")]
+    pub parts: Vec<PathBuf>,
+    /// The sweep file the shards ran (its plan, objectives and constraints).
+    #[arg(long, value_name = "SWEEP.toml")]
+    pub sweep: PathBuf,
+    /// Where to write the merged results.
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Overwrite an existing output.
+    #[arg(long)]
+    pub force: bool,
+    /// Rows of the ranked table to print.
+    #[arg(long, default_value_t = 10, value_name = "K")]
+    pub top: usize,
+    /// Output format of the report.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+/// The selection rules, as flags.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RuleFlag {
+    Lexicographic,
+    Weighted,
+    Knee,
+}
+
+/// Arguments of `bmac sweep rank`.
+#[derive(Debug, Args)]
+pub struct RankArgs {
+    /// A results file of `bmac sweep run` or `merge`.
+    pub results: PathBuf,
+    /// The sweep file: its objectives, constraints and selection rule.
+    #[arg(long, value_name = "SWEEP.toml")]
+    pub sweep: Option<PathBuf>,
+    /// An objective `metric:min` or `metric:max` (repeat for several); replaces the sweep's.
+    #[arg(long = "objective", value_name = "METRIC:SENSE")]
+    pub objectives: Vec<String>,
+    /// The selection rule inside a front (default: the sweep's, else lexicographic).
+    #[arg(long, value_enum)]
+    pub rule: Option<RuleFlag>,
+    /// Weights of the weighted rule, one per objective (comma-separated).
+    #[arg(long, value_delimiter = ',', value_name = "W1,W2,...")]
+    pub weights: Vec<f64>,
+    /// Rows to print (0: every row).
+    #[arg(long, default_value_t = 10, value_name = "K")]
+    pub top: usize,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = TableFormat::Text)]
+    pub format: TableFormat,
+}
+
+/// Run the command.
+pub fn execute(cli: &Cli, args: &SweepArgs) -> Result<Outcome, CliError> {
+    match &args.command {
+        SweepCommand::Run(a) => run(cli, a).map(Outcome::from),
+        SweepCommand::Check(a) => check(cli, a).map(Outcome::from),
+        SweepCommand::Plan(a) => plan(cli, a).map(Outcome::from),
+        SweepCommand::Merge(a) => merge(cli, a),
+        SweepCommand::Rank(a) => rank(cli, a).map(Outcome::from),
+    }
+}
+
+/// A sweep file checked against its base design.
+pub struct Loaded {
+    pub path: PathBuf,
+    pub sweep: Sweep,
+    pub file: SourceFile,
+    pub catalog: Catalog,
+    pub design: Design,
+    pub plan: Plan,
+    pub base_hash: String,
+}
+
+impl Loaded {
+    /// The case ids of the plan.
+    pub fn ids(&self) -> CaseIds {
+        let keys: Vec<&str> = self.plan.keys().collect();
+        CaseIds::new(SWEEP_SCHEMA_VERSION, &self.base_hash, &keys)
+    }
+}
+
+/// Read the sweep at `path`, its base design, and check one against the other.
+pub fn load(cli: &Cli, path: &Path) -> Result<Loaded, CliError> {
+    let (sweep, file) = sweep::load(path)?;
+    let catalog = load_catalog(cli)?;
+    let base = sweep.base_path(path);
+    let design = crate::design::load(&base, &catalog)?;
+    sweep::validate(&sweep, &file, &BaseKeys::new(&design, &catalog))?;
+    let plan = sweep.plan().map_err(CliError::Usage)?;
+    let base_hash = base_hash(&design, &catalog, &sweep.params);
+    Ok(Loaded { path: path.to_path_buf(), sweep, file, catalog, design, plan, base_hash })
+}
+
+fn pipeline(e: PipelineError) -> CliError {
+    match e {
+        PipelineError::Read(e) => CliError::Usage(e.to_string()),
+        PipelineError::Usage(m) => CliError::Usage(m),
+        PipelineError::Write(w) => CliError::Write(w),
+    }
+}
+
+fn parse_shard(text: &str) -> Result<(u64, u64), CliError> {
+    let bad = || CliError::Usage(format!("--shard takes I/N with 0 <= I < N (e.g. 0/4), but is `{text}`"));
+    let (i, n) = text.split_once('/').ok_or_else(bad)?;
+    let (i, n): (u64, u64) = (i.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    if n == 0 || i >= n {
+        return Err(CliError::Usage(format!(
+            "--shard {text}: the shard index counts from 0 and must be below the number of shards {n}"
+        )));
+    }
+    Ok((i, n))
+}
+
+fn shard_of(args: &RunArgs) -> Result<(u64, u64), CliError> {
+    if let Some(s) = &args.shard {
+        return parse_shard(s);
+    }
+    match (&args.shard_from_env, args.shards) {
+        (Some(var), Some(n)) => {
+            let value = std::env::var(var)
+                .map_err(|_| CliError::Usage(format!("--shard-from-env {var}: the variable is not set")))?;
+            parse_shard(&format!("{}/{n}", value.trim())).map_err(|_| {
+                CliError::Usage(format!("--shard-from-env {var}: `{value}` is not a shard index in 0..{n}"))
+            })
+        }
+        _ => Ok((0, 1)),
+    }
+}
+
+fn run(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
+    let shard = shard_of(args)?;
+    let threads = match args.threads {
+        Some(0) => return Err(CliError::Usage("--threads must be at least 1, but is 0".into())),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+    };
+    let loaded = load(cli, &args.sweep)?;
+    let format = match args.format {
+        Some(RowFormat::Csv) => FileFormat::Csv,
+        Some(RowFormat::Jsonl) => FileFormat::Jsonl,
+        None => FileFormat::from_path(&args.out),
+    };
+    let keyed = crate::design::apply::KeyedDesign { design: &loaded.design, catalog: &loaded.catalog };
+    let options = RunOptions { stop_at_actuation: args.stop_at_actuation, ..RunOptions::default() };
+    let engine = Engine::new(&loaded.sweep, &loaded.plan, keyed, &loaded.base_hash, options, format);
+    let bar = if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(0);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40.cyan/blue} {pos}/{len} cases  {per_sec}  ETA {eta}  {elapsed} elapsed",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let progress = |n: u64| bar.inc(n);
+    let start = |n: u64| bar.set_length(n);
+    let settings = RunSettings {
+        out: args.out.clone(),
+        threads,
+        shard,
+        resume: args.resume,
+        force: args.force,
+        top: args.top,
+        rule: loaded.sweep.select.clone(),
+        constraints: loaded.sweep.constraints.clone(),
+        progress: &progress,
+        start: &start,
+    };
+    let summary = run::run_sweep(&engine, &settings).map_err(pipeline)?;
+    bar.finish_and_clear();
+    let c = &summary.counts;
+    let mut out = String::new();
+    let shard_text = if shard.1 > 1 {
+        format!(", shard {}/{}: {} cases", shard.0, shard.1, summary.shard_cases)
+    } else {
+        String::new()
+    };
+    out.push_str(&format!(
+        "{}: {} cases ({}{shard_text}); ran {}{} on {threads} thread(s) in {:.3} s ({:.0} cases/s)\n",
+        args.sweep.display(),
+        summary.plan_cases,
+        sampler_text(&loaded.sweep, &loaded.plan),
+        c.cases,
+        if summary.resumed > 0 { format!(", {} already done (--resume)", summary.resumed) } else { String::new() },
+        summary.wall_time,
+        c.cases as f64 / summary.wall_time.max(1e-9),
+    ));
+    out.push_str(&format!(
+        "wrote {} ({} rows, {}){}\n",
+        args.out.display(),
+        summary.rows,
+        format.name(),
+        peak_memory().map(|b| format!("; peak memory {:.1} MB", b as f64 / 1e6)).unwrap_or_default()
+    ));
+    let mut statuses = vec![format!("{} ok", c.ok)];
+    for (n, name) in [
+        (c.not_converged, "not-converged"),
+        (c.unstable, "unstable"),
+        (c.over_budget, "over-budget"),
+        (c.invalid, "invalid"),
+    ] {
+        if n > 0 {
+            statuses.push(format!("{n} {name}"));
+        }
+    }
+    out.push_str(&format!(
+        "cases run: {}; {} close the gap; {} feasible of {} rows\n\n",
+        statuses.join(", "),
+        c.closes,
+        summary.ranked.feasible,
+        summary.rows
+    ));
+    out.push_str(&ranked_text(
+        &summary.ranked,
+        &loaded.sweep.objectives,
+        &loaded.sweep.constraints,
+        &loaded.sweep.select,
+    ));
+    Ok(out)
+}
+
+fn sampler_text(sweep: &Sweep, plan: &Plan) -> String {
+    match sweep.sampler {
+        crate::sweep::Sampler::Grid => {
+            let counts: Vec<String> =
+                plan.params().iter().map(|p| p.domain.grid_len().unwrap_or(0).to_string()).collect();
+            format!("grid {}", counts.join(" x "))
+        }
+        s => format!("{} with seed {}", s.name(), sweep.seed),
+    }
+}
+
+fn domain_text(d: &Domain) -> String {
+    match d {
+        Domain::Values(v) => {
+            let shown: Vec<String> = v.iter().take(8).map(|x| x.to_string()).collect();
+            format!("values [{}{}] ({})", shown.join(", "), if v.len() > 8 { ", ..." } else { "" }, v.len())
+        }
+        Domain::Linspace { start, stop, count } => format!("linspace {} to {}, {count} values", g(*start), g(*stop)),
+        Domain::Logspace { start, stop, count } => format!("logspace {} to {}, {count} values", g(*start), g(*stop)),
+        Domain::Range { lo, hi, scale } => {
+            format!("range [{}, {}]{}", g(*lo), g(*hi), if *scale == sweep::Scale::Log { " log-uniform" } else { "" })
+        }
+    }
+}
+
+fn check(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
+    let loaded = load(cli, &args.sweep)?;
+    let ids = loaded.ids();
+    let n = args.first.min(loaded.plan.len());
+    let cases: Vec<(u64, String, Vec<String>)> = (0..n)
+        .map(|k| {
+            let c = loaded.plan.case(k);
+            (k, ids.id_string(&c.values), c.values.iter().map(|v| v.to_string()).collect())
+        })
+        .collect();
+    let s = &loaded.sweep;
+    let base = s.base_path(&args.sweep);
+    if args.format == Format::Json {
+        let params: Vec<Value> = s
+            .params
+            .iter()
+            .map(|p| json!({"key": p.key, "domain": domain_text(&p.domain), "values": p.domain.grid_len()}))
+            .collect();
+        let first: Vec<Value> = cases
+            .iter()
+            .map(|(k, id, vals)| {
+                let mut m = Map::new();
+                m.insert("case_index".into(), json!(k));
+                m.insert("case_id".into(), json!(id));
+                for (p, v) in loaded.plan.params().iter().zip(loaded.plan.case(*k).values) {
+                    m.insert(
+                        p.key.clone(),
+                        match v {
+                            sweep::ParamValue::Number(x) => json!(x),
+                            sweep::ParamValue::Name(n) => json!(n),
+                        },
+                    );
+                }
+                let _ = vals;
+                Value::Object(m)
+            })
+            .collect();
+        return Ok(to_json(&json!({
+            "schema": "bmac.sweep-check/1",
+            "sweep": args.sweep.display().to_string(),
+            "base": base.display().to_string(),
+            "base_name": loaded.design.name,
+            "design_hash": loaded.base_hash,
+            "sampler": s.sampler.name(),
+            "seed": s.seed,
+            "cases": loaded.plan.len(),
+            "params": params,
+            "objectives": s.objectives.iter().map(|o| format!("{}:{}", o.metric, o.sense.name())).collect::<Vec<_>>(),
+            "constraints": s.constraints.iter().map(constraint_text).collect::<Vec<_>>(),
+            "rule": s.select.name(),
+            "first_cases": first,
+        })));
+    }
+    let mut out = format!(
+        "{}: valid sweep of base {} (design `{}`, hash {})\n",
+        args.sweep.display(),
+        base.display(),
+        loaded.design.name,
+        loaded.base_hash
+    );
+    out.push_str(&format!("plan: {} cases ({})\n", loaded.plan.len(), sampler_text(s, &loaded.plan)));
+    let width = s.params.iter().map(|p| p.key.len()).max().unwrap_or(0);
+    for p in &s.params {
+        out.push_str(&format!("  {:<width$}  {}\n", p.key, domain_text(&p.domain)));
+    }
+    if let Some(t) = &s.target {
+        out.push_str(&format!(
+            "target: actuation at {} s{}\n",
+            g(t.actuation_time_s),
+            t.window_s.map(|w| format!(" +- {} s", g(w))).unwrap_or_default()
+        ));
+    }
+    if !s.objectives.is_empty() {
+        let o: Vec<String> = s.objectives.iter().map(|o| format!("{} {}", o.metric, o.sense.name())).collect();
+        out.push_str(&format!("objectives: {}; rule {}\n", o.join(", "), s.select.name()));
+    }
+    if !s.constraints.is_empty() {
+        let c: Vec<String> = s.constraints.iter().map(constraint_text).collect();
+        out.push_str(&format!("constraints: {}\n", c.join(", ")));
+    }
+    out.push_str(&format!("\nfirst {} case(s):\n", cases.len()));
+    let mut rows: Vec<Vec<String>> = vec![["case_index", "case_id"]
+        .iter()
+        .map(|s| s.to_string())
+        .chain(loaded.plan.keys().map(str::to_string))
+        .collect()];
+    for (k, id, vals) in cases {
+        rows.push([k.to_string(), id].into_iter().chain(vals).collect());
+    }
+    out.push_str(&aligned(&rows));
+    Ok(out)
+}
+
+fn constraint_text(c: &Constraint) -> String {
+    match (c.min, c.max) {
+        (Some(lo), Some(hi)) => format!("{} <= {} <= {}", g(lo), c.metric, g(hi)),
+        (Some(lo), None) => format!("{} >= {}", c.metric, g(lo)),
+        (None, Some(hi)) => format!("{} <= {}", c.metric, g(hi)),
+        (None, None) => c.metric.to_string(),
+    }
+}
+
+fn plan(cli: &Cli, args: &PlanArgs) -> Result<String, CliError> {
+    let loaded = load(cli, &args.sweep)?;
+    check_writable(&args.out, args.force)?;
+    let ids = loaded.ids();
+    let mut text = String::new();
+    text.push_str("case_index,case_id");
+    for k in loaded.plan.keys() {
+        text.push(',');
+        push_csv_text(&mut text, k);
+    }
+    text.push('\n');
+    // The plan file is written whole (atomically); it holds no results, about 40 bytes a case.
+    let mut values = Vec::new();
+    let mut scratch = String::new();
+    let mut ryu = ryu::Buffer::new();
+    for k in 0..loaded.plan.len() {
+        loaded.plan.fill(k, &mut values);
+        let id = ids.id(&values, &mut scratch);
+        text.push_str(&k.to_string());
+        text.push(',');
+        text.push_str(std::str::from_utf8(&id).unwrap_or(""));
+        for v in &values {
+            text.push(',');
+            match v {
+                sweep::ParamValue::Number(x) => text.push_str(ryu.format_finite(*x + 0.0)),
+                sweep::ParamValue::Name(n) => push_csv_text(&mut text, n),
+            }
+        }
+        text.push('\n');
+    }
+    write_atomic(&args.out, text.as_bytes(), args.force)?;
+    Ok(format!(
+        "wrote {} ({} cases, {})\n",
+        args.out.display(),
+        loaded.plan.len(),
+        sampler_text(&loaded.sweep, &loaded.plan)
+    ))
+}
+
+fn merge(cli: &Cli, args: &MergeArgs) -> Result<Outcome, CliError> {
+    let loaded = load(cli, &args.sweep)?;
+    let ids = loaded.ids();
+    let s = &loaded.sweep;
+    let summary = run::merge(&MergeSettings {
+        plan: &loaded.plan,
+        ids: &ids,
+        inputs: &args.parts,
+        out: &args.out,
+        force: args.force,
+        objectives: &s.objectives,
+        constraints: &s.constraints,
+        rule: &s.select,
+        top: args.top,
+    })
+    .map_err(pipeline)?;
+    let missing = summary.missing.len();
+    let stdout = match args.format {
+        Format::Json => to_json(&json!({
+            "schema": "bmac.sweep-merge/1",
+            "out": args.out.display().to_string(),
+            "files": summary.files,
+            "rows": summary.rows,
+            "duplicates": summary.duplicates,
+            "plan_cases": summary.plan_cases,
+            "complete": missing == 0,
+            "missing": summary.missing.iter().map(|(k, id)| json!({"case_index": k, "case_id": id})).collect::<Vec<_>>(),
+            "selected": summary.ranked.selected().map(|r| row_json(&summary.ranked.columns, r)),
+            "ranked": summary.ranked.top.iter().map(|r| row_json(&summary.ranked.columns, r)).collect::<Vec<_>>(),
+        })),
+        Format::Text => {
+            let mut out = format!(
+                "merged {} file(s) into {}: {} rows of the plan's {} cases, {} repeated row(s) dropped, {} feasible\n",
+                summary.files,
+                args.out.display(),
+                summary.rows,
+                summary.plan_cases,
+                summary.duplicates,
+                summary.ranked.feasible
+            );
+            if missing > 0 {
+                out.push_str(&format!("missing {missing} case(s) (case_index case_id):\n"));
+                for (k, id) in &summary.missing {
+                    out.push_str(&format!("{k} {id}\n"));
+                }
+            } else {
+                out.push_str("complete: every case of the plan is present\n");
+            }
+            out.push('\n');
+            out.push_str(&ranked_text(&summary.ranked, &s.objectives, &s.constraints, &s.select));
+            out
+        }
+    };
+    let error = (missing > 0).then(|| {
+        CliError::Failed(format!(
+            "{missing} of the plan's {} cases are missing from the inputs (listed above)",
+            summary.plan_cases
+        ))
+    });
+    Ok(Outcome { stdout, error })
+}
+
+fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {
+    let loaded = match &args.sweep {
+        Some(p) => Some(load(cli, p)?),
+        None => None,
+    };
+    let objectives: Vec<Objective> = if args.objectives.is_empty() {
+        match &loaded {
+            Some(l) => l.sweep.objectives.clone(),
+            None => {
+                return Err(CliError::Usage(
+                    "rank by the sweep file's objectives (--sweep SWEEP.toml) or give --objective metric:min|max"
+                        .into(),
+                ))
+            }
+        }
+    } else {
+        args.objectives
+            .iter()
+            .map(|o| o.parse::<Objective>().map_err(|e| CliError::Usage(format!("--objective {o}: {e}"))))
+            .collect::<Result<_, _>>()?
+    };
+    let constraints: Vec<Constraint> = loaded.as_ref().map(|l| l.sweep.constraints.clone()).unwrap_or_default();
+    let rule = match (args.rule, &loaded) {
+        (None, Some(l)) if args.objectives.is_empty() => l.sweep.select.clone(),
+        (None, _) | (Some(RuleFlag::Lexicographic), _) => SelectRule::Lexicographic,
+        (Some(RuleFlag::Knee), _) => {
+            if objectives.len() < 2 {
+                return Err(CliError::Usage(format!(
+                    "--rule knee needs at least 2 objectives, but there are {}",
+                    objectives.len()
+                )));
+            }
+            SelectRule::Knee
+        }
+        (Some(RuleFlag::Weighted), _) => {
+            if args.weights.len() != objectives.len() || args.weights.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
+                return Err(CliError::Usage(format!(
+                    "--rule weighted needs --weights with one weight >= 0 per objective ({}), but has {:?}",
+                    objectives.len(),
+                    args.weights
+                )));
+            }
+            SelectRule::Weighted(args.weights.clone())
+        }
+    };
+    if !args.weights.is_empty() && !matches!(rule, SelectRule::Weighted(_)) {
+        return Err(CliError::Usage("--weights are for --rule weighted".into()));
+    }
+    let ranked = run::rank_file(&args.results, &objectives, &constraints, &rule, args.top).map_err(pipeline)?;
+    Ok(match args.format {
+        TableFormat::Text => {
+            let mut out = format!("{}: {} rows, {} feasible\n\n", args.results.display(), ranked.rows, ranked.feasible);
+            out.push_str(&ranked_text(&ranked, &objectives, &constraints, &rule));
+            out
+        }
+        TableFormat::Csv => {
+            let mut out = String::from("position,score");
+            for n in &ranked.columns.names {
+                out.push(',');
+                push_csv_text(&mut out, n);
+            }
+            out.push('\n');
+            for r in &ranked.top {
+                out.push_str(&format!("{},{}", r.position, r.score.map(|s| s.to_string()).unwrap_or_default()));
+                for f in &r.fields {
+                    out.push(',');
+                    push_csv_text(&mut out, f);
+                }
+                out.push('\n');
+            }
+            out
+        }
+        TableFormat::Json => to_json(&json!({
+            "schema": "bmac.sweep-rank/1",
+            "results": args.results.display().to_string(),
+            "rows": ranked.rows,
+            "feasible": ranked.feasible,
+            "objectives": objectives.iter().map(|o| json!({"metric": o.metric.name(), "sense": o.sense.name()})).collect::<Vec<_>>(),
+            "constraints": constraints.iter().map(|c| json!({"metric": c.metric.name(), "min": c.min, "max": c.max})).collect::<Vec<_>>(),
+            "rule": rule.name(),
+            "weights": match &rule { SelectRule::Weighted(w) => json!(w), _ => Value::Null },
+            "selected": ranked.selected().map(|r| row_json(&ranked.columns, r)),
+            "ranked": ranked.top.iter().map(|r| row_json(&ranked.columns, r)).collect::<Vec<_>>(),
+        })),
+    })
+}
+
+/// A ranked row as JSON, with typed values.
+fn row_json(columns: &Columns, r: &RankedRow) -> Value {
+    let mut m = Map::new();
+    m.insert("position".into(), json!(r.position));
+    m.insert("score".into(), json!(r.score));
+    let typed = |name: &str, text: &str| -> Value {
+        if text.is_empty() {
+            return Value::Null;
+        }
+        match name {
+            "case_id" | "violated" | "fidelity" | "beam_model" | "status" | "message" | "warnings" | "bmac_version"
+            | "design_hash" => json!(text),
+            "closes" | "in_window" | "feasible" => json!(text == "true"),
+            "case_index" | "pareto_rank" => text.parse::<u64>().map(|v| json!(v)).unwrap_or_else(|_| json!(text)),
+            _ => text.parse::<f64>().map(|v| json!(v)).unwrap_or_else(|_| json!(text)),
+        }
+    };
+    for (name, text) in columns.names.iter().zip(&r.fields) {
+        m.insert(name.clone(), typed(name, text));
+    }
+    Value::Object(m)
+}
+
+/// The ranked table as text, and the selected design with the rule that selected it.
+pub fn ranked_text(r: &Ranked, objectives: &[Objective], constraints: &[Constraint], rule: &SelectRule) -> String {
+    let mut metrics: Vec<Metric> = vec![Metric::ActuationTimeS];
+    for m in objectives.iter().map(|o| o.metric).chain(constraints.iter().map(|c| c.metric)) {
+        if !metrics.contains(&m) {
+            metrics.push(m);
+        }
+    }
+    let score_name = match rule {
+        SelectRule::Weighted(_) => Some("score_S"),
+        SelectRule::Knee => Some("knee_D"),
+        SelectRule::Lexicographic => None,
+    };
+    let mut out = String::new();
+    let objectives_text: Vec<String> = objectives.iter().map(|o| format!("{} {}", o.metric, o.sense.name())).collect();
+    if r.top.is_empty() {
+        out.push_str("no rows to rank\n");
+        return out;
+    }
+    out.push_str(&format!(
+        "ranked top {} (feasible first, by Pareto rank, then by the {} rule{}; then by case index):\n",
+        r.top.len(),
+        rule.name(),
+        if objectives.is_empty() {
+            String::from(": no objectives, every feasible case is rank 1")
+        } else {
+            format!(" over {}", objectives_text.join(", "))
+        }
+    ));
+    let c = &r.columns;
+    let mut header: Vec<String> = vec!["#".into(), "case_id".into(), "rank".into()];
+    header.extend(c.keys().iter().cloned());
+    header.extend(metrics.iter().map(|m| m.name().to_string()));
+    if let Some(s) = score_name {
+        header.push(s.into());
+    }
+    header.push("status".into());
+    let mut rows = vec![header];
+    for row in &r.top {
+        let mut cells = vec![
+            row.position.to_string(),
+            row.fields[0].clone(),
+            row.rank.map(|x| x.to_string()).unwrap_or_else(|| "-".into()),
+        ];
+        for i in 2..2 + c.keys().len() {
+            cells.push(number_cell(&row.fields[i]));
+        }
+        for m in &metrics {
+            cells.push(number_cell(&row.fields[c.metric(*m)]));
+        }
+        if score_name.is_some() {
+            cells.push(row.score.map(|s| format!("{s:.4}")).unwrap_or_else(|| "-".into()));
+        }
+        cells.push(row.fields[c.tail("status")].clone());
+        rows.push(cells);
+    }
+    out.push_str(&aligned(&rows));
+    out.push('\n');
+    match r.selected() {
+        None => out.push_str("selected: none (no feasible case)\n"),
+        Some(s) => {
+            let how = match rule {
+                SelectRule::Lexicographic if objectives.is_empty() => "the first feasible case".to_string(),
+                SelectRule::Lexicographic => format!(
+                    "among the non-dominated feasible cases, the best {} (ties by the next objective)",
+                    objectives_text.join(", then ")
+                ),
+                SelectRule::Weighted(w) => {
+                    let terms: Vec<String> =
+                        objectives.iter().zip(w).map(|(o, w)| format!("{}*n({})", g(*w), o.metric)).collect();
+                    format!(
+                        "the smallest S = {} over objectives normalised to [0, 1] on the feasible cases{}",
+                        terms.join(" + "),
+                        s.score.map(|x| format!(" (S = {x:.4})")).unwrap_or_default()
+                    )
+                }
+                SelectRule::Knee => format!(
+                    "the first-front case farthest from the hyperplane through the front's extremes{}",
+                    s.score.map(|x| format!(" (D = {x:.4} in normalised objectives)")).unwrap_or_default()
+                ),
+            };
+            out.push_str(&format!(
+                "selected by rule {}: case {} (case_index {}): {}\n",
+                rule.name(),
+                s.fields[0],
+                s.fields[1],
+                how
+            ));
+            let keys: Vec<String> =
+                c.keys().iter().enumerate().map(|(j, k)| format!("{k} = {}", s.fields[2 + j])).collect();
+            out.push_str(&format!("  {}\n", keys.join(", ")));
+            let ms: Vec<String> = Metric::ALL
+                .iter()
+                .filter(|m| !s.fields[c.metric(**m)].is_empty())
+                .map(|m| format!("{} = {}", m.name(), number_cell(&s.fields[c.metric(*m)])))
+                .collect();
+            out.push_str(&format!("  {}\n", ms.join(", ")));
+        }
+    }
+    out
+}
+
+fn number_cell(text: &str) -> String {
+    if text.is_empty() {
+        return "-".into();
+    }
+    match text.parse::<f64>() {
+        Ok(x) => sig(x, 6),
+        Err(_) => text.to_string(),
+    }
+}
+
+/// `x` with `n` significant digits, no trailing zeros.
+fn sig(x: f64, n: i32) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{}", x + 0.0);
+    }
+    let e = x.abs().log10().floor() as i32;
+    if !(-4..=9).contains(&e) {
+        return format!("{:.*e}", (n - 1).max(0) as usize, x);
+    }
+    let digits = (n - 1 - e).max(0) as usize;
+    let s = format!("{x:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// Rows of cells as left-aligned columns.
+fn aligned(rows: &[Vec<String>]) -> String {
+    let n = rows.iter().map(Vec::len).max().unwrap_or(0);
+    let widths: Vec<usize> =
+        (0..n).map(|j| rows.iter().filter_map(|r| r.get(j)).map(|c| c.chars().count()).max().unwrap_or(0)).collect();
+    let mut out = String::new();
+    for r in rows {
+        let mut line = String::new();
+        for (j, cell) in r.iter().enumerate() {
+            if j > 0 {
+                line.push_str("  ");
+            }
+            line.push_str(cell);
+            if j + 1 < r.len() {
+                line.push_str(&" ".repeat(widths[j] - cell.chars().count()));
+            }
+        }
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    out
+}

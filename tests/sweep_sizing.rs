@@ -1,0 +1,241 @@
+//! Inverse sizing and a sweep over delay-channel length (issue 13, "what must be shown"):
+//! `bmac size` and a grid sweep find the same channel length for a target actuation time, and
+//! both match the closed form.
+//!
+//! **The closed form.** A delay channel of the strip's own paper and width, of length `ℓ`,
+//! feeds a strip of length `L` at its free tip; no gravity, no inlet head. The path is then
+//! one uniform strip of paper, so the front obeys Lucas–Washburn, `x(t)² = ψ t` (Lucas 1918;
+//! Washburn, *Phys. Rev.* 17, 273, 1921), with `x` measured from the channel's inlet. The
+//! liquid enters the strip at its tip, so at time `t` the last `l = x − ℓ` of the strip is wet.
+//! The dry part, from the clamp, stays straight; the wet part bends at the wet bilayer's
+//! eigencurvature `κ` (Timoshenko 1925) into a circular arc tangent to it, whose end moves
+//! `(1 − cos κl)/κ` across the strip. The tip closes the gap `g` when
+//! `(1 − cos κ l_a)/κ = g`, i.e. at the wetted length `l_a = arccos(1 − κ g)/κ` (the first
+//! crossing, `κ g < 1`), which does not depend on `ℓ`. So the valve closes at
+//! `t_a(ℓ) = (ℓ + l_a)²/ψ`, and the channel length for a target time `T` is
+//! `ℓ* = √(ψ T) − l_a`.
+//!
+//! The same strip, fully wet, is one arc of length `L`: its maximum travel is
+//! `(1 − cos κL)/κ`, so the strip length for a target travel `D` is `arccos(1 − κ D)/κ`
+//! (below a half turn, where the travel grows with `L`).
+
+use assert_cmd::Command;
+use std::path::Path;
+
+const BASE: &str = r#"schema_version = 1
+name = "tip-fed-with-channel"
+[strip]
+length_mm = 20.0
+width_mm = 4.0
+[paper]
+grade = "whatman-41"
+[tape]
+kind = "scotch-magic-810"
+[fluid]
+kind = "water-20c"
+[feed]
+side = "tip"
+[[feed.channel]]
+length_mm = 10.0
+width_mm = 4.0
+[valve]
+gap_mm = 3.0
+[environment]
+gravity = "none"
+[solver]
+t_end_s = 600.0
+"#;
+
+const TARGET: f64 = 120.0;
+
+fn bmac() -> Command {
+    Command::cargo_bin("bmac").unwrap()
+}
+
+/// ψ (mm²/s), κ (1/mm) and the gap (mm) of the base design, from its materials.
+fn groups() -> (f64, f64, f64) {
+    let design = bmac::design::parse(
+        &bmac::design::SourceFile::new("base.toml", BASE.into()),
+        &bmac::design::Catalog::builtin(),
+    )
+    .unwrap();
+    let spec = &design.spec;
+    let psi = spec.path.strip().medium.washburn() * 1e6;
+    assert_eq!(spec.path.segments.len(), 2);
+    assert_eq!(spec.path.segments[0].medium, spec.path.strip().medium, "the channel is the strip's paper");
+    assert_eq!(spec.path.segments[0].width, spec.path.strip().width, "and its width");
+    let kappa = bmac::sim::run(spec).unwrap().curvature_wet * 1e-3;
+    (psi, kappa, spec.gap * 1e3)
+}
+
+/// The closed-form channel length for a target time, mm, and the wetted length at
+/// actuation, mm.
+fn closed_form(target: f64) -> (f64, f64) {
+    let (psi, kappa, gap) = groups();
+    let wetted = (1.0 - kappa * gap).acos() / kappa;
+    ((psi * target).sqrt() - wetted, wetted)
+}
+
+fn json(out: &[u8]) -> serde_json::Value {
+    serde_json::from_slice(out).unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(out)))
+}
+
+fn write_base(dir: &Path) -> std::path::PathBuf {
+    let base = dir.join("base.toml");
+    std::fs::write(&base, BASE).unwrap();
+    base
+}
+
+#[test]
+fn size_finds_the_closed_form_channel_length() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = write_base(dir.path());
+    let (expected, wetted) = closed_form(TARGET);
+    assert!(expected > 5.0 && expected < 35.0 && wetted < 20.0, "a meaningful case: {expected} {wetted}");
+    let out = bmac()
+        .arg("size")
+        .arg(&base)
+        .args(["--vary", "feed.channel[0].length_mm", "--target-time", "120", "--within", "0,40", "--format", "json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&out.stdout);
+    assert_eq!(v["key"], "feed.channel[0].length_mm");
+    assert_eq!(v["status"], "ok");
+    assert_eq!(v["fidelity"], "reduced");
+    let value = v["value"].as_f64().unwrap();
+    let time = v["actuation_time_s"].as_f64().unwrap();
+    assert!((time - TARGET).abs() <= 1e-9 * TARGET, "time {time}");
+    // Time to 1e-9 relative is length to about 5e-10 of the path, ~2e-8 mm.
+    assert!((value - expected).abs() < 1e-6, "size {value} vs closed form {expected}");
+    let margin = v["margin_mm"].as_f64().unwrap();
+    assert!((margin - (v["tip_travel_max_mm"].as_f64().unwrap() - 3.0)).abs() < 1e-12);
+}
+
+#[test]
+fn a_sweep_over_channel_length_recovers_the_sized_length() {
+    let dir = tempfile::tempdir().unwrap();
+    write_base(dir.path());
+    let sweep = dir.path().join("sweep.toml");
+    std::fs::write(
+        &sweep,
+        r#"schema_version = 1
+base = "base.toml"
+[[vary]]
+key = "feed.channel[0].length_mm"
+linspace = [0.0, 40.0, 41]
+[target]
+actuation_time_s = 120.0
+[[objective]]
+metric = "actuation_error_s"
+sense = "min"
+"#,
+    )
+    .unwrap();
+    let results = dir.path().join("results.csv");
+    let out = bmac().args(["sweep", "run"]).arg(&sweep).arg("--out").arg(&results).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let (psi, _, _) = groups();
+    let (expected, wetted) = closed_form(TARGET);
+
+    // Every row is the closed form; the best row is next to the sized length.
+    let mut reader = csv::Reader::from_path(&results).unwrap();
+    let headers = reader.headers().unwrap().clone();
+    let col = |name: &str| headers.iter().position(|h| h == name).unwrap();
+    let (len_at, time_at, err_at) =
+        (col("feed.channel[0].length_mm"), col("actuation_time_s"), col("actuation_error_s"));
+    let mut best = (f64::INFINITY, f64::NAN);
+    let mut rows = 0;
+    for r in reader.records() {
+        let r = r.unwrap();
+        let length: f64 = r[len_at].parse().unwrap();
+        let time: f64 = r[time_at].parse().unwrap();
+        let closed = (length + wetted).powi(2) / psi;
+        assert!((time - closed).abs() <= 1e-9 * closed, "length {length}: {time} vs {closed}");
+        let error: f64 = r[err_at].parse().unwrap();
+        assert!((error - (time - TARGET).abs()).abs() < 1e-12);
+        if error < best.0 {
+            best = (error, length);
+        }
+        rows += 1;
+    }
+    assert_eq!(rows, 41);
+
+    let sized = bmac()
+        .arg("size")
+        .arg(dir.path().join("base.toml"))
+        .args(["--vary", "feed.channel[0].length_mm", "--target-time", "120", "--within", "0,40", "--format", "json"])
+        .output()
+        .unwrap();
+    let sized = json(&sized.stdout)["value"].as_f64().unwrap();
+    let spacing = 1.0;
+    assert!((best.1 - sized).abs() < spacing, "grid best {} vs sized {sized}", best.1);
+    assert!((best.1 - expected).abs() < spacing, "grid best {} vs closed form {expected}", best.1);
+    assert!(best.1 == sized.floor() || best.1 == sized.ceil(), "the best grid point brackets the root");
+
+    // The run's selected design is that row, and `sweep rank` agrees.
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains(&format!("feed.channel[0].length_mm = {:.1}", best.1)), "{stdout}");
+    let ranked = bmac()
+        .args(["sweep", "rank"])
+        .arg(&results)
+        .arg("--sweep")
+        .arg(&sweep)
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    assert_eq!(ranked.status.code(), Some(0), "{}", String::from_utf8_lossy(&ranked.stderr));
+    let v = json(&ranked.stdout);
+    assert_eq!(v["selected"]["feed.channel[0].length_mm"].as_f64(), Some(best.1));
+    assert_eq!(v["selected"]["pareto_rank"], 1);
+}
+
+#[test]
+fn size_for_a_travel_and_for_an_unreachable_time() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = write_base(dir.path());
+    let (_, kappa, _) = groups();
+    let expected = (1.0 - kappa * 5.0).acos() / kappa;
+    let out = bmac()
+        .arg("size")
+        .arg(&base)
+        .args(["--vary", "strip.length_mm", "--target-travel", "5", "--within", "5,40", "--format", "json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&out.stdout);
+    let value = v["value"].as_f64().unwrap();
+    assert!((value - expected).abs() < 1e-6, "strip length {value} vs closed form {expected}");
+    assert!((v["tip_travel_max_mm"].as_f64().unwrap() - 5.0).abs() <= 5e-9);
+
+    // 2000 s is beyond the slowest channel in [0, 40] mm (and beyond t_end): exit 1, with the range.
+    let out = bmac()
+        .arg("size")
+        .arg(&base)
+        .args(["--vary", "feed.channel[0].length_mm", "--target-time", "2000", "--within", "0,40"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let (psi, _, _) = groups();
+    let (_, wetted) = closed_form(TARGET);
+    let fastest = wetted * wetted / psi;
+    assert!(stderr.contains("outside what `feed.channel[0].length_mm` in [0, 40] reaches"), "{stderr}");
+    assert!(stderr.contains(&format!("{} s (at 0)", bmac::sweep::size::g(fastest))), "{stderr}");
+    let out = bmac()
+        .arg("size")
+        .arg(&base)
+        .args(["--vary", "feed.channel[0].length_mm", "--target-time", "2000", "--within", "0,40", "--format", "json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let v = json(&out.stdout);
+    assert_eq!(v["status"], "target-unreachable");
+    assert!((v["achievable"]["min"].as_f64().unwrap() - fastest).abs() < 1e-9 * fastest);
+
+    // A name key or an unknown key is a usage error.
+    for key in ["paper.grade", "strip.lenght_mm"] {
+        let out = bmac().arg("size").arg(&base).args(["--vary", key, "--target-time", "100"]).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{key}");
+    }
+}
