@@ -18,7 +18,7 @@ use crate::sweep::base::{base_hash, BaseKeys};
 use crate::sweep::case_id::CaseIds;
 use crate::sweep::engine::Engine;
 use crate::sweep::results::{push_csv_text, Columns, FileFormat};
-use crate::sweep::run::{self, peak_memory, MergeSettings, PipelineError, Ranked, RankedRow, RunSettings};
+use crate::sweep::run::{self, cpu_time, peak_memory, MergeSettings, PipelineError, Ranked, RankedRow, RunSettings};
 use crate::sweep::size::g;
 use crate::sweep::{self, Constraint, Domain, Metric, Objective, Plan, SelectRule, Sweep, SWEEP_SCHEMA_VERSION};
 
@@ -325,12 +325,15 @@ fn run(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
         c.cases as f64 / summary.wall_time.max(1e-9),
     ));
     out.push_str(&format!(
-        "wrote {} ({} rows, {}){}\n",
+        "wrote {} ({} rows, {}){}{}\n",
         args.out.display(),
         summary.rows,
         format.name(),
-        peak_memory().map(|b| format!("; peak memory {:.1} MB", b as f64 / 1e6)).unwrap_or_default()
+        peak_memory().map(|b| format!("; peak memory {:.1} MB", b as f64 / 1e6)).unwrap_or_default(),
+        cpu_time().map(|s| format!("; cpu {s:.2} s")).unwrap_or_default()
     ));
+    let phases: Vec<String> = summary.phases.iter().map(|(name, s)| format!("{name} {s:.3} s")).collect();
+    out.push_str(&format!("time: {}\n", phases.join(", ")));
     let mut statuses = vec![format!("{} ok", c.ok)];
     for (n, name) in [
         (c.not_converged, "not-converged"),

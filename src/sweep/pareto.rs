@@ -174,19 +174,31 @@ pub fn ranks_compact(table: &ObjectiveTable) -> Vec<u32> {
         }
         return rank;
     }
-    order.sort_unstable_by(|&a, &b| lex(table.cost(a as usize), table.cost(b as usize)).then(a.cmp(&b)));
-    let small = table.objectives() <= 2;
-    // Front members, in insertion order (for two objectives only the last is used).
+    // In the current rayon pool (one thread for `--threads 1`); the order is total, so the
+    // result does not depend on the threads.
+    use rayon::slice::ParallelSliceMut;
+    order.par_sort_unstable_by(|&a, &b| lex(table.cost(a as usize), table.cost(b as usize)).then(a.cmp(&b)));
+    if table.objectives() <= 2 {
+        // A front's last point (its smallest second cost) dominates a point exactly when some
+        // member does: keep only the last point of each front.
+        let mut lasts: Vec<u32> = Vec::new();
+        for &p in &order {
+            let cp = table.cost(p as usize);
+            let front = lasts.partition_point(|&q| dominates_costs(table.cost(q as usize), cp));
+            if front == lasts.len() {
+                lasts.push(p);
+            } else {
+                lasts[front] = p;
+            }
+            rank[p as usize] = front as u32 + 1;
+        }
+        return rank;
+    }
+    // Front members, in insertion order.
     let mut fronts: Vec<Vec<u32>> = Vec::new();
     for &p in &order {
         let cp = table.cost(p as usize);
-        let dominated_by = |front: &Vec<u32>| -> bool {
-            if small {
-                dominates_costs(table.cost(*front.last().expect("fronts are non-empty") as usize), cp)
-            } else {
-                front.iter().rev().any(|&q| dominates_costs(table.cost(q as usize), cp))
-            }
-        };
+        let dominated_by = |front: &Vec<u32>| front.iter().rev().any(|&q| dominates_costs(table.cost(q as usize), cp));
         let (mut lo, mut hi) = (0, fronts.len());
         while lo < hi {
             let mid = (lo + hi) / 2;
@@ -198,9 +210,6 @@ pub fn ranks_compact(table: &ObjectiveTable) -> Vec<u32> {
         }
         if lo == fronts.len() {
             fronts.push(Vec::new());
-        }
-        if small {
-            fronts[lo].clear();
         }
         fronts[lo].push(p);
         rank[p as usize] = lo as u32 + 1;

@@ -696,16 +696,16 @@ struct Cursor {
 
 /// Write the rows of `runs` to `out` in case order, each case once (the first run holding it
 /// wins; later copies are dropped), with the `pareto_rank` field from `rank` (called in
-/// increasing case order) and every row passed to `seen`. Returns the number of rows
-/// written. Each line is located (its case index and rank field), not split whole: the rows
-/// were checked when they were first read.
+/// increasing case order). Returns the number of rows written, and the rows (as written) of
+/// the cases `keep` asks for. Each line is located (its case index and rank field), not split
+/// whole: the rows were checked when they were first read.
 pub fn merge_runs(
     runs: &[Run],
     parser: &mut LineParser,
     mut rank: impl FnMut(u64) -> Option<u32>,
-    mut seen: impl FnMut(u64, &str),
+    mut keep: impl FnMut(u64) -> bool,
     out: &mut impl Write,
-) -> Result<u64, ReadError> {
+) -> Result<(u64, Vec<(u64, String)>), ReadError> {
     assert!(runs.len() <= MAX_RUNS, "at most {MAX_RUNS} runs");
     let format = parser.format();
     let rank_at = parser.columns().tail("pareto_rank");
@@ -741,9 +741,9 @@ pub fn merge_runs(
         advance(c, run)?;
     }
     let null = if format == FileFormat::Jsonl { "null" } else { "" };
-    let mut buf: Vec<u8> = Vec::with_capacity(1024);
     let mut last: Option<u64> = None;
     let mut written = 0u64;
+    let mut kept = Vec::new();
     let io = |e: std::io::Error| ReadError { path: "output".into(), line: None, message: format!("cannot write: {e}") };
     let mut number = String::new();
     while let Some(j) = (0..cursors.len()).filter(|&j| !cursors[j].done).min_by_key(|&j| (cursors[j].case, j)) {
@@ -758,19 +758,111 @@ pub fn merge_runs(
                 }
                 None => number.push_str(null),
             }
-            let line = c.line.as_bytes();
-            buf.clear();
-            buf.extend_from_slice(&line[..c.rank.0]);
-            buf.extend_from_slice(number.as_bytes());
-            buf.extend_from_slice(&line[c.rank.1..]);
-            buf.push(b'\n');
-            out.write_all(&buf).map_err(io)?;
-            seen(c.case, std::str::from_utf8(&buf[..buf.len() - 1]).unwrap_or(""));
+            let (head, tail) = (&c.line[..c.rank.0], &c.line[c.rank.1..]);
+            out.write_all(head.as_bytes()).map_err(io)?;
+            out.write_all(number.as_bytes()).map_err(io)?;
+            out.write_all(tail.as_bytes()).map_err(io)?;
+            out.write_all(b"\n").map_err(io)?;
+            if keep(c.case) {
+                kept.push((c.case, format!("{head}{number}{tail}")));
+            }
             written += 1;
         }
         advance(&mut cursors[j], &runs[j])?;
     }
-    Ok(written)
+    Ok((written, kept))
+}
+
+/// A rewritten piece of a run: its bytes, its rows, and the kept rows.
+type Rewritten = (Vec<u8>, u64, Vec<(u64, String)>);
+
+/// Rewrite one run whose cases strictly increase (rows this process wrote) with their
+/// ranks, like [`merge_runs`], transforming chunks of lines in parallel in the current rayon
+/// pool and writing them in order. `rank` and `keep` are called from any worker thread.
+pub fn rewrite_run(
+    run: &Run,
+    format: FileFormat,
+    rank_at: usize,
+    rank: &(dyn Fn(u64) -> Option<u32> + Sync),
+    keep: &(dyn Fn(u64) -> bool + Sync),
+    out: &mut impl Write,
+) -> Result<(u64, Vec<(u64, String)>), ReadError> {
+    use rayon::prelude::*;
+    let err = |message: String| ReadError { path: run.path.display().to_string(), line: None, message };
+    let io = |e: std::io::Error| ReadError { path: "output".into(), line: None, message: format!("cannot write: {e}") };
+    let mut f = File::open(&run.path).map_err(|e| err(format!("cannot read: {e}")))?;
+    f.seek(SeekFrom::Start(run.start)).map_err(|e| err(format!("cannot read: {e}")))?;
+    let mut f = f.take(run.end - run.start);
+    let null = if format == FileFormat::Jsonl { "null" } else { "" };
+    const CHUNK: usize = 2 << 20;
+    let pieces = rayon::current_num_threads() * 4;
+    let mut buf: Vec<u8> = Vec::with_capacity(CHUNK + 4096);
+    let (mut rows, mut kept) = (0u64, Vec::new());
+    loop {
+        // Fill the buffer (after the partial line left from the last chunk).
+        let before = buf.len();
+        (&mut f)
+            .take((CHUNK - before.min(CHUNK)) as u64)
+            .read_to_end(&mut buf)
+            .map_err(|e| err(format!("cannot read: {e}")))?;
+        if buf.is_empty() {
+            break;
+        }
+        let eof = buf.len() == before;
+        let end = match buf.iter().rposition(|&b| b == b'\n') {
+            Some(p) => p + 1,
+            None if eof => buf.len(),
+            None => continue,
+        };
+        let text = std::str::from_utf8(&buf[..end]).map_err(|e| err(format!("not UTF-8: {e}")))?;
+        // Split at line boundaries into about `pieces` parts.
+        let mut cuts = vec![0usize];
+        let step = text.len().div_ceil(pieces).max(1);
+        while let Some(&last) = cuts.last() {
+            if last >= text.len() {
+                break;
+            }
+            let at = (last + step).min(text.len());
+            let next = text.as_bytes()[at..].iter().position(|&b| b == b'\n').map_or(text.len(), |p| at + p + 1);
+            cuts.push(next);
+        }
+        let parts: Vec<Result<Rewritten, String>> = cuts
+            .par_windows(2)
+            .map(|w| {
+                let part = &text[w[0]..w[1]];
+                let mut out = Vec::with_capacity(part.len() + part.len() / 32);
+                let (mut n, mut kept) = (0u64, Vec::new());
+                for line in part.split_terminator('\n') {
+                    let line = line.strip_suffix('\r').unwrap_or(line);
+                    let (case, a, b) = locate(format, line, rank_at)?;
+                    let start = out.len();
+                    out.extend_from_slice(&line.as_bytes()[..a]);
+                    match rank(case) {
+                        Some(r) => out.extend_from_slice(r.to_string().as_bytes()),
+                        None => out.extend_from_slice(null.as_bytes()),
+                    }
+                    out.extend_from_slice(&line.as_bytes()[b..]);
+                    if keep(case) {
+                        kept.push((case, String::from_utf8_lossy(&out[start..]).into_owned()));
+                    }
+                    out.push(b'\n');
+                    n += 1;
+                }
+                Ok((out, n, kept))
+            })
+            .collect();
+        for part in parts {
+            let (bytes, n, k) = part.map_err(err)?;
+            out.write_all(&bytes).map_err(io)?;
+            rows += n;
+            kept.extend(k);
+        }
+        buf.drain(..end);
+        if eof && buf.is_empty() {
+            break;
+        }
+    }
+    Ok((rows, kept))
 }
 
 /// Read `path` whole into a string (small files: headers, plans in tests).

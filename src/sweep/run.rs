@@ -30,8 +30,8 @@ use super::metrics::{Constraint, Objective};
 use super::pareto::ObjectiveTable;
 use super::parse::{ParamValue, SelectRule};
 use super::results::{
-    merge_runs, objective_values, row_info, CaseSet, Columns, FileFormat, LineParser, ReadError, ResultsFile, Run,
-    RunTracker, MAX_RUNS,
+    merge_runs, objective_values, rewrite_run, row_info, CaseSet, Columns, FileFormat, LineParser, ReadError,
+    ResultsFile, Run, RunTracker, MAX_RUNS,
 };
 use super::sample::Plan;
 use super::select::{top, Top};
@@ -56,6 +56,17 @@ pub fn partial_path(out: &Path) -> PathBuf {
     let mut name = out.file_name().map(|n| n.to_os_string()).unwrap_or_else(|| "out".into());
     name.push(".partial");
     out.with_file_name(name)
+}
+
+/// CPU time of this process so far (user and system, all threads), s, where the system
+/// reports it (`/proc/self/stat`, in the kernel's 100 Hz user ticks).
+pub fn cpu_time() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // The command name (field 2) is in parentheses and may hold spaces: count after it.
+    let rest = stat.rsplit_once(')')?.1;
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let (user, system): (f64, f64) = (fields.get(11)?.parse().ok()?, fields.get(12)?.parse().ok()?);
+    Some((user + system) / 100.0)
 }
 
 /// Peak resident memory of this process, bytes (`VmHWM` of `/proc/self/status`), where the
@@ -115,6 +126,9 @@ pub struct RunSummary {
     pub rows: u64,
     /// Wall time of the whole run, s.
     pub wall_time: f64,
+    /// Wall time of its phases, s: reading what a resumed run had done, running the cases
+    /// (and streaming their rows), ranking, and rewriting the rows with their ranks.
+    pub phases: [(&'static str, f64); 4],
     /// The ranking over the output's rows.
     pub ranked: Ranked,
 }
@@ -228,31 +242,61 @@ fn scan(file: &mut ResultsFile, table: &mut ObjectiveTable, s: &mut Scan) -> Res
 struct RankLookup<'a> {
     table: &'a ObjectiveTable,
     ranks: &'a [u32],
-    by_case: Vec<u32>,
+    /// Rows in case order; `None` when the table's rows already are (a fresh run's).
+    by_case: Option<Vec<u32>>,
     at: usize,
 }
 
 impl<'a> RankLookup<'a> {
     fn new(table: &'a ObjectiveTable, ranks: &'a [u32]) -> RankLookup<'a> {
-        let mut by_case: Vec<u32> = (0..table.len() as u32).collect();
-        if !by_case.windows(2).all(|w| table.case(w[0] as usize) <= table.case(w[1] as usize)) {
-            by_case.sort_unstable_by_key(|&i| (table.case(i as usize), i));
-        }
+        let sorted = (1..table.len()).all(|i| table.case(i - 1) <= table.case(i));
+        let by_case = (!sorted).then(|| {
+            let mut rows: Vec<u32> = (0..table.len() as u32).collect();
+            rows.sort_unstable_by_key(|&i| (table.case(i as usize), i));
+            rows
+        });
         RankLookup { table, ranks, by_case, at: 0 }
+    }
+
+    fn row(&self, j: usize) -> usize {
+        self.by_case.as_ref().map_or(j, |rows| rows[j] as usize)
+    }
+
+    fn found(&self, j: usize, k: u64) -> Option<u32> {
+        if j >= self.table.len() {
+            return None;
+        }
+        let i = self.row(j);
+        (self.table.case(i) == k && self.ranks[i] > 0).then(|| self.ranks[i])
+    }
+
+    /// The rank of case `k`, in any order (binary search).
+    fn rank_of(&self, k: u64) -> Option<u32> {
+        let (mut lo, mut hi) = (0, self.table.len());
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            if self.table.case(self.row(mid)) < k {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        self.found(lo, k)
     }
 
     /// The rank of case `k`; cases must be asked for in increasing order.
     fn rank(&mut self, k: u64) -> Option<u32> {
-        while self.at < self.by_case.len() && self.table.case(self.by_case[self.at] as usize) < k {
+        while self.at < self.table.len() && self.table.case(self.row(self.at)) < k {
             self.at += 1;
         }
-        let i = *self.by_case.get(self.at)? as usize;
-        (self.table.case(i) == k && self.ranks[i] > 0).then(|| self.ranks[i])
+        self.found(self.at, k)
     }
 }
 
 /// Write `runs` in case order with ranks to `out` atomically (temporary file, then rename),
-/// keeping the lines of the `keep` cases. Returns the rows written and the kept lines.
+/// keeping the lines of the `keep` cases. Returns the rows written and the kept lines. With
+/// `pool`, `runs` must be one run of strictly increasing cases, rewritten in parallel.
+#[allow(clippy::too_many_arguments)]
 fn write_ranked(
     out: &Path,
     overwrite: bool,
@@ -261,6 +305,7 @@ fn write_ranked(
     table: &ObjectiveTable,
     ranks: &[u32],
     keep: &[u64],
+    pool: Option<&rayon::ThreadPool>,
 ) -> Result<(u64, Vec<(u64, String)>), PipelineError> {
     if runs.len() > MAX_RUNS {
         return Err(PipelineError::Usage(format!(
@@ -279,18 +324,17 @@ fn write_ranked(
             w.write_all(parser.columns().csv_header().as_bytes()).map_err(io)?;
         }
         let mut lookup = RankLookup::new(table, ranks);
-        let mut kept = Vec::new();
-        let rows = merge_runs(
-            runs,
-            parser,
-            |k| lookup.rank(k),
-            |k, line| {
-                if keep.contains(&k) {
-                    kept.push((k, line.to_string()));
-                }
-            },
-            &mut w,
-        )?;
+        let (rows, kept) = match (pool, runs) {
+            (Some(pool), [run]) => {
+                let rank_at = parser.columns().tail("pareto_rank");
+                let format = parser.format();
+                let lookup = &lookup;
+                pool.install(|| {
+                    rewrite_run(run, format, rank_at, &|k| lookup.rank_of(k), &|k| keep.contains(&k), &mut w)
+                })?
+            }
+            _ => merge_runs(runs, parser, |k| lookup.rank(k), |k| keep.contains(&k), &mut w)?,
+        };
         let file = w.into_inner().map_err(|e| io(e.into_error()))?;
         file.sync_all().map_err(io)?;
         if !overwrite && out.exists() {
@@ -415,6 +459,7 @@ pub fn run_sweep(engine: &Engine, settings: &RunSettings) -> Result<RunSummary, 
 
     let shard_cases = if shard_i < plan.len() { (plan.len() - shard_i).div_ceil(shard_n) } else { 0 };
     let todo = shard_cases - resumed.min(shard_cases);
+    let t_resume = started.elapsed().as_secs_f64();
     (settings.start)(todo);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(settings.threads.max(1))
@@ -426,50 +471,86 @@ pub fn run_sweep(engine: &Engine, settings: &RunSettings) -> Result<RunSummary, 
     let mut cases: Vec<u64> = Vec::new();
     let mut chunk = 8 * threads;
     const CHUNK_SECONDS: f64 = 0.25;
-    const MAX_CHUNK: usize = 1 << 14;
-    loop {
-        cases.clear();
-        cases.extend(pending.by_ref().take(chunk));
-        if cases.is_empty() {
-            break;
-        }
-        let t = Instant::now();
-        let block = cases.len().div_ceil(4 * threads).max(1);
-        let blocks: Vec<Block> = pool.install(|| cases.par_chunks(block).map(|c| engine.run_block(c)).collect());
-        let seconds = t.elapsed().as_secs_f64();
-        let m = engine.objectives().len();
-        for b in &blocks {
-            writer.write_all(&b.bytes).map_err(io)?;
-            offset += b.bytes.len() as u64;
-            counts.add(&b.counts);
-            for (j, &k) in b.feasible.iter().enumerate() {
-                table.push(k, Some(&b.values[j * m..(j + 1) * m]));
+    const MAX_CHUNK: usize = 1 << 13;
+    let m = engine.objectives().len();
+    // Room for every case's objective values: pages never written (infeasible cases) cost no
+    // memory, and the table never grows by copying.
+    table.reserve(usize::try_from(todo).unwrap_or(0));
+    // A writer thread appends each chunk's rows while the workers run the next chunk.
+    let written: Result<u64, std::io::Error> = std::thread::scope(|scope| {
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<Vec<u8>>>(1);
+        let mut file = writer;
+        let writer = scope.spawn(move || -> Result<u64, std::io::Error> {
+            let mut bytes = 0u64;
+            for chunk in rx {
+                for b in chunk {
+                    file.write_all(&b)?;
+                    bytes += b.len() as u64;
+                }
             }
+            file.sync_data()?;
+            Ok(bytes)
+        });
+        loop {
+            cases.clear();
+            cases.extend(pending.by_ref().take(chunk));
+            if cases.is_empty() {
+                break;
+            }
+            let t = Instant::now();
+            let block = cases.len().div_ceil(4 * threads).max(1);
+            let blocks: Vec<Block> = pool.install(|| cases.par_chunks(block).map(|c| engine.run_block(c)).collect());
+            let seconds = t.elapsed().as_secs_f64();
+            let mut bytes = Vec::with_capacity(blocks.len());
+            for b in blocks {
+                counts.add(&b.counts);
+                for (j, &k) in b.feasible.iter().enumerate() {
+                    table.push(k, Some(&b.values[j * m..(j + 1) * m]));
+                }
+                bytes.push(b.bytes);
+            }
+            if tx.send(bytes).is_err() {
+                break; // the writer failed; its error is returned below
+            }
+            (settings.progress)(cases.len() as u64);
+            let per_case = seconds / cases.len() as f64;
+            let fit = if per_case > 0.0 { (CHUNK_SECONDS / per_case) as usize } else { MAX_CHUNK };
+            chunk = fit.clamp(threads, MAX_CHUNK).min(2 * chunk);
         }
-        (settings.progress)(cases.len() as u64);
-        let per_case = seconds / cases.len() as f64;
-        let fit = if per_case > 0.0 { (CHUNK_SECONDS / per_case) as usize } else { MAX_CHUNK };
-        chunk = fit.clamp(threads, MAX_CHUNK).min(2 * chunk);
-    }
-    writer.sync_data().map_err(io)?;
-    drop(writer);
-    if offset > new_start {
+        drop(tx);
+        writer.join().unwrap_or_else(|_| Err(std::io::Error::other("the writer thread panicked")))
+    });
+    offset += written.map_err(io)?;
+    let fresh = offset > new_start;
+    if fresh {
         runs.push(Run { path: partial.clone(), start: new_start, end: offset });
     }
 
-    let head = top(&table, &settings.rule, settings.top);
+    let t_cases = started.elapsed().as_secs_f64();
+    let (rule, top_k) = (&settings.rule, settings.top);
+    let head = pool.install(|| top(&table, rule, top_k));
     let keep: Vec<u64> = head.rows.iter().map(|&i| table.case(i)).collect();
+    let t_rank = started.elapsed().as_secs_f64();
     let mut parser = LineParser::new(format, engine.columns().clone());
-    let (rows, kept) = write_ranked(out, true, &runs, &mut parser, &table, &head.ranks, &keep)?;
+    // Rows of this process alone (no resumed rows) are one run in case order: rewrite them in parallel.
+    let parallel = (fresh && runs.len() == 1).then_some(&pool);
+    let (rows, kept) = write_ranked(out, true, &runs, &mut parser, &table, &head.ranks, &keep, parallel)?;
     let _ = std::fs::remove_file(&partial);
     let top = ranked_rows(&head, &table, &kept, &mut parser)?;
+    let wall_time = started.elapsed().as_secs_f64();
     Ok(RunSummary {
         plan_cases: plan.len(),
         shard_cases,
         resumed,
         counts,
         rows,
-        wall_time: started.elapsed().as_secs_f64(),
+        wall_time,
+        phases: [
+            ("resume", t_resume),
+            ("cases", t_cases - t_resume),
+            ("ranking", t_rank - t_cases),
+            ("rewrite", wall_time - t_rank),
+        ],
         ranked: Ranked { columns: engine.columns().clone(), rows, feasible: head.feasible() as u64, top },
     })
 }
@@ -569,7 +650,7 @@ pub fn merge(s: &MergeSettings) -> Result<MergeSummary, PipelineError> {
     let head = top(&table, s.rule, s.top);
     let keep: Vec<u64> = head.rows.iter().map(|&i| table.case(i)).collect();
     let mut parser = LineParser::new(format, columns.clone());
-    let (rows, kept) = write_ranked(s.out, s.force, &runs, &mut parser, &table, &head.ranks, &keep)?;
+    let (rows, kept) = write_ranked(s.out, s.force, &runs, &mut parser, &table, &head.ranks, &keep, None)?;
     let mut missing = Vec::new();
     let mut values = Vec::new();
     for k in (0..s.plan.len()).filter(|&k| !seen.contains(k)) {

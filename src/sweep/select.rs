@@ -134,7 +134,7 @@ impl Top {
 pub fn top(table: &ObjectiveTable, rule: &SelectRule, k: usize) -> Top {
     let ranks = ranks_compact(table);
     let max_rank = ranks.iter().copied().max().unwrap_or(0) as usize;
-    let mut counts = vec![0usize; max_rank + 1];
+    let mut counts = vec![0u32; max_rank + 1];
     for &r in &ranks {
         counts[r as usize] += 1;
     }
@@ -142,7 +142,7 @@ pub fn top(table: &ObjectiveTable, rule: &SelectRule, k: usize) -> Top {
     let (mut last, mut taken) = (0usize, 0usize);
     while last < max_rank && taken < k {
         last += 1;
-        taken += counts[last];
+        taken += counts[last] as usize;
     }
     drop(counts);
     let mut rows: Vec<usize> = (0..table.len()).filter(|&i| ranks[i] > 0 && ranks[i] as usize <= last).collect();
