@@ -7,7 +7,9 @@
 //! temporary folder; "cases/s" is the run's own count over its own wall time (from reading
 //! the sweep file to the renamed output, so it includes the ranking and the rewrite with the
 //! ranks), "wall incl. start-up" the whole process. Peak memory is the process's `VmHWM`,
-//! which the run reports. Throughput rows are the best of three runs (the machine is shared).
+//! which the run reports, and "cpu per case" the CPU time of all its threads over its cases
+//! (which the machine's load changes little). Throughput rows are the best of five runs (the
+//! machine is shared).
 
 use std::path::Path;
 use std::process::Command;
@@ -57,6 +59,10 @@ struct Measured {
     peak_mb: f64,
     feasible: u64,
     bytes: u64,
+    /// CPU time of all threads, s.
+    cpu: f64,
+    /// Wall time of the serial end (ranking and the rewrite with the ranks), s.
+    serial: f64,
 }
 
 fn run(dir: &Path, base: &str, sweep: &str, threads: usize, extra: &[&str]) -> Measured {
@@ -81,7 +87,13 @@ fn run(dir: &Path, base: &str, sweep: &str, threads: usize, extra: &[&str]) -> M
         stdout.split("peak memory ").nth(1).map_or(f64::NAN, |s| s.split_whitespace().next().unwrap().parse().unwrap());
     let feasible: u64 = stdout.split(" feasible of ").next().unwrap().rsplit(' ').next().unwrap().parse().unwrap();
     let bytes = std::fs::metadata(dir.join("r.csv")).unwrap().len();
-    Measured { cases, rate, wall, peak_mb, feasible, bytes }
+    let cpu: f64 =
+        stdout.split("; cpu ").nth(1).map_or(f64::NAN, |s| s.split_whitespace().next().unwrap().parse().unwrap());
+    let phase = |name: &str| -> f64 {
+        stdout.split(&format!("{name} ")).nth(1).map_or(0.0, |s| s.split_whitespace().next().unwrap().parse().unwrap())
+    };
+    let serial = phase("ranking") + phase("rewrite");
+    Measured { cases, rate, wall, peak_mb, feasible, bytes, cpu, serial }
 }
 
 fn best_of(k: usize, mut f: impl FnMut() -> Measured) -> Measured {
@@ -97,10 +109,12 @@ fn best_of(k: usize, mut f: impl FnMut() -> Measured) -> Measured {
 
 fn row(what: &str, threads: usize, m: &Measured) {
     println!(
-        "| {what} | {} | {threads} | {:.0} | {:.3} | {:.1} | {} | {:.0} |",
+        "| {what} | {} | {threads} | {:.0} | {:.3} | {:.2} | {:.3} | {:.1} | {} | {:.0} |",
         m.cases,
         m.rate,
         m.wall,
+        m.cpu / m.cases as f64 * 1e6,
+        m.serial,
         m.peak_mb,
         m.feasible,
         m.bytes as f64 / m.cases as f64
@@ -113,16 +127,16 @@ fn main() {
     let d = dir.path();
     let full = BASE.replace("t_end_s = 300.0", "t_end_s = 300.0\nfidelity = \"full\"\ncells = 200");
     println!(
-        "| sweep | cases | threads | cases/s | wall incl. start-up (s) | peak memory (MB) | feasible | bytes/row |"
+        "| sweep | cases | threads | cases/s | wall incl. start-up (s) | cpu per case (us) | ranking + rewrite (s) | peak memory (MB) | feasible | bytes/row |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
 
     // Throughput, reduced: 10^5 cases at 1 and 2 threads.
-    let one = best_of(3, || run(d, BASE, &sweep(10_000, false), 1, &[]));
+    let one = best_of(5, || run(d, BASE, &sweep(10_000, false), 1, &[]));
     row("reduced", 1, &one);
-    let two = best_of(3, || run(d, BASE, &sweep(10_000, false), 2, &[]));
+    let two = best_of(5, || run(d, BASE, &sweep(10_000, false), 2, &[]));
     row("reduced", 2, &two);
-    println!("| reduced: speed-up at 2 threads | | | {:.2} | | | | |", two.rate / one.rate);
+    println!("| reduced: speed-up at 2 threads | | | {:.2} | | | | | | |", two.rate / one.rate);
 
     // Memory against cases, reduced (the table of objective values is the only part that grows).
     let sizes: &[u64] = if quick { &[1_000, 10_000] } else { &[1_000, 10_000, 100_000] };
@@ -133,13 +147,15 @@ fn main() {
 
     // Full model at 200 cells, stopped at actuation.
     let stop = ["--stop-at-actuation"];
-    let one = best_of(2, || run(d, &full, &sweep(20, false), 1, &stop));
+    // Every case feasible (the margin at actuation is zero when stopped there, so the
+    // margin constraint of the other sweep would reject them all).
+    let one = best_of(2, || run(d, &full, &sweep(20, true), 1, &stop));
     row("full, 200 cells, --stop-at-actuation", 1, &one);
-    let two = best_of(2, || run(d, &full, &sweep(20, false), 2, &stop));
+    let two = best_of(2, || run(d, &full, &sweep(20, true), 2, &stop));
     row("full, 200 cells, --stop-at-actuation", 2, &two);
-    println!("| full: speed-up at 2 threads | | | {:.2} | | | | |", two.rate / one.rate);
+    println!("| full: speed-up at 2 threads | | | {:.2} | | | | | | |", two.rate / one.rate);
     let sizes: &[u64] = if quick { &[10] } else { &[10, 100] };
     for &n in sizes {
-        row("full, 200 cells, --stop-at-actuation", 2, &run(d, &full, &sweep(n, false), 2, &stop));
+        row("full, 200 cells, --stop-at-actuation", 2, &run(d, &full, &sweep(n, true), 2, &stop));
     }
 }

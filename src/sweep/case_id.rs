@@ -82,19 +82,38 @@ impl CaseIds {
     /// The id of the case with `values` (in parameter order), as 16 ASCII hex digits;
     /// `line` is scratch space.
     pub fn id(&self, values: &[ParamValue], line: &mut String) -> [u8; 16] {
-        use std::fmt::Write;
         assert_eq!(values.len(), self.keys.len(), "one value per key");
+        let mut buf = std::mem::take(line).into_bytes();
+        let id = self.id_with(&mut buf, |i, out| self.line(i, &values[i], out));
+        *line = String::from_utf8(buf).unwrap_or_default();
+        id
+    }
+
+    /// Parameter `i`'s line of the canonical text for `value` (`<key>=n:<number>\n` or
+    /// `<key>=s:<length>:<name>\n`), appended to `out`.
+    pub fn line(&self, i: usize, value: &ParamValue, out: &mut Vec<u8>) {
+        out.extend_from_slice(self.keys[i].as_bytes());
+        match value {
+            ParamValue::Number(x) => {
+                out.extend_from_slice(b"=n:");
+                out.extend_from_slice(ryu::Buffer::new().format(x + 0.0).as_bytes());
+            }
+            ParamValue::Name(s) => {
+                out.extend_from_slice(format!("=s:{}:", s.len()).as_bytes());
+                out.extend_from_slice(s.as_bytes());
+            }
+        }
+        out.push(b'\n');
+    }
+
+    /// The id of a case whose parameter `i` has the canonical line that `line_of(i, out)`
+    /// appends (see [`CaseIds::line`]; a caller may keep the lines of repeated values).
+    pub fn id_with(&self, buf: &mut Vec<u8>, mut line_of: impl FnMut(usize, &mut Vec<u8>)) -> [u8; 16] {
         let mut hasher = self.head.clone();
-        let mut number = ryu::Buffer::new();
         for &i in &self.order {
-            line.clear();
-            let key = &self.keys[i];
-            line.push_str(key);
-            let _ = match &values[i] {
-                ParamValue::Number(x) => writeln!(line, "=n:{}", number.format(x + 0.0)),
-                ParamValue::Name(s) => writeln!(line, "=s:{}:{s}", s.len()),
-            };
-            hasher.update(line.as_bytes());
+            buf.clear();
+            line_of(i, buf);
+            hasher.update(&buf[..]);
         }
         const HEX: &[u8; 16] = b"0123456789abcdef";
         let digest = hasher.finalize();

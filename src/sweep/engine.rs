@@ -60,9 +60,20 @@ pub struct CaseResult {
 pub struct Scratch {
     values: Vec<ParamValue>,
     inputs: DesignInputs,
-    line: String,
+    digits: Vec<u64>,
+    line: Vec<u8>,
     ryu: ryu::Buffer,
 }
+
+/// The text of every value of one grid axis, formatted once: the row's field and the case
+/// id's canonical line.
+struct AxisText {
+    field: Vec<Vec<u8>>,
+    id_line: Vec<Vec<u8>>,
+}
+
+/// Grid axes up to this many values have their texts formatted once.
+const AXIS_CACHE_LIMIT: u64 = 4096;
 
 /// Rows of consecutive cases, and what ranking needs of them.
 #[derive(Debug, Clone, Default)]
@@ -133,6 +144,8 @@ pub struct Engine<'a> {
     json_keys: Vec<String>,
     /// The constant `bmac_version` and `design_hash` fields, with the separators around them.
     constant: Vec<u8>,
+    /// Per parameter of a grid, its values' texts (`None` for long axes and the samplers).
+    axes: Vec<Option<AxisText>>,
 }
 
 impl<'a> Engine<'a> {
@@ -170,7 +183,29 @@ impl<'a> Engine<'a> {
             columns,
             json_keys,
             constant: Vec::new(),
+            axes: Vec::new(),
         };
+        let grid = sweep.sampler == super::schema::Sampler::Grid;
+        engine.axes = plan
+            .params()
+            .iter()
+            .enumerate()
+            .map(|(d, p)| {
+                let n = p.domain.grid_len().filter(|&n| grid && n <= AXIS_CACHE_LIMIT)?;
+                let mut ryu = ryu::Buffer::new();
+                let (mut field, mut id_line) = (Vec::new(), Vec::new());
+                for j in 0..n {
+                    let v = p.domain.grid_value(j);
+                    let mut f = Vec::new();
+                    engine.value_field(&v, &mut ryu, &mut f);
+                    field.push(f);
+                    let mut l = Vec::new();
+                    engine.ids.line(d, &v, &mut l);
+                    id_line.push(l);
+                }
+                Some(AxisText { field, id_line })
+            })
+            .collect();
         let version = env!("CARGO_PKG_VERSION");
         let mut constant = Vec::new();
         match format {
@@ -223,8 +258,18 @@ impl<'a> Engine<'a> {
         Scratch {
             values: Vec::with_capacity(self.plan.params().len()),
             inputs: self.keyed.design.inputs.clone(),
-            line: String::with_capacity(128),
+            digits: Vec::with_capacity(self.plan.params().len()),
+            line: Vec::with_capacity(128),
             ryu: ryu::Buffer::new(),
+        }
+    }
+
+    /// A parameter value as its row field.
+    fn value_field(&self, v: &ParamValue, ryu: &mut ryu::Buffer, out: &mut Vec<u8>) {
+        match v {
+            ParamValue::Number(x) => out.extend_from_slice(ryu.format_finite(*x + 0.0).as_bytes()),
+            ParamValue::Name(n) if self.format == FileFormat::Jsonl => put_json_text(out, n),
+            ParamValue::Name(n) => put_csv_text(out, n),
         }
     }
 
@@ -331,7 +376,12 @@ impl<'a> Engine<'a> {
     /// Write the row of `r` (whose case's values are in `s`) to `out`, with an empty
     /// `pareto_rank` (the ranks are filled in once every case has run).
     pub fn write_row(&self, r: &CaseResult, s: &mut Scratch, out: &mut Vec<u8>) {
-        let id = self.ids.id(&s.values, &mut s.line);
+        let grid = self.plan.grid_digits(r.index, &mut s.digits);
+        let (axes, digits, values) = (&self.axes, &s.digits, &s.values);
+        let id = self.ids.id_with(&mut s.line, |i, out| match (grid, &axes[i]) {
+            (true, Some(a)) => out.extend_from_slice(&a.id_line[digits[i] as usize]),
+            _ => self.ids.line(i, &values[i], out),
+        });
         let json = self.format == FileFormat::Jsonl;
         let mut col = 0usize;
         let sep = |out: &mut Vec<u8>, col: &mut usize| {
@@ -354,12 +404,11 @@ impl<'a> Engine<'a> {
         }
         sep(out, &mut col);
         out.extend_from_slice(r.index.to_string().as_bytes());
-        for v in &s.values {
+        for (d, v) in s.values.iter().enumerate() {
             sep(out, &mut col);
-            match v {
-                ParamValue::Number(x) => out.extend_from_slice(s.ryu.format_finite(*x + 0.0).as_bytes()),
-                ParamValue::Name(n) if json => put_json_text(out, n),
-                ParamValue::Name(n) => put_csv_text(out, n),
+            match (grid, &self.axes[d]) {
+                (true, Some(a)) => out.extend_from_slice(&a.field[s.digits[d] as usize]),
+                _ => self.value_field(v, &mut s.ryu, out),
             }
         }
         for m in Metric::ALL {

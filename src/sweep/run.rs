@@ -319,7 +319,7 @@ fn write_ranked(
     let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
     let result = (|| -> Result<(u64, Vec<(u64, String)>), PipelineError> {
         let file = File::create(&tmp).map_err(io)?;
-        let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
+        let mut w = std::io::BufWriter::with_capacity(1 << 16, file);
         if parser.format() == FileFormat::Csv {
             w.write_all(parser.columns().csv_header().as_bytes()).map_err(io)?;
         }

@@ -161,6 +161,23 @@ impl Plan {
         }
     }
 
+    /// For a grid, the index of case `k`'s value on each axis (in parameter order) written into
+    /// `digits`; `false` (and `digits` empty) for the other samplers. Panics if `k ≥ len()`.
+    pub fn grid_digits(&self, k: u64, digits: &mut Vec<u64>) -> bool {
+        assert!(k < self.len, "case {k} of a plan of {} cases", self.len);
+        digits.clear();
+        if self.sampler != Sampler::Grid {
+            return false;
+        }
+        let mut rest = k;
+        for &n in self.counts.iter().rev() {
+            digits.push(rest % n);
+            rest /= n;
+        }
+        digits.reverse();
+        true
+    }
+
     /// Every case in order.
     pub fn cases(&self) -> impl Iterator<Item = Case> + '_ {
         (0..self.len).map(|k| self.case(k))
