@@ -137,6 +137,23 @@ fn main() {
     let two = best_of(5, || run(d, BASE, &sweep(10_000, false), 2, &[]));
     row("reduced", 2, &two);
     println!("| reduced: speed-up at 2 threads | | | {:.2} | | | | | | |", two.rate / one.rate);
+    // What the machine gives two independent single-threaded processes at once (no shared
+    // state at all): the ceiling for any 2-thread speed-up here.
+    let pair = best_of(3, || {
+        let dirs = [tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap()];
+        let both: Vec<Measured> = std::thread::scope(|s| {
+            let h: Vec<_> =
+                dirs.iter().map(|d| s.spawn(|| run(d.path(), BASE, &sweep(10_000, false), 1, &[]))).collect();
+            h.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        Measured { rate: both[0].rate + both[1].rate, ..both.into_iter().next().unwrap() }
+    });
+    println!(
+        "| reduced: two independent --threads 1 processes at once, summed | {} x 2 | 1 + 1 | {:.0} (x{:.2}) | | | | | | |",
+        pair.cases,
+        pair.rate,
+        pair.rate / one.rate
+    );
 
     // Memory against cases, reduced (the table of objective values is the only part that grows).
     let sizes: &[u64] = if quick { &[1_000, 10_000] } else { &[1_000, 10_000, 100_000] };

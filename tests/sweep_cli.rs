@@ -536,3 +536,30 @@ fn check_plan_init_and_rank() {
     let stdout = run(d, &["sweep", "check", "starter.toml"], 0);
     assert!(stdout.contains("plan: 123 cases"), "{stdout}");
 }
+
+#[test]
+fn name_keys_apply_before_number_keys() {
+    // The file lists the number key first; the grade swap must not undo it.
+    let sweep = r#"schema_version = 1
+base = "base.toml"
+[[vary]]
+key = "paper.hygro_strain_max"
+values = [0.006, 0.008]
+[[vary]]
+key = "paper.grade"
+values = ["whatman-41", "whatman-1"]
+"#;
+    let (dir, _) = setup(sweep);
+    let d = dir.path();
+    run(d, &["sweep", "run", "sweep.toml", "--out", "r.csv"], 0);
+    let times = column(&d.join("r.csv"), "actuation_time_s");
+    // Case 1: hygro_strain_max 0.006 with whatman-1, written as a design file.
+    let design = BASE.replace("grade = \"whatman-41\"", "grade = \"whatman-1\"\nhygro_strain_max = 0.006");
+    std::fs::write(d.join("equivalent.toml"), design).unwrap();
+    let report: serde_json::Value =
+        serde_json::from_str(&run(d, &["run", "equivalent.toml", "--format", "json"], 0)).unwrap();
+    let expected = report["actuation_time_s"].as_f64().unwrap();
+    assert_eq!(times[1].parse::<f64>().unwrap(), expected, "{times:?}");
+    assert_ne!(times[0], times[1], "the grade matters");
+    assert_ne!(times[1], times[3], "the strain matters");
+}
