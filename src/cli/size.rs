@@ -17,7 +17,7 @@ use crate::sweep::size::{self, g, SizeError, SizeTarget, RELATIVE_TOLERANCE, SAM
 pub struct SizeArgs {
     /// The design file.
     pub design: PathBuf,
-    /// The numeric key to size, by its dotted name (e.g. feed.channel[0].length_mm).
+    /// The numeric key to size, by its dotted name (e.g. `feed.channel[0].length_mm`).
     #[arg(long, value_name = "KEY")]
     pub vary: String,
     /// Target actuation time, s.

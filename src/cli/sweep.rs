@@ -283,9 +283,12 @@ fn run(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
         let bar = indicatif::ProgressBar::new(0);
         bar.set_style(
             indicatif::ProgressStyle::with_template(
-                "{bar:40.cyan/blue} {pos}/{len} cases  {per_sec}  ETA {eta}  {elapsed} elapsed",
+                "{bar:40.cyan/blue} {pos}/{len} cases  {rate}  ETA {eta}  {elapsed} elapsed",
             )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .with_key("rate", |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{:.0} cases/s", state.per_sec());
+            }),
         );
         bar
     } else {

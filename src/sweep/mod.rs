@@ -1,7 +1,9 @@
-//! Design-space sweeps (issue 13), the pure-logic core: the sweep file, the case plan, stable
-//! case ids, metrics and constraints, Pareto ranks and the selection rules. Nothing here runs
-//! a simulation or reads a design: the base design is reached through [`KeyCatalog`], and the
-//! caller supplies each case's [`CaseMetrics`].
+//! Design-space sweeps (issue 13). The pure-logic core: the sweep file, the case plan, stable
+//! case ids, metrics and constraints, Pareto ranks and the selection rules, which reach the
+//! base design only through [`KeyCatalog`]. Around it: [`base`] (the base design's keys and
+//! hash), [`engine`] (running a case on the resolved base and writing its row), [`results`]
+//! (the columns, reading and rewriting rows), [`run`] (the run, resume, merge and rank
+//! pipelines, with memory flat in the rows) and [`size`] (inverse sizing of one key).
 //!
 //! The flow a `bmac sweep` command follows:
 //!

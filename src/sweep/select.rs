@@ -108,7 +108,7 @@ pub fn rank(table: &ObjectiveTable, rule: &SelectRule) -> Ranking {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Top {
     /// Pareto rank per row, 0 for an infeasible row (see
-    /// [`ranks_compact`](super::pareto::ranks_compact)).
+    /// [`ranks_compact`]).
     pub ranks: Vec<u32>,
     /// The first rows of the ranked order, exactly `Ranking::order[..k]` of [`rank`].
     pub rows: Vec<usize>,
