@@ -6,6 +6,8 @@ pub mod init;
 pub mod materials;
 pub mod reproduce;
 pub mod run;
+pub mod size;
+pub mod sweep;
 
 use std::path::PathBuf;
 
@@ -50,6 +52,10 @@ pub enum Command {
     Fit(fit::FitArgs),
     /// Rerun the seed paper's results (Table 3, Fig. 7, Figs. 10-13, Table 1) beside its numbers.
     Reproduce(reproduce::ReproduceArgs),
+    /// Design-space sweeps: run, check, plan, merge and rank.
+    Sweep(sweep::SweepArgs),
+    /// Find the value of one numeric key that makes the valve close at a target time.
+    Size(size::SizeArgs),
 }
 
 /// A failed command. [`CliError::exit_code`] is the one place that maps failures to exit
@@ -119,6 +125,8 @@ pub fn execute(cli: &Cli) -> Result<Outcome, CliError> {
         Command::Materials(args) => materials::execute(cli, args).map(Outcome::from),
         Command::Fit(args) => fit::execute(cli, args),
         Command::Reproduce(args) => reproduce::execute(args),
+        Command::Sweep(args) => sweep::execute(cli, args),
+        Command::Size(args) => size::execute(cli, args),
     }
 }
 

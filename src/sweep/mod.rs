@@ -1,7 +1,9 @@
-//! Design-space sweeps (issue 13), the pure-logic core: the sweep file, the case plan, stable
-//! case ids, metrics and constraints, Pareto ranks and the selection rules. Nothing here runs
-//! a simulation or reads a design: the base design is reached through [`KeyCatalog`], and the
-//! caller supplies each case's [`CaseMetrics`].
+//! Design-space sweeps (issue 13). The pure-logic core: the sweep file, the case plan, stable
+//! case ids, metrics and constraints, Pareto ranks and the selection rules, which reach the
+//! base design only through [`KeyCatalog`]. Around it: [`base`] (the base design's keys and
+//! hash), [`engine`] (running a case on the resolved base and writing its row), [`results`]
+//! (the columns, reading and rewriting rows), [`run`] (the run, resume, merge and rank
+//! pipelines, with memory flat in the rows) and [`size`] (inverse sizing of one key).
 //!
 //! The flow a `bmac sweep` command follows:
 //!
@@ -17,13 +19,18 @@
 //!    their case indices) goes to [`rank`], which gives the Pareto ranks, the ranked order and
 //!    the selected design under the sweep's [`SelectRule`].
 
+pub mod base;
 pub mod case_id;
+pub mod engine;
 pub mod metrics;
 pub mod pareto;
 pub mod parse;
+pub mod results;
+pub mod run;
 pub mod sample;
 pub mod schema;
 pub mod select;
+pub mod size;
 
 pub use case_id::case_id;
 pub use metrics::{evaluate, CaseMetrics, Constraint, Feasibility, Metric, Objective, Sense, Target};
@@ -31,4 +38,4 @@ pub use pareto::{ranks, ObjectiveTable};
 pub use parse::{load, parse, validate, Domain, KeyCatalog, Param, ParamValue, SelectRule, Sweep};
 pub use sample::{Case, Plan, MAX_CASES};
 pub use schema::{Sampler, Scale, SWEEP_SCHEMA_VERSION};
-pub use select::{rank, Ranking};
+pub use select::{rank, top, Ranking, Top};
