@@ -209,12 +209,13 @@ fn three_shards_merged_equal_the_whole_sweep() {
     assert_eq!(out.status.code(), Some(0));
     assert_eq!(without_wall_time(&d.join("env-1.csv")), without_wall_time(&d.join("part-1.csv")));
 
-    let report = run(
-        d,
-        &["sweep", "merge", "part-0.csv", "part-1.csv", "part-2.csv", "--sweep", "sweep.toml", "--out", "all.csv"],
-        0,
-    );
+    // The issue's own command: the sweep file is found from the record beside the parts.
+    let report = run(d, &["sweep", "merge", "part-0.csv", "part-1.csv", "part-2.csv", "--out", "all.csv"], 0);
     assert!(report.contains("186 rows of the plan's 186 cases"), "{report}");
+    // And `rank` re-ranks the merged file with the sweep's objectives, found the same way.
+    let ranked = run(d, &["sweep", "rank", "all.csv", "--top", "3", "--format", "csv"], 0);
+    let with_sweep = run(d, &["sweep", "rank", "all.csv", "--sweep", "sweep.toml", "--top", "3", "--format", "csv"], 0);
+    assert_eq!(ranked, with_sweep);
     assert!(report.contains("complete"), "{report}");
     let (all, whole) = (sorted_rows(&d.join("all.csv")), sorted_rows(&d.join("whole.csv")));
     assert_eq!(all.len(), 187);
@@ -562,4 +563,31 @@ values = ["whatman-41", "whatman-1"]
     assert_eq!(times[1].parse::<f64>().unwrap(), expected, "{times:?}");
     assert_ne!(times[0], times[1], "the grade matters");
     assert_ne!(times[1], times[3], "the strain matters");
+}
+
+#[test]
+fn rank_writes_the_top_animations_and_the_pareto_plot() {
+    let (dir, _) = setup(SWEEP);
+    let d = dir.path();
+    run(d, &["sweep", "run", "sweep.toml", "--out", "r.csv"], 0);
+    let report = run(
+        d,
+        &["sweep", "rank", "r.csv", "--top", "2", "--format", "csv", "--vtk-top", "2", "anim", "--plot", "plots"],
+        0,
+    );
+    // The folders are named by rank and case id, in the ranked order.
+    let ids: Vec<String> = report.lines().skip(1).take(2).map(|l| l.split(',').nth(2).unwrap().to_string()).collect();
+    for (k, id) in ids.iter().enumerate() {
+        let pvd = d.join(format!("anim/rank-{:02}-{id}/strip.pvd", k + 1));
+        let text = std::fs::read_to_string(&pvd).unwrap_or_else(|_| panic!("no {}", pvd.display()));
+        assert!(text.matches("<DataSet").count() > 100, "{}", pvd.display());
+    }
+    for f in ["pareto.svg", "pareto.png"] {
+        assert!(std::fs::metadata(d.join("plots").join(f)).unwrap().len() > 1000, "{f}");
+    }
+    let svg = std::fs::read_to_string(d.join("plots/pareto.svg")).unwrap();
+    assert!(svg.contains("infeasible") && svg.contains("selected"), "legend");
+    // Existing files are kept without --force.
+    run(d, &["sweep", "rank", "r.csv", "--plot", "plots"], 2);
+    run(d, &["sweep", "rank", "r.csv", "--plot", "plots", "--force"], 0);
 }

@@ -8,6 +8,7 @@ pub mod reproduce;
 pub mod run;
 pub mod size;
 pub mod sweep;
+pub mod sweep_outputs;
 
 use std::path::PathBuf;
 

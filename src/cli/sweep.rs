@@ -135,9 +135,10 @@ pub struct MergeArgs {
     /// The shard results (all CSV or all JSON lines); the first copy of a case wins.
     #[arg(required = true, value_name = "PART")]
     pub parts: Vec<PathBuf>,
-    /// The sweep file the shards ran (its plan, objectives and constraints).
+    /// The sweep file the shards ran (its plan, objectives and constraints); by default the one
+    /// recorded beside the first part (`PART.sweep`, written by `bmac sweep run`).
     #[arg(long, value_name = "SWEEP.toml")]
-    pub sweep: PathBuf,
+    pub sweep: Option<PathBuf>,
     /// Where to write the merged results.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
@@ -165,7 +166,8 @@ pub enum RuleFlag {
 pub struct RankArgs {
     /// A results file of `bmac sweep run` or `merge`.
     pub results: PathBuf,
-    /// The sweep file: its objectives, constraints and selection rule.
+    /// The sweep file: its objectives, constraints and selection rule; by default the one
+    /// recorded beside the results (`RESULTS.sweep`), unless `--objective` is given.
     #[arg(long, value_name = "SWEEP.toml")]
     pub sweep: Option<PathBuf>,
     /// An objective `metric:min` or `metric:max` (repeat for several); replaces the sweep's.
@@ -183,6 +185,16 @@ pub struct RankArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]
     pub format: TableFormat,
+    /// Write a VTK animation of each of the first K ranked designs, one folder each named by
+    /// rank and case id (`DIR/rank-01-CASEID/strip.pvd`); needs the sweep file.
+    #[arg(long, num_args = 2, value_names = ["K", "DIR"])]
+    pub vtk_top: Vec<String>,
+    /// Write the Pareto scatter of the first two objectives (SVG and PNG) to this folder.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// Overwrite existing animation or plot files.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Run the command.
@@ -309,6 +321,7 @@ fn run(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
         start: &start,
     };
     let summary = run::run_sweep(&engine, &settings).map_err(pipeline)?;
+    record_sweep(&args.out, &args.sweep)?;
     bar.finish_and_clear();
     let c = &summary.counts;
     let mut out = String::new();
@@ -530,8 +543,42 @@ fn plan(cli: &Cli, args: &PlanArgs) -> Result<String, CliError> {
     ))
 }
 
+/// The sidecar beside a results file that names the sweep file it came from.
+fn sidecar(results: &Path) -> PathBuf {
+    let mut name = results.as_os_str().to_owned();
+    name.push(".sweep");
+    PathBuf::from(name)
+}
+
+/// Record beside `results` the sweep file that produced it (its absolute path, one line).
+fn record_sweep(results: &Path, sweep: &Path) -> Result<(), CliError> {
+    let absolute = std::fs::canonicalize(sweep).unwrap_or_else(|_| sweep.to_path_buf());
+    let text = format!("{}\n", absolute.display());
+    crate::output::write_atomic(&sidecar(results), text.as_bytes(), true)?;
+    Ok(())
+}
+
+/// The sweep file recorded beside `results`, if any.
+fn recorded_sweep(results: &Path) -> Option<PathBuf> {
+    let text = std::fs::read_to_string(sidecar(results)).ok()?;
+    let path = PathBuf::from(text.trim());
+    path.exists().then_some(path)
+}
+
+/// The sweep file given, or the one recorded beside `results`.
+fn sweep_for(given: &Option<PathBuf>, results: &Path) -> Result<PathBuf, CliError> {
+    given.clone().or_else(|| recorded_sweep(results)).ok_or_else(|| {
+        CliError::Usage(format!(
+            "no sweep file is recorded beside {} ({} is missing or names no file); pass --sweep SWEEP.toml",
+            results.display(),
+            sidecar(results).display()
+        ))
+    })
+}
+
 fn merge(cli: &Cli, args: &MergeArgs) -> Result<Outcome, CliError> {
-    let loaded = load(cli, &args.sweep)?;
+    let sweep_path = sweep_for(&args.sweep, &args.parts[0])?;
+    let loaded = load(cli, &sweep_path)?;
     let ids = loaded.ids();
     let s = &loaded.sweep;
     let summary = run::merge(&MergeSettings {
@@ -546,6 +593,7 @@ fn merge(cli: &Cli, args: &MergeArgs) -> Result<Outcome, CliError> {
         top: args.top,
     })
     .map_err(pipeline)?;
+    record_sweep(&args.out, &sweep_path)?;
     let missing = summary.missing.len();
     let stdout = match args.format {
         Format::Json => to_json(&json!({
@@ -593,7 +641,9 @@ fn merge(cli: &Cli, args: &MergeArgs) -> Result<Outcome, CliError> {
 }
 
 fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {
-    let loaded = match &args.sweep {
+    let path =
+        args.sweep.clone().or_else(|| if args.objectives.is_empty() { recorded_sweep(&args.results) } else { None });
+    let loaded = match &path {
         Some(p) => Some(load(cli, p)?),
         None => None,
     };
@@ -640,7 +690,51 @@ fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {
     if !args.weights.is_empty() && !matches!(rule, SelectRule::Weighted(_)) {
         return Err(CliError::Usage("--weights are for --rule weighted".into()));
     }
-    let ranked = run::rank_file(&args.results, &objectives, &constraints, &rule, args.top).map_err(pipeline)?;
+    let vtk_top = match args.vtk_top.as_slice() {
+        [k, dir] => Some((
+            k.parse::<usize>()
+                .map_err(|_| CliError::Usage(format!("--vtk-top K DIR: K must be a count, but is `{k}`")))?,
+            PathBuf::from(dir),
+        )),
+        _ => None,
+    };
+    if vtk_top.is_some() && loaded.is_none() {
+        return Err(CliError::Usage(
+            "--vtk-top needs the sweep file (--sweep SWEEP.toml) to rebuild the designs".into(),
+        ));
+    }
+    // The plot shows the first PLOT_ROWS ranked rows (every row of any but the largest
+    // sweeps: feasible ones first); the table, its own count.
+    let table = if args.top == 0 { usize::MAX } else { args.top };
+    let wanted = table.max(vtk_top.as_ref().map_or(0, |v| v.0)).max(if args.plot.is_some() { PLOT_ROWS } else { 0 });
+    let wanted = if wanted == usize::MAX { 0 } else { wanted };
+    let ranked = run::rank_file(&args.results, &objectives, &constraints, &rule, wanted).map_err(pipeline)?;
+    let mut notes = Vec::new();
+    if let (Some((k, dir)), Some(l)) = (&vtk_top, &loaded) {
+        for folder in super::sweep_outputs::write_top_animations(l, &ranked, *k, dir, args.force)? {
+            notes.push(format!("animation: {folder}"));
+        }
+    }
+    if let Some(dir) = &args.plot {
+        for file in super::sweep_outputs::write_pareto_plot(&ranked, &objectives, dir, args.force)? {
+            notes.push(format!("plot: {file}"));
+        }
+    }
+    let ranked = run::Ranked { top: ranked.top.into_iter().take(table).collect(), ..ranked };
+    let text = rank_output(args, &ranked, &objectives, &constraints, &rule)?;
+    Ok(if notes.is_empty() { text } else { format!("{text}\n{}\n", notes.join("\n")) })
+}
+
+/// Rows of a results file the Pareto plot shows at most.
+pub const PLOT_ROWS: usize = 20_000;
+
+fn rank_output(
+    args: &RankArgs,
+    ranked: &run::Ranked,
+    objectives: &[Objective],
+    constraints: &[Constraint],
+    rule: &SelectRule,
+) -> Result<String, CliError> {
     Ok(match args.format {
         TableFormat::Text => {
             let mut out = format!("{}: {} rows, {} feasible\n\n", args.results.display(), ranked.rows, ranked.feasible);

@@ -1,0 +1,104 @@
+//! What `bmac sweep rank` writes besides its table: a VTK animation of each of the top
+//! designs (`--vtk-top K DIR`, one folder per design named by rank and case id), and the Pareto
+//! scatter of the first two objectives (`--plot DIR`), infeasible cases greyed, the selected
+//! design marked.
+
+use std::path::Path;
+
+use super::sweep::Loaded;
+use super::CliError;
+use crate::output::animation::{self, AnimationOptions, FrameSpacing};
+use crate::output::plot::{self, Category, ScatterChart, ScatterPoint};
+use crate::output::vtk::Compression;
+use crate::sim::{self, Request, RunOptions};
+use crate::sweep::base::{apply_order, key_value};
+use crate::sweep::metrics::Objective;
+use crate::sweep::run::Ranked;
+
+/// Frames of each top design's animation.
+pub const TOP_FRAMES: usize = 100;
+
+/// The spec of case `case_index` of `loaded`'s plan.
+fn case_spec(loaded: &Loaded, case_index: u64) -> Result<sim::ValveSpec, CliError> {
+    let case = loaded.plan.case(case_index);
+    let keyed = crate::design::apply::KeyedDesign { design: &loaded.design, catalog: &loaded.catalog };
+    let mut inputs = loaded.design.inputs.clone();
+    let params = loaded.plan.params();
+    for i in apply_order(params) {
+        keyed
+            .apply(&mut inputs, &params[i].key, key_value(&case.values[i]))
+            .map_err(|m| CliError::Failed(format!("case {case_index}: `{}`: {m}", params[i].key)))?;
+    }
+    Ok(inputs.spec())
+}
+
+/// Write the animations of the first `k` ranked designs under `dir`; returns the folders.
+pub fn write_top_animations(
+    loaded: &Loaded,
+    ranked: &Ranked,
+    k: usize,
+    dir: &Path,
+    force: bool,
+) -> Result<Vec<String>, CliError> {
+    let (index, id) = (ranked.columns.position("case_index"), ranked.columns.position("case_id"));
+    let (Some(index), Some(id)) = (index, id) else {
+        return Err(CliError::Usage("the results have no case_index and case_id columns".into()));
+    };
+    let mut folders = Vec::new();
+    for row in ranked.top.iter().take(k) {
+        let case_index: u64 = row.fields[index]
+            .parse()
+            .map_err(|_| CliError::Failed(format!("bad case_index `{}`", row.fields[index])))?;
+        let spec = case_spec(loaded, case_index)?;
+        let frame_times =
+            animation::frame_times(spec.t_end, FrameSpacing::Count(TOP_FRAMES)).map_err(CliError::Failed)?;
+        let options = RunOptions {
+            request: Request { frame_times, frame_at_actuation: true, ..Request::default() },
+            ..RunOptions::default()
+        };
+        let (result, recording) = sim::plan(&spec, &options)?.run(&options);
+        let folder = dir.join(format!("rank-{:02}-{}", row.position, row.fields[id]));
+        let frames: Vec<_> = recording.frames.iter().collect();
+        let anim = AnimationOptions::new(Compression::None, force);
+        animation::write_run_animation(&folder, &spec, result.actuation_time, &frames, &anim)
+            .map_err(|e| CliError::Failed(format!("cannot write {}: {e}", folder.display())))?;
+        folders.push(folder.display().to_string());
+    }
+    Ok(folders)
+}
+
+/// Write the Pareto scatter of the first two objectives (or the first against the case
+/// index) of every ranked row; returns the files.
+pub fn write_pareto_plot(
+    ranked: &Ranked,
+    objectives: &[Objective],
+    dir: &Path,
+    force: bool,
+) -> Result<Vec<String>, CliError> {
+    let column = |i: usize| objectives.get(i).map(|o| (ranked.columns.metric(o.metric), o.metric.name()));
+    let Some((x_col, x_name)) = column(0) else { return Err(CliError::Usage("--plot needs an objective".into())) };
+    let (y_col, y_name) = column(1).unwrap_or((ranked.columns.position("case_index").unwrap_or(0), "case_index"));
+    let title = format!("Pareto front: {x_name} against {y_name}");
+    let mut chart = ScatterChart::new(title, x_name, y_name);
+    chart.category_labels = ["feasible".into(), "infeasible".into(), "selected".into()];
+    let selected = ranked.selected().map(|r| r.position);
+    for row in &ranked.top {
+        let (Ok(x), Ok(y)) = (row.fields[x_col].parse::<f64>(), row.fields[y_col].parse::<f64>()) else { continue };
+        let category = match (Some(row.position) == selected, row.rank) {
+            (true, _) => Category::Selected,
+            (false, Some(_)) => Category::Normal,
+            (false, None) => Category::Infeasible,
+        };
+        chart.points.push(ScatterPoint::new(x, y, category));
+    }
+    for name in ["pareto.svg", "pareto.png"] {
+        crate::output::atomic::check_writable(&dir.join(name), force).or_else(|e| match e {
+            crate::output::atomic::WriteError::Io { .. } => std::fs::create_dir_all(dir)
+                .map_err(|source| crate::output::atomic::WriteError::Io { path: dir.to_path_buf(), source }),
+            exists => Err(exists),
+        })?;
+    }
+    let files = plot::write_chart(dir, "pareto", &chart.into(), force)
+        .map_err(|e| CliError::Failed(format!("cannot write the plot: {e}")))?;
+    Ok(files.iter().map(|p| p.display().to_string()).collect())
+}
