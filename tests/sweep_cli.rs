@@ -528,6 +528,11 @@ fn check_plan_init_and_rank() {
         run(d, &["sweep", "rank", "r.csv", "--objective", "strip_area_mm2:min", "--objective", "margin_mm:max"], 0);
     assert!(text.contains("selected by rule lexicographic"), "{text}");
     assert!(text.contains("strip.length_mm = 10.0"), "{text}");
+    // The sweep file recorded beside the results gives the objectives; without that record
+    // (and without --sweep or --objective) there are none.
+    let recorded = run(d, &["sweep", "rank", "r.csv"], 0);
+    assert!(recorded.contains("by the knee rule"), "{recorded}");
+    std::fs::remove_file(d.join("r.csv.sweep")).unwrap();
     run(d, &["sweep", "rank", "r.csv"], 2);
     run(d, &["sweep", "rank", "r.csv", "--objective", "uptake:min"], 2);
 

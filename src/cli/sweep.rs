@@ -738,7 +738,7 @@ fn rank_output(
     Ok(match args.format {
         TableFormat::Text => {
             let mut out = format!("{}: {} rows, {} feasible\n\n", args.results.display(), ranked.rows, ranked.feasible);
-            out.push_str(&ranked_text(&ranked, &objectives, &constraints, &rule));
+            out.push_str(&ranked_text(ranked, objectives, constraints, rule));
             out
         }
         TableFormat::Csv => {
