@@ -602,31 +602,7 @@ fn prepare_line(c: &LineChart) -> Result<Prepared, PlotError> {
     if items.is_empty() {
         return Err(PlotError::NoData(c.title.clone()));
     }
-    let mut refs = REF_PALETTE.iter().cycle();
-    for v in &c.vlines {
-        let colour = v.colour.unwrap_or_else(|| *refs.next().expect("cycle"));
-        if usable(v.value, xl) {
-            xs.push(v.value);
-            items.push(Item::VLine { x: v.value, colour });
-            legend.push(LegendEntry {
-                label: v.label.clone(),
-                colour,
-                sample: Sample::Line { dashed: true, marker: false },
-            });
-        }
-    }
-    for h in &c.hlines {
-        let colour = h.colour.unwrap_or_else(|| *refs.next().expect("cycle"));
-        if usable(h.value, yl) {
-            ys.push(h.value);
-            items.push(Item::HLine { y: h.value, colour });
-            legend.push(LegendEntry {
-                label: h.label.clone(),
-                colour,
-                sample: Sample::Line { dashed: true, marker: false },
-            });
-        }
-    }
+    reference_lines(c, &mut items, &mut legend, &mut xs, &mut ys);
     Ok(Prepared {
         title: c.title.clone(),
         x_label: c.x.label.clone(),
@@ -638,6 +614,34 @@ fn prepare_line(c: &LineChart) -> Result<Prepared, PlotError> {
         items,
         legend,
     })
+}
+
+/// The chart's vertical and horizontal reference lines, dashed, each with a legend entry; the
+/// values join the points that set the axis ranges.
+fn reference_lines(
+    c: &LineChart,
+    items: &mut Vec<Item>,
+    legend: &mut Vec<LegendEntry>,
+    xs: &mut Vec<f64>,
+    ys: &mut Vec<f64>,
+) {
+    let mut refs = REF_PALETTE.iter().cycle();
+    let lines = c.vlines.iter().map(|v| (v, true)).chain(c.hlines.iter().map(|h| (h, false)));
+    for (r, vertical) in lines {
+        let colour = r.colour.unwrap_or_else(|| *refs.next().expect("cycle"));
+        if !usable(r.value, if vertical { c.x.log } else { c.y.log }) {
+            continue;
+        }
+        if vertical {
+            xs.push(r.value);
+            items.push(Item::VLine { x: r.value, colour });
+        } else {
+            ys.push(r.value);
+            items.push(Item::HLine { y: r.value, colour });
+        }
+        let sample = Sample::Line { dashed: true, marker: false };
+        legend.push(LegendEntry { label: r.label.clone(), colour, sample });
+    }
 }
 
 fn prepare_scatter(c: &ScatterChart) -> Result<Prepared, PlotError> {
@@ -978,104 +982,114 @@ impl Frame<'_> {
             .draw()
             .map_err(render_err)?;
 
-        let (x0, x1) = p.x_range;
-        let (y0, y1) = p.y_range;
-        let line_w = m.line;
+        for item in &p.items {
+            self.draw_item(&mut chart, item)?;
+        }
+        Ok(())
+    }
+
+    fn draw_item<DB, CT>(&self, chart: &mut ChartContext<DB, CT>, item: &Item) -> Result<(), PlotError>
+    where
+        DB: DrawingBackend,
+        CT: CoordTranslate<From = (f64, f64)>,
+    {
+        let (p, m) = (self.p, self.m);
+        let ((x0, x1), (y0, y1)) = (p.x_range, p.y_range);
         let dash = (m.line as f64 * 4.0).max(4.0) as u32;
         let gap = (m.line as f64 * 3.0).max(3.0) as u32;
-        for item in &p.items {
-            match item {
-                Item::Series { points, colour, line, dashed, markers } => {
-                    let style = colour.colour().stroke_width(line_w);
-                    if *line {
-                        if *dashed {
-                            chart
-                                .draw_series(DashedLineSeries::new(points.iter().copied(), dash, gap, style))
-                                .map_err(render_err)?;
-                        } else {
-                            chart.draw_series(LineSeries::new(points.iter().copied(), style)).map_err(render_err)?;
-                        }
-                    }
-                    if *markers {
-                        let filled = colour.colour().filled();
-                        chart
-                            .draw_series(points.iter().map(|&pt| Circle::new(pt, m.marker, filled)))
-                            .map_err(render_err)?;
-                    }
-                }
-                Item::VLine { x, colour } => {
-                    let style = colour.colour().stroke_width(line_w);
+        match item {
+            Item::Series { points, colour, line, dashed, markers } => {
+                let style = colour.colour().stroke_width(m.line);
+                if *line && *dashed {
                     chart
-                        .draw_series(DashedLineSeries::new([(*x, y0), (*x, y1)], dash * 2, gap, style))
+                        .draw_series(DashedLineSeries::new(points.iter().copied(), dash, gap, style))
+                        .map_err(render_err)?;
+                } else if *line {
+                    chart.draw_series(LineSeries::new(points.iter().copied(), style)).map_err(render_err)?;
+                }
+                if *markers {
+                    let filled = colour.colour().filled();
+                    chart
+                        .draw_series(points.iter().map(|&pt| Circle::new(pt, m.marker, filled)))
                         .map_err(render_err)?;
                 }
-                Item::HLine { y, colour } => {
-                    let style = colour.colour().stroke_width(line_w);
-                    chart
-                        .draw_series(DashedLineSeries::new([(x0, *y), (x1, *y)], dash * 2, gap, style))
-                        .map_err(render_err)?;
-                }
-                Item::Scatter { points, category } => {
-                    let c = category_colour(*category).colour();
-                    match category {
-                        Category::Normal => {
-                            chart
-                                .draw_series(points.iter().map(|pt| Circle::new((pt.0, pt.1), m.marker, c.filled())))
-                                .map_err(render_err)?;
-                        }
-                        Category::Infeasible => {
-                            chart
-                                .draw_series(
-                                    points.iter().map(|pt| Circle::new((pt.0, pt.1), m.marker, c.stroke_width(m.line))),
-                                )
-                                .map_err(render_err)?;
-                        }
-                        Category::Selected => {
-                            let r = m.marker * 2;
-                            chart
-                                .draw_series(points.iter().map(|pt| Circle::new((pt.0, pt.1), r, c.filled())))
-                                .map_err(render_err)?;
-                            chart
-                                .draw_series(
-                                    points.iter().map(|pt| Circle::new((pt.0, pt.1), r, BLACK.stroke_width(m.line))),
-                                )
-                                .map_err(render_err)?;
-                        }
-                    }
-                    // Labels beside their points, to the left in the right quarter of the plot.
-                    let font = (FAMILY, m.tick).into_font().color(&BLACK.mix(0.85));
-                    let right_quarter = |x: f64| {
-                        if p.x_log {
-                            (x / x0).ln() > 0.75 * (x1 / x0).ln()
-                        } else {
-                            x > x0 + 0.75 * (x1 - x0)
-                        }
-                    };
-                    let offset = m.marker * 2 + m.pad / 2;
-                    for (px, py, label) in points.iter() {
-                        if let Some(text) = label {
-                            let left = right_quarter(*px);
-                            let h = if left { HPos::Right } else { HPos::Left };
-                            let style = font.clone().pos(Pos::new(h, VPos::Bottom));
-                            let dx = if left { -offset } else { offset };
-                            chart
-                                .draw_series(std::iter::once(
-                                    EmptyElement::at((*px, *py)) + Text::new(text.clone(), (dx, -offset / 2), style),
-                                ))
-                                .map_err(render_err)?;
-                        }
-                    }
-                }
-                Item::Bars { bars, colour } => {
-                    let fill = colour.colour().mix(0.55).filled();
-                    let edge = colour.colour().stroke_width(1);
-                    chart
-                        .draw_series(bars.iter().map(|&(a, b, n)| Rectangle::new([(a, 0.0), (b, n)], fill)))
-                        .map_err(render_err)?;
-                    chart
-                        .draw_series(bars.iter().map(|&(a, b, n)| Rectangle::new([(a, 0.0), (b, n)], edge)))
-                        .map_err(render_err)?;
-                }
+            }
+            Item::VLine { x, colour } => {
+                let style = colour.colour().stroke_width(m.line);
+                chart
+                    .draw_series(DashedLineSeries::new([(*x, y0), (*x, y1)], dash * 2, gap, style))
+                    .map_err(render_err)?;
+            }
+            Item::HLine { y, colour } => {
+                let style = colour.colour().stroke_width(m.line);
+                chart
+                    .draw_series(DashedLineSeries::new([(x0, *y), (x1, *y)], dash * 2, gap, style))
+                    .map_err(render_err)?;
+            }
+            Item::Scatter { points, category } => {
+                self.draw_scatter_points(chart, points, *category)?;
+                self.draw_point_labels(chart, points)?;
+            }
+            Item::Bars { bars, colour } => {
+                let fill = colour.colour().mix(0.55).filled();
+                let edge = colour.colour().stroke_width(1);
+                let rect = |&(a, b, n): &(f64, f64, f64), s: ShapeStyle| Rectangle::new([(a, 0.0), (b, n)], s);
+                chart.draw_series(bars.iter().map(|bar| rect(bar, fill))).map_err(render_err)?;
+                chart.draw_series(bars.iter().map(|bar| rect(bar, edge))).map_err(render_err)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Normal points filled, infeasible ones hollow, selected ones large with a black ring.
+    fn draw_scatter_points<DB, CT>(
+        &self,
+        chart: &mut ChartContext<DB, CT>,
+        points: &[(f64, f64, Option<String>)],
+        category: Category,
+    ) -> Result<(), PlotError>
+    where
+        DB: DrawingBackend,
+        CT: CoordTranslate<From = (f64, f64)>,
+    {
+        let m = self.m;
+        let c = category_colour(category).colour();
+        let (radius, style) = match category {
+            Category::Normal => (m.marker, c.filled()),
+            Category::Infeasible => (m.marker, c.stroke_width(m.line)),
+            Category::Selected => (m.marker * 2, c.filled()),
+        };
+        chart.draw_series(points.iter().map(|pt| Circle::new((pt.0, pt.1), radius, style))).map_err(render_err)?;
+        if category == Category::Selected {
+            let ring = BLACK.stroke_width(m.line);
+            chart.draw_series(points.iter().map(|pt| Circle::new((pt.0, pt.1), radius, ring))).map_err(render_err)?;
+        }
+        Ok(())
+    }
+
+    /// Labels beside their points, to the left in the right quarter of the plot.
+    fn draw_point_labels<DB, CT>(
+        &self,
+        chart: &mut ChartContext<DB, CT>,
+        points: &[(f64, f64, Option<String>)],
+    ) -> Result<(), PlotError>
+    where
+        DB: DrawingBackend,
+        CT: CoordTranslate<From = (f64, f64)>,
+    {
+        let (p, m) = (self.p, self.m);
+        let (x0, x1) = p.x_range;
+        let font = (FAMILY, m.tick).into_font().color(&BLACK.mix(0.85));
+        let right_quarter =
+            |x: f64| if p.x_log { (x / x0).ln() > 0.75 * (x1 / x0).ln() } else { x > x0 + 0.75 * (x1 - x0) };
+        let offset = m.marker * 2 + m.pad / 2;
+        for (px, py, label) in points {
+            if let Some(text) = label {
+                let left = right_quarter(*px);
+                let style = font.clone().pos(Pos::new(if left { HPos::Right } else { HPos::Left }, VPos::Bottom));
+                let dx = if left { -offset } else { offset };
+                let element = EmptyElement::at((*px, *py)) + Text::new(text.clone(), (dx, -offset / 2), style);
+                chart.draw_series(std::iter::once(element)).map_err(render_err)?;
             }
         }
         Ok(())
@@ -1101,52 +1115,62 @@ fn draw_legend<DB: DrawingBackend>(
         BLACK.mix(0.25).stroke_width(1),
     ))
     .map_err(render_err)?;
-    let dash = (m.line as i32 * 4).max(4);
     for (i, e) in p.legend.iter().enumerate() {
         let yc = top + i as i32 * row;
-        let c = e.colour.colour();
-        let (sx0, sx1) = (x_sample, x_sample + sample_w);
-        match e.sample {
-            Sample::Line { dashed, marker } => {
-                let style = c.stroke_width(m.line);
-                if dashed {
-                    let mut x = sx0;
-                    while x < sx1 {
-                        let xe = (x + dash).min(sx1);
-                        area.draw(&PathElement::new(vec![(x, yc), (xe, yc)], style)).map_err(render_err)?;
-                        x += dash * 2 - dash / 4;
-                    }
-                } else {
-                    area.draw(&PathElement::new(vec![(sx0, yc), (sx1, yc)], style)).map_err(render_err)?;
-                }
-                if marker {
-                    area.draw(&Circle::new(((sx0 + sx1) / 2, yc), m.marker, c.filled())).map_err(render_err)?;
-                }
-            }
-            Sample::Marker => {
-                area.draw(&Circle::new(((sx0 + sx1) / 2, yc), m.marker, c.filled())).map_err(render_err)?;
-            }
-            Sample::Category(cat) => {
-                let centre = ((sx0 + sx1) / 2, yc);
-                match cat {
-                    Category::Normal => area.draw(&Circle::new(centre, m.marker, c.filled())),
-                    Category::Infeasible => area.draw(&Circle::new(centre, m.marker, c.stroke_width(m.line))),
-                    Category::Selected => area
-                        .draw(&Circle::new(centre, m.marker * 2, c.filled()))
-                        .and_then(|_| area.draw(&Circle::new(centre, m.marker * 2, BLACK.stroke_width(m.line)))),
-                }
-                .map_err(render_err)?;
-            }
-            Sample::Bar => {
-                let hh = (m.legend * 0.45) as i32;
-                area.draw(&Rectangle::new([(sx0, yc - hh), (sx1, yc + hh)], c.mix(0.55).filled()))
-                    .map_err(render_err)?;
-                area.draw(&Rectangle::new([(sx0, yc - hh), (sx1, yc + hh)], c.stroke_width(1))).map_err(render_err)?;
-            }
-        }
+        draw_sample(area, e, m, (x_sample, x_sample + sample_w), yc)?;
         let label = fit_text(area, &e.label, m.legend, max_text)?;
         let style = (FAMILY, m.legend).into_font().color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center));
         area.draw(&Text::new(label, (x_text, yc), style)).map_err(render_err)?;
+    }
+    Ok(())
+}
+
+/// The legend sample of entry `e` between x = `sx0` and `sx1` at height `yc`.
+fn draw_sample<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    e: &LegendEntry,
+    m: Metrics,
+    (sx0, sx1): (i32, i32),
+    yc: i32,
+) -> Result<(), PlotError> {
+    let c = e.colour.colour();
+    let dash = (m.line as i32 * 4).max(4);
+    match e.sample {
+        Sample::Line { dashed, marker } => {
+            let style = c.stroke_width(m.line);
+            if dashed {
+                let mut x = sx0;
+                while x < sx1 {
+                    let xe = (x + dash).min(sx1);
+                    area.draw(&PathElement::new(vec![(x, yc), (xe, yc)], style)).map_err(render_err)?;
+                    x += dash * 2 - dash / 4;
+                }
+            } else {
+                area.draw(&PathElement::new(vec![(sx0, yc), (sx1, yc)], style)).map_err(render_err)?;
+            }
+            if marker {
+                area.draw(&Circle::new(((sx0 + sx1) / 2, yc), m.marker, c.filled())).map_err(render_err)?;
+            }
+        }
+        Sample::Marker => {
+            area.draw(&Circle::new(((sx0 + sx1) / 2, yc), m.marker, c.filled())).map_err(render_err)?;
+        }
+        Sample::Category(cat) => {
+            let centre = ((sx0 + sx1) / 2, yc);
+            match cat {
+                Category::Normal => area.draw(&Circle::new(centre, m.marker, c.filled())),
+                Category::Infeasible => area.draw(&Circle::new(centre, m.marker, c.stroke_width(m.line))),
+                Category::Selected => area
+                    .draw(&Circle::new(centre, m.marker * 2, c.filled()))
+                    .and_then(|_| area.draw(&Circle::new(centre, m.marker * 2, BLACK.stroke_width(m.line)))),
+            }
+            .map_err(render_err)?;
+        }
+        Sample::Bar => {
+            let hh = (m.legend * 0.45) as i32;
+            area.draw(&Rectangle::new([(sx0, yc - hh), (sx1, yc + hh)], c.mix(0.55).filled())).map_err(render_err)?;
+            area.draw(&Rectangle::new([(sx0, yc - hh), (sx1, yc + hh)], c.stroke_width(1))).map_err(render_err)?;
+        }
     }
     Ok(())
 }

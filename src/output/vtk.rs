@@ -569,70 +569,12 @@ fn hex_connectivity(ni: usize, nk: usize, nj: usize, conn: &mut Raw, offsets: &m
 pub fn frame_vtu(section: &Section, frame: &Frame, compression: Compression) -> Result<Vec<u8>, VtkError> {
     section.validate()?;
     frame.validate()?;
-    let sec = section;
     let ns = frame.stations.len();
-    let ni = ns - 1;
-    let nk = sec.tape_cells + sec.paper_cells;
-    let nj = sec.width_cells;
-    let (pk, pj) = (nk + 1, nj + 1);
-    let n_points = ns * pk * pj;
+    let (ni, nk, nj) = (ns - 1, section.tape_cells + section.paper_cells, section.width_cells);
+    let n_points = ns * (nk + 1) * (nj + 1);
     let n_cells = ni * nk * nj;
-
-    // Section tables: lever arm (h_ref − ζ) of each point level; y of each width line.
-    let mut lever = [0.0; 129];
-    for (k, d) in lever.iter_mut().enumerate().take(pk) {
-        *d = sec.ref_height - sec.zeta(k);
-    }
-    let lever = &lever[..pk];
-    let mut ys = [0.0; 257];
-    for (j, y) in ys.iter_mut().enumerate().take(pj) {
-        *y = -0.5 * sec.width + sec.width * j as f64 / nj as f64;
-    }
-    let ys = &ys[..pj];
-
-    let mut points = Raw::with_capacity(24 * n_points);
-    let mut displacement = Raw::with_capacity(24 * n_points);
-    for st in &frame.stations {
-        let (sin, cos) = st.theta.sin_cos();
-        for &d in lever {
-            let px = st.x - d * sin;
-            let pz = st.z + d * cos;
-            let (ux, uz) = (px - st.s, pz - d);
-            for &y in ys {
-                points.f64s(&[px, y, pz]);
-                displacement.f64s(&[ux, 0.0, uz]);
-            }
-        }
-    }
-
-    // Cell arrays, cell (i, k, j) at (i·nk + k)·nj + j; tape levels k < tape_cells first.
-    let mut layer = Raw::with_capacity(n_cells);
-    let mut saturation = Raw::with_capacity(8 * n_cells);
-    let mut modulus = Raw::with_capacity(8 * n_cells);
-    let mut hygro = Raw::with_capacity(8 * n_cells);
-    let mut curvature = Raw::with_capacity(8 * n_cells);
-    let mut stress = Raw::with_capacity(8 * n_cells);
-    for iv in &frame.intervals {
-        let s = iv.stress;
-        for k in 0..nk {
-            let (code, sigma) = if k < sec.tape_cells {
-                let w = (k as f64 + 0.5) / sec.tape_cells as f64;
-                (LAYER_TAPE, s.tape_free_face + (s.tape_interface - s.tape_free_face) * w)
-            } else {
-                let w = ((k - sec.tape_cells) as f64 + 0.5) / sec.paper_cells as f64;
-                (LAYER_PAPER, s.paper_interface + (s.paper_free_face - s.paper_interface) * w)
-            };
-            for _ in 0..nj {
-                layer.u8(code);
-                saturation.f64(iv.saturation);
-                modulus.f64(iv.paper_modulus_pa);
-                hygro.f64(iv.hygro_strain);
-                curvature.f64(iv.curvature_per_m);
-                stress.f64(sigma);
-            }
-        }
-    }
-
+    let (mut points, mut displacement) = point_arrays(section, frame, n_points);
+    let mut cells = cell_arrays(section, frame, n_cells);
     let mut conn = Raw::with_capacity(64 * n_cells);
     let mut offsets = Raw::with_capacity(8 * n_cells);
     hex_connectivity(ni, nk, nj, &mut conn, &mut offsets);
@@ -648,15 +590,70 @@ pub fn frame_vtu(section: &Section, frame: &Frame, compression: Compression) -> 
     w.array(POINT_ARRAY, Kind::F64, 3, &mut displacement)?;
     w.close("PointData");
     w.open("CellData", &format!(" Scalars=\"{}\"", CELL_ARRAYS[1]));
-    w.array(CELL_ARRAYS[0], Kind::U8, 1, &mut layer)?;
-    w.array(CELL_ARRAYS[1], Kind::F64, 1, &mut saturation)?;
-    w.array(CELL_ARRAYS[2], Kind::F64, 1, &mut modulus)?;
-    w.array(CELL_ARRAYS[3], Kind::F64, 1, &mut hygro)?;
-    w.array(CELL_ARRAYS[4], Kind::F64, 1, &mut curvature)?;
-    w.array(CELL_ARRAYS[5], Kind::F64, 1, &mut stress)?;
+    w.array(CELL_ARRAYS[0], Kind::U8, 1, &mut cells.layer)?;
+    for (name, raw) in CELL_ARRAYS[1..].iter().zip(cells.values.iter_mut()) {
+        w.array(name, Kind::F64, 1, raw)?;
+    }
     w.close("CellData");
     w.geometry(&mut points, &mut conn, &mut offsets, n_cells)?;
     Ok(w.end())
+}
+
+/// The point coordinates and displacements, point (i, k, j) at (i·pk + k)·pj + j: each station's
+/// section line at lever arm (h_ref − ζ_k) from the reference line, across the width.
+fn point_arrays(sec: &Section, frame: &Frame, n_points: usize) -> (Raw, Raw) {
+    let (pk, pj) = (sec.tape_cells + sec.paper_cells + 1, sec.width_cells + 1);
+    let lever: Vec<f64> = (0..pk).map(|k| sec.ref_height - sec.zeta(k)).collect();
+    let ys: Vec<f64> = (0..pj).map(|j| -0.5 * sec.width + sec.width * j as f64 / sec.width_cells as f64).collect();
+    let mut points = Raw::with_capacity(24 * n_points);
+    let mut displacement = Raw::with_capacity(24 * n_points);
+    for st in &frame.stations {
+        let (sin, cos) = st.theta.sin_cos();
+        for &d in &lever {
+            let px = st.x - d * sin;
+            let pz = st.z + d * cos;
+            let (ux, uz) = (px - st.s, pz - d);
+            for &y in &ys {
+                points.f64s(&[px, y, pz]);
+                displacement.f64s(&[ux, 0.0, uz]);
+            }
+        }
+    }
+    (points, displacement)
+}
+
+/// The cell arrays in `CELL_ARRAYS` order: `layer`, then the five f64 arrays.
+struct CellArrays {
+    layer: Raw,
+    values: [Raw; 5],
+}
+
+/// Cell (i, k, j) at (i·nk + k)·nj + j; tape levels k < tape_cells first. The stress varies
+/// linearly across each layer between its face values.
+fn cell_arrays(sec: &Section, frame: &Frame, n_cells: usize) -> CellArrays {
+    let nk = sec.tape_cells + sec.paper_cells;
+    let mut layer = Raw::with_capacity(n_cells);
+    let mut values: [Raw; 5] = std::array::from_fn(|_| Raw::with_capacity(8 * n_cells));
+    for iv in &frame.intervals {
+        let s = iv.stress;
+        for k in 0..nk {
+            let (code, sigma) = if k < sec.tape_cells {
+                let w = (k as f64 + 0.5) / sec.tape_cells as f64;
+                (LAYER_TAPE, s.tape_free_face + (s.tape_interface - s.tape_free_face) * w)
+            } else {
+                let w = ((k - sec.tape_cells) as f64 + 0.5) / sec.paper_cells as f64;
+                (LAYER_PAPER, s.paper_interface + (s.paper_free_face - s.paper_interface) * w)
+            };
+            let row = [iv.saturation, iv.paper_modulus_pa, iv.hygro_strain, iv.curvature_per_m, sigma];
+            for _ in 0..sec.width_cells {
+                layer.u8(code);
+                for (raw, v) in values.iter_mut().zip(row) {
+                    raw.f64(v);
+                }
+            }
+        }
+    }
+    CellArrays { layer, values }
 }
 
 /// The `.vtu` file of the pad: one hexahedron, `layer` = 2, zero displacement.
