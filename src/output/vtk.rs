@@ -1023,77 +1023,89 @@ mod tests {
         for compression in [Compression::None, Compression::Zlib { level: 6 }] {
             let bytes = frame_vtu(&sec, &frame, compression).unwrap();
             let rb = read_back(&bytes);
-            let (nk, nj) = (sec.tape_cells + sec.paper_cells, sec.width_cells);
-            let n_points = (n + 1) * (nk + 1) * (nj + 1);
-            let n_cells = n * nk * nj;
-            assert_eq!(rb.points.len(), 3 * n_points);
-            assert_eq!(rb.types.len(), n_cells);
-            assert!(rb.types.iter().all(|t| *t == CellType::Hexahedron));
-            assert_eq!(rb.connectivity.len(), 8 * n_cells);
-            assert_eq!(rb.offsets.last().copied(), Some(8 * n_cells as u64));
-            let names: Vec<&str> = rb.cell.iter().map(|c| c.0.as_str()).collect();
-            assert_eq!(names, CELL_ARRAYS);
-            for (name, _, data) in &rb.cell {
-                assert_eq!(data.len(), n_cells, "{name}");
-            }
-            assert_eq!(rb.point.len(), 1);
-            assert_eq!(rb.point[0].0, POINT_ARRAY);
-            assert_eq!(rb.point[0].1, ElementType::Vectors);
-            assert_eq!(rb.point[0].2.len(), 3 * n_points);
-
-            // Cell (i, k, j) is number (i·nk + k)·nj + j; tape levels first.
-            let id = |i: usize, k: usize, j: usize| (i * nk + k) * nj + j;
-            let layer = cell_array(&rb, "layer");
-            let stress = cell_array(&rb, "bending_stress_pa");
-            let sat = cell_array(&rb, "saturation");
-            for i in [0, 7, n - 1] {
-                let f = (i + 1) as f64;
-                for j in 0..nj {
-                    // Tape: 3 cells between 1 and 4 MPa·f → centres at 1.5, 2.5, 3.5 MPa·f.
-                    for (k, want) in [(0, 1.5e6), (1, 2.5e6), (2, 3.5e6)] {
-                        assert_eq!(layer[id(i, k, j)], f64::from(LAYER_TAPE));
-                        assert!((stress[id(i, k, j)] - want * f).abs() < 1e-6 * f * 1e6, "tape stress {i} {k}");
-                    }
-                    // Paper: 2 cells between −2 and −6 MPa·f → −3, −5 MPa·f.
-                    for (k, want) in [(3, -3e6), (4, -5e6)] {
-                        assert_eq!(layer[id(i, k, j)], f64::from(LAYER_PAPER));
-                        assert!((stress[id(i, k, j)] - want * f).abs() < 1e-6 * f * 1e6, "paper stress {i} {k}");
-                    }
-                    for k in 0..nk {
-                        assert_eq!(sat[id(i, k, j)], i as f64 / n as f64);
-                        assert_eq!(cell_array(&rb, "curvature_per_m")[id(i, k, j)], kappa);
-                    }
-                }
-            }
-
-            // Points: point (i, k, j) is (i·(nk+1) + k)·(nj+1) + j.
-            let pid = |i: usize, k: usize, j: usize| (i * (nk + 1) + k) * (nj + 1) + j;
-            let disp = &rb.point[0].2;
-            for (i, k, j) in [(0, 0, 0), (n, 0, nj), (n, nk, 2), (5, 3, 1)] {
-                let st = frame.stations[i];
-                let zeta = sec.zeta(k);
-                let d = sec.ref_height - zeta;
-                let y = -0.5 * sec.width + sec.width * j as f64 / nj as f64;
-                let want = [st.x - d * st.theta.sin(), y, st.z + d * st.theta.cos()];
-                let undeformed = [st.s, y, d];
-                let q = pid(i, k, j);
-                for c in 0..3 {
-                    assert!((rb.points[3 * q + c] - want[c]).abs() < 1e-15, "point {i} {k} {j} component {c}");
-                    let u = want[c] - undeformed[c];
-                    assert!((disp[3 * q + c] - u).abs() < 1e-15, "displacement {i} {k} {j} component {c}");
-                }
-            }
-            // The clamp section does not move; the tape face is on +z.
-            for k in 0..=nk {
-                assert!(disp[3 * pid(0, k, 0)].abs() < 1e-18 && disp[3 * pid(0, k, 0) + 2].abs() < 1e-18);
-            }
-            assert!(rb.points[3 * pid(0, 0, 0) + 2] > rb.points[3 * pid(0, nk, 0) + 2]);
-
+            check_sizes_and_names(&rb, &sec, n);
+            check_cell_values(&rb, &sec, n, kappa);
+            check_points(&rb, &sec, &frame);
             // Field data: exact time and tip.
             assert_eq!(field_values(&bytes, "TimeValue"), vec![1.25]);
             let tip = frame.stations[n];
             assert_eq!(field_values(&bytes, "TipPosition"), vec![tip.x, 0.0, tip.z]);
         }
+    }
+
+    fn check_sizes_and_names(rb: &ReadBack, sec: &Section, n: usize) {
+        let (nk, nj) = (sec.tape_cells + sec.paper_cells, sec.width_cells);
+        let n_points = (n + 1) * (nk + 1) * (nj + 1);
+        let n_cells = n * nk * nj;
+        assert_eq!(rb.points.len(), 3 * n_points);
+        assert_eq!(rb.types.len(), n_cells);
+        assert!(rb.types.iter().all(|t| *t == CellType::Hexahedron));
+        assert_eq!(rb.connectivity.len(), 8 * n_cells);
+        assert_eq!(rb.offsets.last().copied(), Some(8 * n_cells as u64));
+        let names: Vec<&str> = rb.cell.iter().map(|c| c.0.as_str()).collect();
+        assert_eq!(names, CELL_ARRAYS);
+        for (name, _, data) in &rb.cell {
+            assert_eq!(data.len(), n_cells, "{name}");
+        }
+        assert_eq!(rb.point.len(), 1);
+        assert_eq!(rb.point[0].0, POINT_ARRAY);
+        assert_eq!(rb.point[0].1, ElementType::Vectors);
+        assert_eq!(rb.point[0].2.len(), 3 * n_points);
+    }
+
+    fn check_cell_values(rb: &ReadBack, sec: &Section, n: usize, kappa: f64) {
+        let (nk, nj) = (sec.tape_cells + sec.paper_cells, sec.width_cells);
+        // Cell (i, k, j) is number (i·nk + k)·nj + j; tape levels first.
+        let id = |i: usize, k: usize, j: usize| (i * nk + k) * nj + j;
+        let layer = cell_array(rb, "layer");
+        let stress = cell_array(rb, "bending_stress_pa");
+        let sat = cell_array(rb, "saturation");
+        for i in [0, 7, n - 1] {
+            let f = (i + 1) as f64;
+            for j in 0..nj {
+                // Tape: 3 cells between 1 and 4 MPa·f → centres at 1.5, 2.5, 3.5 MPa·f.
+                for (k, want) in [(0, 1.5e6), (1, 2.5e6), (2, 3.5e6)] {
+                    assert_eq!(layer[id(i, k, j)], f64::from(LAYER_TAPE));
+                    assert!((stress[id(i, k, j)] - want * f).abs() < 1e-6 * f * 1e6, "tape stress {i} {k}");
+                }
+                // Paper: 2 cells between −2 and −6 MPa·f → −3, −5 MPa·f.
+                for (k, want) in [(3, -3e6), (4, -5e6)] {
+                    assert_eq!(layer[id(i, k, j)], f64::from(LAYER_PAPER));
+                    assert!((stress[id(i, k, j)] - want * f).abs() < 1e-6 * f * 1e6, "paper stress {i} {k}");
+                }
+                for k in 0..nk {
+                    assert_eq!(sat[id(i, k, j)], i as f64 / n as f64);
+                    assert_eq!(cell_array(rb, "curvature_per_m")[id(i, k, j)], kappa);
+                }
+            }
+        }
+    }
+
+    fn check_points(rb: &ReadBack, sec: &Section, frame: &Frame) {
+        let (nk, nj) = (sec.tape_cells + sec.paper_cells, sec.width_cells);
+        let n = frame.stations.len() - 1;
+        // Points: point (i, k, j) is (i·(nk+1) + k)·(nj+1) + j.
+        let pid = |i: usize, k: usize, j: usize| (i * (nk + 1) + k) * (nj + 1) + j;
+        let disp = &rb.point[0].2;
+        for (i, k, j) in [(0, 0, 0), (n, 0, nj), (n, nk, 2), (5, 3, 1)] {
+            let st = frame.stations[i];
+            let zeta = sec.zeta(k);
+            let d = sec.ref_height - zeta;
+            let y = -0.5 * sec.width + sec.width * j as f64 / nj as f64;
+            let want = [st.x - d * st.theta.sin(), y, st.z + d * st.theta.cos()];
+            let undeformed = [st.s, y, d];
+            let q = pid(i, k, j);
+            for c in 0..3 {
+                assert!((rb.points[3 * q + c] - want[c]).abs() < 1e-15, "point {i} {k} {j} component {c}");
+                let u = want[c] - undeformed[c];
+                assert!((disp[3 * q + c] - u).abs() < 1e-15, "displacement {i} {k} {j} component {c}");
+            }
+        }
+        // The clamp section does not move; the tape face is on +z.
+        for k in 0..=nk {
+            assert!(disp[3 * pid(0, k, 0)].abs() < 1e-18 && disp[3 * pid(0, k, 0) + 2].abs() < 1e-18);
+        }
+        assert!(rb.points[3 * pid(0, 0, 0) + 2] > rb.points[3 * pid(0, nk, 0) + 2]);
     }
 
     #[test]
