@@ -86,6 +86,11 @@ fn main() {
                 row(name, &format!("cells {cells}, max_cell_fraction {fraction}"), &s, reference);
             }
         }
+        // The literal sweeps on the 150 mm channel stop with flow-pressure after 2 700–4 300 steps
+        // and take 48–805 s a row (measured once, BENCHMARKS.md); the bench leaves them out.
+        if name.starts_with("150 mm") {
+            continue;
+        }
         for omega in [0.5, 1.0, 1.9] {
             for tolerance in [1e-6, 1e-12] {
                 let mut s = base.clone();

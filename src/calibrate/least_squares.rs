@@ -176,16 +176,7 @@ pub fn fit(model: &impl Model, observed: &[f64], start: &[f64], fit_mask: &[bool
     if n < requested + 2 {
         return Err(FitError::TooFewRows { rows: n, parameters: requested, needed: requested + 2 });
     }
-    let first = model.predict(start).map_err(FitError::Start)?;
-    // Which parameters the data depend on at all, at the start: a zero column cannot be fitted.
-    let jac0 = jacobian_in_parameters(model, start, n).map_err(FitError::Start)?;
-    let scale = observed.iter().chain(&first).fold(0.0_f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE);
-    let identifiable: Vec<bool> = (0..start.len())
-        .map(|j| {
-            let sensitivity = jac0.column(j).amax() * start[j].abs();
-            fit_mask[j] && sensitivity > 1e-9 * scale
-        })
-        .collect();
+    let (identifiable, scale) = identifiable(model, observed, start, fit_mask)?;
     let free: Vec<usize> = (0..start.len()).filter(|&j| identifiable[j]).collect();
     if free.is_empty() {
         return Err(FitError::NothingToFit);
@@ -207,23 +198,7 @@ pub fn fit(model: &impl Model, observed: &[f64], start: &[f64], fit_mask: &[bool
     let variance = ssr / dof as f64;
     let t_quantile = StudentsT::new(0.0, 1.0, dof as f64).map(|d| d.inverse_cdf(0.975)).unwrap_or(f64::NAN);
 
-    // Covariance from the Jacobian in the parameters at the optimum.
-    let full = jacobian_in_parameters(model, &values, n).map_err(FitError::NotConverged)?;
-    let jac = DMatrix::from_fn(n, k, |i, j| full[(i, free[j])]);
-    let normal = jac.transpose() * &jac;
-    let inverse = normal.clone().try_inverse().unwrap_or_else(|| DMatrix::from_element(k, k, f64::NAN));
-    let cov = inverse * variance;
-    let m = start.len();
-    let (mut std_errors, mut ci95) = (vec![f64::NAN; m], vec![(f64::NAN, f64::NAN); m]);
-    let mut correlation = vec![vec![f64::NAN; m]; m];
-    for (a, &i) in free.iter().enumerate() {
-        let se = cov[(a, a)].sqrt();
-        std_errors[i] = se;
-        ci95[i] = (values[i] - t_quantile * se, values[i] + t_quantile * se);
-        for (b, &j) in free.iter().enumerate() {
-            correlation[i][j] = cov[(a, b)] / (cov[(a, a)] * cov[(b, b)]).sqrt();
-        }
-    }
+    let (std_errors, ci95, correlation) = uncertainties(model, (&values, n), &free, variance, t_quantile)?;
     Ok(Fit {
         values,
         std_errors,
@@ -237,6 +212,56 @@ pub fn fit(model: &impl Model, observed: &[f64], start: &[f64], fit_mask: &[bool
         termination,
         evaluations: report.number_of_evaluations,
     })
+}
+
+/// Which parameters the data depend on at all, at the start (a zero column cannot be fitted),
+/// and the scale of the data that sets "zero".
+fn identifiable(
+    model: &impl Model,
+    observed: &[f64],
+    start: &[f64],
+    fit_mask: &[bool],
+) -> Result<(Vec<bool>, f64), FitError> {
+    let first = model.predict(start).map_err(FitError::Start)?;
+    let jac0 = jacobian_in_parameters(model, start, observed.len()).map_err(FitError::Start)?;
+    let scale = observed.iter().chain(&first).fold(0.0_f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE);
+    let identifiable = (0..start.len())
+        .map(|j| {
+            let sensitivity = jac0.column(j).amax() * start[j].abs();
+            fit_mask[j] && sensitivity > 1e-9 * scale
+        })
+        .collect();
+    Ok((identifiable, scale))
+}
+
+/// Standard errors, 95 % intervals and correlations of the `free` parameters from the
+/// covariance `variance (JᵀJ)⁻¹` at the optimum; NaN for the parameters held fixed.
+#[allow(clippy::type_complexity)]
+fn uncertainties(
+    model: &impl Model,
+    (values, n): (&[f64], usize),
+    free: &[usize],
+    variance: f64,
+    t_quantile: f64,
+) -> Result<(Vec<f64>, Vec<(f64, f64)>, Vec<Vec<f64>>), FitError> {
+    let k = free.len();
+    let full = jacobian_in_parameters(model, values, n).map_err(FitError::NotConverged)?;
+    let jac = DMatrix::from_fn(n, k, |i, j| full[(i, free[j])]);
+    let normal = jac.transpose() * &jac;
+    let inverse = normal.try_inverse().unwrap_or_else(|| DMatrix::from_element(k, k, f64::NAN));
+    let cov = inverse * variance;
+    let m = values.len();
+    let (mut std_errors, mut ci95) = (vec![f64::NAN; m], vec![(f64::NAN, f64::NAN); m]);
+    let mut correlation = vec![vec![f64::NAN; m]; m];
+    for (a, &i) in free.iter().enumerate() {
+        let se = cov[(a, a)].sqrt();
+        std_errors[i] = se;
+        ci95[i] = (values[i] - t_quantile * se, values[i] + t_quantile * se);
+        for (b, &j) in free.iter().enumerate() {
+            correlation[i][j] = cov[(a, b)] / (cov[(a, a)] * cov[(b, b)]).sqrt();
+        }
+    }
+    Ok((std_errors, ci95, correlation))
 }
 
 #[cfg(test)]

@@ -12,7 +12,7 @@ use crate::calibrate::data::{self, DataError, Rule};
 use crate::calibrate::deflection::{self, Abscissa, DeflectionModel, Parameter, Point, Sign};
 use crate::calibrate::entry::{self, Fitted};
 use crate::calibrate::{wetting, Fit, FitError};
-use crate::design::Catalog;
+use crate::design::{Catalog, Design};
 use crate::materials::{Fluid, Paper};
 use crate::output::atomic::check_writable;
 use crate::output::plot::{write_chart, LineChart, RefLine, Series};
@@ -254,30 +254,9 @@ fn to_water(washburn: f64, fluid: &Fluid) -> f64 {
 fn fit_wetting(catalog: &Catalog, args: &WettingArgs) -> Result<Outcome, CliError> {
     let common = &args.common;
     check_outputs(common, &["fit-wetting", "fit-wetting-residuals"])?;
-    let (design, paper, fluid, base_name, fluid_name) = match &args.design {
-        Some(path) => {
-            let d = crate::design::load(path, catalog)?;
-            let (p, f) = (d.inputs.paper, d.inputs.fluid);
-            let name = format!("the paper of design {}", path.display());
-            let fluid_name = format!("the fluid of design {}", path.display());
-            (Some(d), p, f, name, fluid_name)
-        }
-        None => {
-            let paper = catalog_paper(catalog, &args.paper)?;
-            let fluid = catalog_fluid(catalog, &args.fluid)?;
-            (None, paper, fluid, format!("catalog paper {}", args.paper), args.fluid.clone())
-        }
-    };
-    let columns: [(&[&str], Rule); 2] = [(&["time_s"], Rule::NonNegative), (&["front_mm"], Rule::NonNegative)];
-    let table = data::read(&common.data, &columns, 3).map_err(data_error)?;
+    let (design, paper, fluid, base_name, fluid_name) = wetting_materials(catalog, args)?;
+    let table = wetting_table(&common.data)?;
     let (times, fronts) = (table.column("time_s"), table.column("front_mm"));
-    if let Some(i) = times.windows(2).position(|w| w[1] < w[0]) {
-        return Err(data_error(table.error_at(
-            i + 1,
-            "time_s",
-            format!("times must not decrease, but {} follows {}", times[i + 1], times[i]),
-        )));
-    }
     let result = wetting::fit_wetting(times, fronts).map_err(|e| fit_error(e, &common.data))?;
     let fit = &result.fit;
     let water = to_water(result.washburn_mm2_per_s, &fluid);
@@ -304,23 +283,7 @@ fn fit_wetting(catalog: &Catalog, args: &WettingArgs) -> Result<Outcome, CliErro
         written.catalog = Some(path.display().to_string());
     }
     if let Some(dir) = &common.plot {
-        let t_max = times.iter().fold(0.0_f64, |m, v| m.max(*v));
-        let curve: Vec<(f64, f64)> = (0..=200)
-            .map(|k| {
-                let t = t_max * k as f64 / 200.0;
-                (t, wetting::front_mm(result.washburn_mm2_per_s, t))
-            })
-            .collect();
-        let data_points: Vec<(f64, f64)> = times.iter().copied().zip(fronts.iter().copied()).collect();
-        let chart = LineChart::new(
-            format!("Wetting front: psi = {:.4} mm^2/s", result.washburn_mm2_per_s),
-            "time (s)",
-            "front (mm)",
-        )
-        .with_series(Series::markers("measured", data_points))
-        .with_series(Series::line("fit l = sqrt(psi t)", curve));
-        let residuals: Vec<(f64, f64)> = times.iter().copied().zip(fit.residuals.iter().copied()).collect();
-        written.plots = plots(dir, "fit-wetting", chart, "time (s)", residuals, common.force)?;
+        written.plots = wetting_plots(dir, &result, times, fronts, common.force)?;
     }
     let names = vec!["washburn_mm2_per_s"];
     let report = WettingReport {
@@ -341,6 +304,71 @@ fn fit_wetting(catalog: &Catalog, args: &WettingArgs) -> Result<Outcome, CliErro
         Format::Json => to_json(&report),
         Format::Text => wetting_text(&report),
     }))
+}
+
+/// The paper and fluid of a wetting fit: a design's, or the catalog's by name; with the names
+/// the catalog entry and the report give them.
+#[allow(clippy::type_complexity)]
+fn wetting_materials(
+    catalog: &Catalog,
+    args: &WettingArgs,
+) -> Result<(Option<Design>, Paper, Fluid, String, String), CliError> {
+    Ok(match &args.design {
+        Some(path) => {
+            let d = crate::design::load(path, catalog)?;
+            let (p, f) = (d.inputs.paper, d.inputs.fluid);
+            let name = format!("the paper of design {}", path.display());
+            let fluid_name = format!("the fluid of design {}", path.display());
+            (Some(d), p, f, name, fluid_name)
+        }
+        None => {
+            let paper = catalog_paper(catalog, &args.paper)?;
+            let fluid = catalog_fluid(catalog, &args.fluid)?;
+            (None, paper, fluid, format!("catalog paper {}", args.paper), args.fluid.clone())
+        }
+    })
+}
+
+/// The measured fronts: `time_s` (not decreasing) and `front_mm`, at least three rows.
+fn wetting_table(path: &Path) -> Result<data::Table, CliError> {
+    let columns: [(&[&str], Rule); 2] = [(&["time_s"], Rule::NonNegative), (&["front_mm"], Rule::NonNegative)];
+    let table = data::read(path, &columns, 3).map_err(data_error)?;
+    let times = table.column("time_s");
+    if let Some(i) = times.windows(2).position(|w| w[1] < w[0]) {
+        return Err(data_error(table.error_at(
+            i + 1,
+            "time_s",
+            format!("times must not decrease, but {} follows {}", times[i + 1], times[i]),
+        )));
+    }
+    Ok(table)
+}
+
+/// The measured fronts with the fitted `l = sqrt(psi t)`, and the residuals.
+fn wetting_plots(
+    dir: &Path,
+    result: &wetting::WettingFit,
+    times: &[f64],
+    fronts: &[f64],
+    force: bool,
+) -> Result<Vec<String>, CliError> {
+    let t_max = times.iter().fold(0.0_f64, |m, v| m.max(*v));
+    let curve: Vec<(f64, f64)> = (0..=200)
+        .map(|k| {
+            let t = t_max * k as f64 / 200.0;
+            (t, wetting::front_mm(result.washburn_mm2_per_s, t))
+        })
+        .collect();
+    let data_points: Vec<(f64, f64)> = times.iter().copied().zip(fronts.iter().copied()).collect();
+    let chart = LineChart::new(
+        format!("Wetting front: psi = {:.4} mm^2/s", result.washburn_mm2_per_s),
+        "time (s)",
+        "front (mm)",
+    )
+    .with_series(Series::markers("measured", data_points))
+    .with_series(Series::line("fit l = sqrt(psi t)", curve));
+    let residuals: Vec<(f64, f64)> = times.iter().copied().zip(result.fit.residuals.iter().copied()).collect();
+    plots(dir, "fit-wetting", chart, "time (s)", residuals, force)
 }
 
 fn catalog_paper(catalog: &Catalog, name: &str) -> Result<Paper, CliError> {
@@ -456,49 +484,16 @@ struct DeflectionReport {
 fn fit_deflection(catalog: &Catalog, args: &DeflectionArgs) -> Result<Outcome, CliError> {
     let common = &args.common;
     check_outputs(common, &["fit-deflection", "fit-deflection-residuals"])?;
-    let mut parameters = vec![Parameter::HygroStrainMax];
-    for name in &args.fit {
-        let p = Parameter::parse(name).ok_or_else(|| {
-            CliError::Usage(format!(
-                "--fit takes A (hygro_strain_exponent) and modulus_wet (modulus_wet_mpa), but one is `{name}`"
-            ))
-        })?;
-        if !parameters.contains(&p) {
-            parameters.push(p);
-        }
-    }
-    parameters.sort_by_key(|p| Parameter::ALL.iter().position(|q| q == p));
+    let parameters = deflection_parameters(&args.fit)?;
     let design = crate::design::load(&args.design, catalog)?;
     let columns: [(&[&str], Rule); 2] =
         [(&["wetted_length_mm", "time_s"], Rule::NonNegative), (&["deflection_mm"], Rule::Finite)];
     let table = data::read(&common.data, &columns, parameters.len() + 2).map_err(data_error)?;
-    let x_name = table.names[0].clone();
-    let x = table.column(&x_name).to_vec();
-    let abscissa = if x_name == "time_s" {
-        Abscissa::Time(x.clone())
-    } else {
-        let length_mm = design.spec.strip_length * 1e3;
-        if let Some(i) = x.iter().position(|l| *l > length_mm * (1.0 + 1e-12)) {
-            return Err(data_error(table.error_at(
-                i,
-                &x_name,
-                format!("the wetted length must not exceed the strip's {length_mm} mm, but is {}", x[i]),
-            )));
-        }
-        Abscissa::WettedLength(x.iter().map(|l| l * 1e-3).collect())
-    };
+    let (x_name, x, abscissa) = deflection_abscissa(&table, &design)?;
     let mut deflections = table.column("deflection_mm").to_vec();
-    let sign = match args.sign {
-        SignArg::Auto => Sign::Auto,
-        SignArg::Positive => Sign::Positive,
-        SignArg::Negative => Sign::Negative,
-    };
-    let (negated, sign_warning) = deflection::orient(&mut deflections, sign);
+    let (negated, sign_warning) = deflection::orient(&mut deflections, args.sign.into());
     let mut warnings: Vec<String> = sign_warning.into_iter().collect();
-    let point = match args.point {
-        PointArg::Tip => Point::Tip,
-        PointArg::Front => Point::Front,
-    };
+    let point = Point::from(args.point);
     if point == Point::Front && design.spec.feed_side == crate::sim::FeedSide::Tip {
         warnings.push("fed at the tip, the point at the front does not move (the dry part by the clamp stays straight): use --point tip".into());
     }
@@ -506,58 +501,13 @@ fn fit_deflection(catalog: &Catalog, args: &DeflectionArgs) -> Result<Outcome, C
     let result = deflection::fit_deflection(&model, &abscissa, &deflections).map_err(|e| fit_error(e, &common.data))?;
     let fit = &result.fit;
     let names: Vec<&'static str> = parameters.iter().map(|p| p.name()).collect();
-    for (i, p) in parameters.iter().enumerate() {
-        if !fit.identifiable[i] {
-            let why = match p {
-                Parameter::Exponent => "behind bmac's sharp front the paper is saturated (a = 1), so eps_h = eps_max a^A does not depend on A",
-                _ => "the modelled deflection does not change with it",
-            };
-            warnings.push(format!(
-                "{} cannot be fitted from deflection data: {why}; it is held at {}",
-                p.name(),
-                fit.values[i]
-            ));
-        }
-    }
-    for i in 0..parameters.len() {
-        for j in (i + 1)..parameters.len() {
-            let c = fit.correlation[i][j];
-            if c.abs() > 0.95 {
-                warnings.push(format!(
-                    "{} and {} are correlated at {c:.3}: these data cannot separate them (see the correlation matrix)",
-                    names[i], names[j]
-                ));
-            }
-        }
-    }
+    warnings.extend(fit_warnings(fit, &parameters, &names));
     let point_name = point.name();
     let units: Vec<&'static str> =
         parameters.iter().map(|p| if *p == Parameter::ModulusWet { "MPa" } else { "-" }).collect();
     let mut written = Written::default();
     if let (Some(path), Some(name)) = (&common.write_catalog, &common.name) {
-        let fitted: Vec<Fitted> = parameters
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| fit.identifiable[*i])
-            .map(|(i, p)| Fitted {
-                key: p.name(),
-                value: fit.values[i],
-                source: format!(
-                    "bmac fit deflection on {} ({} point, design {}): {:.6e} (95 % interval {:.6e} .. {:.6e})",
-                    common.data.display(),
-                    point_name,
-                    args.design.display(),
-                    fit.values[i],
-                    fit.ci95[i].0,
-                    fit.ci95[i].1
-                ),
-            })
-            .collect();
-        let grade = design.catalog_entries.iter().find(|(s, _)| s == "paper").map(|(_, n)| n.clone());
-        let base_name = grade.map_or_else(|| "the design's paper".to_string(), |g| format!("catalog paper {g}"));
-        let description = format!("{base_name} calibrated by bmac fit deflection on {}", common.data.display());
-        let text = entry::paper_entry(name, &description, &design.inputs.paper, &base_name, Some(&design), &fitted);
-        write_atomic(path, text.as_bytes(), common.force)?;
+        write_deflection_entry(path, name, args, &design, (&parameters, fit), point_name)?;
         written.catalog = Some(path.display().to_string());
     }
     if let Some(dir) = &common.plot {
@@ -586,21 +536,145 @@ fn fit_deflection(catalog: &Catalog, args: &DeflectionArgs) -> Result<Outcome, C
     };
     Ok(Outcome::from(match common.format {
         Format::Json => to_json(&report),
-        Format::Text => {
-            let mut out = format!(
-                "{}: hygro_strain_max = {:.6e}, 95 % interval [{:.6e}, {:.6e}] ({} point, design {}{})\n",
-                report.data,
-                report.hygro_strain_max,
-                report.ci95[0],
-                report.ci95[1],
-                point_name,
-                report.design,
-                if negated { ", data negated" } else { "" }
-            );
-            common_text(&mut out, &report.parameters, &report.statistics, &report.warnings, &report.written);
-            out
-        }
+        Format::Text => deflection_text(&report),
     }))
+}
+
+impl From<SignArg> for Sign {
+    fn from(arg: SignArg) -> Self {
+        match arg {
+            SignArg::Auto => Sign::Auto,
+            SignArg::Positive => Sign::Positive,
+            SignArg::Negative => Sign::Negative,
+        }
+    }
+}
+
+impl From<PointArg> for Point {
+    fn from(arg: PointArg) -> Self {
+        match arg {
+            PointArg::Tip => Point::Tip,
+            PointArg::Front => Point::Front,
+        }
+    }
+}
+
+/// The parameters `--fit` names, with `hygro_strain_max` always first, in catalog order.
+fn deflection_parameters(names: &[String]) -> Result<Vec<Parameter>, CliError> {
+    let mut parameters = vec![Parameter::HygroStrainMax];
+    for name in names {
+        let p = Parameter::parse(name).ok_or_else(|| {
+            CliError::Usage(format!(
+                "--fit takes A (hygro_strain_exponent) and modulus_wet (modulus_wet_mpa), but one is `{name}`"
+            ))
+        })?;
+        if !parameters.contains(&p) {
+            parameters.push(p);
+        }
+    }
+    parameters.sort_by_key(|p| Parameter::ALL.iter().position(|q| q == p));
+    Ok(parameters)
+}
+
+/// The data's abscissa (`wetted_length_mm`, which must not exceed the strip, or `time_s`) in SI.
+fn deflection_abscissa(table: &data::Table, design: &Design) -> Result<(String, Vec<f64>, Abscissa), CliError> {
+    let x_name = table.names[0].clone();
+    let x = table.column(&x_name).to_vec();
+    let abscissa = if x_name == "time_s" {
+        Abscissa::Time(x.clone())
+    } else {
+        let length_mm = design.spec.strip_length * 1e3;
+        if let Some(i) = x.iter().position(|l| *l > length_mm * (1.0 + 1e-12)) {
+            return Err(data_error(table.error_at(
+                i,
+                &x_name,
+                format!("the wetted length must not exceed the strip's {length_mm} mm, but is {}", x[i]),
+            )));
+        }
+        Abscissa::WettedLength(x.iter().map(|l| l * 1e-3).collect())
+    };
+    Ok((x_name, x, abscissa))
+}
+
+/// Warnings for parameters the data cannot fit and for pairs they cannot separate.
+fn fit_warnings(fit: &Fit, parameters: &[Parameter], names: &[&str]) -> Vec<String> {
+    let mut warnings = Vec::new();
+    for (i, p) in parameters.iter().enumerate() {
+        if !fit.identifiable[i] {
+            let why = match p {
+                Parameter::Exponent => "behind bmac's sharp front the paper is saturated (a = 1), so eps_h = eps_max a^A does not depend on A",
+                _ => "the modelled deflection does not change with it",
+            };
+            warnings.push(format!(
+                "{} cannot be fitted from deflection data: {why}; it is held at {}",
+                p.name(),
+                fit.values[i]
+            ));
+        }
+    }
+    for i in 0..parameters.len() {
+        for j in (i + 1)..parameters.len() {
+            let c = fit.correlation[i][j];
+            if c.abs() > 0.95 {
+                warnings.push(format!(
+                    "{} and {} are correlated at {c:.3}: these data cannot separate them (see the correlation matrix)",
+                    names[i], names[j]
+                ));
+            }
+        }
+    }
+    warnings
+}
+
+/// The calibrated paper as a catalog entry, with each fitted value's provenance.
+fn write_deflection_entry(
+    path: &Path,
+    name: &str,
+    args: &DeflectionArgs,
+    design: &Design,
+    (parameters, fit): (&[Parameter], &Fit),
+    point_name: &str,
+) -> Result<(), CliError> {
+    let common = &args.common;
+    let fitted: Vec<Fitted> = parameters
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| fit.identifiable[*i])
+        .map(|(i, p)| Fitted {
+            key: p.name(),
+            value: fit.values[i],
+            source: format!(
+                "bmac fit deflection on {} ({} point, design {}): {:.6e} (95 % interval {:.6e} .. {:.6e})",
+                common.data.display(),
+                point_name,
+                args.design.display(),
+                fit.values[i],
+                fit.ci95[i].0,
+                fit.ci95[i].1
+            ),
+        })
+        .collect();
+    let grade = design.catalog_entries.iter().find(|(s, _)| s == "paper").map(|(_, n)| n.clone());
+    let base_name = grade.map_or_else(|| "the design's paper".to_string(), |g| format!("catalog paper {g}"));
+    let description = format!("{base_name} calibrated by bmac fit deflection on {}", common.data.display());
+    let text = entry::paper_entry(name, &description, &design.inputs.paper, &base_name, Some(design), &fitted);
+    write_atomic(path, text.as_bytes(), common.force)?;
+    Ok(())
+}
+
+fn deflection_text(report: &DeflectionReport) -> String {
+    let mut out = format!(
+        "{}: hygro_strain_max = {:.6e}, 95 % interval [{:.6e}, {:.6e}] ({} point, design {}{})\n",
+        report.data,
+        report.hygro_strain_max,
+        report.ci95[0],
+        report.ci95[1],
+        report.point,
+        report.design,
+        if report.negated { ", data negated" } else { "" }
+    );
+    common_text(&mut out, &report.parameters, &report.statistics, &report.warnings, &report.written);
+    out
 }
 
 fn deflection_plots(
