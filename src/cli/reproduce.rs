@@ -256,33 +256,51 @@ fn increasing(v: &[f64]) -> bool {
 }
 
 /// The trends of Figs. 10–13, with the centrelines of Figs. 10, 12 and 13 for the plots.
+/// The strain levels and saturations of the uniform-strip trends.
+const LEVELS: [f64; 6] = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0];
+
 fn trends(spec: &ValveSpec) -> (Vec<Trend>, Shapes) {
-    let lam = spec.laminate;
-    let length = spec.strip_length;
-    let tape = Layer { modulus: lam.tape.modulus, thickness: lam.tape.thickness, eigenstrain: 0.0 };
-    let paper = |modulus: f64, strain: f64| Layer { modulus, thickness: lam.paper.thickness, eigenstrain: strain };
-    let eps = lam.paper.hygro_strain_at(1.0, &lam.fluid);
-    let levels = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0];
-    let zeta = seed_groups(&lam, length).zeta;
-    let mut shapes = Vec::new();
-    let mut out = Vec::new();
-    let mut uniform = |name: &str, layers: &dyn Fn(f64) -> Layer, label: &dyn Fn(f64) -> String| {
+    let mut strip = UniformStrip { spec, shapes: Vec::new() };
+    let out = vec![fig10(&mut strip), fig11(spec), fig12(&mut strip), fig13(&mut strip)];
+    (out, strip.shapes)
+}
+
+/// A strip wetted uniformly: its tip travel and shape for each of [`LEVELS`].
+struct UniformStrip<'a> {
+    spec: &'a ValveSpec,
+    shapes: Shapes,
+}
+
+impl UniformStrip<'_> {
+    fn paper(&self, modulus: f64, strain: f64) -> Layer {
+        Layer { modulus, thickness: self.spec.laminate.paper.thickness, eigenstrain: strain }
+    }
+
+    fn travel(&mut self, name: &str, layers: &dyn Fn(&Self, f64) -> Layer, label: &dyn Fn(f64) -> String) -> Vec<f64> {
+        let lam = self.spec.laminate;
+        let tape = Layer { modulus: lam.tape.modulus, thickness: lam.tape.thickness, eigenstrain: 0.0 };
         let mut travel = Vec::new();
         let mut lines = Vec::new();
-        for &a in &levels {
-            let k = BilayerSection::new(tape, layers(a), lam.width).eigencurvature;
-            let (tip, points) = arc(k, length);
+        for &a in &LEVELS {
+            let k = BilayerSection::new(tape, layers(self, a), lam.width).eigencurvature;
+            let (tip, points) = arc(k, self.spec.strip_length);
             travel.push(tip);
             lines.push((label(a), points));
         }
-        shapes.push((name.to_string(), lines));
+        self.shapes.push((name.to_string(), lines));
         travel
-    };
-    let fig10 = uniform("fig10", &|f| paper(lam.paper.modulus_wet, f * eps), &|f| format!("{f:.1} x strain"));
-    out.push(Trend {
+    }
+}
+
+fn fig10(strip: &mut UniformStrip) -> Trend {
+    let lam = strip.spec.laminate;
+    let eps = lam.paper.hygro_strain_at(1.0, &lam.fluid);
+    let zeta = seed_groups(&lam, strip.spec.strip_length).zeta;
+    let fig10 = strip.travel("fig10", &|s, f| s.paper(lam.paper.modulus_wet, f * eps), &|f| format!("{f:.1} x strain"));
+    Trend {
         figure: "Fig. 10",
         varies: "strain loading: 0, 0.2, ..., 1 x the hygro strain (the paper's 0..1 x zeta), fully wet strip",
-        parameter: levels.to_vec(),
+        parameter: LEVELS.to_vec(),
         paper_trend: "deflection grows with the strain loading",
         model_trend: format!(
             "tip travel grows linearly with the strain: {:.3} mm at 1 x (zeta = {zeta:.3} with the bonded section)",
@@ -291,8 +309,12 @@ fn trends(spec: &ValveSpec) -> (Vec<Trend>, Shapes) {
         agrees: increasing(&fig10),
         note: "bmac's driver is the mismatch curvature, not the paper's axial tension zeta (which with its sign would reduce the deflection)".into(),
         tip_travel_mm: fig10,
-    });
-    // Fig. 11: the fluid-conveying term scaled, mid-wetting (front moving at psi/(2 l)).
+    }
+}
+
+/// Fig. 11: the fluid-conveying term scaled, mid-wetting (front moving at psi/(2 l)).
+fn fig11(spec: &ValveSpec) -> Trend {
+    let (lam, length) = (spec.laminate, spec.strip_length);
     let wetted = 0.5 * length;
     let medium = spec.path.segments[spec.path.segments.len() - 1].medium;
     let flux = medium.porosity * medium.washburn() / (2.0 * wetted) * lam.width * lam.paper.thickness;
@@ -305,7 +327,7 @@ fn trends(spec: &ValveSpec) -> (Vec<Trend>, Shapes) {
     };
     let fig11: Vec<f64> = scales.iter().map(|&s| travel_at(s).unwrap_or(f64::NAN)).collect();
     let change = fig11[5] - fig11[0];
-    out.push(Trend {
+    Trend {
         figure: "Fig. 11",
         varies: "scale of the dynamic pressure (fluid-conveying term m_f u^2): 0, 1e-4 ... 1, strip wet to mid-length",
         parameter: scales.to_vec(),
@@ -318,28 +340,38 @@ fn trends(spec: &ValveSpec) -> (Vec<Trend>, Shapes) {
         agrees: fig11.windows(2).all(|w| w[1] >= w[0]) && change > 0.0,
         note: "the effect is real but negligible for paper (the paper scaled it up to see it)".into(),
         tip_travel_mm: fig11,
-    });
-    let fig12 = uniform("fig12", &|a| paper(lam.paper.modulus_wet, lam.paper.hygro_strain_at(a, &lam.fluid)), &|a| {
-        format!("a = {a:.1}")
-    });
-    out.push(Trend {
+    }
+}
+
+fn fig12(strip: &mut UniformStrip) -> Trend {
+    let lam = strip.spec.laminate;
+    let fig12 =
+        strip.travel("fig12", &|s, a| s.paper(lam.paper.modulus_wet, lam.paper.hygro_strain_at(a, &lam.fluid)), &|a| {
+            format!("a = {a:.1}")
+        });
+    Trend {
         figure: "Fig. 12",
         varies:
             "saturation a = 0 ... 1 through the hygro strain eps_max a^A (seed eq. 9), modulus held wet, whole strip",
-        parameter: levels.to_vec(),
+        parameter: LEVELS.to_vec(),
         paper_trend: "deflection rises with saturation",
         model_trend: format!("tip travel rises from 0 to {:.3} mm (A = {})", fig12[5], lam.paper.hygro_strain_exponent),
         agrees: increasing(&fig12),
         note: "with A = 1 (not published) the rise is linear in a".into(),
         tip_travel_mm: fig12,
-    });
-    let fig13 = uniform("fig13", &|a| paper(lam.paper.modulus_at(a), eps), &|a| format!("a = {a:.1}"));
+    }
+}
+
+fn fig13(strip: &mut UniformStrip) -> Trend {
+    let lam = strip.spec.laminate;
+    let eps = lam.paper.hygro_strain_at(1.0, &lam.fluid);
+    let fig13 = strip.travel("fig13", &|s, a| s.paper(lam.paper.modulus_at(a), eps), &|a| format!("a = {a:.1}"));
     let b = lam.paper.softening_exponent();
     let peak_modulus = lam.tape.modulus * (lam.tape.thickness / lam.paper.thickness).powi(2);
-    out.push(Trend {
+    Trend {
         figure: "Fig. 13",
         varies: "saturation a = 0 ... 1 through the modulus E_dry e^(-B a) (seed eq. 10), full hygro strain, whole strip",
-        parameter: levels.to_vec(),
+        parameter: LEVELS.to_vec(),
         paper_trend: "deflection rises with saturation (the modulus falls)",
         model_trend: format!(
             "tip travel rises from {:.3} mm (dry modulus) to {:.3} mm (wet)",
@@ -352,8 +384,7 @@ fn trends(spec: &ValveSpec) -> (Vec<Trend>, Shapes) {
             (lam.paper.modulus_dry / peak_modulus).ln() / b
         ),
         tip_travel_mm: fig13,
-    });
-    (out, shapes)
+    }
 }
 
 fn table1(spec: &ValveSpec) -> Table1 {
@@ -392,51 +423,8 @@ fn table1(spec: &ValveSpec) -> Table1 {
 
 fn write_plots(dir: &Path, report: &Report, shapes: &Shapes, force: bool) -> Result<Vec<String>, CliError> {
     std::fs::create_dir_all(dir).map_err(|e| CliError::Failed(format!("cannot create {}: {e}", dir.display())))?;
-    let mut charts: Vec<(String, Chart)> = Vec::new();
-    let t3 = &report.table3;
-    charts.push((
-        "table3".into(),
-        LineChart::new(
-            format!("Seed Table 3: deflection vs wetted length (RMS {:.3} mm)", t3.rms_mm),
-            "wetted length (mm)",
-            "travel toward the tape (mm)",
-        )
-        .with_series(Series::markers(
-            "paper Table 3 (sign flipped)",
-            t3.rows.iter().map(|r| (r.wetted_length_mm, r.paper_mm)).collect(),
-        ))
-        .with_series(Series::line(
-            "bmac: point at the front, clamp-fed",
-            t3.rows.iter().map(|r| (r.wetted_length_mm, r.model_mm)).collect(),
-        ))
-        .with_series(
-            Series::line(
-                "bmac: tip, clamp-fed",
-                t3.rows.iter().map(|r| (r.wetted_length_mm, r.tip_clamp_fed_mm)).collect(),
-            )
-            .dashed(),
-        )
-        .into(),
-    ));
-    let f7 = &report.fig7;
-    charts.push((
-        "fig7".into(),
-        LineChart::new(
-            format!("Seed Fig. 7: wetted length (HSMAC fit psi = {:.4} mm^2/s)", f7.solver_fit_mm2_per_s),
-            "time (s)",
-            "wetted length (mm)",
-        )
-        .with_series(Series::line(
-            format!("Lucas-Washburn, psi = {} mm^2/s", f7.paper_lw_mm2_per_s),
-            f7.samples.iter().map(|s| (s[0], s[2])).collect(),
-        ))
-        .with_series(Series::markers(
-            format!("bmac HSMAC, {} cells", f7.cells),
-            f7.samples.iter().map(|s| (s[0], s[1])).collect(),
-        ))
-        .with_vline(RefLine::new(f7.full_wet_time_s, format!("full wetting {:.2} s", f7.full_wet_time_s)))
-        .into(),
-    ));
+    let mut charts: Vec<(String, Chart)> =
+        vec![("table3".into(), table3_chart(report).into()), ("fig7".into(), fig7_chart(report).into())];
     for (name, lines) in shapes {
         let title = match name.as_str() {
             "fig10" => "Seed Fig. 10: strip shape for strain loading 0..1",
@@ -449,23 +437,7 @@ fn write_plots(dir: &Path, report: &Report, shapes: &Shapes, force: bool) -> Res
         }
         charts.push((name.clone(), chart.into()));
     }
-    let f11 = &report.trends[1];
-    let base = f11.tip_travel_mm[0];
-    charts.push((
-        "fig11".into(),
-        LineChart::new(
-            "Seed Fig. 11: travel change vs dynamic pressure scale",
-            "dynamic pressure scale",
-            "tip travel - static (mm)",
-        )
-        .log_x()
-        .log_y()
-        .with_series(Series::markers(
-            "mid-wetting, l = L/2",
-            f11.parameter.iter().zip(&f11.tip_travel_mm).skip(1).map(|(s, t)| (*s, t - base)).collect(),
-        ))
-        .into(),
-    ));
+    charts.push(("fig11".into(), fig11_chart(report).into()));
     let mut files = Vec::new();
     for (stem, chart) in &charts {
         let written =
@@ -475,8 +447,78 @@ fn write_plots(dir: &Path, report: &Report, shapes: &Shapes, force: bool) -> Res
     Ok(files)
 }
 
+fn table3_chart(report: &Report) -> LineChart {
+    let t3 = &report.table3;
+    LineChart::new(
+        format!("Seed Table 3: deflection vs wetted length (RMS {:.3} mm)", t3.rms_mm),
+        "wetted length (mm)",
+        "travel toward the tape (mm)",
+    )
+    .with_series(Series::markers(
+        "paper Table 3 (sign flipped)",
+        t3.rows.iter().map(|r| (r.wetted_length_mm, r.paper_mm)).collect(),
+    ))
+    .with_series(Series::line(
+        "bmac: point at the front, clamp-fed",
+        t3.rows.iter().map(|r| (r.wetted_length_mm, r.model_mm)).collect(),
+    ))
+    .with_series(
+        Series::line(
+            "bmac: tip, clamp-fed",
+            t3.rows.iter().map(|r| (r.wetted_length_mm, r.tip_clamp_fed_mm)).collect(),
+        )
+        .dashed(),
+    )
+}
+
+fn fig7_chart(report: &Report) -> LineChart {
+    let f7 = &report.fig7;
+    LineChart::new(
+        format!("Seed Fig. 7: wetted length (HSMAC fit psi = {:.4} mm^2/s)", f7.solver_fit_mm2_per_s),
+        "time (s)",
+        "wetted length (mm)",
+    )
+    .with_series(Series::line(
+        format!("Lucas-Washburn, psi = {} mm^2/s", f7.paper_lw_mm2_per_s),
+        f7.samples.iter().map(|s| (s[0], s[2])).collect(),
+    ))
+    .with_series(Series::markers(
+        format!("bmac HSMAC, {} cells", f7.cells),
+        f7.samples.iter().map(|s| (s[0], s[1])).collect(),
+    ))
+    .with_vline(RefLine::new(f7.full_wet_time_s, format!("full wetting {:.2} s", f7.full_wet_time_s)))
+}
+
+fn fig11_chart(report: &Report) -> LineChart {
+    let f11 = &report.trends[1];
+    let base = f11.tip_travel_mm[0];
+    LineChart::new(
+        "Seed Fig. 11: travel change vs dynamic pressure scale",
+        "dynamic pressure scale",
+        "tip travel - static (mm)",
+    )
+    .log_x()
+    .log_y()
+    .with_series(Series::markers(
+        "mid-wetting, l = L/2",
+        f11.parameter.iter().zip(&f11.tip_travel_mm).skip(1).map(|(s, t)| (*s, t - base)).collect(),
+    ))
+}
+
 fn text(r: &Report) -> String {
     let mut out = String::from("Reproducing Kumar et al., Micro 2023, 3, 785 (seed), with bmac's corrected model\n\n");
+    table3_text(&mut out, r);
+    fig7_text(&mut out, r);
+    trends_text(&mut out, r);
+    table1_text(&mut out, r);
+    out.push_str("\nErrata of the paper and what bmac does instead: docs/errata.md\n");
+    for f in &r.files {
+        out.push_str(&format!("wrote {f}\n"));
+    }
+    out
+}
+
+fn table3_text(out: &mut String, r: &Report) {
     let t = &r.table3;
     out.push_str(&format!(
         "Table 3: deflection vs wetted length; bmac = travel of the point at the front, fed at the clamp (R = {:.2} mm, no fitted parameter)\n",
@@ -498,6 +540,9 @@ fn text(r: &Report) -> String {
             "  eps_max fitted to Table 3: {e:.6} (95 % interval {lo:.6} .. {hi:.6}; catalog 0.008)\n"
         ));
     }
+}
+
+fn fig7_text(out: &mut String, r: &Report) {
     let f = &r.fig7;
     out.push_str(&format!(
         "\nFig. 7: wetted length vs time\n  paper Lucas-Washburn psi {:.3} mm^2/s; bmac HSMAC ({} cells) fitted psi {:.5} mm^2/s (95 % {:.5} .. {:.5}), difference {:+.2e} ({:+.2e} relative)\n  paper CFD value 9 (its C/D, not psi): difference {:+.3}\n  largest |HSMAC - LW| front difference {:.4} mm; full wetting {:.3} s (LW {:.3} s)\n",
@@ -513,6 +558,9 @@ fn text(r: &Report) -> String {
         f.full_wet_time_s,
         f.full_wet_time_lw_s
     ));
+}
+
+fn trends_text(out: &mut String, r: &Report) {
     out.push_str("\nTrends (the paper prints no values for Figs. 10-13, only the curves)\n");
     for tr in &r.trends {
         let values: Vec<String> = tr.tip_travel_mm.iter().map(|v| format!("{v:.9}")).collect();
@@ -528,6 +576,9 @@ fn text(r: &Report) -> String {
             tr.note
         ));
     }
+}
+
+fn table1_text(out: &mut String, r: &Report) {
     let g = &r.table1;
     out.push_str("\nTable 1 groups (fully wet seed strip; the paper prints the expressions only)\n");
     out.push_str(&format!(
@@ -548,11 +599,6 @@ fn text(r: &Report) -> String {
         "  bonded / Sum E_i I_i rigidity: {:.3}\n  {}\n",
         g.rigidity_ratio_bonded_over_sum, g.explanation
     ));
-    out.push_str("\nErrata of the paper and what bmac does instead: docs/errata.md\n");
-    for f in &r.files {
-        out.push_str(&format!("wrote {f}\n"));
-    }
-    out
 }
 
 /// Run `bmac reproduce`.

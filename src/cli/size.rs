@@ -41,108 +41,16 @@ pub struct SizeArgs {
 /// Run the command.
 pub fn execute(cli: &Cli, args: &SizeArgs) -> Result<Outcome, CliError> {
     let key = canonical_key(&args.vary).map_err(|m| CliError::Usage(format!("--vary: {m}")))?;
-    let target = match (args.target_time, args.target_travel) {
-        (Some(t), None) if t.is_finite() && t > 0.0 => SizeTarget::Time(t),
-        (None, Some(d)) if d.is_finite() && d > 0.0 => SizeTarget::Travel(d),
-        (Some(t), _) => return Err(CliError::Usage(format!("--target-time must be positive, but is {t}"))),
-        (_, Some(d)) => return Err(CliError::Usage(format!("--target-travel must be positive, but is {d}"))),
-        (None, None) => return Err(CliError::Usage("give --target-time S or --target-travel MM".into())),
-    };
+    let target = size_target(args)?;
     let catalog = load_catalog(cli)?;
     let design = crate::design::load(&args.design, &catalog)?;
     let base = design.resolved.iter().find(|v| v.key == key).map(|v| v.value);
-    let (within, default) = match args.within.as_slice() {
-        [] => (
-            match base {
-                Some(v) if v > 0.0 => (v / 10.0, v * 10.0),
-                Some(v) if v < 0.0 => (v * 10.0, v / 10.0),
-                _ => (0.0, 100.0),
-            },
-            true,
-        ),
-        [lo, hi] => ((*lo, *hi), false),
-        other => {
-            return Err(CliError::Usage(format!("--within takes two values LO,HI, but has {}", other.len())));
-        }
-    };
+    let (within, default) = search_range(base, &args.within)?;
     let keyed = KeyedDesign { design: &design, catalog: &catalog };
     let options = RunOptions { stop_at_actuation: args.stop_at_actuation, ..RunOptions::default() };
-    let (quantity, unit) = target.quantity();
-    let target_json = match target {
-        SizeTarget::Time(t) => json!({"actuation_time_s": t}),
-        SizeTarget::Travel(d) => json!({"tip_travel_max_mm": d}),
-    };
-    let head = json!({
-        "schema": "bmac.size/1",
-        "design": args.design.display().to_string(),
-        "key": key,
-        "target": target_json,
-        "within": [within.0, within.1],
-    });
-    let with = |extra: Value| -> Value {
-        let mut m = head.as_object().cloned().unwrap_or_default();
-        if let Value::Object(e) = extra {
-            m.extend(e);
-        }
-        Value::Object(m)
-    };
+    let query = Query { args, key: &key, target, within, default };
     match size::size(keyed, &key, target, within, &options) {
-        Ok(s) => {
-            let e = &s.evaluation;
-            let stdout = match args.format {
-                Format::Json => to_json(&with(json!({
-                    "value": e.value,
-                    "actuation_time_s": e.actuation_time_s,
-                    "tip_travel_max_mm": e.tip_travel_max_mm,
-                    "margin_mm": e.margin_mm,
-                    "status": "ok",
-                    "run_status": e.status,
-                    "fidelity": e.fidelity,
-                    "iterations": s.iterations,
-                    "evaluations": s.evaluations,
-                    "relative_tolerance": RELATIVE_TOLERANCE,
-                    "other_roots": s.other_roots,
-                }))),
-                Format::Text => {
-                    let mut out = format!("{key} = {}\n", g(e.value));
-                    out.push_str(&format!(
-                        "  actuation time   {}\n",
-                        e.actuation_time_s.map(|t| format!("{} s", g(t))).unwrap_or_else(|| "never closes".into())
-                    ));
-                    out.push_str(&format!(
-                        "  max tip travel   {}\n",
-                        e.tip_travel_max_mm.map(|t| format!("{} mm", g(t))).unwrap_or_else(|| "-".into())
-                    ));
-                    out.push_str(&format!(
-                        "  margin           {}\n",
-                        e.margin_mm.map(|t| format!("{} mm", g(t))).unwrap_or_else(|| "-".into())
-                    ));
-                    out.push_str(&format!(
-                        "  target           {quantity} {} {unit} (to {RELATIVE_TOLERANCE:e} relative)\n",
-                        g(target.value())
-                    ));
-                    out.push_str(&format!(
-                        "  search           [{}, {}]{}: {} samples, then {} regula falsi iterations ({} runs, model {})\n",
-                        g(within.0),
-                        g(within.1),
-                        if default { " (default --within)" } else { "" },
-                        SAMPLES + 1,
-                        s.iterations,
-                        s.evaluations,
-                        e.fidelity
-                    ));
-                    if !s.other_roots.is_empty() {
-                        let r: Vec<String> = s.other_roots.iter().map(|x| g(*x)).collect();
-                        out.push_str(&format!(
-                            "  note             the target is also reached near {key} = {} (the smallest value is reported)\n",
-                            r.join(", ")
-                        ));
-                    }
-                    out
-                }
-            };
-            Ok(Outcome { stdout, error: None })
-        }
+        Ok(s) => Ok(Outcome { stdout: query.found(&s), error: None }),
         Err(SizeError::Key(m)) => Err(CliError::Usage(m)),
         Err(SizeError::Budget(b)) => Err(CliError::Budget(b)),
         Err(SizeError::Unreachable { message, range, evaluations }) => {
@@ -151,34 +59,149 @@ pub fn execute(cli: &Cli, args: &SizeArgs) -> Result<Outcome, CliError> {
             } else {
                 message
             };
-            let stdout = match args.format {
-                Format::Json => to_json(&with(json!({
-                    "value": null,
-                    "actuation_time_s": null,
-                    "margin_mm": null,
-                    "status": "target-unreachable",
-                    "message": message,
-                    "achievable": range.map(|((qmin, xmin), (qmax, xmax))| json!({
-                        "min": qmin, "min_at": xmin, "max": qmax, "max_at": xmax, "unit": unit,
-                    })),
-                    "evaluations": evaluations,
-                }))),
-                Format::Text => String::new(),
-            };
+            let (_, unit) = target.quantity();
+            let stdout = query.failed(json!({
+                "status": "target-unreachable",
+                "message": message,
+                "achievable": range.map(|((qmin, xmin), (qmax, xmax))| json!({
+                    "min": qmin, "min_at": xmin, "max": qmax, "max_at": xmax, "unit": unit,
+                })),
+                "evaluations": evaluations,
+            }));
             Ok(Outcome { stdout, error: Some(CliError::Failed(message)) })
         }
         Err(SizeError::NotConverged(message)) => {
-            let stdout = match args.format {
-                Format::Json => to_json(&with(json!({
-                    "value": null,
-                    "actuation_time_s": null,
-                    "margin_mm": null,
-                    "status": "not-converged",
-                    "message": message,
-                }))),
-                Format::Text => String::new(),
-            };
+            let stdout = query.failed(json!({"status": "not-converged", "message": message}));
             Ok(Outcome { stdout, error: Some(CliError::Failed(message)) })
         }
+    }
+}
+
+/// `--target-time S` or `--target-travel MM`, positive and finite.
+fn size_target(args: &SizeArgs) -> Result<SizeTarget, CliError> {
+    match (args.target_time, args.target_travel) {
+        (Some(t), None) if t.is_finite() && t > 0.0 => Ok(SizeTarget::Time(t)),
+        (None, Some(d)) if d.is_finite() && d > 0.0 => Ok(SizeTarget::Travel(d)),
+        (Some(t), _) => Err(CliError::Usage(format!("--target-time must be positive, but is {t}"))),
+        (_, Some(d)) => Err(CliError::Usage(format!("--target-travel must be positive, but is {d}"))),
+        (None, None) => Err(CliError::Usage("give --target-time S or --target-travel MM".into())),
+    }
+}
+
+/// The search interval: `--within LO,HI`, or a decade either side of the design's value (0..100
+/// when it is zero or absent); and whether it is the default.
+fn search_range(base: Option<f64>, within: &[f64]) -> Result<((f64, f64), bool), CliError> {
+    match within {
+        [] => Ok((
+            match base {
+                Some(v) if v > 0.0 => (v / 10.0, v * 10.0),
+                Some(v) if v < 0.0 => (v * 10.0, v / 10.0),
+                _ => (0.0, 100.0),
+            },
+            true,
+        )),
+        [lo, hi] => Ok(((*lo, *hi), false)),
+        other => Err(CliError::Usage(format!("--within takes two values LO,HI, but has {}", other.len()))),
+    }
+}
+
+/// One sizing question and how to report its answer.
+struct Query<'a> {
+    args: &'a SizeArgs,
+    key: &'a str,
+    target: SizeTarget,
+    within: (f64, f64),
+    default: bool,
+}
+
+impl Query<'_> {
+    /// The JSON object: the question's fields, then `extra`'s.
+    fn json(&self, extra: Value) -> Value {
+        let target = match self.target {
+            SizeTarget::Time(t) => json!({"actuation_time_s": t}),
+            SizeTarget::Travel(d) => json!({"tip_travel_max_mm": d}),
+        };
+        let mut m = json!({
+            "schema": "bmac.size/1",
+            "design": self.args.design.display().to_string(),
+            "key": self.key,
+            "target": target,
+            "within": [self.within.0, self.within.1],
+        })
+        .as_object()
+        .cloned()
+        .unwrap_or_default();
+        if let Value::Object(e) = extra {
+            m.extend(e);
+        }
+        Value::Object(m)
+    }
+
+    /// A failed search: JSON with null results and the failure's fields; no text (the error says it).
+    fn failed(&self, extra: Value) -> String {
+        match self.args.format {
+            Format::Json => {
+                let nulls = json!({"value": null, "actuation_time_s": null, "margin_mm": null});
+                let mut v = self.json(nulls);
+                if let (Value::Object(m), Value::Object(e)) = (&mut v, extra) {
+                    m.extend(e);
+                }
+                to_json(&v)
+            }
+            Format::Text => String::new(),
+        }
+    }
+
+    fn found(&self, s: &size::Sized) -> String {
+        let e = &s.evaluation;
+        match self.args.format {
+            Format::Json => to_json(&self.json(json!({
+                "value": e.value,
+                "actuation_time_s": e.actuation_time_s,
+                "tip_travel_max_mm": e.tip_travel_max_mm,
+                "margin_mm": e.margin_mm,
+                "status": "ok",
+                "run_status": e.status,
+                "fidelity": e.fidelity,
+                "iterations": s.iterations,
+                "evaluations": s.evaluations,
+                "relative_tolerance": RELATIVE_TOLERANCE,
+                "other_roots": s.other_roots,
+            }))),
+            Format::Text => self.found_text(s),
+        }
+    }
+
+    fn found_text(&self, s: &size::Sized) -> String {
+        let (e, key) = (&s.evaluation, self.key);
+        let (quantity, unit) = self.target.quantity();
+        let or =
+            |v: Option<f64>, unit: &str, none: &str| v.map_or_else(|| none.to_string(), |t| format!("{} {unit}", g(t)));
+        let mut out = format!("{key} = {}\n", g(e.value));
+        out.push_str(&format!("  actuation time   {}\n", or(e.actuation_time_s, "s", "never closes")));
+        out.push_str(&format!("  max tip travel   {}\n", or(e.tip_travel_max_mm, "mm", "-")));
+        out.push_str(&format!("  margin           {}\n", or(e.margin_mm, "mm", "-")));
+        out.push_str(&format!(
+            "  target           {quantity} {} {unit} (to {RELATIVE_TOLERANCE:e} relative)\n",
+            g(self.target.value())
+        ));
+        out.push_str(&format!(
+            "  search           [{}, {}]{}: {} samples, then {} regula falsi iterations ({} runs, model {})\n",
+            g(self.within.0),
+            g(self.within.1),
+            if self.default { " (default --within)" } else { "" },
+            SAMPLES + 1,
+            s.iterations,
+            s.evaluations,
+            e.fidelity
+        ));
+        if !s.other_roots.is_empty() {
+            let r: Vec<String> = s.other_roots.iter().map(|x| g(*x)).collect();
+            out.push_str(&format!(
+                "  note             the target is also reached near {key} = {} (the smallest value is reported)\n",
+                r.join(", ")
+            ));
+        }
+        out
     }
 }
