@@ -126,6 +126,36 @@ pub fn size(
     within: (f64, f64),
     options: &RunOptions,
 ) -> Result<Sized, SizeError> {
+    check_request(keyed, key, within)?;
+    let mut search = Search { keyed, key, target, options, evaluations: 0 };
+    let (points, never) = search.sample(within)?;
+    let level = target.value();
+    let brackets = brackets(&points, level);
+    let Some(&first) = brackets.first() else {
+        return Err(search.unreachable(&points, &never, within));
+    };
+    let other_roots: Vec<f64> =
+        brackets[1..].iter().map(|&((xa, qa), (xb, qb))| xa + (level - qa) * (xb - xa) / (qb - qa)).collect();
+    let (x, iterations) = search.refine(first)?;
+    let evaluation = search.eval(x)?;
+    let tolerance = RELATIVE_TOLERANCE * level.abs();
+    match target.of(&evaluation) {
+        Some(q) if (q - level).abs() <= tolerance => {}
+        q => {
+            let (name, unit) = target.quantity();
+            return Err(SizeError::NotConverged(format!(
+                "the root finder stopped at `{key}` = {} with {name} {} {unit}, not within {RELATIVE_TOLERANCE:e} of the target {} {unit} (a jump in the {name} there?)",
+                g(x),
+                q.map(g).unwrap_or_else(|| "none".into()),
+                g(level)
+            )));
+        }
+    }
+    Ok(Sized { evaluation, iterations, evaluations: search.evaluations, other_roots })
+}
+
+/// The key must exist, take a continuous number, and accept both ends of `within`.
+fn check_request(keyed: KeyedDesign, key: &str, (lo, hi): (f64, f64)) -> Result<(), SizeError> {
     if !keyed.knows(key) {
         let keys = keyed.keys();
         let hint = crate::design::error::nearest(key, keys.iter().map(String::as_str))
@@ -136,72 +166,137 @@ pub fn size(
     if is_name_key(key) || matches!(key, "solver.cells" | "solver.beam_nodes") {
         return Err(SizeError::Key(format!("`{key}` does not take a continuous number; size a numeric key")));
     }
-    let (lo, hi) = within;
     if !(lo.is_finite() && hi.is_finite() && lo < hi) {
         return Err(SizeError::Key(format!("--within must be lo,hi with lo < hi, but is {lo},{hi}")));
     }
     for (end, x) in [("lo", lo), ("hi", hi)] {
         keyed.check(key, KeyValue::Number(x)).map_err(|m| SizeError::Key(format!("--within {end} of `{key}`: {m}")))?;
     }
-    let level = target.value();
-    let mut evaluations = 0usize;
-    let mut eval = |x: f64| -> Result<Evaluation, SizeError> {
-        evaluations += 1;
-        evaluate(keyed, key, x, options)
-    };
+    Ok(())
+}
 
-    // Samples, with the closing side of every edge where the valve stops closing.
-    let mut points: Vec<(f64, Option<f64>)> = Vec::with_capacity(SAMPLES + 8);
-    let mut previous: Option<(f64, Option<f64>)> = None;
-    let mut never: Vec<f64> = Vec::new();
-    for j in 0..=SAMPLES {
-        let x = if j == SAMPLES { hi } else { lo + (hi - lo) * j as f64 / SAMPLES as f64 };
-        let q = target.of(&eval(x)?);
-        if q.is_none() {
-            never.push(x);
-        }
-        if let Some((xp, qp)) = previous {
-            if qp.is_some() != q.is_some() {
-                // Bisect to the edge; keep its closing side.
-                let (mut a, mut b) = if qp.is_some() { (xp, x) } else { (x, xp) };
-                let mut qa = if qp.is_some() { qp } else { q };
-                for _ in 0..60 {
-                    let m = 0.5 * (a + b);
-                    if m == a || m == b {
-                        break;
-                    }
-                    let qm = target.of(&eval(m)?);
-                    if qm.is_some() {
-                        (a, qa) = (m, qm);
-                    } else {
-                        b = m;
-                    }
-                }
-                points.push((a, qa));
-            }
-        }
-        points.push((x, q));
-        previous = Some((x, q));
-    }
-    points.sort_by(|p, q| p.0.total_cmp(&q.0));
-    points.dedup_by(|a, b| a.0 == b.0);
+/// A sample: the key's value and the target quantity there (`None`: not reached).
+type Point = (f64, Option<f64>);
 
-    // Intervals straddling the target.
-    let mut brackets: Vec<((f64, f64), (f64, f64))> = Vec::new();
+/// Intervals between neighbouring samples that straddle `level`.
+fn brackets(points: &[Point], level: f64) -> Vec<((f64, f64), (f64, f64))> {
+    let mut out = Vec::new();
     for w in points.windows(2) {
         if let ((xa, Some(qa)), (xb, Some(qb))) = (w[0], w[1]) {
             if (qa - level) * (qb - level) <= 0.0 && qa != qb {
-                brackets.push(((xa, qa), (xb, qb)));
+                out.push(((xa, qa), (xb, qb)));
             }
         }
     }
-    if brackets.is_empty() {
-        let reached: Vec<(f64, f64)> = points.iter().filter_map(|&(x, q)| q.map(|q| (q, x))).collect();
+    out
+}
+
+/// One sizing search: the runs it makes, counted.
+struct Search<'a> {
+    keyed: KeyedDesign<'a>,
+    key: &'a str,
+    target: SizeTarget,
+    options: &'a RunOptions,
+    evaluations: usize,
+}
+
+impl Search<'_> {
+    fn eval(&mut self, x: f64) -> Result<Evaluation, SizeError> {
+        self.evaluations += 1;
+        evaluate(self.keyed, self.key, x, self.options)
+    }
+
+    fn quantity(&mut self, x: f64) -> Result<Option<f64>, SizeError> {
+        Ok(self.target.of(&self.eval(x)?))
+    }
+
+    /// `SAMPLES + 1` evenly spaced samples, with the closing side of every edge where the valve
+    /// stops closing; sorted, and the values at which the target quantity is not reached.
+    fn sample(&mut self, (lo, hi): (f64, f64)) -> Result<(Vec<Point>, Vec<f64>), SizeError> {
+        let mut points: Vec<Point> = Vec::with_capacity(SAMPLES + 8);
+        let mut previous: Option<Point> = None;
+        let mut never: Vec<f64> = Vec::new();
+        for j in 0..=SAMPLES {
+            let x = if j == SAMPLES { hi } else { lo + (hi - lo) * j as f64 / SAMPLES as f64 };
+            let q = self.quantity(x)?;
+            if q.is_none() {
+                never.push(x);
+            }
+            if let Some(p) = previous.filter(|p| p.1.is_some() != q.is_some()) {
+                points.push(self.edge(p, (x, q))?);
+            }
+            points.push((x, q));
+            previous = Some((x, q));
+        }
+        points.sort_by(|p, q| p.0.total_cmp(&q.0));
+        points.dedup_by(|a, b| a.0 == b.0);
+        Ok((points, never))
+    }
+
+    /// Bisect between a sample that reaches the quantity and one that does not, to the edge;
+    /// the last point on the reaching side.
+    fn edge(&mut self, p: Point, q: Point) -> Result<Point, SizeError> {
+        let (reached, not) = if p.1.is_some() { (p, q) } else { (q, p) };
+        let (mut a, mut qa, mut b) = (reached.0, reached.1, not.0);
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            if m == a || m == b {
+                break;
+            }
+            match self.quantity(m)? {
+                Some(qm) => (a, qa) = (m, Some(qm)),
+                None => b = m,
+            }
+        }
+        Ok((a, qa))
+    }
+
+    /// The root in `bracket` by the Illinois method, and its iterations.
+    fn refine(&mut self, ((xa, qa), (xb, qb)): ((f64, f64), (f64, f64))) -> Result<(f64, usize), SizeError> {
+        let level = self.target.value();
+        let tolerance = RELATIVE_TOLERANCE * level.abs();
+        if (qa - level).abs() <= tolerance {
+            return Ok((xa, 0));
+        }
+        if (qb - level).abs() <= tolerance {
+            return Ok((xb, 0));
+        }
+        // Illinois wants f(lo) < level <= f(hi): negate a decreasing quantity.
+        let sign = if qb > qa { 1.0 } else { -1.0 };
+        let settings = RootSettings {
+            x_tolerance: 4.0 * f64::EPSILON * xa.abs().max(xb.abs()),
+            f_tolerance: tolerance,
+            max_iterations: 200,
+        };
+        let key = self.key;
+        let f = |x: f64| -> Result<f64, SizeError> {
+            let e = self.eval(x)?;
+            match self.target.of(&e) {
+                Some(q) => Ok(sign * q),
+                None => Err(SizeError::NotConverged(format!(
+                    "the valve stops closing at `{key}` = {} inside the bracket [{}, {}]{}",
+                    g(x),
+                    g(xa),
+                    g(xb),
+                    e.detail.map(|d| format!(" ({d})")).unwrap_or_default()
+                ))),
+            }
+        };
+        let out = bracketed_root(f, (xa, sign * qa), (xb, sign * qb), sign * level, settings)?;
+        Ok((out.x, out.iterations))
+    }
+
+    /// No sample pair straddles the target: say what the range reaches, and where it never closes.
+    fn unreachable(&self, points: &[Point], never: &[f64], (lo, hi): (f64, f64)) -> SizeError {
+        let (target, key, level) = (self.target, self.key, self.target.value());
         let (name, unit) = target.quantity();
-        let range = reached.iter().copied().fold(None, |acc: Option<((f64, f64), (f64, f64))>, p| match acc {
-            None => Some((p, p)),
-            Some((a, b)) => Some((if p.0 < a.0 { p } else { a }, if p.0 > b.0 { p } else { b })),
-        });
+        let range = points.iter().filter_map(|&(x, q)| q.map(|q| (q, x))).fold(
+            None,
+            |acc: Option<((f64, f64), (f64, f64))>, p| match acc {
+                None => Some((p, p)),
+                Some((a, b)) => Some((if p.0 < a.0 { p } else { a }, if p.0 > b.0 { p } else { b })),
+            },
+        );
         let span = format!("`{key}` in [{}, {}]", g(lo), g(hi));
         let mut message = match range {
             Some(((qmin, xmin), (qmax, xmax))) => format!(
@@ -217,73 +312,28 @@ pub fn size(
             }
         };
         if range.is_some() && !never.is_empty() {
-            let what = match target {
-                SizeTarget::Time(_) => "never closes",
-                SizeTarget::Travel(_) => "has no trusted travel (the run failed)",
-            };
-            message.push_str(&format!(
-                "; it {what} at {} of the {} sampled values ({} to {}){}",
-                never.len(),
-                SAMPLES + 1,
-                g(never[0]),
-                g(*never.last().expect("not empty")),
-                match target {
-                    SizeTarget::Time(_) =>
-                        format!(" by the end of the run, t_end_s = {} s", g(keyed.design.inputs.solver.t_end)),
-                    SizeTarget::Travel(_) => String::new(),
-                }
-            ));
+            message.push_str(&self.never_note(never));
         }
         message.push_str("; widen --within or change the target");
-        return Err(SizeError::Unreachable { message, range, evaluations });
+        SizeError::Unreachable { message, range, evaluations: self.evaluations }
     }
-    let other_roots: Vec<f64> =
-        brackets[1..].iter().map(|&((xa, qa), (xb, qb))| xa + (level - qa) * (xb - xa) / (qb - qa)).collect();
-    let ((xa, qa), (xb, qb)) = brackets[0];
-    let tolerance = RELATIVE_TOLERANCE * level.abs();
-    let (x, iterations) = if (qa - level).abs() <= tolerance {
-        (xa, 0)
-    } else if (qb - level).abs() <= tolerance {
-        (xb, 0)
-    } else {
-        // Illinois wants f(lo) < level <= f(hi): negate a decreasing quantity.
-        let sign = if qb > qa { 1.0 } else { -1.0 };
-        let settings = RootSettings {
-            x_tolerance: 4.0 * f64::EPSILON * xa.abs().max(xb.abs()),
-            f_tolerance: tolerance,
-            max_iterations: 200,
+
+    fn never_note(&self, never: &[f64]) -> String {
+        let (what, when) = match self.target {
+            SizeTarget::Time(_) => (
+                "never closes",
+                format!(" by the end of the run, t_end_s = {} s", g(self.keyed.design.inputs.solver.t_end)),
+            ),
+            SizeTarget::Travel(_) => ("has no trusted travel (the run failed)", String::new()),
         };
-        let f = |x: f64| -> Result<f64, SizeError> {
-            let e = eval(x)?;
-            match target.of(&e) {
-                Some(q) => Ok(sign * q),
-                None => Err(SizeError::NotConverged(format!(
-                    "the valve stops closing at `{key}` = {} inside the bracket [{}, {}]{}",
-                    g(x),
-                    g(xa),
-                    g(xb),
-                    e.detail.map(|d| format!(" ({d})")).unwrap_or_default()
-                ))),
-            }
-        };
-        let out = bracketed_root(f, (xa, sign * qa), (xb, sign * qb), sign * level, settings)?;
-        (out.x, out.iterations)
-    };
-    let evaluation = eval(x)?;
-    let q = target.of(&evaluation);
-    match q {
-        Some(q) if (q - level).abs() <= tolerance => {}
-        _ => {
-            let (name, unit) = target.quantity();
-            return Err(SizeError::NotConverged(format!(
-                "the root finder stopped at `{key}` = {} with {name} {} {unit}, not within {RELATIVE_TOLERANCE:e} of the target {} {unit} (a jump in the {name} there?)",
-                g(x),
-                q.map(g).unwrap_or_else(|| "none".into()),
-                g(level)
-            )));
-        }
+        format!(
+            "; it {what} at {} of the {} sampled values ({} to {}){when}",
+            never.len(),
+            SAMPLES + 1,
+            g(never[0]),
+            g(*never.last().expect("not empty")),
+        )
     }
-    Ok(Sized { evaluation, iterations, evaluations, other_roots })
 }
 
 /// Run `keyed`'s design with `key` set to `x`.
