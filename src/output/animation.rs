@@ -27,8 +27,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::output::vtk::{
-    self, AnimationSummary, AnimationWriter, Compression, Interval, LayerStress, Pad, Section, Station, VtkError,
-    VtkOptions,
+    self, AnimationSummary, AnimationWriter, Compression, Interval, LayerStress, Pad, Section, VtkError, VtkOptions,
 };
 use crate::sim::frames::StripFrame;
 use crate::sim::ValveSpec;
@@ -153,7 +152,7 @@ pub fn run_pad(spec: &ValveSpec, frames: &[&StripFrame], actuation_time: Option<
 pub fn to_vtk_frame(frame: &StripFrame, out: &mut vtk::Frame) {
     out.clear();
     out.time = frame.time;
-    out.stations.extend(frame.stations.iter().map(|s| Station { s: s.s, x: s.x, z: s.z, theta: s.theta }));
+    out.stations.extend_from_slice(&frame.stations);
     out.intervals.extend(frame.intervals.iter().map(|iv| {
         let [[tape_free_face, tape_interface], [paper_interface, paper_free_face]] = iv.stresses;
         Interval {
@@ -258,13 +257,13 @@ pub fn remove_stale_frames(summary: &AnimationSummary, stem: &str) -> std::io::R
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::frames::{IntervalState, Station as SimStation};
+    use crate::sim::frames::{IntervalState, Station};
 
     fn frame(time: f64, tip_x: f64, tip_z: f64) -> StripFrame {
         StripFrame {
             time,
             wetted_length: 0.0,
-            stations: vec![SimStation::default(), SimStation { s: 0.02, x: tip_x, z: tip_z, theta: 0.3 }],
+            stations: vec![Station::default(), Station { s: 0.02, x: tip_x, z: tip_z, theta: 0.3 }],
             intervals: vec![IntervalState {
                 saturation: 0.5,
                 paper_modulus: 2e8,

@@ -514,6 +514,29 @@ struct Prepared {
     legend: Vec<LegendEntry>,
 }
 
+impl Prepared {
+    /// A chart's drawing plan; the axis ranges fit the `(xs, ys)` values unless an axis fixes its own.
+    fn new(
+        title: &str,
+        (x, y): (&Axis, &Axis),
+        (xs, ys): (Vec<f64>, Vec<f64>),
+        items: Vec<Item>,
+        legend: Vec<LegendEntry>,
+    ) -> Result<Self, PlotError> {
+        Ok(Prepared {
+            title: title.to_string(),
+            x_label: x.label.clone(),
+            y_label: y.label.clone(),
+            x_log: x.log,
+            y_log: y.log,
+            x_range: fit_range(x.range, x.log, xs.into_iter(), "x")?,
+            y_range: fit_range(y.range, y.log, ys.into_iter(), "y")?,
+            items,
+            legend,
+        })
+    }
+}
+
 fn usable(v: f64, log: bool) -> bool {
     v.is_finite() && (!log || v > 0.0)
 }
@@ -603,17 +626,7 @@ fn prepare_line(c: &LineChart) -> Result<Prepared, PlotError> {
         return Err(PlotError::NoData(c.title.clone()));
     }
     reference_lines(c, &mut items, &mut legend, &mut xs, &mut ys);
-    Ok(Prepared {
-        title: c.title.clone(),
-        x_label: c.x.label.clone(),
-        y_label: c.y.label.clone(),
-        x_log: xl,
-        y_log: yl,
-        x_range: fit_range(c.x.range, xl, xs.into_iter(), "x")?,
-        y_range: fit_range(c.y.range, yl, ys.into_iter(), "y")?,
-        items,
-        legend,
-    })
+    Prepared::new(&c.title, (&c.x, &c.y), (xs, ys), items, legend)
 }
 
 /// The chart's vertical and horizontal reference lines, dashed, each with a legend entry; the
@@ -682,17 +695,7 @@ fn prepare_scatter(c: &ScatterChart) -> Result<Prepared, PlotError> {
         Sample::Category(Category::Infeasible) => 1,
         _ => 2,
     });
-    Ok(Prepared {
-        title: c.title.clone(),
-        x_label: c.x.label.clone(),
-        y_label: c.y.label.clone(),
-        x_log: xl,
-        y_log: yl,
-        x_range: fit_range(c.x.range, xl, xs.into_iter(), "x")?,
-        y_range: fit_range(c.y.range, yl, ys.into_iter(), "y")?,
-        items,
-        legend,
-    })
+    Prepared::new(&c.title, (&c.x, &c.y), (xs, ys), items, legend)
 }
 
 fn prepare_histogram(c: &HistogramChart) -> Result<Prepared, PlotError> {

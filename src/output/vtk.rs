@@ -172,18 +172,9 @@ impl Section {
     }
 }
 
-/// A station of the reference line.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Station {
-    /// Arc length from the clamp, m (strictly increasing along a frame).
-    pub s: f64,
-    /// Position along the undeformed strip, m.
-    pub x: f64,
-    /// Position across the strip toward the tape side, m.
-    pub z: f64,
-    /// Rotation toward the tape side, rad.
-    pub theta: f64,
-}
+/// A station of the reference line (arc length strictly increasing along a frame): the
+/// simulation's own type, so frames pass to the writer without a copy.
+pub use crate::sim::frames::Station;
 
 /// Bending stress at the four layer faces of a section, Pa. Within a layer the stress is
 /// linear in `ζ`, so the writer interpolates between a layer's two faces.
