@@ -387,27 +387,32 @@ fn csv_spans(line: &str, spans: &mut Vec<Span>) -> Result<(), String> {
     }
 }
 
+/// The first index at or after `i` that is not ASCII whitespace.
+fn skip_whitespace(b: &[u8], mut i: usize) -> usize {
+    while i < b.len() && b[i].is_ascii_whitespace() {
+        i += 1;
+    }
+    i
+}
+
+/// `b[i]` is a string's opening quote: the index after its closing one.
+fn string_end(b: &[u8], i: usize) -> Result<usize, String> {
+    let mut j = i + 1;
+    while j < b.len() {
+        match b[j] {
+            b'\\' => j += 2,
+            b'"' => return Ok(j + 1),
+            _ => j += 1,
+        }
+    }
+    Err("an unterminated string".into())
+}
+
 /// The keys and values of a flat JSON object on one line.
 fn json_spans(line: &str, keys: &mut Vec<std::ops::Range<usize>>, spans: &mut Vec<Span>) -> Result<(), String> {
     let b = line.as_bytes();
-    let skip = |mut i: usize| {
-        while i < b.len() && b[i].is_ascii_whitespace() {
-            i += 1;
-        }
-        i
-    };
-    let string_end = |i: usize| -> Result<usize, String> {
-        // b[i] is the opening quote; returns the index after the closing one.
-        let mut j = i + 1;
-        while j < b.len() {
-            match b[j] {
-                b'\\' => j += 2,
-                b'"' => return Ok(j + 1),
-                _ => j += 1,
-            }
-        }
-        Err("an unterminated string".into())
-    };
+    let skip = |i: usize| skip_whitespace(b, i);
+    let string_end = |i: usize| string_end(b, i);
     let mut i = skip(0);
     if b.get(i) != Some(&b'{') {
         return Err("not a JSON object".into());
@@ -694,6 +699,38 @@ struct Cursor {
     done: bool,
 }
 
+impl Cursor {
+    fn open(run: &Run) -> Result<Self, ReadError> {
+        let err = |message: String| ReadError { path: run.path.display().to_string(), line: None, message };
+        let mut f = File::open(&run.path).map_err(|e| err(format!("cannot read: {e}")))?;
+        f.seek(SeekFrom::Start(run.start)).map_err(|e| err(format!("cannot read: {e}")))?;
+        Ok(Cursor {
+            reader: BufReader::with_capacity(1 << 16, f.take(run.end - run.start)),
+            line: String::new(),
+            case: 0,
+            rank: (0, 0),
+            done: false,
+        })
+    }
+
+    /// Read the next row of `run`, with its case and the span of its rank field.
+    fn advance(&mut self, run: &Run, format: FileFormat, rank_at: usize) -> Result<(), ReadError> {
+        let err = |message: String| ReadError { path: run.path.display().to_string(), line: None, message };
+        self.line.clear();
+        let n = self.reader.read_line(&mut self.line).map_err(|e| err(format!("cannot read: {e}")))?;
+        if n == 0 {
+            self.done = true;
+            return Ok(());
+        }
+        while self.line.ends_with(['\n', '\r']) {
+            self.line.pop();
+        }
+        let (case, start, end) = locate(format, &self.line, rank_at).map_err(err)?;
+        (self.case, self.rank) = (case, (start, end));
+        Ok(())
+    }
+}
+
 /// Write the rows of `runs` to `out` in case order, each case once (the first run holding it
 /// wins; later copies are dropped), with the `pareto_rank` field from `rank` (called in
 /// increasing case order). Returns the number of rows written, and the rows (as written) of
@@ -709,36 +746,9 @@ pub fn merge_runs(
     assert!(runs.len() <= MAX_RUNS, "at most {MAX_RUNS} runs");
     let format = parser.format();
     let rank_at = parser.columns().tail("pareto_rank");
-    let open = |run: &Run| -> Result<Cursor, ReadError> {
-        let err = |message: String| ReadError { path: run.path.display().to_string(), line: None, message };
-        let mut f = File::open(&run.path).map_err(|e| err(format!("cannot read: {e}")))?;
-        f.seek(SeekFrom::Start(run.start)).map_err(|e| err(format!("cannot read: {e}")))?;
-        Ok(Cursor {
-            reader: BufReader::with_capacity(1 << 16, f.take(run.end - run.start)),
-            line: String::new(),
-            case: 0,
-            rank: (0, 0),
-            done: false,
-        })
-    };
-    let mut cursors: Vec<Cursor> = runs.iter().map(open).collect::<Result<_, _>>()?;
-    let advance = |c: &mut Cursor, run: &Run| -> Result<(), ReadError> {
-        let err = |message: String| ReadError { path: run.path.display().to_string(), line: None, message };
-        c.line.clear();
-        let n = c.reader.read_line(&mut c.line).map_err(|e| err(format!("cannot read: {e}")))?;
-        if n == 0 {
-            c.done = true;
-            return Ok(());
-        }
-        while c.line.ends_with(['\n', '\r']) {
-            c.line.pop();
-        }
-        let (case, start, end) = locate(format, &c.line, rank_at).map_err(err)?;
-        (c.case, c.rank) = (case, (start, end));
-        Ok(())
-    };
+    let mut cursors: Vec<Cursor> = runs.iter().map(Cursor::open).collect::<Result<_, _>>()?;
     for (c, run) in cursors.iter_mut().zip(runs) {
-        advance(c, run)?;
+        c.advance(run, format, rank_at)?;
     }
     let null = if format == FileFormat::Jsonl { "null" } else { "" };
     let mut last: Option<u64> = None;
@@ -759,16 +769,16 @@ pub fn merge_runs(
                 None => number.push_str(null),
             }
             let (head, tail) = (&c.line[..c.rank.0], &c.line[c.rank.1..]);
-            out.write_all(head.as_bytes()).map_err(io)?;
-            out.write_all(number.as_bytes()).map_err(io)?;
-            out.write_all(tail.as_bytes()).map_err(io)?;
-            out.write_all(b"\n").map_err(io)?;
+            [head.as_bytes(), number.as_bytes(), tail.as_bytes(), b"\n"]
+                .iter()
+                .try_for_each(|piece| out.write_all(piece))
+                .map_err(io)?;
             if keep(c.case) {
                 kept.push((c.case, format!("{head}{number}{tail}")));
             }
             written += 1;
         }
-        advance(&mut cursors[j], &runs[j])?;
+        cursors[j].advance(&runs[j], format, rank_at)?;
     }
     Ok((written, kept))
 }
@@ -793,7 +803,6 @@ pub fn rewrite_run(
     let mut f = File::open(&run.path).map_err(|e| err(format!("cannot read: {e}")))?;
     f.seek(SeekFrom::Start(run.start)).map_err(|e| err(format!("cannot read: {e}")))?;
     let mut f = f.take(run.end - run.start);
-    let null = if format == FileFormat::Jsonl { "null" } else { "" };
     const CHUNK: usize = 2 << 20;
     let pieces = rayon::current_num_threads() * 4;
     let mut buf: Vec<u8> = Vec::with_capacity(CHUNK + 4096);
@@ -815,42 +824,10 @@ pub fn rewrite_run(
             None => continue,
         };
         let text = std::str::from_utf8(&buf[..end]).map_err(|e| err(format!("not UTF-8: {e}")))?;
-        // Split at line boundaries into about `pieces` parts.
-        let mut cuts = vec![0usize];
-        let step = text.len().div_ceil(pieces).max(1);
-        while let Some(&last) = cuts.last() {
-            if last >= text.len() {
-                break;
-            }
-            let at = (last + step).min(text.len());
-            let next = text.as_bytes()[at..].iter().position(|&b| b == b'\n').map_or(text.len(), |p| at + p + 1);
-            cuts.push(next);
-        }
-        let parts: Vec<Result<Rewritten, String>> = cuts
-            .par_windows(2)
-            .map(|w| {
-                let part = &text[w[0]..w[1]];
-                let mut out = Vec::with_capacity(part.len() + part.len() / 32);
-                let (mut n, mut kept) = (0u64, Vec::new());
-                for line in part.split_terminator('\n') {
-                    let line = line.strip_suffix('\r').unwrap_or(line);
-                    let (case, a, b) = locate(format, line, rank_at)?;
-                    let start = out.len();
-                    out.extend_from_slice(&line.as_bytes()[..a]);
-                    match rank(case) {
-                        Some(r) => out.extend_from_slice(r.to_string().as_bytes()),
-                        None => out.extend_from_slice(null.as_bytes()),
-                    }
-                    out.extend_from_slice(&line.as_bytes()[b..]);
-                    if keep(case) {
-                        kept.push((case, String::from_utf8_lossy(&out[start..]).into_owned()));
-                    }
-                    out.push(b'\n');
-                    n += 1;
-                }
-                Ok((out, n, kept))
-            })
-            .collect();
+        let cuts = line_cuts(text, pieces);
+        let ranked = RankLines { format, rank_at, rank, keep };
+        let parts: Vec<Result<Rewritten, String>> =
+            cuts.par_windows(2).map(|w| ranked.rewrite(&text[w[0]..w[1]])).collect();
         for part in parts {
             let (bytes, n, k) = part.map_err(err)?;
             out.write_all(&bytes).map_err(io)?;
@@ -863,6 +840,55 @@ pub fn rewrite_run(
         }
     }
     Ok((rows, kept))
+}
+
+/// Cuts of `text` at line boundaries into about `pieces` parts: `[0, …, text.len()]`.
+fn line_cuts(text: &str, pieces: usize) -> Vec<usize> {
+    let mut cuts = vec![0usize];
+    let step = text.len().div_ceil(pieces).max(1);
+    while let Some(&last) = cuts.last() {
+        if last >= text.len() {
+            break;
+        }
+        let at = (last + step).min(text.len());
+        let next = text.as_bytes()[at..].iter().position(|&b| b == b'\n').map_or(text.len(), |p| at + p + 1);
+        cuts.push(next);
+    }
+    cuts
+}
+
+/// Writes each row's rank into its rank field.
+struct RankLines<'a> {
+    format: FileFormat,
+    rank_at: usize,
+    rank: &'a (dyn Fn(u64) -> Option<u32> + Sync),
+    keep: &'a (dyn Fn(u64) -> bool + Sync),
+}
+
+impl RankLines<'_> {
+    /// The rows of `part` with their ranks, the row count, and the kept rows.
+    fn rewrite(&self, part: &str) -> Result<Rewritten, String> {
+        let null = if self.format == FileFormat::Jsonl { "null" } else { "" };
+        let mut out = Vec::with_capacity(part.len() + part.len() / 32);
+        let (mut n, mut kept) = (0u64, Vec::new());
+        for line in part.split_terminator('\n') {
+            let line = line.strip_suffix('\r').unwrap_or(line);
+            let (case, a, b) = locate(self.format, line, self.rank_at)?;
+            let start = out.len();
+            out.extend_from_slice(&line.as_bytes()[..a]);
+            match (self.rank)(case) {
+                Some(r) => out.extend_from_slice(r.to_string().as_bytes()),
+                None => out.extend_from_slice(null.as_bytes()),
+            }
+            out.extend_from_slice(&line.as_bytes()[b..]);
+            if (self.keep)(case) {
+                kept.push((case, String::from_utf8_lossy(&out[start..]).into_owned()));
+            }
+            out.push(b'\n');
+            n += 1;
+        }
+        Ok((out, n, kept))
+    }
 }
 
 /// Read `path` whole into a string (small files: headers, plans in tests).
