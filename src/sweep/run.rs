@@ -376,6 +376,73 @@ pub fn run_sweep(engine: &Engine, settings: &RunSettings) -> Result<RunSummary, 
     let partial = partial_path(out);
     let plan = engine.plan();
     let (shard_i, shard_n) = settings.shard;
+    check_outputs(settings, &partial)?;
+    let mut table = ObjectiveTable::for_objectives(engine.objectives());
+    let mut done = CaseSet::new(plan.len());
+    let (mut runs, partial_end) =
+        if settings.resume { resume(engine, settings, &partial, &mut table, &mut done)? } else { (Vec::new(), None) };
+    let resumed = done.count();
+    let writer = open_partial(engine, &partial, partial_end)?;
+    let io = |source| WriteError::Io { path: partial.clone(), source };
+    let mut offset = {
+        use std::io::Seek;
+        let mut w = &writer;
+        w.stream_position().map_err(io)?
+    };
+    let new_start = offset;
+
+    let shard_cases = if shard_i < plan.len() { (plan.len() - shard_i).div_ceil(shard_n) } else { 0 };
+    let todo = shard_cases - resumed.min(shard_cases);
+    let t_resume = started.elapsed().as_secs_f64();
+    (settings.start)(todo);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(settings.threads.max(1))
+        .build()
+        .map_err(|e| PipelineError::Usage(format!("cannot start {} threads: {e}", settings.threads)))?;
+    // Room for every case's objective values: pages never written (infeasible cases) cost no
+    // memory, and the table never grows by copying.
+    table.reserve(usize::try_from(todo).unwrap_or(0));
+    let pending = plan.shard(shard_i, shard_n).filter(|&k| !done.contains(k));
+    let (counts, written) = run_cases(engine, settings, &pool, pending, &mut table, writer);
+    offset += written.map_err(io)?;
+    let fresh = offset > new_start;
+    if fresh {
+        runs.push(Run { path: partial.clone(), start: new_start, end: offset });
+    }
+
+    let t_cases = started.elapsed().as_secs_f64();
+    let (rule, top_k) = (&settings.rule, settings.top);
+    let head = pool.install(|| top(&table, rule, top_k));
+    let keep: Vec<u64> = head.rows.iter().map(|&i| table.case(i)).collect();
+    let t_rank = started.elapsed().as_secs_f64();
+    let mut parser = LineParser::new(engine.format(), engine.columns().clone());
+    // Rows of this process alone (no resumed rows) are one run in case order: rewrite them in parallel.
+    let parallel = (fresh && runs.len() == 1).then_some(&pool);
+    let (rows, kept) = write_ranked(out, true, &runs, &mut parser, &table, &head.ranks, &keep, parallel)?;
+    let _ = std::fs::remove_file(&partial);
+    let top = ranked_rows(&head, &table, &kept, &mut parser)?;
+    let wall_time = started.elapsed().as_secs_f64();
+    Ok(RunSummary {
+        plan_cases: plan.len(),
+        shard_cases,
+        resumed,
+        counts,
+        rows,
+        wall_time,
+        phases: [
+            ("resume", t_resume),
+            ("cases", t_cases - t_resume),
+            ("ranking", t_rank - t_cases),
+            ("rewrite", wall_time - t_rank),
+        ],
+        ranked: Ranked { columns: engine.columns().clone(), rows, feasible: head.feasible() as u64, top },
+    })
+}
+
+/// Without `--resume`, an existing output or unfinished partial file needs `--force`; both must
+/// be writable.
+fn check_outputs(settings: &RunSettings, partial: &Path) -> Result<(), PipelineError> {
+    let out = &settings.out;
     if !settings.resume {
         if !settings.force && out.exists() {
             return Err(WriteError::Exists(out.clone()).into());
@@ -389,97 +456,95 @@ pub fn run_sweep(engine: &Engine, settings: &RunSettings) -> Result<RunSummary, 
         }
     }
     check_writable(out, true)?;
-    check_writable(&partial, true)?;
+    check_writable(partial, true)?;
+    Ok(())
+}
 
-    let format = engine.format();
-    let mut table = ObjectiveTable::for_objectives(engine.objectives());
-    let mut done = CaseSet::new(plan.len());
-    let mut runs: Vec<Run> = Vec::new();
-    let ids = engine.ids();
-    let mut partial_end: Option<u64> = None;
-    if settings.resume {
-        for (path, is_partial) in [(out.as_path(), false), (partial.as_path(), true)] {
-            if !path.exists() {
-                continue;
-            }
-            let Some(mut file) = ResultsFile::open(path)? else {
-                continue;
-            };
-            if file.columns != *engine.columns() || file.format != format {
-                return Err(PipelineError::Usage(format!(
-                    "{} was written by another sweep (its columns or format differ from this sweep's {} rows); use --force to start over",
-                    path.display(),
-                    format.name()
-                )));
-            }
-            let mut s = Scan {
-                plan: Some((plan, ids, settings.shard)),
-                constraints: &settings.constraints,
-                objectives: engine.objectives(),
-                seen: Some(&mut done),
-                every_row: false,
-            };
-            let scanned = scan(&mut file, &mut table, &mut s)?;
-            runs.extend(scanned.runs);
-            if is_partial {
-                partial_end = Some(scanned.complete_end);
-            }
+/// The rows already written by an earlier run of this sweep (the output, then the partial
+/// file): their runs, into `table` and `done`; and where the partial file's last complete line ends.
+fn resume(
+    engine: &Engine,
+    settings: &RunSettings,
+    partial: &Path,
+    table: &mut ObjectiveTable,
+    done: &mut CaseSet,
+) -> Result<(Vec<Run>, Option<u64>), PipelineError> {
+    let (plan, ids, format, out) = (engine.plan(), engine.ids(), engine.format(), &settings.out);
+    let mut runs = Vec::new();
+    let mut partial_end = None;
+    for (path, is_partial) in [(out.as_path(), false), (partial, true)] {
+        if !path.exists() {
+            continue;
+        }
+        let Some(mut file) = ResultsFile::open(path)? else {
+            continue;
+        };
+        if file.columns != *engine.columns() || file.format != format {
+            return Err(PipelineError::Usage(format!(
+                "{} was written by another sweep (its columns or format differ from this sweep's {} rows); use --force to start over",
+                path.display(),
+                format.name()
+            )));
+        }
+        let mut s = Scan {
+            plan: Some((plan, ids, settings.shard)),
+            constraints: &settings.constraints,
+            objectives: engine.objectives(),
+            seen: Some(&mut *done),
+            every_row: false,
+        };
+        let scanned = scan(&mut file, table, &mut s)?;
+        runs.extend(scanned.runs);
+        if is_partial {
+            partial_end = Some(scanned.complete_end);
         }
     }
-    let resumed = done.count();
+    Ok((runs, partial_end))
+}
 
-    // The partial file: continue the one found (cut back to its last complete line), or start one.
-    let mut writer = match partial_end {
+/// The partial file: continue the one found (cut back to its last complete line), or start one.
+fn open_partial(engine: &Engine, partial: &Path, partial_end: Option<u64>) -> Result<File, PipelineError> {
+    let io = |source| WriteError::Io { path: partial.to_path_buf(), source };
+    Ok(match partial_end {
         Some(end) => {
-            let f = OpenOptions::new()
-                .write(true)
-                .open(&partial)
-                .map_err(|source| WriteError::Io { path: partial.clone(), source })?;
-            f.set_len(end).map_err(|source| WriteError::Io { path: partial.clone(), source })?;
-            let mut f = f;
+            let mut f = OpenOptions::new().write(true).open(partial).map_err(io)?;
+            f.set_len(end).map_err(io)?;
             use std::io::Seek;
-            f.seek(std::io::SeekFrom::End(0)).map_err(|source| WriteError::Io { path: partial.clone(), source })?;
+            f.seek(std::io::SeekFrom::End(0)).map_err(io)?;
             f
         }
         None => {
-            let mut f = File::create(&partial).map_err(|source| WriteError::Io { path: partial.clone(), source })?;
-            if format == FileFormat::Csv {
-                f.write_all(engine.columns().csv_header().as_bytes())
-                    .map_err(|source| WriteError::Io { path: partial.clone(), source })?;
+            let mut f = File::create(partial).map_err(io)?;
+            if engine.format() == FileFormat::Csv {
+                f.write_all(engine.columns().csv_header().as_bytes()).map_err(io)?;
             }
             f
         }
-    };
-    let io = |source| WriteError::Io { path: partial.clone(), source };
-    let mut offset = {
-        use std::io::Seek;
-        writer.stream_position().map_err(io)?
-    };
-    let new_start = offset;
+    })
+}
 
-    let shard_cases = if shard_i < plan.len() { (plan.len() - shard_i).div_ceil(shard_n) } else { 0 };
-    let todo = shard_cases - resumed.min(shard_cases);
-    let t_resume = started.elapsed().as_secs_f64();
-    (settings.start)(todo);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(settings.threads.max(1))
-        .build()
-        .map_err(|e| PipelineError::Usage(format!("cannot start {} threads: {e}", settings.threads)))?;
+/// Run the `pending` cases in chunks sized to about a quarter second, in parallel in `pool`,
+/// while a writer thread appends each chunk's rows to `file`; feasible objective values go
+/// into `table`. The counts, and the bytes written or the writer's error.
+fn run_cases(
+    engine: &Engine,
+    settings: &RunSettings,
+    pool: &rayon::ThreadPool,
+    mut pending: impl Iterator<Item = u64>,
+    table: &mut ObjectiveTable,
+    file: File,
+) -> (Counts, Result<u64, std::io::Error>) {
     let threads = settings.threads.max(1);
     let mut counts = Counts::default();
-    let mut pending = plan.shard(shard_i, shard_n).filter(|&k| !done.contains(k));
     let mut cases: Vec<u64> = Vec::new();
     let mut chunk = 8 * threads;
     const CHUNK_SECONDS: f64 = 0.25;
     const MAX_CHUNK: usize = 1 << 13;
     let m = engine.objectives().len();
-    // Room for every case's objective values: pages never written (infeasible cases) cost no
-    // memory, and the table never grows by copying.
-    table.reserve(usize::try_from(todo).unwrap_or(0));
     // A writer thread appends each chunk's rows while the workers run the next chunk.
     let written: Result<u64, std::io::Error> = std::thread::scope(|scope| {
         let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<Vec<u8>>>(1);
-        let mut file = writer;
+        let mut file = file;
         let writer = scope.spawn(move || -> Result<u64, std::io::Error> {
             let mut bytes = 0u64;
             for chunk in rx {
@@ -520,39 +585,7 @@ pub fn run_sweep(engine: &Engine, settings: &RunSettings) -> Result<RunSummary, 
         drop(tx);
         writer.join().unwrap_or_else(|_| Err(std::io::Error::other("the writer thread panicked")))
     });
-    offset += written.map_err(io)?;
-    let fresh = offset > new_start;
-    if fresh {
-        runs.push(Run { path: partial.clone(), start: new_start, end: offset });
-    }
-
-    let t_cases = started.elapsed().as_secs_f64();
-    let (rule, top_k) = (&settings.rule, settings.top);
-    let head = pool.install(|| top(&table, rule, top_k));
-    let keep: Vec<u64> = head.rows.iter().map(|&i| table.case(i)).collect();
-    let t_rank = started.elapsed().as_secs_f64();
-    let mut parser = LineParser::new(format, engine.columns().clone());
-    // Rows of this process alone (no resumed rows) are one run in case order: rewrite them in parallel.
-    let parallel = (fresh && runs.len() == 1).then_some(&pool);
-    let (rows, kept) = write_ranked(out, true, &runs, &mut parser, &table, &head.ranks, &keep, parallel)?;
-    let _ = std::fs::remove_file(&partial);
-    let top = ranked_rows(&head, &table, &kept, &mut parser)?;
-    let wall_time = started.elapsed().as_secs_f64();
-    Ok(RunSummary {
-        plan_cases: plan.len(),
-        shard_cases,
-        resumed,
-        counts,
-        rows,
-        wall_time,
-        phases: [
-            ("resume", t_resume),
-            ("cases", t_cases - t_resume),
-            ("ranking", t_rank - t_cases),
-            ("rewrite", wall_time - t_rank),
-        ],
-        ranked: Ranked { columns: engine.columns().clone(), rows, feasible: head.feasible() as u64, top },
-    })
+    (counts, written)
 }
 
 /// What a merge did.
