@@ -642,25 +642,7 @@ pub fn merge(s: &MergeSettings) -> Result<MergeSummary, PipelineError> {
     let (mut files, mut duplicates) = (0usize, 0u64);
     for path in s.inputs {
         let Some(mut file) = ResultsFile::open(path)? else { continue };
-        if file.columns != columns {
-            return Err(PipelineError::Usage(format!(
-                "{} has the columns of another sweep (varied keys {}; this sweep varies {})",
-                path.display(),
-                file.columns.keys().join(", "),
-                columns.keys().join(", ")
-            )));
-        }
-        match format {
-            Some(f) if f != file.format => {
-                return Err(PipelineError::Usage(format!(
-                    "{} is {}, but the inputs before it are {}: merge files of one format",
-                    path.display(),
-                    file.format.name(),
-                    f.name()
-                )))
-            }
-            _ => format = Some(file.format),
-        }
+        check_input(path, &file, &columns, &mut format)?;
         let mut scan_settings = Scan {
             plan: Some((s.plan, s.ids, (0, 1))),
             constraints: s.constraints,
@@ -699,6 +681,35 @@ pub fn merge(s: &MergeSettings) -> Result<MergeSummary, PipelineError> {
         missing,
         ranked: Ranked { columns, rows, feasible: head.feasible() as u64, top },
     })
+}
+
+/// A merge input must have this sweep's columns and the format of the inputs before it.
+fn check_input(
+    path: &Path,
+    file: &ResultsFile,
+    columns: &Columns,
+    format: &mut Option<FileFormat>,
+) -> Result<(), PipelineError> {
+    if file.columns != *columns {
+        return Err(PipelineError::Usage(format!(
+            "{} has the columns of another sweep (varied keys {}; this sweep varies {})",
+            path.display(),
+            file.columns.keys().join(", "),
+            columns.keys().join(", ")
+        )));
+    }
+    match *format {
+        Some(f) if f != file.format => Err(PipelineError::Usage(format!(
+            "{} is {}, but the inputs before it are {}: merge files of one format",
+            path.display(),
+            file.format.name(),
+            f.name()
+        ))),
+        _ => {
+            *format = Some(file.format);
+            Ok(())
+        }
+    }
 }
 
 fn same_file(a: &Path, b: &Path) -> bool {
