@@ -291,21 +291,7 @@ fn run(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
     let keyed = crate::design::apply::KeyedDesign { design: &loaded.design, catalog: &loaded.catalog };
     let options = RunOptions { stop_at_actuation: args.stop_at_actuation, ..RunOptions::default() };
     let engine = Engine::new(&loaded.sweep, &loaded.plan, keyed, &loaded.base_hash, options, format);
-    let bar = if std::io::stderr().is_terminal() {
-        let bar = indicatif::ProgressBar::new(0);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:40.cyan/blue} {pos}/{len} cases  {rate}  ETA {eta}  {elapsed} elapsed",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-            .with_key("rate", |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
-                let _ = write!(w, "{:.0} cases/s", state.per_sec());
-            }),
-        );
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
+    let bar = progress_bar();
     let progress = |n: u64| bar.inc(n);
     let start = |n: u64| bar.set_length(n);
     let settings = RunSettings {
@@ -323,6 +309,36 @@ fn run(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
     let summary = run::run_sweep(&engine, &settings).map_err(pipeline)?;
     record_sweep(&args.out, &args.sweep)?;
     bar.finish_and_clear();
+    Ok(run_text(args, &loaded, &summary, (threads, format, shard)))
+}
+
+/// A progress bar on a terminal; hidden otherwise (CI logs, pipes).
+fn progress_bar() -> indicatif::ProgressBar {
+    if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(0);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40.cyan/blue} {pos}/{len} cases  {rate}  ETA {eta}  {elapsed} elapsed",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .with_key("rate", |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{:.0} cases/s", state.per_sec());
+            }),
+        );
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    }
+}
+
+/// What `bmac sweep run` prints: the plan, the run, the file, the phases, the statuses and the
+/// ranked table.
+fn run_text(
+    args: &RunArgs,
+    loaded: &Loaded,
+    summary: &run::RunSummary,
+    (threads, format, shard): (usize, FileFormat, (u64, u64)),
+) -> String {
     let c = &summary.counts;
     let mut out = String::new();
     let shard_text = if shard.1 > 1 {
@@ -374,7 +390,7 @@ fn run(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
         &loaded.sweep.constraints,
         &loaded.sweep.select,
     ));
-    Ok(out)
+    out
 }
 
 fn sampler_text(sweep: &Sweep, plan: &Plan) -> String {
@@ -402,59 +418,71 @@ fn domain_text(d: &Domain) -> String {
     }
 }
 
+/// The first cases of a plan: index, id and the parameter values as text.
+type FirstCases = Vec<(u64, String, Vec<String>)>;
+
 fn check(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
     let loaded = load(cli, &args.sweep)?;
     let ids = loaded.ids();
     let n = args.first.min(loaded.plan.len());
-    let cases: Vec<(u64, String, Vec<String>)> = (0..n)
+    let cases: FirstCases = (0..n)
         .map(|k| {
             let c = loaded.plan.case(k);
             (k, ids.id_string(&c.values), c.values.iter().map(|v| v.to_string()).collect())
         })
         .collect();
+    Ok(match args.format {
+        Format::Json => check_json(args, &loaded, &cases),
+        Format::Text => check_text(args, &loaded, cases),
+    })
+}
+
+fn check_json(args: &CheckArgs, loaded: &Loaded, cases: &FirstCases) -> String {
     let s = &loaded.sweep;
     let base = s.base_path(&args.sweep);
-    if args.format == Format::Json {
-        let params: Vec<Value> = s
-            .params
-            .iter()
-            .map(|p| json!({"key": p.key, "domain": domain_text(&p.domain), "values": p.domain.grid_len()}))
-            .collect();
-        let first: Vec<Value> = cases
-            .iter()
-            .map(|(k, id, vals)| {
-                let mut m = Map::new();
-                m.insert("case_index".into(), json!(k));
-                m.insert("case_id".into(), json!(id));
-                for (p, v) in loaded.plan.params().iter().zip(loaded.plan.case(*k).values) {
-                    m.insert(
-                        p.key.clone(),
-                        match v {
-                            sweep::ParamValue::Number(x) => json!(x),
-                            sweep::ParamValue::Name(n) => json!(n),
-                        },
-                    );
-                }
-                let _ = vals;
-                Value::Object(m)
-            })
-            .collect();
-        return Ok(to_json(&json!({
-            "schema": "bmac.sweep-check/1",
-            "sweep": args.sweep.display().to_string(),
-            "base": base.display().to_string(),
-            "base_name": loaded.design.name,
-            "design_hash": loaded.base_hash,
-            "sampler": s.sampler.name(),
-            "seed": s.seed,
-            "cases": loaded.plan.len(),
-            "params": params,
-            "objectives": s.objectives.iter().map(|o| format!("{}:{}", o.metric, o.sense.name())).collect::<Vec<_>>(),
-            "constraints": s.constraints.iter().map(constraint_text).collect::<Vec<_>>(),
-            "rule": s.select.name(),
-            "first_cases": first,
-        })));
-    }
+    let params: Vec<Value> = s
+        .params
+        .iter()
+        .map(|p| json!({"key": p.key, "domain": domain_text(&p.domain), "values": p.domain.grid_len()}))
+        .collect();
+    let first: Vec<Value> = cases
+        .iter()
+        .map(|(k, id, _)| {
+            let mut m = Map::new();
+            m.insert("case_index".into(), json!(k));
+            m.insert("case_id".into(), json!(id));
+            for (p, v) in loaded.plan.params().iter().zip(loaded.plan.case(*k).values) {
+                m.insert(
+                    p.key.clone(),
+                    match v {
+                        sweep::ParamValue::Number(x) => json!(x),
+                        sweep::ParamValue::Name(n) => json!(n),
+                    },
+                );
+            }
+            Value::Object(m)
+        })
+        .collect();
+    to_json(&json!({
+        "schema": "bmac.sweep-check/1",
+        "sweep": args.sweep.display().to_string(),
+        "base": base.display().to_string(),
+        "base_name": loaded.design.name,
+        "design_hash": loaded.base_hash,
+        "sampler": s.sampler.name(),
+        "seed": s.seed,
+        "cases": loaded.plan.len(),
+        "params": params,
+        "objectives": s.objectives.iter().map(|o| format!("{}:{}", o.metric, o.sense.name())).collect::<Vec<_>>(),
+        "constraints": s.constraints.iter().map(constraint_text).collect::<Vec<_>>(),
+        "rule": s.select.name(),
+        "first_cases": first,
+    }))
+}
+
+fn check_text(args: &CheckArgs, loaded: &Loaded, cases: FirstCases) -> String {
+    let s = &loaded.sweep;
+    let base = s.base_path(&args.sweep);
     let mut out = format!(
         "{}: valid sweep of base {} (design `{}`, hash {})\n",
         args.sweep.display(),
@@ -492,7 +520,7 @@ fn check(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
         rows.push([k.to_string(), id].into_iter().chain(vals).collect());
     }
     out.push_str(&aligned(&rows));
-    Ok(out)
+    out
 }
 
 fn constraint_text(c: &Constraint) -> String {
@@ -647,8 +675,36 @@ fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {
         Some(p) => Some(load(cli, p)?),
         None => None,
     };
-    let objectives: Vec<Objective> = if args.objectives.is_empty() {
-        match &loaded {
+    let objectives = rank_objectives(args, loaded.as_ref())?;
+    let constraints: Vec<Constraint> = loaded.as_ref().map(|l| l.sweep.constraints.clone()).unwrap_or_default();
+    let rule = rank_rule(args, loaded.as_ref(), &objectives)?;
+    let vtk_top = vtk_top_arg(args, loaded.is_some())?;
+    // The plot shows the first PLOT_ROWS ranked rows (every row of any but the largest
+    // sweeps: feasible ones first); the table, its own count.
+    let table = if args.top == 0 { usize::MAX } else { args.top };
+    let wanted = table.max(vtk_top.as_ref().map_or(0, |v| v.0)).max(if args.plot.is_some() { PLOT_ROWS } else { 0 });
+    let wanted = if wanted == usize::MAX { 0 } else { wanted };
+    let ranked = run::rank_file(&args.results, &objectives, &constraints, &rule, wanted).map_err(pipeline)?;
+    let mut notes = Vec::new();
+    if let (Some((k, dir)), Some(l)) = (&vtk_top, &loaded) {
+        for folder in super::sweep_outputs::write_top_animations(l, &ranked, *k, dir, args.force)? {
+            notes.push(format!("animation: {folder}"));
+        }
+    }
+    if let Some(dir) = &args.plot {
+        for file in super::sweep_outputs::write_pareto_plot(&ranked, &objectives, dir, args.force)? {
+            notes.push(format!("plot: {file}"));
+        }
+    }
+    let ranked = run::Ranked { top: ranked.top.into_iter().take(table).collect(), ..ranked };
+    let text = rank_output(args, &ranked, &objectives, &constraints, &rule)?;
+    Ok(if notes.is_empty() { text } else { format!("{text}\n{}\n", notes.join("\n")) })
+}
+
+/// The objectives: `--objective metric:min|max`, or the sweep file's.
+fn rank_objectives(args: &RankArgs, loaded: Option<&Loaded>) -> Result<Vec<Objective>, CliError> {
+    Ok(if args.objectives.is_empty() {
+        match loaded {
             Some(l) => l.sweep.objectives.clone(),
             None => {
                 return Err(CliError::Usage(
@@ -662,9 +718,13 @@ fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {
             .iter()
             .map(|o| o.parse::<Objective>().map_err(|e| CliError::Usage(format!("--objective {o}: {e}"))))
             .collect::<Result<_, _>>()?
-    };
-    let constraints: Vec<Constraint> = loaded.as_ref().map(|l| l.sweep.constraints.clone()).unwrap_or_default();
-    let rule = match (args.rule, &loaded) {
+    })
+}
+
+/// The selection rule: `--rule` (knee needs two objectives, weighted one weight each), or the
+/// sweep file's when its objectives are used; `--weights` only with `--rule weighted`.
+fn rank_rule(args: &RankArgs, loaded: Option<&Loaded>, objectives: &[Objective]) -> Result<SelectRule, CliError> {
+    let rule = match (args.rule, loaded) {
         (None, Some(l)) if args.objectives.is_empty() => l.sweep.select.clone(),
         (None, _) | (Some(RuleFlag::Lexicographic), _) => SelectRule::Lexicographic,
         (Some(RuleFlag::Knee), _) => {
@@ -690,6 +750,11 @@ fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {
     if !args.weights.is_empty() && !matches!(rule, SelectRule::Weighted(_)) {
         return Err(CliError::Usage("--weights are for --rule weighted".into()));
     }
+    Ok(rule)
+}
+
+/// `--vtk-top K DIR`, which needs the sweep file to rebuild the designs.
+fn vtk_top_arg(args: &RankArgs, have_sweep: bool) -> Result<Option<(usize, PathBuf)>, CliError> {
     let vtk_top = match args.vtk_top.as_slice() {
         [k, dir] => Some((
             k.parse::<usize>()
@@ -698,31 +763,12 @@ fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {
         )),
         _ => None,
     };
-    if vtk_top.is_some() && loaded.is_none() {
+    if vtk_top.is_some() && !have_sweep {
         return Err(CliError::Usage(
             "--vtk-top needs the sweep file (--sweep SWEEP.toml) to rebuild the designs".into(),
         ));
     }
-    // The plot shows the first PLOT_ROWS ranked rows (every row of any but the largest
-    // sweeps: feasible ones first); the table, its own count.
-    let table = if args.top == 0 { usize::MAX } else { args.top };
-    let wanted = table.max(vtk_top.as_ref().map_or(0, |v| v.0)).max(if args.plot.is_some() { PLOT_ROWS } else { 0 });
-    let wanted = if wanted == usize::MAX { 0 } else { wanted };
-    let ranked = run::rank_file(&args.results, &objectives, &constraints, &rule, wanted).map_err(pipeline)?;
-    let mut notes = Vec::new();
-    if let (Some((k, dir)), Some(l)) = (&vtk_top, &loaded) {
-        for folder in super::sweep_outputs::write_top_animations(l, &ranked, *k, dir, args.force)? {
-            notes.push(format!("animation: {folder}"));
-        }
-    }
-    if let Some(dir) = &args.plot {
-        for file in super::sweep_outputs::write_pareto_plot(&ranked, &objectives, dir, args.force)? {
-            notes.push(format!("plot: {file}"));
-        }
-    }
-    let ranked = run::Ranked { top: ranked.top.into_iter().take(table).collect(), ..ranked };
-    let text = rank_output(args, &ranked, &objectives, &constraints, &rule)?;
-    Ok(if notes.is_empty() { text } else { format!("{text}\n{}\n", notes.join("\n")) })
+    Ok(vtk_top)
 }
 
 /// Rows of a results file the Pareto plot shows at most.
@@ -825,6 +871,18 @@ pub fn ranked_text(r: &Ranked, objectives: &[Objective], constraints: &[Constrai
             format!(" over {}", objectives_text.join(", "))
         }
     ));
+    let rows = ranked_rows_text(r, &metrics, score_name);
+    out.push_str(&aligned(&rows));
+    out.push('\n');
+    match r.selected() {
+        None => out.push_str("selected: none (no feasible case)\n"),
+        Some(s) => out.push_str(&selected_text(r, s, objectives, rule)),
+    }
+    out
+}
+
+/// The ranked table: position, case id, rank, the varied keys, the metrics, the score, the status.
+fn ranked_rows_text(r: &Ranked, metrics: &[Metric], score_name: Option<&str>) -> Vec<Vec<String>> {
     let c = &r.columns;
     let mut header: Vec<String> = vec!["#".into(), "case_id".into(), "rank".into()];
     header.extend(c.keys().iter().cloned());
@@ -843,7 +901,7 @@ pub fn ranked_text(r: &Ranked, objectives: &[Objective], constraints: &[Constrai
         for i in 2..2 + c.keys().len() {
             cells.push(number_cell(&row.fields[i]));
         }
-        for m in &metrics {
+        for m in metrics {
             cells.push(number_cell(&row.fields[c.metric(*m)]));
         }
         if score_name.is_some() {
@@ -852,49 +910,49 @@ pub fn ranked_text(r: &Ranked, objectives: &[Objective], constraints: &[Constrai
         cells.push(row.fields[c.tail("status")].clone());
         rows.push(cells);
     }
-    out.push_str(&aligned(&rows));
-    out.push('\n');
-    match r.selected() {
-        None => out.push_str("selected: none (no feasible case)\n"),
-        Some(s) => {
-            let how = match rule {
-                SelectRule::Lexicographic if objectives.is_empty() => "the first feasible case".to_string(),
-                SelectRule::Lexicographic => format!(
-                    "among the non-dominated feasible cases, the best {} (ties by the next objective)",
-                    objectives_text.join(", then ")
-                ),
-                SelectRule::Weighted(w) => {
-                    let terms: Vec<String> =
-                        objectives.iter().zip(w).map(|(o, w)| format!("{}*n({})", g(*w), o.metric)).collect();
-                    format!(
-                        "the smallest S = {} over objectives normalised to [0, 1] on the feasible cases{}",
-                        terms.join(" + "),
-                        s.score.map(|x| format!(" (S = {x:.4})")).unwrap_or_default()
-                    )
-                }
-                SelectRule::Knee => format!(
-                    "the first-front case farthest from the hyperplane through the front's extremes{}",
-                    s.score.map(|x| format!(" (D = {x:.4} in normalised objectives)")).unwrap_or_default()
-                ),
-            };
-            out.push_str(&format!(
-                "selected by rule {}: case {} (case_index {}): {}\n",
-                rule.name(),
-                s.fields[0],
-                s.fields[1],
-                how
-            ));
-            let keys: Vec<String> =
-                c.keys().iter().enumerate().map(|(j, k)| format!("{k} = {}", s.fields[2 + j])).collect();
-            out.push_str(&format!("  {}\n", keys.join(", ")));
-            let ms: Vec<String> = Metric::ALL
-                .iter()
-                .filter(|m| !s.fields[c.metric(**m)].is_empty())
-                .map(|m| format!("{} = {}", m.name(), number_cell(&s.fields[c.metric(*m)])))
-                .collect();
-            out.push_str(&format!("  {}\n", ms.join(", ")));
+    rows
+}
+
+/// The selected case: the rule's reason, its keys and every metric it has.
+fn selected_text(r: &Ranked, s: &run::RankedRow, objectives: &[Objective], rule: &SelectRule) -> String {
+    let c = &r.columns;
+    let objectives_text: Vec<String> = objectives.iter().map(|o| format!("{} {}", o.metric, o.sense.name())).collect();
+    let mut out = String::new();
+    let how = match rule {
+        SelectRule::Lexicographic if objectives.is_empty() => "the first feasible case".to_string(),
+        SelectRule::Lexicographic => format!(
+            "among the non-dominated feasible cases, the best {} (ties by the next objective)",
+            objectives_text.join(", then ")
+        ),
+        SelectRule::Weighted(w) => {
+            let terms: Vec<String> =
+                objectives.iter().zip(w).map(|(o, w)| format!("{}*n({})", g(*w), o.metric)).collect();
+            format!(
+                "the smallest S = {} over objectives normalised to [0, 1] on the feasible cases{}",
+                terms.join(" + "),
+                s.score.map(|x| format!(" (S = {x:.4})")).unwrap_or_default()
+            )
         }
-    }
+        SelectRule::Knee => format!(
+            "the first-front case farthest from the hyperplane through the front's extremes{}",
+            s.score.map(|x| format!(" (D = {x:.4} in normalised objectives)")).unwrap_or_default()
+        ),
+    };
+    out.push_str(&format!(
+        "selected by rule {}: case {} (case_index {}): {}\n",
+        rule.name(),
+        s.fields[0],
+        s.fields[1],
+        how
+    ));
+    let keys: Vec<String> = c.keys().iter().enumerate().map(|(j, k)| format!("{k} = {}", s.fields[2 + j])).collect();
+    out.push_str(&format!("  {}\n", keys.join(", ")));
+    let ms: Vec<String> = Metric::ALL
+        .iter()
+        .filter(|m| !s.fields[c.metric(**m)].is_empty())
+        .map(|m| format!("{} = {}", m.name(), number_cell(&s.fields[c.metric(*m)])))
+        .collect();
+    out.push_str(&format!("  {}\n", ms.join(", ")));
     out
 }
 
