@@ -174,7 +174,7 @@ impl SourceFile {
         let help = suggestion(&message, span.as_ref().map(|s| &self.text[s.clone()]));
         let message = match (&key.is_empty(), message.starts_with("unknown field")) {
             (false, true) => message.replacen("unknown field", "unknown key", 1),
-            _ => message,
+            _ => user_words(message),
         };
         if message == "duplicate key" {
             if let Some(s) = &span {
@@ -359,6 +359,15 @@ fn suggestion(message: &str, found: Option<&str>) -> Option<String> {
     match nearest(word, names.iter().copied()) {
         Some(best) => Some(format!("did you mean `{best}`?")),
         None => Some(format!("expected one of: {}", names.join(", "))),
+    }
+}
+
+/// serde names the Rust type it wanted (`expected struct StripSection`); a user wrote a TOML
+/// file, so say "a table" instead.
+fn user_words(message: String) -> String {
+    match message.find("expected struct ") {
+        Some(i) => format!("{}expected a table", &message[..i]),
+        None => message,
     }
 }
 
