@@ -20,5 +20,6 @@ pub mod flow;
 pub mod materials;
 pub mod numerics;
 pub mod output;
+pub mod robust;
 pub mod sim;
 pub mod sweep;

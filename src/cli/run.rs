@@ -10,15 +10,17 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::{load_catalog, to_json, Cli, CliError, Format, Outcome};
+use crate::design::apply::KeyedDesign;
 use crate::flow::WashburnPath;
 use crate::materials::section::seed_groups;
 use crate::output::animation::{self, AnimationOptions, FrameSpacing};
 use crate::output::atomic::check_writable;
 use crate::output::folder::check_folder;
+use crate::output::json::{RobustReport, RunReport};
 use crate::output::plot::PlotError;
 use crate::output::run_plots::{self, RunPlotData, PLOT_STEMS};
 use crate::output::vtk::{Compression, VtkError};
-use crate::output::{csv, json::RunReport, table::run_summary, write_atomic};
+use crate::output::{csv, table::run_summary, write_atomic};
 use crate::sim::{self, FlowModel, Recording, Request, RunOptions, RunResult, ValveSpec};
 
 /// Arguments of `bmac run`.
@@ -323,7 +325,9 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
     check_outputs(args, &anim_options.vtk.stem)?;
     let (result, recording) = plan.run(&options);
     let hash = design.inputs.hash();
-    let report = RunReport::new(&design.name, &hash, spec, &result, &seed_groups(&spec.laminate, spec.strip_length));
+    let mut report =
+        RunReport::new(&design.name, &hash, spec, &result, &seed_groups(&spec.laminate, spec.strip_length));
+    let robust_error = robust_report(&design, &catalog, &result, &hash, &mut report);
     write_csvs(args, &times, &recording, csv::Provenance { design_hash: &hash })?;
     let mut notes = write_vtk(args, spec, &times, &recording, result.actuation_time, &anim_options)?;
     notes.extend(write_plots(args, &design, &times, &recording, &result)?);
@@ -338,11 +342,34 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
         }
         Format::Json => to_json(&report),
     };
-    let error = (!result.status.is_ok()).then(|| {
-        CliError::Failed(format!(
-            "the run failed: {}",
-            result.status.detail().unwrap_or_else(|| result.status.name().into())
-        ))
-    });
+    let error = (!result.status.is_ok())
+        .then(|| {
+            CliError::Failed(format!(
+                "the run failed: {}",
+                result.status.detail().unwrap_or_else(|| result.status.name().into())
+            ))
+        })
+        .or(robust_error);
     Ok(Outcome { stdout, error })
+}
+
+/// Run the design's `[robustness]` samples (when it has the table and its nominal run is ok)
+/// into the report; a failed sample is the command's error (the nominal report still prints).
+fn robust_report(
+    design: &crate::design::Design,
+    catalog: &crate::design::Catalog,
+    nominal: &RunResult,
+    hash: &str,
+    report: &mut RunReport,
+) -> Option<CliError> {
+    let r = design.robustness.as_ref().filter(|_| nominal.status.is_ok())?;
+    let started = std::time::Instant::now();
+    let keyed = KeyedDesign { design, catalog };
+    match crate::robust::evaluate(&keyed, &design.inputs, nominal, r, hash, None) {
+        Ok(summary) => {
+            report.robustness = Some(RobustReport::new(r, &summary, started.elapsed().as_secs_f64()));
+            None
+        }
+        Err(e) => Some(CliError::Failed(e.to_string())),
+    }
 }

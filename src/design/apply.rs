@@ -129,6 +129,19 @@ impl KeyedDesign<'_> {
         }
     }
 
+    /// The current value of the numeric `key` in `inputs`, in the key's unit, with the key's
+    /// rule: what a robustness spread perturbs (the design's own value, or the one its grade,
+    /// kind or default supplies).
+    pub fn number(&self, inputs: &DesignInputs, key: &str) -> Result<(f64, Rule), String> {
+        match self.target(key) {
+            None => Err(format!("the design has no key `{key}`")),
+            Some(Target::Number(k, channel)) => get_number(inputs, key, k, channel)
+                .map(|si| (si / k.to_si, k.rule))
+                .ok_or_else(|| format!("`{key}` has no value in this design (an optional key it does not give)")),
+            Some(_) => Err(format!("`{key}` is not a numeric property (names and counts take no spread)")),
+        }
+    }
+
     fn catalog_has(&self, section: &str, name: &str) -> Result<(), String> {
         let known = match section {
             "paper" => self.catalog.paper.contains_key(name),
@@ -268,6 +281,48 @@ fn set_number(inputs: &mut DesignInputs, key: &str, k: Key, channel: Option<usiz
     }
 }
 
+/// The SI value [`set_number`] would set, if the design has one.
+fn get_number(inputs: &DesignInputs, key: &str, k: Key, channel: Option<usize>) -> Option<f64> {
+    if let Some(i) = channel {
+        let c = &inputs.channels[i];
+        return match k.name {
+            "length_mm" => Some(c.length),
+            "width_mm" => Some(c.width),
+            _ => c.incline,
+        };
+    }
+    let (section, name) = key.split_once('.')?;
+    let index = |table: &[Key]| table.iter().position(|t| t.name == name);
+    match section {
+        "paper" => Some(inputs.paper.to_si()[index(&keys::PAPER)?]),
+        "tape" => Some(inputs.tape.to_si()[index(&keys::TAPE)?]),
+        "fluid" => Some(inputs.fluid.to_si()[index(&keys::FLUID)?]),
+        _ => get_other(inputs, name),
+    }
+}
+
+fn get_other(inputs: &DesignInputs, name: &str) -> Option<f64> {
+    let s = &inputs.solver;
+    Some(match name {
+        "length_mm" => inputs.strip_length,
+        "width_mm" => inputs.width,
+        "incline_deg" => return inputs.strip_incline,
+        "inlet_pressure_pa" => inputs.inlet_pressure,
+        "gap_mm" => inputs.gap,
+        "path_incline_deg" => inputs.path_incline,
+        "t_end_s" => s.t_end,
+        "damping_ratio" => s.damping_ratio,
+        "omega" => s.hsmac.omega,
+        "divergence_tolerance" => s.hsmac.divergence_tolerance,
+        "max_cell_fraction" => s.hsmac.max_cell_fraction,
+        "max_step_s" => s.hsmac.max_step,
+        "error_budget" => s.error_budget,
+        "max_work" => s.max_work,
+        "axial_tension_n" => inputs.axial_tension,
+        _ => inputs.dynamic_pressure_scale,
+    })
+}
+
 fn set_other(inputs: &mut DesignInputs, name: &str, si: f64) {
     let s = &mut inputs.solver;
     match name {
@@ -335,5 +390,17 @@ mod tests {
         assert!(keyed.check("strip.length_mm", KeyValue::Number(-1.0)).unwrap_err().contains("but is -1"));
         assert!(!keyed.knows("feed.channel[0].length_mm"));
         assert!(keyed.check("paper.grade", KeyValue::Name("whatman-99")).is_err());
+        // Every numeric key reads back what applying it wrote.
+        for key in keyed.keys() {
+            let Ok((v, _)) = keyed.number(&inputs, &key) else { continue };
+            let mut copy = inputs.clone();
+            if keyed.apply(&mut copy, &key, KeyValue::Number(v)).is_err() {
+                continue; // a default outside the rule's finite range (max_step_s = inf)
+            }
+            assert_eq!(keyed.number(&copy, &key).unwrap().0, v, "{key}");
+        }
+        assert!(keyed.number(&inputs, "paper.grade").unwrap_err().contains("not a numeric"));
+        assert!(keyed.number(&inputs, "strip.incline_deg").unwrap_err().contains("has no value"));
+        assert!(keyed.number(&inputs, "paper.washburn_mm2_per_s").is_ok());
     }
 }

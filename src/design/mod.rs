@@ -6,6 +6,7 @@ pub mod catalog;
 pub mod error;
 pub mod keys;
 pub mod resolve;
+pub mod robustness;
 pub mod rules;
 pub mod schema;
 

@@ -186,6 +186,8 @@ pub struct Design {
     pub resolved: Vec<ResolvedValue>,
     /// Catalog names used: (section, name).
     pub catalog_entries: Vec<(String, String)>,
+    /// `[robustness]`, checked against this design.
+    pub robustness: Option<super::robustness::Robustness>,
 }
 
 /// Read, parse and validate the design at `path`.
@@ -203,7 +205,22 @@ pub fn parse(file: &SourceFile, catalog: &Catalog) -> Result<Design, DesignError
     let mut resolver = Resolver { file, catalog, resolved: Vec::new(), entries: Vec::new() };
     let inputs = resolver.inputs(&raw)?;
     let spec = inputs.spec();
-    Ok(Design { name: raw.name.clone(), inputs, spec, resolved: resolver.resolved, catalog_entries: resolver.entries })
+    let mut design = Design {
+        name: raw.name.clone(),
+        inputs,
+        spec,
+        resolved: resolver.resolved,
+        catalog_entries: resolver.entries,
+        robustness: None,
+    };
+    if let Some(section) = &raw.robustness {
+        let r = super::robustness::parse(section, file)?;
+        let keyed = super::apply::KeyedDesign { design: &design, catalog };
+        let nominal = |key: &str| keyed.number(&design.inputs, key).map(|(v, _)| v);
+        super::robustness::check_keys(&r, file, nominal, &keyed.keys())?;
+        design.robustness = Some(r);
+    }
+    Ok(design)
 }
 
 fn check_version(file: &SourceFile) -> Result<(), DesignError> {

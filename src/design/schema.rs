@@ -27,6 +27,35 @@ pub struct DesignFile {
     pub solver: SolverSection,
     #[serde(default)]
     pub load: LoadSection,
+    /// `[robustness]`: spreads of the properties and a sample count.
+    pub robustness: Option<RobustnessSection>,
+}
+
+/// `[robustness]`, in a design or a sweep file: how the properties vary from sheet to sheet.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobustnessSection {
+    /// Number of samples (model runs) per design.
+    pub samples: u64,
+    /// `lognormal` (default) or `normal`, both truncated at each key's physical range.
+    #[serde(default)]
+    pub distribution: DistributionKey,
+    /// Master seed of the sample stream (default 0).
+    pub seed: Option<u64>,
+    /// Relative standard deviation per dotted design key.
+    #[serde(default)]
+    pub relative_sd: std::collections::BTreeMap<String, f64>,
+}
+
+/// The distribution of a perturbed property.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DistributionKey {
+    /// Median the nominal value, `ln X` normal.
+    #[default]
+    Lognormal,
+    /// Mean the nominal value.
+    Normal,
 }
 
 /// `[strip]`: the cantilever, paper laminated to tape.

@@ -3,7 +3,9 @@
 
 use serde::Serialize;
 
+use crate::design::robustness::Robustness;
 use crate::materials::section::SeedGroups;
+use crate::robust::RobustSummary;
 use crate::sim::{BeamModel, FlowModel, RunResult, ValveSpec};
 
 /// Schema name of the run report.
@@ -53,6 +55,51 @@ pub struct RunReport {
     pub bending_rigidity_wet_n_m2: f64,
     pub wall_time_s: f64,
     pub stopped_at_actuation: bool,
+    /// The statistics over `[robustness]` samples, when the design has that table.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub robustness: Option<RobustReport>,
+}
+
+/// `[robustness]` of a run: the spreads and the statistics over the samples. Field names are
+/// a contract (the sweep's metric names).
+#[derive(Debug, Clone, Serialize)]
+pub struct RobustReport {
+    pub samples: u32,
+    pub distribution: &'static str,
+    pub seed: u64,
+    pub relative_sd: std::collections::BTreeMap<String, f64>,
+    pub actuation_p05_s: Option<f64>,
+    pub actuation_p50_s: Option<f64>,
+    pub actuation_p95_s: Option<f64>,
+    pub p_closes: f64,
+    /// `None` for `bmac run`: a design file has no target window (sweeps have one).
+    pub p_in_window: Option<f64>,
+    pub tip_travel_max_p05_mm: Option<f64>,
+    pub tip_travel_max_p50_mm: Option<f64>,
+    pub tip_travel_max_p95_mm: Option<f64>,
+    /// Wall time of the samples, s.
+    pub wall_time_s: f64,
+}
+
+impl RobustReport {
+    /// The report of `summary` over the samples of `r`, which took `wall_time_s`.
+    pub fn new(r: &Robustness, summary: &RobustSummary, wall_time_s: f64) -> RobustReport {
+        RobustReport {
+            samples: summary.samples,
+            distribution: r.distribution.name(),
+            seed: r.seed,
+            relative_sd: r.spreads.iter().map(|s| (s.key.clone(), s.relative_sd)).collect(),
+            actuation_p05_s: summary.actuation_p05_s,
+            actuation_p50_s: summary.actuation_p50_s,
+            actuation_p95_s: summary.actuation_p95_s,
+            p_closes: summary.p_closes,
+            p_in_window: summary.p_in_window,
+            tip_travel_max_p05_mm: summary.tip_travel_max_p05_mm,
+            tip_travel_max_p50_mm: summary.tip_travel_max_p50_mm,
+            tip_travel_max_p95_mm: summary.tip_travel_max_p95_mm,
+            wall_time_s,
+        }
+    }
 }
 
 impl RunReport {
@@ -102,6 +149,7 @@ impl RunReport {
             bending_rigidity_wet_n_m2: groups.bending_rigidity,
             wall_time_s: result.wall_time,
             stopped_at_actuation: result.stopped_at_actuation,
+            robustness: None,
         }
     }
 }

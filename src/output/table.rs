@@ -1,6 +1,6 @@
 //! Readable summaries for the terminal.
 
-use super::json::RunReport;
+use super::json::{RobustReport, RunReport};
 
 /// The summary `bmac run` prints by default.
 pub fn run_summary(r: &RunReport) -> String {
@@ -55,6 +55,41 @@ pub fn run_summary(r: &RunReport) -> String {
         let head = if i == 0 { "warnings" } else { "" };
         out.push_str(&format!("{head:<18}{}: {}\n", w.code, w.message));
     }
+    if let Some(rr) = &r.robustness {
+        out.push_str(&robust_summary(rr));
+    }
     out.push_str(&format!("wall time         {:.3} ms\n", r.wall_time_s * 1e3));
+    out
+}
+
+/// The `[robustness]` lines of the run summary: a percentile that falls among samples that
+/// never close reads `never`.
+fn robust_summary(r: &RobustReport) -> String {
+    let p = |x: Option<f64>, unit: &str| x.map(|v| format!("{v:.4} {unit}")).unwrap_or_else(|| "never".into());
+    let spreads: Vec<String> = r.relative_sd.iter().map(|(k, v)| format!("{k} {:.3}", v)).collect();
+    let mut out = format!(
+        "robustness        {} {} samples, seed {}, relative sd: {}\n",
+        r.samples,
+        r.distribution,
+        r.seed,
+        if spreads.is_empty() { "none".into() } else { spreads.join(", ") }
+    );
+    out.push_str(&format!("p_closes          {:.4}\n", r.p_closes));
+    if let Some(w) = r.p_in_window {
+        out.push_str(&format!("p_in_window       {w:.4}\n"));
+    }
+    out.push_str(&format!(
+        "actuation         p05 {}, p50 {}, p95 {}\n",
+        p(r.actuation_p05_s, "s"),
+        p(r.actuation_p50_s, "s"),
+        p(r.actuation_p95_s, "s")
+    ));
+    out.push_str(&format!(
+        "max tip travel    p05 {}, p50 {}, p95 {}\n",
+        p(r.tip_travel_max_p05_mm, "mm"),
+        p(r.tip_travel_max_p50_mm, "mm"),
+        p(r.tip_travel_max_p95_mm, "mm")
+    ));
+    out.push_str(&format!("robust wall time  {:.3} ms\n", r.wall_time_s * 1e3));
     out
 }

@@ -1,0 +1,104 @@
+//! Running a robust design: its samples, each the nominal inputs with every spread's key set
+//! to its perturbed value, run with the model the nominal run chose (so that a sample near a
+//! threshold of the `auto` choice does not switch models), in parallel with the results kept
+//! in sample order.
+
+use rayon::prelude::*;
+
+use super::stats::{summarise, RobustSummary, SampleOutcome};
+use super::stream::{perturb, stream_seed, unit};
+use crate::design::apply::{KeyValue, KeyedDesign};
+use crate::design::robustness::Robustness;
+use crate::design::DesignInputs;
+use crate::sim::{self, BeamMode, BeamModel, Fidelity, FlowModel, RunOptions, RunResult};
+
+/// `inputs` with the model pinned to what `nominal` ran.
+pub fn pinned(inputs: &DesignInputs, nominal: &RunResult) -> DesignInputs {
+    let mut out = inputs.clone();
+    let s = &mut out.solver;
+    match (nominal.flow_model, nominal.beam_model) {
+        (FlowModel::WashburnExact, BeamModel::ArcExact) => s.fidelity = Fidelity::Reduced,
+        (_, BeamModel::FdmDynamic) => (s.fidelity, s.beam_mode) = (Fidelity::Full, BeamMode::Dynamic),
+        _ => (s.fidelity, s.beam_mode) = (Fidelity::Full, BeamMode::QuasiStatic),
+    }
+    out
+}
+
+/// The inputs of sample `i` of the stream `seed`: `base` with every spread applied.
+pub fn sample_inputs(
+    keyed: &KeyedDesign,
+    base: &DesignInputs,
+    r: &Robustness,
+    seed: u32,
+    i: u32,
+) -> Result<DesignInputs, String> {
+    let mut inputs = base.clone();
+    for (d, s) in r.spreads.iter().enumerate() {
+        if s.relative_sd == 0.0 {
+            continue;
+        }
+        let (x0, rule) = keyed.number(base, &s.key)?;
+        let x = perturb(r.distribution, x0, s.relative_sd, &rule, unit(seed, i, d as u32));
+        keyed.apply(&mut inputs, &s.key, KeyValue::Number(x)).map_err(|m| format!("`{}` = {x}: {m}", s.key))?;
+    }
+    Ok(inputs)
+}
+
+/// Run one sample: its actuation time and maximum travel, or why it failed.
+fn run_sample(
+    keyed: &KeyedDesign,
+    base: &DesignInputs,
+    r: &Robustness,
+    seed: u32,
+    i: u32,
+) -> Result<SampleOutcome, String> {
+    let inputs = sample_inputs(keyed, base, r, seed, i)?;
+    let spec = inputs.spec();
+    let options = RunOptions::default();
+    let plan = sim::plan(&spec, &options).map_err(|e| e.to_string())?;
+    let (result, _) = plan.run(&options);
+    if !result.status.is_ok() {
+        let detail = result.status.detail().unwrap_or_default();
+        return Err(format!("{}: {detail}", result.status.kind().unwrap_or("failed")));
+    }
+    Ok(SampleOutcome { actuation_s: result.actuation_time, travel_mm: result.tip_travel_max * 1e3 })
+}
+
+/// A sample that did not give a result.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampleFailure {
+    /// The sample's index.
+    pub sample: u32,
+    /// Why: values the design rejects, a work budget, or a failed solver status.
+    pub message: String,
+}
+
+impl std::fmt::Display for SampleFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "robustness sample {} failed: {}", self.sample, self.message)
+    }
+}
+
+/// The robust summary of the design `inputs` (whose nominal run is `nominal`) with stream
+/// key `case_key`; `in_window` tells whether a closing time lies in the target window. Any
+/// failed sample fails the whole summary (the first failure, by index, is reported): the
+/// statistics are never taken over a silently smaller set.
+pub fn evaluate(
+    keyed: &KeyedDesign,
+    inputs: &DesignInputs,
+    nominal: &RunResult,
+    r: &Robustness,
+    case_key: &str,
+    in_window: Option<&(dyn Fn(f64) -> bool + Sync)>,
+) -> Result<RobustSummary, SampleFailure> {
+    let base = pinned(inputs, nominal);
+    let seed = stream_seed(r.seed, case_key);
+    let outcomes: Vec<Result<SampleOutcome, String>> =
+        (0..r.samples).into_par_iter().map(|i| run_sample(keyed, &base, r, seed, i)).collect();
+    let mut ok = Vec::with_capacity(outcomes.len());
+    for (i, o) in outcomes.into_iter().enumerate() {
+        ok.push(o.map_err(|message| SampleFailure { sample: i as u32, message })?);
+    }
+    let window = in_window.map(|w| w as &dyn Fn(f64) -> bool);
+    Ok(summarise(&ok, window))
+}

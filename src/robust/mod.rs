@@ -1,0 +1,11 @@
+//! Robustness and sensitivity: how the paper's sheet-to-sheet variation spreads a design's
+//! actuation time and travel ([`eval`], [`stats`], over the seeded sample [`stream`]), and
+//! which varied parameter drives them ([`sensitivity`]: Sobol indices). Above the physics
+//! layers: it applies design keys through the design layer and runs [`crate::sim`].
+
+pub mod eval;
+pub mod stats;
+pub mod stream;
+
+pub use eval::{evaluate, SampleFailure};
+pub use stats::{quantile, RobustSummary};
