@@ -37,6 +37,10 @@ impl KeyCatalog for BaseKeys<'_> {
         self.0.check(key, key_value(value))
     }
 
+    fn nominal(&self, key: &str) -> Result<f64, String> {
+        self.0.number(&self.0.design.inputs, key).map(|(v, _)| v)
+    }
+
     fn keys(&self) -> Vec<String> {
         self.0.keys()
     }

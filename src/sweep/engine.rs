@@ -18,6 +18,7 @@ use super::results::{put_csv_text, put_json_text, Columns, FileFormat};
 use super::sample::Plan;
 use super::schema::SWEEP_SCHEMA_VERSION;
 use crate::design::apply::KeyedDesign;
+use crate::design::robustness::Robustness;
 use crate::design::DesignInputs;
 use crate::sim::{self, BeamModel, FlowModel, RunOptions};
 
@@ -135,6 +136,7 @@ pub struct Engine<'a> {
     order: Vec<usize>,
     options: RunOptions,
     target: Option<Target>,
+    robustness: Option<Robustness>,
     constraints: Vec<Constraint>,
     objectives: Vec<Objective>,
     ids: CaseIds,
@@ -176,6 +178,7 @@ impl<'a> Engine<'a> {
             order: apply_order(plan.params()),
             options,
             target: sweep.target,
+            robustness: sweep.robustness.clone(),
             constraints: sweep.constraints.clone(),
             objectives: sweep.objectives.clone(),
             ids: CaseIds::new(SWEEP_SCHEMA_VERSION, base_hash, &keys),
@@ -330,6 +333,7 @@ impl<'a> Engine<'a> {
                     m.uptake_ul = result.uptake_at_actuation.map(|v| v * 1e9);
                     m.full_wet_time_s = result.full_wet_time;
                     r.in_window = self.target.filter(|t| t.window_s.is_some()).map(|t| t.in_window(m.actuation_time_s));
+                    self.run_robust(&mut r, s, &result);
                 } else {
                     let kind = result.status.kind().unwrap_or("failed");
                     let detail = result.status.detail().unwrap_or_default();
@@ -339,6 +343,22 @@ impl<'a> Engine<'a> {
         }
         self.finish(&mut r, started);
         r
+    }
+
+    /// The case's `[robustness]` metrics, over samples seeded by its case id; a failed sample
+    /// leaves them empty and says why in `message`.
+    fn run_robust(&self, r: &mut CaseResult, s: &mut Scratch, nominal: &sim::RunResult) {
+        let Some(rb) = &self.robustness else { return };
+        let values = &s.values;
+        let id = self.ids.id_with(&mut s.line, |i, out| self.ids.line(i, &values[i], out));
+        let key = String::from_utf8_lossy(&id).into_owned();
+        let target = self.target.filter(|t| t.window_s.is_some());
+        let window = target.map(|t| move |x: f64| t.in_window(Some(x)));
+        let window = window.as_ref().map(|w| w as &(dyn Fn(f64) -> bool + Sync));
+        match crate::robust::evaluate(&self.keyed, &s.inputs, nominal, rb, &key, window) {
+            Ok(summary) => r.metrics.set_robust(&summary),
+            Err(e) => r.message = Some(e.to_string()),
+        }
     }
 
     fn finish(&self, r: &mut CaseResult, started: Instant) {

@@ -38,11 +38,35 @@ pub enum Metric {
     /// Time until the whole path is wet, s.
     #[serde(rename = "full_wet_time_s")]
     FullWetTimeS,
+    /// 5th percentile of the actuation time over the `[robustness]` samples, s.
+    #[serde(rename = "actuation_p05_s")]
+    ActuationP05S,
+    /// Median actuation time over the samples, s.
+    #[serde(rename = "actuation_p50_s")]
+    ActuationP50S,
+    /// 95th percentile of the actuation time over the samples, s.
+    #[serde(rename = "actuation_p95_s")]
+    ActuationP95S,
+    /// Fraction of the samples that close.
+    #[serde(rename = "p_closes")]
+    PCloses,
+    /// Fraction of the samples that close inside target ± window.
+    #[serde(rename = "p_in_window")]
+    PInWindow,
+    /// 5th percentile of the maximum travel over the samples, mm.
+    #[serde(rename = "tip_travel_max_p05_mm")]
+    TipTravelMaxP05Mm,
+    /// Median maximum travel over the samples, mm.
+    #[serde(rename = "tip_travel_max_p50_mm")]
+    TipTravelMaxP50Mm,
+    /// 95th percentile of the maximum travel over the samples, mm.
+    #[serde(rename = "tip_travel_max_p95_mm")]
+    TipTravelMaxP95Mm,
 }
 
 impl Metric {
     /// Every metric, in CSV column order.
-    pub const ALL: [Metric; 8] = [
+    pub const ALL: [Metric; 16] = [
         Metric::ActuationTimeS,
         Metric::ActuationErrorS,
         Metric::TipTravelMaxMm,
@@ -51,6 +75,26 @@ impl Metric {
         Metric::StripAreaMm2,
         Metric::PathLengthMm,
         Metric::FullWetTimeS,
+        Metric::ActuationP05S,
+        Metric::ActuationP50S,
+        Metric::ActuationP95S,
+        Metric::PCloses,
+        Metric::PInWindow,
+        Metric::TipTravelMaxP05Mm,
+        Metric::TipTravelMaxP50Mm,
+        Metric::TipTravelMaxP95Mm,
+    ];
+
+    /// The metrics over `[robustness]` samples.
+    pub const ROBUST: [Metric; 8] = [
+        Metric::ActuationP05S,
+        Metric::ActuationP50S,
+        Metric::ActuationP95S,
+        Metric::PCloses,
+        Metric::PInWindow,
+        Metric::TipTravelMaxP05Mm,
+        Metric::TipTravelMaxP50Mm,
+        Metric::TipTravelMaxP95Mm,
     ];
 
     /// The name as written in files and CSV headers.
@@ -64,6 +108,14 @@ impl Metric {
             Metric::StripAreaMm2 => "strip_area_mm2",
             Metric::PathLengthMm => "path_length_mm",
             Metric::FullWetTimeS => "full_wet_time_s",
+            Metric::ActuationP05S => "actuation_p05_s",
+            Metric::ActuationP50S => "actuation_p50_s",
+            Metric::ActuationP95S => "actuation_p95_s",
+            Metric::PCloses => "p_closes",
+            Metric::PInWindow => "p_in_window",
+            Metric::TipTravelMaxP05Mm => "tip_travel_max_p05_mm",
+            Metric::TipTravelMaxP50Mm => "tip_travel_max_p50_mm",
+            Metric::TipTravelMaxP95Mm => "tip_travel_max_p95_mm",
         }
     }
 
@@ -71,7 +123,10 @@ impl Metric {
     pub fn unit(self) -> &'static str {
         match self {
             Metric::ActuationTimeS | Metric::ActuationErrorS | Metric::FullWetTimeS => "s",
+            Metric::ActuationP05S | Metric::ActuationP50S | Metric::ActuationP95S => "s",
             Metric::TipTravelMaxMm | Metric::MarginMm | Metric::PathLengthMm => "mm",
+            Metric::TipTravelMaxP05Mm | Metric::TipTravelMaxP50Mm | Metric::TipTravelMaxP95Mm => "mm",
+            Metric::PCloses | Metric::PInWindow => "",
             Metric::UptakeUl => "µL",
             Metric::StripAreaMm2 => "mm²",
         }
@@ -81,6 +136,11 @@ impl Metric {
     /// uptake, which is taken at actuation).
     pub fn needs_actuation(self) -> bool {
         matches!(self, Metric::ActuationTimeS | Metric::ActuationErrorS | Metric::UptakeUl)
+    }
+
+    /// Whether the metric exists only for a sweep with `[robustness]`.
+    pub fn is_robust(self) -> bool {
+        Metric::ROBUST.contains(&self)
     }
 
     /// The metric named `name`, if any.
@@ -163,9 +223,29 @@ pub struct CaseMetrics {
     pub strip_area_mm2: Option<f64>,
     pub path_length_mm: Option<f64>,
     pub full_wet_time_s: Option<f64>,
+    pub actuation_p05_s: Option<f64>,
+    pub actuation_p50_s: Option<f64>,
+    pub actuation_p95_s: Option<f64>,
+    pub p_closes: Option<f64>,
+    pub p_in_window: Option<f64>,
+    pub tip_travel_max_p05_mm: Option<f64>,
+    pub tip_travel_max_p50_mm: Option<f64>,
+    pub tip_travel_max_p95_mm: Option<f64>,
 }
 
 impl CaseMetrics {
+    /// Set the robust metrics from `summary`.
+    pub fn set_robust(&mut self, summary: &crate::robust::RobustSummary) {
+        self.actuation_p05_s = summary.actuation_p05_s;
+        self.actuation_p50_s = summary.actuation_p50_s;
+        self.actuation_p95_s = summary.actuation_p95_s;
+        self.p_closes = Some(summary.p_closes);
+        self.p_in_window = summary.p_in_window;
+        self.tip_travel_max_p05_mm = summary.tip_travel_max_p05_mm;
+        self.tip_travel_max_p50_mm = summary.tip_travel_max_p50_mm;
+        self.tip_travel_max_p95_mm = summary.tip_travel_max_p95_mm;
+    }
+
     /// The value of `metric`, if present and finite.
     pub fn get(&self, metric: Metric) -> Option<f64> {
         let v = match metric {
@@ -177,6 +257,14 @@ impl CaseMetrics {
             Metric::StripAreaMm2 => self.strip_area_mm2,
             Metric::PathLengthMm => self.path_length_mm,
             Metric::FullWetTimeS => self.full_wet_time_s,
+            Metric::ActuationP05S => self.actuation_p05_s,
+            Metric::ActuationP50S => self.actuation_p50_s,
+            Metric::ActuationP95S => self.actuation_p95_s,
+            Metric::PCloses => self.p_closes,
+            Metric::PInWindow => self.p_in_window,
+            Metric::TipTravelMaxP05Mm => self.tip_travel_max_p05_mm,
+            Metric::TipTravelMaxP50Mm => self.tip_travel_max_p50_mm,
+            Metric::TipTravelMaxP95Mm => self.tip_travel_max_p95_mm,
         };
         v.filter(|x| x.is_finite())
     }
@@ -192,6 +280,14 @@ impl CaseMetrics {
             Metric::StripAreaMm2 => &mut self.strip_area_mm2,
             Metric::PathLengthMm => &mut self.path_length_mm,
             Metric::FullWetTimeS => &mut self.full_wet_time_s,
+            Metric::ActuationP05S => &mut self.actuation_p05_s,
+            Metric::ActuationP50S => &mut self.actuation_p50_s,
+            Metric::ActuationP95S => &mut self.actuation_p95_s,
+            Metric::PCloses => &mut self.p_closes,
+            Metric::PInWindow => &mut self.p_in_window,
+            Metric::TipTravelMaxP05Mm => &mut self.tip_travel_max_p05_mm,
+            Metric::TipTravelMaxP50Mm => &mut self.tip_travel_max_p50_mm,
+            Metric::TipTravelMaxP95Mm => &mut self.tip_travel_max_p95_mm,
         };
         *slot = value;
     }

@@ -19,6 +19,7 @@ use super::metrics::{Constraint, Metric, Objective, Target};
 use super::sample::{self, Plan};
 use super::schema::{self, Sampler, Scale, SweepFile, VarySection};
 use crate::design::error::{fmt_value, nearest, DesignError, SourceFile};
+use crate::design::robustness::{self, Robustness};
 
 /// A checked sweep.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,6 +40,8 @@ pub struct Sweep {
     pub constraints: Vec<Constraint>,
     /// The selection rule (`lexicographic` when `[select]` is absent).
     pub select: SelectRule,
+    /// `[robustness]`: the spreads every case is also run over.
+    pub robustness: Option<Robustness>,
 }
 
 impl Sweep {
@@ -174,6 +177,12 @@ pub trait KeyCatalog {
     /// the reason it is unknown.
     fn check(&self, key: &str, value: &ParamValue) -> Result<(), String>;
 
+    /// The base design's value of the numeric `key`, in its unit (what a `[robustness]`
+    /// spread perturbs), or why it has none.
+    fn nominal(&self, key: &str) -> Result<f64, String> {
+        Err(format!("the base design has no value for `{key}`"))
+    }
+
     /// Keys to suggest for an unknown one ("did you mean"); none by default.
     fn keys(&self) -> Vec<String> {
         Vec::new()
@@ -197,6 +206,9 @@ pub fn parse(file: &SourceFile) -> Result<Sweep, DesignError> {
 /// Check every varied key and every value the plan can produce against the base design.
 /// Errors point at the key or the value in the sweep file.
 pub fn validate(sweep: &Sweep, file: &SourceFile, catalog: &dyn KeyCatalog) -> Result<(), DesignError> {
+    if let Some(r) = &sweep.robustness {
+        robustness::check_keys(r, file, |k| catalog.nominal(k), &catalog.keys())?;
+    }
     for (i, p) in sweep.params.iter().enumerate() {
         let i = i.to_string();
         if !catalog.knows(&p.key) {
@@ -489,6 +501,7 @@ impl Checker<'_> {
             objectives,
             constraints,
             select,
+            robustness: raw.robustness.as_ref().map(|r| robustness::parse(r, self.file)).transpose()?,
         };
         if let Err(message) = Plan::new(&sweep) {
             let at: &[&str] = if self.file.value_span(&["sampler"]).is_some() { &["sampler"] } else { &["vary"] };
@@ -776,6 +789,20 @@ impl Checker<'_> {
     }
 
     fn needs_target(&self, raw: &SweepFile, path: &[&str], metric: Metric) -> Result<(), DesignError> {
+        if metric.is_robust() && raw.robustness.is_none() {
+            return Err(self.err(
+                path,
+                format!("`{metric}` is a statistic over [robustness] samples, but the sweep has no [robustness]"),
+                Some("add `[robustness]` with `samples` and `[robustness.relative_sd]`".into()),
+            ));
+        }
+        if metric == Metric::PInWindow && raw.target.as_ref().is_none_or(|t| t.window_s.is_none()) {
+            return Err(self.err(
+                path,
+                "`p_in_window` counts the samples inside [target] actuation_time_s ± window_s, but the sweep has no window".into(),
+                Some("add `[target]` with `actuation_time_s` and `window_s`".into()),
+            ));
+        }
         if metric == Metric::ActuationErrorS && raw.target.is_none() {
             return Err(self.err(
                 path,

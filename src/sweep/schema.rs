@@ -37,6 +37,8 @@ pub struct SweepFile {
     #[serde(default)]
     pub constraint: Vec<ConstraintSection>,
     pub select: Option<SelectSection>,
+    /// `[robustness]`: every case is also run over these samples.
+    pub robustness: Option<crate::design::schema::RobustnessSection>,
 }
 
 /// How the cases are drawn.
