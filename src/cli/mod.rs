@@ -6,6 +6,7 @@ pub mod init;
 pub mod materials;
 pub mod reproduce;
 pub mod run;
+pub mod sensitivity;
 pub mod size;
 pub mod sweep;
 pub mod sweep_outputs;
@@ -57,6 +58,8 @@ pub enum Command {
     Sweep(sweep::SweepArgs),
     /// Find the value of one numeric key that makes the valve close at a target time.
     Size(size::SizeArgs),
+    /// Sobol sensitivity indices of the actuation time, travel and p_closes to a sweep's ranges.
+    Sensitivity(sensitivity::SensitivityArgs),
 }
 
 /// A failed command. [`CliError::exit_code`] is the one place that maps failures to exit
@@ -128,6 +131,7 @@ pub fn execute(cli: &Cli) -> Result<Outcome, CliError> {
         Command::Reproduce(args) => reproduce::execute(args),
         Command::Sweep(args) => sweep::execute(cli, args),
         Command::Size(args) => size::execute(cli, args),
+        Command::Sensitivity(args) => sensitivity::execute(cli, args),
     }
 }
 

@@ -5,6 +5,7 @@
 pub mod banded;
 pub mod maximum;
 pub mod root;
+pub mod sobol;
 
 /// Why an iteration stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

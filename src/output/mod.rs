@@ -8,6 +8,7 @@ pub mod folder;
 pub mod json;
 pub mod plot;
 pub mod run_plots;
+pub mod sensitivity;
 pub mod table;
 pub mod vtk;
 

@@ -4,6 +4,7 @@
 //! layers: it applies design keys through the design layer and runs [`crate::sim`].
 
 pub mod eval;
+pub mod sensitivity;
 pub mod stats;
 pub mod stream;
 

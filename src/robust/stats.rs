@@ -32,11 +32,8 @@ pub fn quantile(sorted: &[f64], p: f64) -> Option<f64> {
     }
     let h = (sorted.len() - 1) as f64 * p;
     let (lo, hi) = (h.floor() as usize, h.ceil() as usize);
-    let (a, b) = (sorted[lo], sorted[hi]);
-    if !(a.is_finite() && b.is_finite()) {
-        return None;
-    }
-    Some(if a == b { a } else { a + (h - lo as f64) * (b - a) })
+    let finite = sorted[lo].is_finite() && sorted[hi].is_finite();
+    finite.then(|| crate::numerics::sobol::quantile_sorted(sorted, p))
 }
 
 /// One sample's outcome: its actuation time (`None`: never closes) and maximum travel, mm.
