@@ -59,7 +59,8 @@ pub fn execute(cli: &Cli, args: &SensitivityArgs) -> Result<Outcome, CliError> {
         )));
     }
     let files = args.out.as_ref().map(|d| (d.join("sensitivity.csv"), d.join("sensitivity.json")));
-    if let Some((c, j)) = &files {
+    if let (Some(dir), Some((c, j))) = (&args.out, &files) {
+        std::fs::create_dir_all(dir).map_err(|e| CliError::Failed(format!("cannot create {}: {e}", dir.display())))?;
         check_writable(c, args.force)?;
         check_writable(j, args.force)?;
     }
@@ -73,8 +74,7 @@ pub fn execute(cli: &Cli, args: &SensitivityArgs) -> Result<Outcome, CliError> {
         pool.install(|| run(&keyed, &factors, args.samples, u64::from(loaded.sweep.seed))).map_err(CliError::Failed)?;
     let wall = started.elapsed().as_secs_f64();
     let doc = table::json(&result, wall);
-    if let (Some(dir), Some((c, j))) = (&args.out, &files) {
-        std::fs::create_dir_all(dir).map_err(|e| CliError::Failed(format!("cannot create {}: {e}", dir.display())))?;
+    if let Some((c, j)) = &files {
         write_atomic(c, &table::csv(&result), args.force)?;
         write_atomic(j, to_json(&doc).as_bytes(), args.force)?;
     }
