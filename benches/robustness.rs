@@ -1,0 +1,54 @@
+//! Cost of robustness and sensitivity (issue 11): one robust case of the seed valve (256
+//! samples, five spreads, the reduced model) and one `bmac sensitivity` design (N = 1024 rows,
+//! five ranges, 7168 runs), on 1 and 2 threads. Library calls, best of several repetitions
+//! (the machine is shared); `cargo bench --bench robustness`.
+
+use std::time::Instant;
+
+use bmac::design::apply::KeyedDesign;
+use bmac::design::{Catalog, SourceFile};
+use bmac::robust::sensitivity;
+
+const SPREADS: &str = "\n[robustness]\nsamples = 256\n[robustness.relative_sd]\n\"paper.washburn_mm2_per_s\" = 0.10\n\"paper.hygro_strain_max\" = 0.08\n\"paper.modulus_wet_mpa\" = 0.10\n\"paper.thickness_um\" = 0.03\n\"tape.thickness_um\" = 0.02\n";
+
+fn best(reps: usize, mut f: impl FnMut()) -> f64 {
+    (0..reps)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+fn main() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let text = std::fs::read_to_string(format!("{root}/designs/seed-bmac.toml")).unwrap() + SPREADS;
+    let catalog = Catalog::builtin();
+    let design = bmac::design::parse(&SourceFile::new("seed-robust.toml", text), &catalog).unwrap();
+    let keyed = KeyedDesign { design: &design, catalog: &catalog };
+    let nominal = bmac::sim::run(&design.spec).unwrap();
+    let r = design.robustness.clone().unwrap();
+    let (sweep, _) = bmac::sweep::load(std::path::Path::new(&format!("{root}/designs/sensitivity-seed.toml"))).unwrap();
+    let factors = sensitivity::factors(&sweep);
+    println!(
+        "| threads | robust case (256 samples) | per sample | sensitivity (N = 1024, k = 5, 7168 runs) | per run |"
+    );
+    println!("|---|---|---|---|---|");
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let case = best(50, || {
+            pool.install(|| bmac::robust::evaluate(&keyed, &design.inputs, &nominal, &r, "bench", None).unwrap());
+        });
+        let sens = best(5, || {
+            pool.install(|| sensitivity::run(&keyed, &factors, 1024, 0).unwrap());
+        });
+        println!(
+            "| {threads} | {:.3} ms | {:.2} µs | {:.1} ms | {:.2} µs |",
+            case * 1e3,
+            case * 1e6 / 256.0,
+            sens * 1e3,
+            sens * 1e6 / 7168.0
+        );
+    }
+}
