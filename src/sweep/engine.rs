@@ -28,6 +28,67 @@ pub const STATUS_INVALID: &str = "invalid";
 /// The status of a case refused for its work or output budget before solving.
 pub const STATUS_OVER_BUDGET: &str = "over-budget";
 
+/// `"name":` for a JSON Lines row.
+fn json_key(name: &str) -> String {
+    let mut b = Vec::new();
+    put_json_text(&mut b, name);
+    b.push(b':');
+    String::from_utf8(b).expect("JSON text is UTF-8")
+}
+
+/// One row being written: the separators (and, in JSON Lines, the keys) between its fields.
+struct RowOut<'a> {
+    out: &'a mut Vec<u8>,
+    json: bool,
+    keys: &'a [String],
+    col: usize,
+}
+
+impl RowOut<'_> {
+    /// Start the next field.
+    fn sep(&mut self) {
+        if self.json {
+            self.out.push(if self.col == 0 { b'{' } else { b',' });
+            self.out.extend_from_slice(self.keys[self.col].as_bytes());
+        } else if self.col > 0 {
+            self.out.push(b',');
+        }
+        self.col += 1;
+    }
+
+    /// An absent value: `null`, or an empty CSV field.
+    fn null(&mut self) {
+        if self.json {
+            self.out.extend_from_slice(b"null");
+        }
+    }
+
+    fn boolean(&mut self, b: Option<bool>) {
+        match b {
+            Some(true) => self.out.extend_from_slice(b"true"),
+            Some(false) => self.out.extend_from_slice(b"false"),
+            None => self.null(),
+        }
+    }
+
+    fn text(&mut self, t: Option<&str>) {
+        match t {
+            Some(t) if self.json => put_json_text(self.out, t),
+            Some(t) => put_csv_text(self.out, t),
+            None => self.null(),
+        }
+    }
+
+    /// Items joined by `;`; absent when there are none.
+    fn list(&mut self, items: &[&str]) {
+        if items.is_empty() {
+            self.null();
+        } else {
+            self.text(Some(&items.join(";")));
+        }
+    }
+}
+
 /// What one case gave.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CaseResult {
@@ -55,6 +116,26 @@ pub struct CaseResult {
     pub warnings: Vec<&'static str>,
     /// Wall time of the case (applying its values, planning, running), s.
     pub wall_time: f64,
+}
+
+impl CaseResult {
+    /// A case that has not run: status `invalid` until it does.
+    fn invalid(index: u64) -> Self {
+        CaseResult {
+            index,
+            metrics: CaseMetrics::default(),
+            closes: false,
+            in_window: None,
+            feasible: false,
+            violated: Vec::new(),
+            fidelity: None,
+            beam_model: None,
+            status: STATUS_INVALID,
+            message: None,
+            warnings: Vec::new(),
+            wall_time: 0.0,
+        }
+    }
 }
 
 /// Per-worker scratch space, reused from case to case.
@@ -162,16 +243,7 @@ impl<'a> Engine<'a> {
     ) -> Engine<'a> {
         let keys: Vec<&str> = plan.keys().collect();
         let columns = Columns::for_keys(keys.iter().copied());
-        let json_keys = columns
-            .names
-            .iter()
-            .map(|n| {
-                let mut b = Vec::new();
-                put_json_text(&mut b, n);
-                b.push(b':');
-                String::from_utf8(b).expect("JSON text is UTF-8")
-            })
-            .collect();
+        let json_keys = columns.names.iter().map(|n| json_key(n)).collect();
         let mut engine = Engine {
             plan,
             keyed,
@@ -209,26 +281,32 @@ impl<'a> Engine<'a> {
                 Some(AxisText { field, id_line })
             })
             .collect();
+        engine.constant = engine.constant_fields(base_hash);
+        engine
+    }
+
+    /// The fields every row shares: `bmac_version`, `design_hash`, and the separator (and key)
+    /// of `wall_time_s`.
+    fn constant_fields(&self, base_hash: &str) -> Vec<u8> {
         let version = env!("CARGO_PKG_VERSION");
         let mut constant = Vec::new();
-        match format {
+        match self.format {
             FileFormat::Csv => {
                 constant.extend_from_slice(format!(",{version},{base_hash},").as_bytes());
             }
             FileFormat::Jsonl => {
-                let at = engine.columns.tail("bmac_version");
+                let at = self.columns.tail("bmac_version");
                 constant.push(b',');
-                constant.extend_from_slice(engine.json_keys[at].as_bytes());
+                constant.extend_from_slice(self.json_keys[at].as_bytes());
                 put_json_text(&mut constant, version);
                 constant.push(b',');
-                constant.extend_from_slice(engine.json_keys[at + 1].as_bytes());
+                constant.extend_from_slice(self.json_keys[at + 1].as_bytes());
                 put_json_text(&mut constant, base_hash);
                 constant.push(b',');
-                constant.extend_from_slice(engine.json_keys[at + 2].as_bytes());
+                constant.extend_from_slice(self.json_keys[at + 2].as_bytes());
             }
         }
-        engine.constant = constant;
-        engine
+        constant
     }
 
     /// The plan.
@@ -281,20 +359,7 @@ impl<'a> Engine<'a> {
         let started = Instant::now();
         self.plan.fill(k, &mut s.values);
         s.inputs.clone_from(&self.keyed.design.inputs);
-        let mut r = CaseResult {
-            index: k,
-            metrics: CaseMetrics::default(),
-            closes: false,
-            in_window: None,
-            feasible: false,
-            violated: Vec::new(),
-            fidelity: None,
-            beam_model: None,
-            status: STATUS_INVALID,
-            message: None,
-            warnings: Vec::new(),
-            wall_time: 0.0,
-        };
+        let mut r = CaseResult::invalid(k);
         let params = self.plan.params();
         for &i in &self.order {
             if let Err(m) = self.keyed.apply(&mut s.inputs, &params[i].key, key_value(&s.values[i])) {
@@ -313,36 +378,42 @@ impl<'a> Engine<'a> {
             }
             Ok(p) => {
                 let (result, _) = p.run(&self.options);
-                r.fidelity = Some(match (result.flow_model, result.beam_model) {
-                    (FlowModel::WashburnExact, BeamModel::ArcExact) => "reduced",
-                    _ => "full",
-                });
-                r.beam_model = Some(result.beam_model.name());
-                r.status = result.status.name();
-                r.warnings = result.warnings.iter().map(|w| w.code).collect();
-                if result.status.is_ok() {
-                    let m = &mut r.metrics;
-                    r.closes = result.closes;
-                    m.actuation_time_s = result.actuation_time;
-                    m.actuation_error_s = self.target.as_ref().and_then(|t| result.actuation_time.map(|a| t.error(a)));
-                    let travel = result.tip_travel_max * 1e3;
-                    if travel.is_finite() {
-                        m.tip_travel_max_mm = Some(travel);
-                        m.margin_mm = Some(travel - spec.gap * 1e3);
-                    }
-                    m.uptake_ul = result.uptake_at_actuation.map(|v| v * 1e9);
-                    m.full_wet_time_s = result.full_wet_time;
-                    r.in_window = self.target.filter(|t| t.window_s.is_some()).map(|t| t.in_window(m.actuation_time_s));
-                    self.run_robust(&mut r, s, &result);
-                } else {
-                    let kind = result.status.kind().unwrap_or("failed");
-                    let detail = result.status.detail().unwrap_or_default();
-                    r.message = Some(format!("{kind}: {detail}"));
-                }
+                self.record(&mut r, s, &spec, &result);
             }
         }
         self.finish(&mut r, started);
         r
+    }
+
+    /// A finished run's model, status, warnings and metrics into `r` (and its samples, with
+    /// `[robustness]`); a failed status's kind and detail as the message.
+    fn record(&self, r: &mut CaseResult, s: &mut Scratch, spec: &sim::ValveSpec, result: &sim::RunResult) {
+        r.fidelity = Some(match (result.flow_model, result.beam_model) {
+            (FlowModel::WashburnExact, BeamModel::ArcExact) => "reduced",
+            _ => "full",
+        });
+        r.beam_model = Some(result.beam_model.name());
+        r.status = result.status.name();
+        r.warnings = result.warnings.iter().map(|w| w.code).collect();
+        if result.status.is_ok() {
+            let m = &mut r.metrics;
+            r.closes = result.closes;
+            m.actuation_time_s = result.actuation_time;
+            m.actuation_error_s = self.target.as_ref().and_then(|t| result.actuation_time.map(|a| t.error(a)));
+            let travel = result.tip_travel_max * 1e3;
+            if travel.is_finite() {
+                m.tip_travel_max_mm = Some(travel);
+                m.margin_mm = Some(travel - spec.gap * 1e3);
+            }
+            m.uptake_ul = result.uptake_at_actuation.map(|v| v * 1e9);
+            m.full_wet_time_s = result.full_wet_time;
+            r.in_window = self.target.filter(|t| t.window_s.is_some()).map(|t| t.in_window(m.actuation_time_s));
+            self.run_robust(r, s, result);
+        } else {
+            let kind = result.status.kind().unwrap_or("failed");
+            let detail = result.status.detail().unwrap_or_default();
+            r.message = Some(format!("{kind}: {detail}"));
+        }
     }
 
     /// The case's `[robustness]` metrics, over samples seeded by its case id; a failed sample
@@ -403,86 +474,48 @@ impl<'a> Engine<'a> {
             _ => self.ids.line(i, &values[i], out),
         });
         let json = self.format == FileFormat::Jsonl;
-        let mut col = 0usize;
-        let sep = |out: &mut Vec<u8>, col: &mut usize| {
-            if json {
-                out.push(if *col == 0 { b'{' } else { b',' });
-                out.extend_from_slice(self.json_keys[*col].as_bytes());
-            } else if *col > 0 {
-                out.push(b',');
-            }
-            *col += 1;
-        };
-        let null: &[u8] = if json { b"null" } else { b"" };
-        sep(out, &mut col);
+        let mut w = RowOut { out, json, keys: &self.json_keys, col: 0 };
+        w.sep();
         if json {
-            out.push(b'"');
-            out.extend_from_slice(&id);
-            out.push(b'"');
+            w.out.push(b'"');
+            w.out.extend_from_slice(&id);
+            w.out.push(b'"');
         } else {
-            out.extend_from_slice(&id);
+            w.out.extend_from_slice(&id);
         }
-        sep(out, &mut col);
-        out.extend_from_slice(r.index.to_string().as_bytes());
+        w.sep();
+        w.out.extend_from_slice(r.index.to_string().as_bytes());
         for (d, v) in s.values.iter().enumerate() {
-            sep(out, &mut col);
+            w.sep();
             match (grid, &self.axes[d]) {
-                (true, Some(a)) => out.extend_from_slice(&a.field[s.digits[d] as usize]),
-                _ => self.value_field(v, &mut s.ryu, out),
+                (true, Some(a)) => w.out.extend_from_slice(&a.field[s.digits[d] as usize]),
+                _ => self.value_field(v, &mut s.ryu, w.out),
             }
         }
         for m in Metric::ALL {
-            sep(out, &mut col);
+            w.sep();
             match r.metrics.get(m) {
-                Some(x) => out.extend_from_slice(s.ryu.format_finite(x + 0.0).as_bytes()),
-                None => out.extend_from_slice(null),
+                Some(x) => w.out.extend_from_slice(s.ryu.format_finite(x + 0.0).as_bytes()),
+                None => w.null(),
             }
         }
-        let boolean = |b: bool| -> &'static [u8] {
-            if b {
-                b"true"
-            } else {
-                b"false"
-            }
-        };
-        sep(out, &mut col);
-        out.extend_from_slice(boolean(r.closes));
-        sep(out, &mut col);
-        out.extend_from_slice(r.in_window.map_or(null, boolean));
-        sep(out, &mut col);
-        out.extend_from_slice(boolean(r.feasible));
-        let text = |out: &mut Vec<u8>, t: &str| {
-            if json {
-                put_json_text(out, t)
-            } else {
-                put_csv_text(out, t)
-            }
-        };
-        let list = |out: &mut Vec<u8>, items: &[&str]| {
-            if items.is_empty() {
-                out.extend_from_slice(null);
-            } else {
-                text(out, &items.join(";"));
-            }
-        };
-        sep(out, &mut col);
-        list(out, &r.violated);
-        sep(out, &mut col);
-        out.extend_from_slice(null); // pareto_rank
-        for v in [r.fidelity, r.beam_model, Some(r.status)] {
-            sep(out, &mut col);
-            match v {
-                Some(t) => text(out, t),
-                None => out.extend_from_slice(null),
-            }
+        w.sep();
+        w.boolean(Some(r.closes));
+        w.sep();
+        w.boolean(r.in_window);
+        w.sep();
+        w.boolean(Some(r.feasible));
+        w.sep();
+        w.list(&r.violated);
+        w.sep();
+        w.null(); // pareto_rank
+        for v in [r.fidelity, r.beam_model, Some(r.status), r.message.as_deref()] {
+            w.sep();
+            w.text(v);
         }
-        sep(out, &mut col);
-        match &r.message {
-            Some(m) => text(out, m),
-            None => out.extend_from_slice(null),
-        }
-        sep(out, &mut col);
-        list(out, &r.warnings);
+        w.sep();
+        w.list(&r.warnings);
+        let out = w.out;
         // bmac_version, design_hash and the separator (and key) of wall_time_s.
         out.extend_from_slice(&self.constant);
         out.extend_from_slice(s.ryu.format_finite(r.wall_time).as_bytes());

@@ -437,6 +437,33 @@ impl Checker<'_> {
                 Some("add `[[vary]]` with `key = \"strip.length_mm\"` and `values = [...]`".into()),
             ));
         }
+        let params = self.params(raw)?;
+        let target = self.target(raw)?;
+        let objectives = self.objectives(raw)?;
+        let constraints = self.constraints(raw)?;
+        let select = self.select(raw, objectives.len())?;
+        let sweep = Sweep {
+            schema_version: raw.schema_version,
+            base: raw.base.clone(),
+            sampler: raw.sampler,
+            seed: raw.seed.unwrap_or(0),
+            samples,
+            params,
+            target,
+            objectives,
+            constraints,
+            select,
+            robustness: raw.robustness.as_ref().map(|r| robustness::parse(r, self.file)).transpose()?,
+        };
+        if let Err(message) = Plan::new(&sweep) {
+            let at: &[&str] = if self.file.value_span(&["sampler"]).is_some() { &["sampler"] } else { &["vary"] };
+            return Err(self.err(at, message, None));
+        }
+        Ok(sweep)
+    }
+
+    /// The `[[vary]]` parameters: each key once, and no more than the sampler takes.
+    fn params(&self, raw: &SweepFile) -> Result<Vec<Param>, DesignError> {
         let mut params: Vec<Param> = Vec::with_capacity(raw.vary.len());
         for (i, v) in raw.vary.iter().enumerate() {
             let param = self.param(i, v, raw.sampler)?;
@@ -467,7 +494,12 @@ impl Checker<'_> {
                 Some("use `sampler = \"lhs\"`".into()),
             ));
         }
-        let target = match &raw.target {
+        Ok(params)
+    }
+
+    /// `[target]`: a positive actuation time and a window of zero or more.
+    fn target(&self, raw: &SweepFile) -> Result<Option<Target>, DesignError> {
+        Ok(match &raw.target {
             None => None,
             Some(t) => {
                 if !(t.actuation_time_s.is_finite() && t.actuation_time_s > 0.0) {
@@ -486,28 +518,7 @@ impl Checker<'_> {
                 }
                 Some(Target { actuation_time_s: t.actuation_time_s, window_s: t.window_s })
             }
-        };
-        let objectives = self.objectives(raw)?;
-        let constraints = self.constraints(raw)?;
-        let select = self.select(raw, objectives.len())?;
-        let sweep = Sweep {
-            schema_version: raw.schema_version,
-            base: raw.base.clone(),
-            sampler: raw.sampler,
-            seed: raw.seed.unwrap_or(0),
-            samples,
-            params,
-            target,
-            objectives,
-            constraints,
-            select,
-            robustness: raw.robustness.as_ref().map(|r| robustness::parse(r, self.file)).transpose()?,
-        };
-        if let Err(message) = Plan::new(&sweep) {
-            let at: &[&str] = if self.file.value_span(&["sampler"]).is_some() { &["sampler"] } else { &["vary"] };
-            return Err(self.err(at, message, None));
-        }
-        Ok(sweep)
+        })
     }
 
     fn samples(&self, raw: &SweepFile) -> Result<Option<u64>, DesignError> {
@@ -542,15 +553,34 @@ impl Checker<'_> {
     fn param(&self, i: usize, v: &VarySection, sampler: Sampler) -> Result<Param, DesignError> {
         let si = i.to_string();
         let key = canonical_key(&v.key).map_err(|m| self.err(&["vary", &si, "key"], m, None))?;
+        let (which, list) = self.domain_list(&si, &key, v, sampler)?;
+        let name_key = is_name_key(&key);
+        self.check_domain_kind(&si, &key, (which, v.scale.is_some()), name_key, sampler)?;
+        let domain = match which {
+            "values" => self.values(&si, &key, list, name_key)?,
+            "linspace" | "logspace" => self.spaced(&si, &key, which, list)?,
+            _ => self.range(&si, &key, list, v.scale.unwrap_or_default())?,
+        };
+        Ok(Param { key, domain })
+    }
+
+    /// The one domain a `[[vary]]` gives (`values`, `linspace`, `logspace` or `range`), by name.
+    fn domain_list<'v>(
+        &self,
+        si: &str,
+        key: &str,
+        v: &'v VarySection,
+        sampler: Sampler,
+    ) -> Result<(&'static str, &'v Vec<toml::Value>), DesignError> {
         let given: Vec<(&str, &Vec<toml::Value>)> = [&v.values, &v.linspace, &v.logspace, &v.range]
             .into_iter()
             .zip(DOMAINS)
             .filter_map(|(list, name)| list.as_ref().map(|l| (name, l)))
             .collect();
-        let (which, list) = match given.as_slice() {
+        Ok(match given.as_slice() {
             [] => {
                 return Err(self.err(
-                    &["vary", &si],
+                    &["vary", si],
                     format!("`{key}` has no values: give one of `values`, `linspace`, `logspace` or `range`"),
                     Some(format!("e.g. `values = [1.0, 2.0]`, or `linspace = [start, stop, count]`{}", match sampler {
                         Sampler::Grid => "",
@@ -561,7 +591,7 @@ impl Checker<'_> {
             [one] => *one,
             [first, second, ..] => {
                 return Err(self.err(
-                    &["vary", &si, second.0],
+                    &["vary", si, second.0],
                     format!(
                         "`{}` and `{}` are both given for `{key}`; give exactly one of `values`, `linspace`, `logspace` or `range`",
                         first.0, second.0
@@ -569,10 +599,22 @@ impl Checker<'_> {
                     None,
                 ))
             }
-        };
-        if v.scale.is_some() && which != "range" {
+        })
+    }
+
+    /// The domain must suit the key and the sampler: `scale` only with `range`, names only in
+    /// `values`, grids for the grid sampler and ranges for lhs and sobol.
+    fn check_domain_kind(
+        &self,
+        si: &str,
+        key: &str,
+        (which, has_scale): (&str, bool),
+        name_key: bool,
+        sampler: Sampler,
+    ) -> Result<(), DesignError> {
+        if has_scale && which != "range" {
             return Err(self.err(
-                &["vary", &si, "scale"],
+                &["vary", si, "scale"],
                 format!("`scale` applies to `range` only, but `{key}` has `{which}`"),
                 Some(if which == "linspace" {
                     "use `logspace` for a log-spaced grid".into()
@@ -581,10 +623,9 @@ impl Checker<'_> {
                 }),
             ));
         }
-        let name_key = is_name_key(&key);
         if name_key && which != "values" {
             return Err(self.err(
-                &["vary", &si, which],
+                &["vary", si, which],
                 format!("`{key}` takes names, which are listed with `values = [\"...\", ...]`, not `{which}`"),
                 None,
             ));
@@ -592,14 +633,14 @@ impl Checker<'_> {
         match (sampler, which) {
             (Sampler::Grid, "range") => {
                 return Err(self.err(
-                    &["vary", &si, "range"],
+                    &["vary", si, "range"],
                     "`range` is for the lhs and sobol samplers; a grid takes `values`, `linspace` or `logspace`".into(),
                     Some("use `linspace = [lo, hi, count]`, or set `sampler = \"lhs\"`".into()),
                 ))
             }
             (Sampler::Lhs | Sampler::Sobol, "linspace" | "logspace") => {
                 return Err(self.err(
-                    &["vary", &si, which],
+                    &["vary", si, which],
                     format!(
                         "`{which}` is a grid axis; the {} sampler takes `range = [lo, hi]` or `values`",
                         sampler.name()
@@ -613,12 +654,7 @@ impl Checker<'_> {
             }
             _ => {}
         }
-        let domain = match which {
-            "values" => self.values(&si, &key, list, name_key)?,
-            "linspace" | "logspace" => self.spaced(&si, &key, which, list)?,
-            _ => self.range(&si, &key, list, v.scale.unwrap_or_default())?,
-        };
-        Ok(Param { key, domain })
+        Ok(())
     }
 
     fn values(&self, si: &str, key: &str, list: &[toml::Value], name_key: bool) -> Result<Domain, DesignError> {
