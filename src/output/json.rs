@@ -64,19 +64,13 @@ pub struct RunReport {
 /// a contract (the sweep's metric names).
 #[derive(Debug, Clone, Serialize)]
 pub struct RobustReport {
-    pub samples: u32,
     pub distribution: &'static str,
     pub seed: u64,
     pub relative_sd: std::collections::BTreeMap<String, f64>,
-    pub actuation_p05_s: Option<f64>,
-    pub actuation_p50_s: Option<f64>,
-    pub actuation_p95_s: Option<f64>,
-    pub p_closes: f64,
-    /// `None` for `bmac run`: a design file has no target window (sweeps have one).
-    pub p_in_window: Option<f64>,
-    pub tip_travel_max_p05_mm: Option<f64>,
-    pub tip_travel_max_p50_mm: Option<f64>,
-    pub tip_travel_max_p95_mm: Option<f64>,
+    /// `samples`, the percentiles, `p_closes` and `p_in_window` (`None` for `bmac run`: a
+    /// design file has no target window; sweeps have one).
+    #[serde(flatten)]
+    pub summary: RobustSummary,
     /// Wall time of the samples, s.
     pub wall_time_s: f64,
 }
@@ -85,18 +79,10 @@ impl RobustReport {
     /// The report of `summary` over the samples of `r`, which took `wall_time_s`.
     pub fn new(r: &Robustness, summary: &RobustSummary, wall_time_s: f64) -> RobustReport {
         RobustReport {
-            samples: summary.samples,
             distribution: r.distribution.name(),
             seed: r.seed,
             relative_sd: r.spreads.iter().map(|s| (s.key.clone(), s.relative_sd)).collect(),
-            actuation_p05_s: summary.actuation_p05_s,
-            actuation_p50_s: summary.actuation_p50_s,
-            actuation_p95_s: summary.actuation_p95_s,
-            p_closes: summary.p_closes,
-            p_in_window: summary.p_in_window,
-            tip_travel_max_p05_mm: summary.tip_travel_max_p05_mm,
-            tip_travel_max_p50_mm: summary.tip_travel_max_p50_mm,
-            tip_travel_max_p95_mm: summary.tip_travel_max_p95_mm,
+            summary: *summary,
             wall_time_s,
         }
     }

@@ -66,29 +66,30 @@ pub fn run_summary(r: &RunReport) -> String {
 /// never close reads `never`.
 fn robust_summary(r: &RobustReport) -> String {
     let p = |x: Option<f64>, unit: &str| x.map(|v| format!("{v:.4} {unit}")).unwrap_or_else(|| "never".into());
+    let m = &r.summary;
     let spreads: Vec<String> = r.relative_sd.iter().map(|(k, v)| format!("{k} {:.3}", v)).collect();
     let mut out = format!(
         "robustness        {} {} samples, seed {}, relative sd: {}\n",
-        r.samples,
+        m.samples,
         r.distribution,
         r.seed,
         if spreads.is_empty() { "none".into() } else { spreads.join(", ") }
     );
-    out.push_str(&format!("p_closes          {:.4}\n", r.p_closes));
-    if let Some(w) = r.p_in_window {
+    out.push_str(&format!("p_closes          {:.4}\n", m.p_closes));
+    if let Some(w) = m.p_in_window {
         out.push_str(&format!("p_in_window       {w:.4}\n"));
     }
     out.push_str(&format!(
         "actuation         p05 {}, p50 {}, p95 {}\n",
-        p(r.actuation_p05_s, "s"),
-        p(r.actuation_p50_s, "s"),
-        p(r.actuation_p95_s, "s")
+        p(m.actuation_p05_s, "s"),
+        p(m.actuation_p50_s, "s"),
+        p(m.actuation_p95_s, "s")
     ));
     out.push_str(&format!(
         "max tip travel    p05 {}, p50 {}, p95 {}\n",
-        p(r.tip_travel_max_p05_mm, "mm"),
-        p(r.tip_travel_max_p50_mm, "mm"),
-        p(r.tip_travel_max_p95_mm, "mm")
+        p(m.tip_travel_max_p05_mm, "mm"),
+        p(m.tip_travel_max_p50_mm, "mm"),
+        p(m.tip_travel_max_p95_mm, "mm")
     ));
     out.push_str(&format!("robust wall time  {:.3} ms\n", r.wall_time_s * 1e3));
     out
