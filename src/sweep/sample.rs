@@ -238,24 +238,10 @@ impl Domain {
         match self {
             Domain::Values(v) => v[j as usize].clone(),
             &Domain::Linspace { start, stop, count } => {
-                assert!(j < count);
-                ParamValue::Number(if j == 0 {
-                    start
-                } else if j == count - 1 {
-                    stop
-                } else {
-                    start + (stop - start) * (j as f64) / ((count - 1) as f64)
-                })
+                ParamValue::Number(grid_point(j, count, (start, stop), |j, n| start + (stop - start) * j / n))
             }
             &Domain::Logspace { start, stop, count } => {
-                assert!(j < count);
-                ParamValue::Number(if j == 0 {
-                    start
-                } else if j == count - 1 {
-                    stop
-                } else {
-                    start * (stop / start).powf(j as f64 / (count - 1) as f64)
-                })
+                ParamValue::Number(grid_point(j, count, (start, stop), |j, n| start * (stop / start).powf(j / n)))
             }
             Domain::Range { .. } => panic!("a range is not a grid axis"),
         }
@@ -339,6 +325,18 @@ fn lhs_unit(key: u64, k: u64, n: u64) -> f64 {
         next.next_down()
     } else {
         u
+    }
+}
+
+/// Point `j` of `count` from `start` to `stop`: the ends exactly, between them `at(j, count − 1)`.
+fn grid_point(j: u64, count: u64, (start, stop): (f64, f64), at: impl Fn(f64, f64) -> f64) -> f64 {
+    assert!(j < count);
+    if j == 0 {
+        start
+    } else if j == count - 1 {
+        stop
+    } else {
+        at(j as f64, (count - 1) as f64)
     }
 }
 
