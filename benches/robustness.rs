@@ -38,7 +38,17 @@ fn main() {
     for threads in [1, 2] {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         let case = best(50, || {
-            pool.install(|| bmac::robust::evaluate(&keyed, &design.inputs, &nominal, &r, "bench", None).unwrap());
+            pool.install(|| {
+                bmac::robust::evaluate(
+                    &keyed,
+                    &design.inputs,
+                    (&nominal, &bmac::sim::RunOptions::default()),
+                    &r,
+                    "bench",
+                    None,
+                )
+                .unwrap()
+            });
         });
         let sens = best(5, || {
             pool.install(|| sensitivity::run(&keyed, &factors, 1024, 0).unwrap());

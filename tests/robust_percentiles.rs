@@ -54,7 +54,8 @@ fn summary(text: &str) -> (robust::RobustSummary, f64) {
     let nominal = bmac::sim::run(&design.spec).unwrap();
     let keyed = KeyedDesign { design: &design, catalog: &catalog };
     let r = design.robustness.as_ref().expect("[robustness]");
-    let s = robust::evaluate(&keyed, &design.inputs, &nominal, r, "test", None).unwrap();
+    let s = robust::evaluate(&keyed, &design.inputs, (&nominal, &bmac::sim::RunOptions::default()), r, "test", None)
+        .unwrap();
     (s, nominal.actuation_time.expect("closes"))
 }
 

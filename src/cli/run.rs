@@ -327,7 +327,7 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
     let hash = design.inputs.hash();
     let mut report =
         RunReport::new(&design.name, &hash, spec, &result, &seed_groups(&spec.laminate, spec.strip_length));
-    let robust_error = robust_report(&design, &catalog, &result, &hash, &mut report);
+    let robust_error = robust_report(&design, &catalog, (&result, &options), &hash, &mut report);
     write_csvs(args, &times, &recording, csv::Provenance { design_hash: &hash })?;
     let mut notes = write_vtk(args, spec, &times, &recording, result.actuation_time, &anim_options)?;
     notes.extend(write_plots(args, &design, &times, &recording, &result)?);
@@ -358,14 +358,14 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
 fn robust_report(
     design: &crate::design::Design,
     catalog: &crate::design::Catalog,
-    nominal: &RunResult,
+    (nominal, options): (&RunResult, &RunOptions),
     hash: &str,
     report: &mut RunReport,
 ) -> Option<CliError> {
     let r = design.robustness.as_ref().filter(|_| nominal.status.is_ok())?;
     let started = std::time::Instant::now();
     let keyed = KeyedDesign { design, catalog };
-    match crate::robust::evaluate(&keyed, &design.inputs, nominal, r, hash, None) {
+    match crate::robust::evaluate(&keyed, &design.inputs, (nominal, options), r, hash, None) {
         Ok(summary) => {
             report.robustness = Some(RobustReport::new(r, &summary, started.elapsed().as_secs_f64()));
             None

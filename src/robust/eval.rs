@@ -9,6 +9,7 @@ use super::stats::{summarise, RobustSummary, SampleOutcome};
 use super::stream::{perturb, stream_seed, unit};
 use crate::design::apply::{KeyValue, KeyedDesign};
 use crate::design::robustness::Robustness;
+use crate::design::rules::Rule;
 use crate::design::DesignInputs;
 use crate::sim::{self, BeamMode, BeamModel, Fidelity, FlowModel, RunOptions, RunResult};
 
@@ -24,39 +25,45 @@ pub fn pinned(inputs: &DesignInputs, nominal: &RunResult) -> DesignInputs {
     out
 }
 
+/// The nominal value and rule of every spread's key, looked up once for all the samples.
+type Nominals = Vec<(f64, Rule)>;
+
+fn nominals(keyed: &KeyedDesign, base: &DesignInputs, r: &Robustness) -> Result<Nominals, String> {
+    r.spreads.iter().map(|s| keyed.number(base, &s.key)).collect()
+}
+
 /// The inputs of sample `i` of the stream `seed`: `base` with every spread applied.
-pub fn sample_inputs(
+fn sample_inputs(
     keyed: &KeyedDesign,
-    base: &DesignInputs,
+    (base, nominal): (&DesignInputs, &Nominals),
     r: &Robustness,
     seed: u32,
     i: u32,
 ) -> Result<DesignInputs, String> {
     let mut inputs = base.clone();
-    for (d, s) in r.spreads.iter().enumerate() {
+    for (d, (s, (x0, rule))) in r.spreads.iter().zip(nominal).enumerate() {
         if s.relative_sd == 0.0 {
             continue;
         }
-        let (x0, rule) = keyed.number(base, &s.key)?;
-        let x = perturb(r.distribution, x0, s.relative_sd, &rule, unit(seed, i, d as u32));
+        let x = perturb(r.distribution, *x0, s.relative_sd, rule, unit(seed, i, d as u32));
         keyed.apply(&mut inputs, &s.key, KeyValue::Number(x)).map_err(|m| format!("`{}` = {x}: {m}", s.key))?;
     }
     Ok(inputs)
 }
 
-/// Run one sample: its actuation time and maximum travel, or why it failed.
+/// Run one sample with the nominal run's options: its actuation time and maximum travel, or
+/// why it failed.
 fn run_sample(
     keyed: &KeyedDesign,
-    base: &DesignInputs,
-    r: &Robustness,
+    base: (&DesignInputs, &Nominals),
+    (r, options): (&Robustness, &RunOptions),
     seed: u32,
     i: u32,
 ) -> Result<SampleOutcome, String> {
     let inputs = sample_inputs(keyed, base, r, seed, i)?;
     let spec = inputs.spec();
-    let options = RunOptions::default();
-    let plan = sim::plan(&spec, &options).map_err(|e| e.to_string())?;
-    let (result, _) = plan.run(&options);
+    let plan = sim::plan(&spec, options).map_err(|e| e.to_string())?;
+    let (result, _) = plan.run(options);
     if !result.status.is_ok() {
         let detail = result.status.detail().unwrap_or_default();
         return Err(format!("{}: {detail}", result.status.kind().unwrap_or("failed")));
@@ -79,22 +86,26 @@ impl std::fmt::Display for SampleFailure {
     }
 }
 
-/// The robust summary of the design `inputs` (whose nominal run is `nominal`) with stream
+/// The robust summary of the design `inputs` (whose nominal run is `nominal`, made with
+/// `options`, whose stop the samples share) with stream
 /// key `case_key`; `in_window` tells whether a closing time lies in the target window. Any
 /// failed sample fails the whole summary (the first failure, by index, is reported): the
 /// statistics are never taken over a silently smaller set.
 pub fn evaluate(
     keyed: &KeyedDesign,
     inputs: &DesignInputs,
-    nominal: &RunResult,
+    (nominal, options): (&RunResult, &RunOptions),
     r: &Robustness,
     case_key: &str,
     in_window: Option<&(dyn Fn(f64) -> bool + Sync)>,
 ) -> Result<RobustSummary, SampleFailure> {
     let base = pinned(inputs, nominal);
+    let values = nominals(keyed, &base, r).map_err(|message| SampleFailure { sample: 0, message })?;
     let seed = stream_seed(r.seed, case_key);
+    // The samples stop where the nominal run stops, and record nothing.
+    let options = &RunOptions { stop_at_actuation: options.stop_at_actuation, ..RunOptions::default() };
     let outcomes: Vec<Result<SampleOutcome, String>> =
-        (0..r.samples).into_par_iter().map(|i| run_sample(keyed, &base, r, seed, i)).collect();
+        (0..r.samples).into_par_iter().map(|i| run_sample(keyed, (&base, &values), (r, options), seed, i)).collect();
     let mut ok = Vec::with_capacity(outcomes.len());
     for (i, o) in outcomes.into_iter().enumerate() {
         ok.push(o.map_err(|message| SampleFailure { sample: i as u32, message })?);

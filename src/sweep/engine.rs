@@ -426,7 +426,7 @@ impl<'a> Engine<'a> {
         let target = self.target.filter(|t| t.window_s.is_some());
         let window = target.map(|t| move |x: f64| t.in_window(Some(x)));
         let window = window.as_ref().map(|w| w as &(dyn Fn(f64) -> bool + Sync));
-        match crate::robust::evaluate(&self.keyed, &s.inputs, nominal, rb, &key, window) {
+        match crate::robust::evaluate(&self.keyed, &s.inputs, (nominal, &self.options), rb, &key, window) {
             Ok(summary) => r.metrics.set_robust(&summary),
             Err(e) => r.message = Some(e.to_string()),
         }
