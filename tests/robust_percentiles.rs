@@ -157,3 +157,29 @@ fn robust_sweeps_are_the_same_on_any_threads_and_shards() {
     assert_eq!(one, rows_without_wall_time(&dir.path().join("two.csv")));
     assert_eq!(one, rows_without_wall_time(&dir.path().join("merged.csv")));
 }
+
+#[test]
+fn check_reports_the_robustness_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let design = dir.path().join("spread.toml");
+    let text = std::fs::read_to_string(common::design_path("seed-bmac.toml")).unwrap()
+        + "\n[robustness]\nsamples = 64\ndistribution = \"normal\"\nseed = 7\n[robustness.relative_sd]\n\"paper.washburn_mm2_per_s\" = 0.1\n\"tape.thickness_um\" = 0.02\n";
+    std::fs::write(&design, text).unwrap();
+    let o = bmac().arg("check").arg(&design).args(["--format", "json"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let r = &v["robustness"];
+    assert_eq!(
+        (r["samples"].as_u64(), r["distribution"].as_str(), r["seed"].as_u64()),
+        (Some(64), Some("normal"), Some(7))
+    );
+    assert_eq!(r["relative_sd"]["paper.washburn_mm2_per_s"].as_f64(), Some(0.1));
+    assert_eq!(r["relative_sd"]["tape.thickness_um"].as_f64(), Some(0.02));
+    let o = bmac().arg("check").arg(&design).output().unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("robustness: 64 normal samples per design, seed 7"), "{text}");
+    // A design without the table reports none.
+    let o = bmac().arg("check").arg(common::design_path("seed-bmac.toml")).args(["--format", "json"]).output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v.get("robustness").is_none());
+}

@@ -14,16 +14,26 @@ mod common;
 
 use bmac::design::apply::{KeyValue, KeyedDesign};
 use bmac::design::Catalog;
-use bmac::robust::sensitivity::{self, Factor};
+use bmac::robust::sensitivity;
 use bmac::sweep::sample::map_range;
+use bmac::sweep::{Domain, Scale, Sweep};
 
 fn bmac() -> assert_cmd::Command {
     assert_cmd::Command::cargo_bin("bmac").unwrap()
 }
 
-fn seed_factors() -> Vec<Factor> {
+/// The Saltelli sweep of `n` rows of the shipped sensitivity file.
+fn seed_sweep(n: u64) -> Sweep {
     let (sweep, _) = bmac::sweep::load(&common::design_path("sensitivity-seed.toml")).unwrap();
-    sensitivity::factors(&sweep)
+    sensitivity::saltelli(&sweep, n).unwrap().0
+}
+
+/// Parameter `i`'s key and range.
+fn range(sweep: &Sweep, i: usize) -> (&str, f64, f64, Scale) {
+    match sweep.params[i].domain {
+        Domain::Range { lo, hi, scale } => (&sweep.params[i].key, lo, hi, scale),
+        _ => panic!("not a range"),
+    }
 }
 
 #[test]
@@ -31,9 +41,9 @@ fn wicking_indices_of_the_clamp_fed_seed_match_the_product_form() {
     let design = common::shipped("seed-bmac.toml");
     let catalog = Catalog::builtin();
     let keyed = KeyedDesign { design: &design, catalog: &catalog };
-    let factors = seed_factors();
-    assert_eq!(factors[0].key, "paper.washburn_mm2_per_s");
-    let s = sensitivity::run(&keyed, &factors, 2048, 0).unwrap();
+    let sweep = seed_sweep(2048);
+    assert_eq!(range(&sweep, 0).0, "paper.washburn_mm2_per_s");
+    let s = sensitivity::run(&keyed, &sweep).unwrap();
     let row = |out: &str, key: &str| s.rows.iter().find(|r| r.output == out && r.parameter == key).unwrap().estimate;
     // Y = t ψ over the other factors.
     let psi0 = 8.344;
@@ -42,15 +52,16 @@ fn wicking_indices_of_the_clamp_fed_seed_match_the_product_form() {
     for j in 0..n {
         let mut inputs = design.inputs.clone();
         keyed.apply(&mut inputs, "paper.washburn_mm2_per_s", KeyValue::Number(psi0)).unwrap();
-        for (d, f) in factors.iter().enumerate().skip(1) {
+        for d in 1..sweep.params.len() {
+            let (key, lo, hi, scale) = range(&sweep, d);
             let u = f64::from(sobol_burley::sample(j, d as u32, 99)) + 0.5f64.powi(24);
-            keyed.apply(&mut inputs, &f.key, KeyValue::Number(map_range(f.lo, f.hi, f.scale, u))).unwrap();
+            keyed.apply(&mut inputs, key, KeyValue::Number(map_range(lo, hi, scale, u))).unwrap();
         }
         let y = bmac::sim::run(&inputs.spec()).unwrap().actuation_time.unwrap() * psi0;
         m1 += y / n as f64;
         m2 += y * y / n as f64;
     }
-    let (a, b) = (factors[0].lo, factors[0].hi);
+    let (_, a, b, _) = range(&sweep, 0);
     let e = |k: i32| (a.powi(-k) - b.powi(-k)) / (f64::from(k) * (b / a).ln());
     let var_x = e(2) - e(1).powi(2);
     let v = e(2) * m2 - e(1).powi(2) * m1 * m1;
@@ -73,10 +84,10 @@ fn psi_dominates_when_it_varies_more_than_twice_the_strain() {
     let design = common::shipped("seed-bmac.toml");
     let catalog = Catalog::builtin();
     let keyed = KeyedDesign { design: &design, catalog: &catalog };
-    let mut factors = seed_factors();
-    factors[1].lo = 0.0078; // strain known to +-2.5 %, psi +-10 %
-    factors[1].hi = 0.0082;
-    let s = sensitivity::run(&keyed, &factors, 1024, 0).unwrap();
+    let mut sweep = seed_sweep(1024);
+    // The strain known to +-2.5 %, psi to +-10 %.
+    sweep.params[1].domain = Domain::Range { lo: 0.0078, hi: 0.0082, scale: Scale::Linear };
+    let s = sensitivity::run(&keyed, &sweep).unwrap();
     let top = &s.rows[0];
     assert_eq!((top.output, top.parameter.as_str()), ("actuation_time_s", "paper.washburn_mm2_per_s"));
     let second = &s.rows[1].estimate;
@@ -121,4 +132,100 @@ fn sensitivity_is_the_same_on_one_and_two_threads_and_writes_its_files() {
     assert!(out.join("sensitivity.csv").exists() && out.join("sensitivity.json").exists());
     assert_eq!(args(false).status.code(), Some(2), "refuses to overwrite");
     assert_eq!(args(true).status.code(), Some(0));
+}
+
+/// `bmac sensitivity` on the shipped sensitivity sweep with `args`: exit code, stdout, stderr.
+fn sens(args: &[&str], dir: &std::path::Path) -> (i32, String, String) {
+    let o = bmac()
+        .current_dir(dir)
+        .arg("sensitivity")
+        .arg(common::design_path("sensitivity-seed.toml"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stdout).into(),
+        String::from_utf8_lossy(&o.stderr).into(),
+    )
+}
+
+/// The JSON report without its wall time.
+fn report(stdout: &str) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_str(stdout).unwrap();
+    v.as_object_mut().unwrap().remove("wall_time_s");
+    v
+}
+
+#[test]
+fn sharded_merged_and_resumed_runs_give_the_in_memory_indices() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let (code, memory, err) = sens(&["--samples", "64", "--format", "json"], d);
+    assert_eq!(code, 0, "{err}");
+    let memory = report(&memory);
+    // Three shards (448 runs do not split evenly), each its own process, merged by the sweep
+    // machinery, then read back.
+    for i in 0..3 {
+        let (code, out, err) =
+            sens(&["--samples", "64", "--shard", &format!("{i}/3"), "--runs", &format!("p{i}.csv")], d);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains(&format!("shard {i}/3")) && out.contains("bmac sweep merge"), "{out}");
+    }
+    let o = bmac()
+        .current_dir(d)
+        .args(["sweep", "merge", "p0.csv", "p1.csv", "p2.csv", "--out", "runs.csv"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let (code, merged, err) = sens(&["--from", "runs.csv", "--format", "json"], d);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(report(&merged), memory, "merged shards against one in-memory run");
+    // One shard alone is not the design: the missing runs are named.
+    let (code, _, err) = sens(&["--from", "p1.csv"], d);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("of the design's 448 runs are missing")
+            && err.contains("299 of")
+            && err.contains("case_index 0, 2, 3, 5, 6, ..."),
+        "{err}"
+    );
+    // The rows N come from the runs file's sidecar; another N is refused.
+    let (code, _, err) = sens(&["--from", "runs.csv", "--samples", "32"], d);
+    assert_eq!(code, 2);
+    assert!(err.contains("--samples 64"), "{err}");
+    // A killed run: the rows of a partial file cut inside a line, resumed.
+    let (code, _, err) = sens(&["--samples", "64", "--runs", "whole.csv"], d);
+    assert_eq!(code, 0, "{err}");
+    let whole = std::fs::read(d.join("whole.csv")).unwrap();
+    std::fs::write(d.join("cut.csv.partial"), &whole[..whole.len() * 2 / 5]).unwrap();
+    std::fs::copy(d.join("whole.csv.sweep"), d.join("cut.csv.sweep")).unwrap();
+    let (code, resumed, err) = sens(&["--runs", "cut.csv", "--resume", "--format", "json"], d);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(report(&resumed), memory, "resumed run against one in-memory run");
+    assert!(!d.join("cut.csv.partial").exists());
+    let rows = |p: &str| std::fs::read_to_string(d.join(p)).unwrap().lines().count();
+    assert_eq!(rows("cut.csv"), 449, "header and every run once");
+}
+
+#[test]
+fn sharding_needs_a_runs_file_and_fixed_parameters_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, _, err) = sens(&["--shard", "0/2"], dir.path());
+    assert_eq!(code, 2);
+    assert!(err.contains("--runs FILE or --out DIR"), "{err}");
+    // A `values` parameter is not a Sobol factor: it is held at the base value, and said so.
+    let base = common::design_path("seed-bmac.toml");
+    let file = dir.path().join("mixed.toml");
+    let text = format!(
+        "schema_version = 1\nbase = {:?}\nsampler = \"lhs\"\nsamples = 4\n\n[[vary]]\nkey = \"paper.washburn_mm2_per_s\"\nrange = [7.5, 9.2]\n\n[[vary]]\nkey = \"paper.thickness_um\"\nvalues = [210.0, 230.0]\n",
+        base.display().to_string()
+    );
+    std::fs::write(&file, text).unwrap();
+    let o = bmac().arg("sensitivity").arg(&file).args(["--samples", "16", "--format", "json"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["runs"], 16 * 3, "N (k + 2) with k = 1");
+    let warnings = v["warnings"].to_string();
+    assert!(warnings.contains("`paper.thickness_um` has no `range`: it is held at the base value"), "{warnings}");
 }

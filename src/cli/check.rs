@@ -6,6 +6,7 @@ use clap::Args;
 use serde::Serialize;
 
 use super::{load_catalog, to_json, Cli, CliError, Format};
+use crate::design::robustness::Robustness;
 use crate::design::ResolvedValue;
 
 /// Arguments of `bmac check`.
@@ -25,6 +26,44 @@ struct CheckReport<'a> {
     valid: bool,
     values: &'a [ResolvedValue],
     catalog_entries: Vec<String>,
+    /// `[robustness]`, when the design has one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    robustness: Option<RobustnessJson>,
+}
+
+/// `[robustness]` as `bmac check` reports it.
+#[derive(Serialize)]
+pub struct RobustnessJson {
+    samples: u32,
+    distribution: &'static str,
+    seed: u64,
+    relative_sd: std::collections::BTreeMap<String, f64>,
+}
+
+impl RobustnessJson {
+    pub fn new(r: &Robustness) -> RobustnessJson {
+        RobustnessJson {
+            samples: r.samples,
+            distribution: r.distribution.name(),
+            seed: r.seed,
+            relative_sd: r.spreads.iter().map(|s| (s.key.clone(), s.relative_sd)).collect(),
+        }
+    }
+}
+
+/// The text lines of `[robustness]`.
+pub fn robustness_text(r: &Robustness) -> String {
+    let mut out = format!(
+        "robustness: {} {} samples per design, seed {}; relative standard deviations:\n",
+        r.samples,
+        r.distribution.name(),
+        r.seed
+    );
+    let width = r.spreads.iter().map(|s| s.key.len()).max().unwrap_or(0);
+    for s in &r.spreads {
+        out.push_str(&format!("  {:<width$}  {}\n", s.key, s.relative_sd));
+    }
+    out
 }
 
 /// Run the command.
@@ -39,12 +78,17 @@ pub fn execute(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
             valid: true,
             values: &design.resolved,
             catalog_entries: entries,
+            robustness: design.robustness.as_ref().map(RobustnessJson::new),
         }),
         Format::Text => {
             let mut out = format!("{}: valid design `{}`\n\n", args.design.display(), design.name);
             let width = design.resolved.iter().map(|v| v.key.len()).max().unwrap_or(0);
             for v in &design.resolved {
                 out.push_str(&format!("{:<width$}  {:>12}  {}\n", v.key, format!("{}", v.value), v.origin));
+            }
+            if let Some(r) = &design.robustness {
+                out.push('\n');
+                out.push_str(&robustness_text(r));
             }
             out
         }

@@ -1,68 +1,85 @@
 //! `bmac sensitivity SWEEP.toml`: Sobol first-order and total indices of the actuation time,
-//! the maximum travel and `p_closes` with respect to the sweep's `range` parameters, over
-//! `N (k + 2)` runs of the base design.
+//! the maximum travel and `p_closes` with respect to the sweep's `range` parameters, over the
+//! `N (k + 2)` runs of its Saltelli sweep. The runs go through the sweep machinery: in memory,
+//! or with `--runs FILE` (or `--out DIR`) into a results file that shards (`--shard I/N`),
+//! resumes (`--resume`) and merges (`bmac sweep merge`) like any sweep's; `--from FILE` reads
+//! merged runs back.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
+use serde_json::json;
 
-use super::sweep::load;
+use super::sweep::{
+    into_saltelli, load, pipeline, progress_bar, record_sweep, recorded_saltelli, threads, Loaded, ShardArgs,
+};
 use super::{to_json, Cli, CliError, Format, Outcome};
 use crate::design::apply::KeyedDesign;
 use crate::output::atomic::check_writable;
 use crate::output::{sensitivity as table, write_atomic};
-use crate::robust::sensitivity::{factors, run};
+use crate::robust::sensitivity::{from_results, run, Sensitivity, DEFAULT_ROWS};
+use crate::sim::RunOptions;
+use crate::sweep::engine::Engine;
+use crate::sweep::results::FileFormat;
+use crate::sweep::run::{run_sweep, RunSettings};
 
 /// Arguments of `bmac sensitivity`.
 #[derive(Debug, Args)]
 pub struct SensitivityArgs {
     /// The sweep file; its `[[vary]]` entries with `range` are the parameters.
     pub sweep: PathBuf,
-    /// Rows N of the Saltelli design (N (k + 2) runs); default 1024.
-    #[arg(long, value_name = "N", default_value_t = 1024)]
-    pub samples: u32,
-    /// Write `sensitivity.csv` and `sensitivity.json` into this folder.
+    /// Rows N of the Saltelli design (N (k + 2) runs); default 1024, or the N that the runs
+    /// file of --from or --resume was written with.
+    #[arg(long, value_name = "N")]
+    pub samples: Option<u64>,
+    /// Write `sensitivity.csv` and `sensitivity.json` into this folder, and the runs into
+    /// `DIR/runs.csv` (unless --runs names another file).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Write every run's row to this results file (as `bmac sweep run` writes them), so that
+    /// a killed run resumes and shards merge.
+    #[arg(long, value_name = "FILE", conflicts_with = "from")]
+    pub runs: Option<PathBuf>,
+    #[command(flatten)]
+    pub shard: ShardArgs,
+    /// Skip the runs already in the runs file (or in the partial file a killed run left).
+    #[arg(long, conflicts_with = "from")]
+    pub resume: bool,
+    /// Compute the indices from this results file (the merged runs of every shard) without
+    /// running anything.
+    #[arg(long, value_name = "FILE")]
+    pub from: Option<PathBuf>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
     /// Worker threads (default: every core); the indices are the same for any number.
     #[arg(long, value_name = "T")]
     pub threads: Option<usize>,
-    /// Overwrite existing output files.
+    /// Overwrite existing output files (and a runs file).
     #[arg(long)]
     pub force: bool,
 }
 
-/// The largest N: the Sobol points have indices below 2¹⁶.
-const MAX_ROWS: u32 = 1 << 16;
-
 /// Run the command.
 pub fn execute(cli: &Cli, args: &SensitivityArgs) -> Result<Outcome, CliError> {
-    if !(2..=MAX_ROWS).contains(&args.samples) {
-        return Err(CliError::Usage(format!("--samples must lie in [2, {MAX_ROWS}], but is {}", args.samples)));
+    let threads = threads(args.threads)?;
+    let shard = args.shard.get()?;
+    let runs = args.runs.clone().or_else(|| args.out.as_ref().map(|d| d.join("runs.csv")));
+    if runs.is_none() && (args.shard.given() || args.resume) {
+        return Err(CliError::Usage("--shard and --resume need a runs file: pass --runs FILE or --out DIR".into()));
     }
-    let threads = match args.threads {
-        Some(0) => return Err(CliError::Usage("--threads must be at least 1, but is 0".into())),
-        Some(n) => n,
-        None => std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
-    };
-    let loaded = load(cli, &args.sweep)?;
-    let factors = factors(&loaded.sweep);
-    if factors.is_empty() || 2 * factors.len() > sobol_burley::NUM_DIMENSIONS as usize {
-        return Err(CliError::Usage(format!(
-            "{}: sensitivity needs 1 to {} [[vary]] entries with `range = [lo, hi]`, but has {}",
-            args.sweep.display(),
-            sobol_burley::NUM_DIMENSIONS / 2,
-            factors.len()
-        )));
+    if args.from.is_some() && args.shard.given() {
+        return Err(CliError::Usage("--from reads finished runs; it takes no --shard".into()));
     }
+    let rows = rows(args, runs.as_deref())?;
+    let (loaded, notes) = into_saltelli(load(cli, &args.sweep)?, rows)?;
     let files = args.out.as_ref().map(|d| (d.join("sensitivity.csv"), d.join("sensitivity.json")));
     if let (Some(dir), Some((c, j))) = (&args.out, &files) {
         std::fs::create_dir_all(dir).map_err(|e| CliError::Failed(format!("cannot create {}: {e}", dir.display())))?;
-        check_writable(c, args.force)?;
-        check_writable(j, args.force)?;
+        if shard.1 == 1 {
+            check_writable(c, args.force)?;
+            check_writable(j, args.force)?;
+        }
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -70,8 +87,18 @@ pub fn execute(cli: &Cli, args: &SensitivityArgs) -> Result<Outcome, CliError> {
         .map_err(|e| CliError::Usage(format!("cannot start {threads} threads: {e}")))?;
     let keyed = KeyedDesign { design: &loaded.design, catalog: &loaded.catalog };
     let started = std::time::Instant::now();
-    let result =
-        pool.install(|| run(&keyed, &factors, args.samples, u64::from(loaded.sweep.seed))).map_err(CliError::Failed)?;
+    let result = match (&args.from, &runs) {
+        (Some(from), _) => pool.install(|| from_results(&keyed, &loaded.sweep, from)).map_err(pipeline)?,
+        (None, Some(file)) => {
+            let shard_text = run_into(args, &loaded, file, (threads, shard, rows))?;
+            if shard.1 > 1 {
+                return Ok(Outcome::from(shard_text));
+            }
+            pool.install(|| from_results(&keyed, &loaded.sweep, file)).map_err(pipeline)?
+        }
+        (None, None) => pool.install(|| run(&keyed, &loaded.sweep)).map_err(CliError::Failed)?,
+    };
+    let result = Sensitivity { warnings: notes.into_iter().chain(result.warnings).collect(), ..result };
     let wall = started.elapsed().as_secs_f64();
     let doc = table::json(&result, wall);
     if let Some((c, j)) = &files {
@@ -82,4 +109,79 @@ pub fn execute(cli: &Cli, args: &SensitivityArgs) -> Result<Outcome, CliError> {
         Format::Text => table::text(&result, wall),
         Format::Json => to_json(&doc),
     }))
+}
+
+/// The rows `N`: `--samples`, else the N recorded beside the runs file that `--from` or
+/// `--resume` reads (an N that differs from the recorded one is an error), else 1024.
+fn rows(args: &SensitivityArgs, runs: Option<&Path>) -> Result<u64, CliError> {
+    let read = args.from.as_deref().or(runs.filter(|_| args.resume));
+    let recorded = read.and_then(recorded_saltelli);
+    match (args.samples, recorded, read) {
+        (Some(n), Some(r), Some(file)) if n != r => Err(CliError::Usage(format!(
+            "{} holds the runs of --samples {r} (recorded beside it in its .sweep file), not {n}: pass --samples {r}",
+            file.display()
+        ))),
+        (Some(n), _, _) => Ok(n),
+        (None, Some(r), _) => Ok(r),
+        (None, None, _) => Ok(DEFAULT_ROWS),
+    }
+}
+
+/// Run (shard `shard` of) the Saltelli sweep into the results file `file` with the sweep
+/// pipeline, and record its sidecar. What a shard prints: the file and how to finish.
+fn run_into(
+    args: &SensitivityArgs,
+    loaded: &Loaded,
+    file: &Path,
+    (threads, shard, rows): (usize, (u64, u64), u64),
+) -> Result<String, CliError> {
+    let keyed = KeyedDesign { design: &loaded.design, catalog: &loaded.catalog };
+    let format = FileFormat::from_path(file);
+    let engine = Engine::new(&loaded.sweep, &loaded.plan, keyed, &loaded.base_hash, RunOptions::default(), format);
+    let bar = progress_bar();
+    let progress = |n: u64| bar.inc(n);
+    let start = |n: u64| bar.set_length(n);
+    let settings = RunSettings {
+        out: file.to_path_buf(),
+        threads,
+        shard,
+        resume: args.resume,
+        force: args.force,
+        top: 0,
+        rule: loaded.sweep.select.clone(),
+        constraints: loaded.sweep.constraints.clone(),
+        progress: &progress,
+        start: &start,
+    };
+    let summary = run_sweep(&engine, &settings).map_err(pipeline)?;
+    record_sweep(file, &args.sweep, Some(rows))?;
+    bar.finish_and_clear();
+    let finish = format!(
+        "when every shard has run: bmac sweep merge PART... --out RUNS.csv, then bmac sensitivity {} --samples {} --from RUNS.csv",
+        args.sweep.display(),
+        rows
+    );
+    Ok(match args.format {
+        Format::Json => to_json(&json!({
+            "schema": "bmac.sensitivity-shard/1",
+            "shard": [shard.0, shard.1],
+            "runs_file": file.display().to_string(),
+            "plan_runs": summary.plan_cases,
+            "shard_runs": summary.shard_cases,
+            "resumed": summary.resumed,
+            "rows": summary.rows,
+            "next": finish,
+        })),
+        Format::Text => format!(
+            "{}: shard {}/{} of the sensitivity design ({} runs): ran {}{}; wrote {} ({} rows)\n{finish}\n",
+            args.sweep.display(),
+            shard.0,
+            shard.1,
+            summary.plan_cases,
+            summary.counts.cases,
+            if summary.resumed > 0 { format!(", {} already done (--resume)", summary.resumed) } else { String::new() },
+            file.display(),
+            summary.rows
+        ),
+    })
 }

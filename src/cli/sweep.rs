@@ -80,15 +80,8 @@ pub struct RunArgs {
     /// Worker threads (default: the machine's cores). Results do not depend on it.
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
-    /// Run only shard I of N (0-based): the cases I, I + N, I + 2N, …
-    #[arg(long, value_name = "I/N", conflicts_with = "shard_from_env")]
-    pub shard: Option<String>,
-    /// Take the shard index from this environment variable (e.g. SLURM_ARRAY_TASK_ID, 0-based).
-    #[arg(long, value_name = "VAR", requires = "shards")]
-    pub shard_from_env: Option<String>,
-    /// The number of shards, with --shard-from-env.
-    #[arg(long, value_name = "N", requires = "shard_from_env")]
-    pub shards: Option<u64>,
+    #[command(flatten)]
+    pub shard: ShardArgs,
     /// Skip the cases already in --out (or in the partial file a killed run left).
     #[arg(long)]
     pub resume: bool,
@@ -101,6 +94,44 @@ pub struct RunArgs {
     /// Rows of the ranked table to print.
     #[arg(long, default_value_t = 10, value_name = "K")]
     pub top: usize,
+}
+
+/// Which shard of the cases to run.
+#[derive(Debug, Args)]
+pub struct ShardArgs {
+    /// Run only shard I of N (0-based): the cases I, I + N, I + 2N, …
+    #[arg(long, value_name = "I/N", conflicts_with = "shard_from_env")]
+    pub shard: Option<String>,
+    /// Take the shard index from this environment variable (e.g. SLURM_ARRAY_TASK_ID, 0-based).
+    #[arg(long, value_name = "VAR", requires = "shards")]
+    pub shard_from_env: Option<String>,
+    /// The number of shards, with --shard-from-env.
+    #[arg(long, value_name = "N", requires = "shard_from_env")]
+    pub shards: Option<u64>,
+}
+
+impl ShardArgs {
+    /// Whether a shard was asked for.
+    pub fn given(&self) -> bool {
+        self.shard.is_some() || self.shard_from_env.is_some()
+    }
+
+    /// The shard `(i, n)`; `(0, 1)` when none is asked for.
+    pub fn get(&self) -> Result<(u64, u64), CliError> {
+        if let Some(s) = &self.shard {
+            return parse_shard(s);
+        }
+        match (&self.shard_from_env, self.shards) {
+            (Some(var), Some(n)) => {
+                let value = std::env::var(var)
+                    .map_err(|_| CliError::Usage(format!("--shard-from-env {var}: the variable is not set")))?;
+                parse_shard(&format!("{}/{n}", value.trim())).map_err(|_| {
+                    CliError::Usage(format!("--shard-from-env {var}: `{value}` is not a shard index in 0..{n}"))
+                })
+            }
+            _ => Ok((0, 1)),
+        }
+    }
 }
 
 /// Arguments of `bmac sweep check`.
@@ -239,7 +270,7 @@ pub fn load(cli: &Cli, path: &Path) -> Result<Loaded, CliError> {
     Ok(Loaded { path: path.to_path_buf(), sweep, file, catalog, design, plan, base_hash })
 }
 
-fn pipeline(e: PipelineError) -> CliError {
+pub fn pipeline(e: PipelineError) -> CliError {
     match e {
         PipelineError::Read(e) => CliError::Usage(e.to_string()),
         PipelineError::Usage(m) => CliError::Usage(m),
@@ -259,29 +290,18 @@ fn parse_shard(text: &str) -> Result<(u64, u64), CliError> {
     Ok((i, n))
 }
 
-fn shard_of(args: &RunArgs) -> Result<(u64, u64), CliError> {
-    if let Some(s) = &args.shard {
-        return parse_shard(s);
-    }
-    match (&args.shard_from_env, args.shards) {
-        (Some(var), Some(n)) => {
-            let value = std::env::var(var)
-                .map_err(|_| CliError::Usage(format!("--shard-from-env {var}: the variable is not set")))?;
-            parse_shard(&format!("{}/{n}", value.trim())).map_err(|_| {
-                CliError::Usage(format!("--shard-from-env {var}: `{value}` is not a shard index in 0..{n}"))
-            })
-        }
-        _ => Ok((0, 1)),
+/// `--threads`: at least 1; by default the machine's cores.
+pub fn threads(given: Option<usize>) -> Result<usize, CliError> {
+    match given {
+        Some(0) => Err(CliError::Usage("--threads must be at least 1, but is 0".into())),
+        Some(n) => Ok(n),
+        None => Ok(std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)),
     }
 }
 
 fn run(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
-    let shard = shard_of(args)?;
-    let threads = match args.threads {
-        Some(0) => return Err(CliError::Usage("--threads must be at least 1, but is 0".into())),
-        Some(n) => n,
-        None => std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
-    };
+    let shard = args.shard.get()?;
+    let threads = threads(args.threads)?;
     let loaded = load(cli, &args.sweep)?;
     let format = match args.format {
         Some(RowFormat::Csv) => FileFormat::Csv,
@@ -307,13 +327,13 @@ fn run(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
         start: &start,
     };
     let summary = run::run_sweep(&engine, &settings).map_err(pipeline)?;
-    record_sweep(&args.out, &args.sweep)?;
+    record_sweep(&args.out, &args.sweep, None)?;
     bar.finish_and_clear();
     Ok(run_text(args, &loaded, &summary, (threads, format, shard)))
 }
 
 /// A progress bar on a terminal; hidden otherwise (CI logs, pipes).
-fn progress_bar() -> indicatif::ProgressBar {
+pub fn progress_bar() -> indicatif::ProgressBar {
     if std::io::stderr().is_terminal() {
         let bar = indicatif::ProgressBar::new(0);
         bar.set_style(
@@ -476,6 +496,7 @@ fn check_json(args: &CheckArgs, loaded: &Loaded, cases: &FirstCases) -> String {
         "objectives": s.objectives.iter().map(|o| format!("{}:{}", o.metric, o.sense.name())).collect::<Vec<_>>(),
         "constraints": s.constraints.iter().map(constraint_text).collect::<Vec<_>>(),
         "rule": s.select.name(),
+        "robustness": s.robustness.as_ref().map(super::check::RobustnessJson::new),
         "first_cases": first,
     }))
 }
@@ -509,6 +530,9 @@ fn check_text(args: &CheckArgs, loaded: &Loaded, cases: FirstCases) -> String {
     if !s.constraints.is_empty() {
         let c: Vec<String> = s.constraints.iter().map(constraint_text).collect();
         out.push_str(&format!("constraints: {}\n", c.join(", ")));
+    }
+    if let Some(r) = &s.robustness {
+        out.push_str(&super::check::robustness_text(r));
     }
     out.push_str(&format!("\nfirst {} case(s):\n", cases.len()));
     let mut rows: Vec<Vec<String>> = vec![["case_index", "case_id"]
@@ -578,10 +602,14 @@ fn sidecar(results: &Path) -> PathBuf {
     PathBuf::from(name)
 }
 
-/// Record beside `results` the sweep file that produced it (its absolute path, one line).
-fn record_sweep(results: &Path, sweep: &Path) -> Result<(), CliError> {
+/// Record beside `results` the sweep file that produced it (its absolute path, one line),
+/// then `saltelli N` when the rows are the runs of `bmac sensitivity --samples N`.
+pub fn record_sweep(results: &Path, sweep: &Path, saltelli: Option<u64>) -> Result<(), CliError> {
     let absolute = std::fs::canonicalize(sweep).unwrap_or_else(|_| sweep.to_path_buf());
-    let text = format!("{}\n", absolute.display());
+    let mut text = format!("{}\n", absolute.display());
+    if let Some(n) = saltelli {
+        text.push_str(&format!("saltelli {n}\n"));
+    }
     crate::output::write_atomic(&sidecar(results), text.as_bytes(), true)?;
     Ok(())
 }
@@ -589,8 +617,14 @@ fn record_sweep(results: &Path, sweep: &Path) -> Result<(), CliError> {
 /// The sweep file recorded beside `results`, if any.
 fn recorded_sweep(results: &Path) -> Option<PathBuf> {
     let text = std::fs::read_to_string(sidecar(results)).ok()?;
-    let path = PathBuf::from(text.trim());
+    let path = PathBuf::from(text.lines().next()?.trim());
     path.exists().then_some(path)
+}
+
+/// The Saltelli rows `N` recorded beside `results` (the runs of `bmac sensitivity`), if any.
+pub fn recorded_saltelli(results: &Path) -> Option<u64> {
+    let text = std::fs::read_to_string(sidecar(results)).ok()?;
+    text.lines().find_map(|l| l.trim().strip_prefix("saltelli ")?.trim().parse().ok())
 }
 
 /// The sweep file given, or the one recorded beside `results`.
@@ -604,9 +638,29 @@ fn sweep_for(given: &Option<PathBuf>, results: &Path) -> Result<PathBuf, CliErro
     })
 }
 
+/// `loaded` made the Saltelli sweep of `n` rows that `bmac sensitivity` runs (its plan and
+/// base hash with it), with the notes on what it leaves out.
+pub fn into_saltelli(loaded: Loaded, n: u64) -> Result<(Loaded, Vec<String>), CliError> {
+    let at = |m: String| CliError::Usage(format!("{}: sensitivity: {m}", loaded.path.display()));
+    let (sweep, notes) = crate::robust::sensitivity::saltelli(&loaded.sweep, n).map_err(at)?;
+    let plan = Plan::new(&sweep).map_err(at)?;
+    let base_hash = base_hash(&loaded.design, &loaded.catalog, &sweep.params);
+    Ok((Loaded { sweep, plan, base_hash, ..loaded }, notes))
+}
+
+/// The sweep at `path` as the results file `results` ran it: its Saltelli sweep when the
+/// sidecar says the rows are sensitivity runs.
+fn load_for(cli: &Cli, path: &Path, results: &Path) -> Result<(Loaded, Option<u64>), CliError> {
+    let loaded = load(cli, path)?;
+    match recorded_saltelli(results) {
+        Some(n) => Ok((into_saltelli(loaded, n)?.0, Some(n))),
+        None => Ok((loaded, None)),
+    }
+}
+
 fn merge(cli: &Cli, args: &MergeArgs) -> Result<Outcome, CliError> {
     let sweep_path = sweep_for(&args.sweep, &args.parts[0])?;
-    let loaded = load(cli, &sweep_path)?;
+    let (loaded, saltelli) = load_for(cli, &sweep_path, &args.parts[0])?;
     let ids = loaded.ids();
     let s = &loaded.sweep;
     let summary = run::merge(&MergeSettings {
@@ -621,7 +675,7 @@ fn merge(cli: &Cli, args: &MergeArgs) -> Result<Outcome, CliError> {
         top: args.top,
     })
     .map_err(pipeline)?;
-    record_sweep(&args.out, &sweep_path)?;
+    record_sweep(&args.out, &sweep_path, saltelli)?;
     let missing = summary.missing.len();
     let stdout = match args.format {
         Format::Json => to_json(&json!({
@@ -672,7 +726,7 @@ fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {
     let path =
         args.sweep.clone().or_else(|| if args.objectives.is_empty() { recorded_sweep(&args.results) } else { None });
     let loaded = match &path {
-        Some(p) => Some(load(cli, p)?),
+        Some(p) => Some(load_for(cli, p, &args.results)?.0),
         None => None,
     };
     let objectives = rank_objectives(args, loaded.as_ref())?;

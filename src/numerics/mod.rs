@@ -1,9 +1,11 @@
 //! Scalar and banded numerics shared by the solvers: a bracketed root, a golden-section
-//! maximum and a banded LU. Every iterative routine returns a typed [`Termination`] with its
-//! counters (in the manner of argmin's `TerminationStatus`), never a bare number.
+//! maximum, a banded LU, Sobol indices and scrambled Sobol points. Every iterative routine
+//! returns a typed [`Termination`] with its counters (in the manner of argmin's
+//! `TerminationStatus`), never a bare number.
 
 pub mod banded;
 pub mod maximum;
+pub mod qmc;
 pub mod root;
 pub mod sobol;
 

@@ -1,49 +1,55 @@
-//! Sobol sensitivity of a sweep's base design to its `range` parameters: the Saltelli design
-//! of `N (k + 2)` runs (rows of the matrices `A`, `B` and `A_B^i` from a scrambled Sobol
-//! sequence of `2k` dimensions, seeded by the sweep's `seed`, mapped to each range uniformly
-//! or log-uniformly), the indices of [`crate::numerics::sobol`] with bootstrap intervals, and
-//! the warnings that say when they cannot be trusted.
+//! Sobol sensitivity of a sweep's base design to its `range` parameters. The sweep becomes
+//! its Saltelli sweep ([`saltelli`]: the `saltelli` sampler of [`crate::sweep::sample`],
+//! `N (k + 2)` cases), whose cases run through the sweep engine like any sweep's, in memory
+//! ([`run`]) or into a results file that shards, resumes and merges ([`from_results`] reads
+//! it back). The indices are those of [`crate::numerics::sobol`] with bootstrap intervals,
+//! and the warnings say when they cannot be trusted.
 //!
 //! Outputs: `actuation_time_s`, `tip_travel_max_mm` and `p_closes`. A run that never closes
 //! has no actuation time: it enters the actuation indices censored at `t_end_s` (the time the
 //! run ends), and `p_closes` (1 for a run that closes, 0 otherwise) has indices of its own, so
 //! that how much each parameter decides *whether* the valve closes is reported, not hidden.
-//! A run that fails (invalid values, over budget, a failed solver status) fails the command.
+//! A run that fails (invalid values, over budget, a failed solver status) fails the command,
+//! naming its case.
+
+use std::path::Path;
 
 use rayon::prelude::*;
 
-use super::stream::{stream_seed, unit};
 use crate::design::apply::{KeyValue, KeyedDesign};
 use crate::numerics::sobol::{estimate, IndexEstimate, SaltelliOutputs};
-use crate::sim::{self, RunOptions};
+use crate::sim::RunOptions;
+use crate::sweep::base::base_hash;
+use crate::sweep::case_id::CaseIds;
+use crate::sweep::engine::{CaseResult, Engine};
 use crate::sweep::parse::{Domain, Sweep};
-use crate::sweep::sample::map_range;
-use crate::sweep::Scale;
+use crate::sweep::results::{Columns, FileFormat, Record, RowInfo};
+use crate::sweep::run::{for_each_row, PipelineError};
+use crate::sweep::{Metric, Plan, Sampler, SWEEP_SCHEMA_VERSION};
 
 /// The outputs, in report order.
 pub const OUTPUTS: [&str; 3] = ["actuation_time_s", "tip_travel_max_mm", "p_closes"];
 /// Bootstrap resamples of the intervals.
 pub const BOOTSTRAP_REPS: usize = 500;
+/// The default number of rows `N`.
+pub const DEFAULT_ROWS: u64 = 1024;
 
-/// One parameter: a `range` of the sweep.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Factor {
-    pub key: String,
-    pub lo: f64,
-    pub hi: f64,
-    pub scale: Scale,
-}
-
-/// The factors of `sweep`: its `range` parameters (others are held at the base value).
-pub fn factors(sweep: &Sweep) -> Vec<Factor> {
-    sweep
-        .params
-        .iter()
-        .filter_map(|p| match p.domain {
-            Domain::Range { lo, hi, scale } => Some(Factor { key: p.key.clone(), lo, hi, scale }),
-            _ => None,
-        })
-        .collect()
+/// The Saltelli sweep of `sweep` with `n` rows: its `range` parameters (others are held at the
+/// base value), no `[robustness]` (each point runs the nominal model), the same seed,
+/// objectives and constraints. With the notes that say what was left out.
+pub fn saltelli(sweep: &Sweep, n: u64) -> Result<(Sweep, Vec<String>), String> {
+    let mut notes = Vec::new();
+    let (ranges, held): (Vec<_>, Vec<_>) =
+        sweep.params.iter().cloned().partition(|p| matches!(p.domain, Domain::Range { .. }));
+    for p in &held {
+        notes.push(format!("`{}` has no `range`: it is held at the base value, not a parameter", p.key));
+    }
+    if sweep.robustness.is_some() {
+        notes.push("[robustness] is not used: each point of the design runs the nominal model".into());
+    }
+    let out = Sweep { sampler: Sampler::Saltelli, samples: Some(n), params: ranges, robustness: None, ..sweep.clone() };
+    Plan::new(&out)?;
+    Ok((out, notes))
 }
 
 /// One row of the index table.
@@ -65,69 +71,130 @@ pub struct Sensitivity {
     pub warnings: Vec<String>,
 }
 
-/// The three outputs of one run, or why it failed.
-fn run_one(keyed: &KeyedDesign, factors: &[Factor], x: &[f64]) -> Result<[f64; 3], String> {
+/// What the indices need of one finished case.
+struct Finished<'a> {
+    ok: bool,
+    status: &'a str,
+    message: &'a str,
+    closes: bool,
+    actuation: Option<f64>,
+    travel: Option<f64>,
+}
+
+impl Finished<'_> {
+    /// The three outputs of case `k`, or why it has none.
+    fn outputs(&self, keyed: &KeyedDesign, plan: &Plan, k: u64) -> Result<[f64; 3], String> {
+        let (j, m) = plan.saltelli_run(k);
+        let failed = |why: &str| format!("sensitivity run {k} (row {j}, matrix {m}) failed: {why}");
+        if !self.ok {
+            return Err(failed(&format!("{}: {}", self.status, self.message)));
+        }
+        let travel = self.travel.ok_or_else(|| failed("no finite tip travel"))?;
+        let t = match self.actuation {
+            Some(t) => t,
+            None => t_end(keyed, plan, k).map_err(|m| failed(&m))?,
+        };
+        Ok([t, travel, f64::from(u8::from(self.closes))])
+    }
+}
+
+/// The run time `t_end` of case `k` (the censoring time of a case that never closes).
+fn t_end(keyed: &KeyedDesign, plan: &Plan, k: u64) -> Result<f64, String> {
     let mut inputs = keyed.design.inputs.clone();
-    for (f, &v) in factors.iter().zip(x) {
-        keyed.apply(&mut inputs, &f.key, KeyValue::Number(v)).map_err(|m| format!("`{}` = {v}: {m}", f.key))?;
+    for (p, v) in plan.params().iter().zip(plan.case(k).values) {
+        let x = v.as_f64().ok_or_else(|| format!("`{}` is not a number", p.key))?;
+        keyed.apply(&mut inputs, &p.key, KeyValue::Number(x)).map_err(|m| format!("`{}` = {x}: {m}", p.key))?;
     }
-    let spec = inputs.spec();
-    let options = RunOptions::default();
-    let (r, _) = sim::plan(&spec, &options).map_err(|e| e.to_string())?.run(&options);
-    if !r.status.is_ok() {
-        return Err(format!("{}: {}", r.status.kind().unwrap_or("failed"), r.status.detail().unwrap_or_default()));
-    }
-    let t = r.actuation_time.unwrap_or(spec.t_end);
-    Ok([t, r.tip_travel_max * 1e3, f64::from(u8::from(r.actuation_time.is_some()))])
+    Ok(inputs.spec().t_end)
 }
 
-/// The parameter values of run `m` of row `j` (`m = 0`: A, `1`: B, `2 + i`: `A_B^i`).
-fn point(factors: &[Factor], seed: u32, j: u32, m: usize) -> Vec<f64> {
-    let k = factors.len();
-    (0..k)
-        .map(|d| {
-            let from_b = m == 1 || m == 2 + d;
-            let u = unit(seed, j, (if from_b { k + d } else { d }) as u32);
-            map_range(factors[d].lo, factors[d].hi, factors[d].scale, u)
-        })
-        .collect()
+fn from_case(r: &CaseResult) -> Finished<'_> {
+    Finished {
+        ok: r.status == "ok",
+        status: r.status,
+        message: r.message.as_deref().unwrap_or(""),
+        closes: r.closes,
+        actuation: r.metrics.actuation_time_s,
+        travel: r.metrics.tip_travel_max_mm,
+    }
 }
 
-/// Run the Saltelli design of `n` rows on the base design of `keyed` (in parallel, results
-/// in run order) and estimate the indices.
-pub fn run(keyed: &KeyedDesign, factors: &[Factor], n: u32, master_seed: u64) -> Result<Sensitivity, String> {
-    let k = factors.len();
-    let seed = stream_seed(master_seed, "sensitivity");
-    let runs = n as usize * (k + 2);
-    let out: Vec<Result<[f64; 3], String>> = (0..runs)
+/// Run every case of the Saltelli sweep `sweep` (from [`saltelli`]) on the base of `keyed`
+/// in memory (in parallel; each case as a sweep runs it) and estimate the indices.
+pub fn run(keyed: &KeyedDesign, sweep: &Sweep) -> Result<Sensitivity, String> {
+    let plan = Plan::new(sweep)?;
+    let hash = base_hash(keyed.design, keyed.catalog, &sweep.params);
+    let engine = Engine::new(sweep, &plan, *keyed, &hash, RunOptions::default(), FileFormat::Csv);
+    let values: Vec<[f64; 3]> = (0..plan.len())
         .into_par_iter()
-        .map(|r| run_one(keyed, factors, &point(factors, seed, (r / (k + 2)) as u32, r % (k + 2))))
-        .collect();
-    let mut values = Vec::with_capacity(runs);
-    for (r, o) in out.into_iter().enumerate() {
-        values.push(
-            o.map_err(|m| format!("sensitivity run {r} (row {}, matrix {}) failed: {m}", r / (k + 2), r % (k + 2)))?,
-        );
+        .map_init(|| engine.scratch(), |s, k| from_case(&engine.run_case(k, s)).outputs(keyed, &plan, k))
+        .collect::<Result<_, _>>()?;
+    Ok(indices(&plan, &values, u64::from(sweep.seed)))
+}
+
+/// Read the runs of the Saltelli sweep `sweep` from the results file `path` (of `bmac
+/// sensitivity --runs`, or of `bmac sweep merge` over its shards) and estimate the indices.
+/// Every case of the plan must be present, each checked against the plan's case id.
+pub fn from_results(keyed: &KeyedDesign, sweep: &Sweep, path: &Path) -> Result<Sensitivity, PipelineError> {
+    let plan = Plan::new(sweep).map_err(PipelineError::Usage)?;
+    let hash = base_hash(keyed.design, keyed.catalog, &sweep.params);
+    let keys: Vec<&str> = plan.keys().collect();
+    let ids = CaseIds::new(SWEEP_SCHEMA_VERSION, &hash, &keys);
+    let columns = Columns::for_keys(keys.iter().copied());
+    let mut values = vec![[f64::NAN; 3]; plan.len() as usize];
+    let mut each = |record: &Record, info: &RowInfo| -> Result<(), String> {
+        let text = |name: &str| record.text(columns.tail(name)).into_owned();
+        let (status, message) = (text("status"), text("message"));
+        let finished = Finished {
+            ok: info.ok,
+            status: &status,
+            message: &message,
+            closes: text("closes") == "true",
+            actuation: info.metrics.get(Metric::ActuationTimeS),
+            travel: info.metrics.get(Metric::TipTravelMaxMm),
+        };
+        values[info.case_index as usize] = finished.outputs(keyed, &plan, info.case_index)?;
+        Ok(())
+    };
+    let present = for_each_row(path, (&plan, &ids), &mut each)?;
+    let missing = plan.len() - present.count();
+    if missing > 0 {
+        let first: Vec<String> =
+            (0..plan.len()).filter(|&k| !present.contains(k)).take(5).map(|k| k.to_string()).collect();
+        return Err(PipelineError::Usage(format!(
+            "{}: {missing} of the design's {} runs are missing (case_index {}{}): run the missing shards, or merge every shard's runs (`bmac sweep merge`)",
+            path.display(),
+            plan.len(),
+            first.join(", "),
+            if missing > 5 { ", ..." } else { "" }
+        )));
     }
+    Ok(indices(&plan, &values, u64::from(sweep.seed)))
+}
+
+/// The indices of each output over the runs `values` of a Saltelli `plan` (case order).
+pub fn indices(plan: &Plan, values: &[[f64; 3]], master_seed: u64) -> Sensitivity {
+    let k = plan.params().len();
+    let n = plan.len() as usize / (k + 2);
     let mut rows = Vec::new();
     for (o, name) in OUTPUTS.iter().enumerate() {
-        let col = |m: usize| -> Vec<f64> { (0..n as usize).map(|j| values[j * (k + 2) + m][o]).collect() };
+        let col = |m: usize| -> Vec<f64> { (0..n).map(|j| values[j * (k + 2) + m][o]).collect() };
         let (a, b) = (col(0), col(1));
         let ab: Vec<Vec<f64>> = (0..k).map(|i| col(2 + i)).collect();
         let est = estimate(SaltelliOutputs { a: &a, b: &b, ab: &ab }, BOOTSTRAP_REPS, master_seed);
-        let mut part: Vec<IndexRow> = factors
+        let mut part: Vec<IndexRow> = plan
+            .params()
             .iter()
             .zip(est)
-            .map(|(f, e)| IndexRow { output: name, parameter: f.key.clone(), estimate: e })
+            .map(|(p, e)| IndexRow { output: name, parameter: p.key.clone(), estimate: e })
             .collect();
         part.sort_by(|x, y| y.estimate.st.total_cmp(&x.estimate.st).then(x.parameter.cmp(&y.parameter)));
         part.sort_by_key(|x| x.estimate.st.is_nan());
         rows.extend(part);
     }
     let warnings = warnings(&rows);
-    Ok(Sensitivity { samples: n, runs: runs as u64, rows, warnings })
+    Sensitivity { samples: n as u32, runs: plan.len(), rows, warnings }
 }
-
 /// Rows whose intervals cannot be told apart, and first-order indices negative beyond their
 /// interval.
 fn warnings(rows: &[IndexRow]) -> Vec<String> {

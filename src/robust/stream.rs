@@ -9,22 +9,11 @@
 //! key's physical range ([`Rule`]); a Sobol coordinate `k 2^-23` is taken at the middle of its
 //! cell, `(k + ½) 2^-23`, so that it lies in the open interval (0, 1).
 
-use sha2::{Digest, Sha256};
 use statrs::distribution::{ContinuousCDF, Normal};
 
 use crate::design::robustness::Distribution;
 use crate::design::rules::Rule;
-
-/// The scramble seed of the stream of `case_key` under `master`.
-pub fn stream_seed(master: u64, case_key: &str) -> u32 {
-    let digest = Sha256::digest(format!("bmac-robust/1\n{master}\n{case_key}").as_bytes());
-    u32::from_le_bytes([digest[0], digest[1], digest[2], digest[3]])
-}
-
-/// Coordinate `d` of point `i` of the stream with seed `seed`, in (0, 1).
-pub fn unit(seed: u32, i: u32, d: u32) -> f64 {
-    f64::from(sobol_burley::sample(i, d, seed)) + 0.5 / f64::from(1u32 << 23)
-}
+pub use crate::numerics::qmc::{stream_seed, unit};
 
 fn standard() -> Normal {
     Normal::standard()
@@ -80,21 +69,6 @@ mod tests {
         for k in 1..100 {
             let v = perturb(Distribution::Normal, 1.0, 2.0, &r, k as f64 / 100.0);
             assert!(r.accepts(v), "{v}");
-        }
-    }
-
-    #[test]
-    fn the_stream_is_open_and_stratified() {
-        let seed = stream_seed(0, "0123456789abcdef");
-        assert_ne!(seed, stream_seed(1, "0123456789abcdef"));
-        for d in 0..3 {
-            let mut cells = vec![0; 64];
-            for i in 0..64 {
-                let u = unit(seed, i, d);
-                assert!(u > 0.0 && u < 1.0);
-                cells[(u * 64.0) as usize] += 1;
-            }
-            assert!(cells.iter().all(|&c| c == 1), "dimension {d}: {cells:?}");
         }
     }
 }

@@ -30,8 +30,8 @@ use super::metrics::{Constraint, Objective};
 use super::pareto::ObjectiveTable;
 use super::parse::{ParamValue, SelectRule};
 use super::results::{
-    merge_runs, objective_values, rewrite_run, row_info, CaseSet, Columns, FileFormat, LineParser, ReadError,
-    ResultsFile, Run, RunTracker, MAX_RUNS,
+    merge_runs, objective_values, rewrite_run, row_info, CaseSet, Columns, FileFormat, LineParser, ReadError, Record,
+    ResultsFile, RowInfo, Run, RunTracker, MAX_RUNS,
 };
 use super::sample::Plan;
 use super::select::{top, Top};
@@ -201,22 +201,8 @@ fn scan(file: &mut ResultsFile, table: &mut ObjectiveTable, s: &mut Scan) -> Res
         let record = parser.parse(&line).map_err(|m| file.error(m))?;
         let info = row_info(&record, &columns).map_err(|m| file.error(m))?;
         let k = info.case_index;
-        if let Some((plan, ids, (i, n))) = s.plan {
-            if k >= plan.len() {
-                return Err(file.error(format!("case_index {k} is past the plan's {} cases", plan.len())));
-            }
-            plan.fill(k, &mut values);
-            let id = ids.id(&values, &mut scratch);
-            if id != info.case_id {
-                return Err(file.error(format!(
-                    "case {k} has case_id {}, but this sweep's case {k} is {}: the file comes from another sweep or base design",
-                    String::from_utf8_lossy(&info.case_id),
-                    String::from_utf8_lossy(&id)
-                )));
-            }
-            if k % n != i {
-                return Err(file.error(format!("case {k} is not in shard {i}/{n}")));
-            }
+        if let Some((plan, ids, shard)) = s.plan {
+            check_row(&info, (plan, ids, shard), &mut values, &mut scratch).map_err(|m| file.error(m))?;
         }
         tracker.row(k, at, file.offset());
         out.complete_end = file.offset();
@@ -236,6 +222,65 @@ fn scan(file: &mut ResultsFile, table: &mut ObjectiveTable, s: &mut Scan) -> Res
     }
     out.runs = tracker.finish();
     Ok(out)
+}
+
+/// Check a row against the plan: its `case_id` must be the plan's id of its `case_index`, in
+/// shard `i` of `n`.
+fn check_row(
+    info: &RowInfo,
+    (plan, ids, (i, n)): (&Plan, &CaseIds, (u64, u64)),
+    values: &mut Vec<ParamValue>,
+    scratch: &mut String,
+) -> Result<(), String> {
+    let k = info.case_index;
+    if k >= plan.len() {
+        return Err(format!("case_index {k} is past the plan's {} cases", plan.len()));
+    }
+    plan.fill(k, values);
+    let id = ids.id(values, scratch);
+    if id != info.case_id {
+        return Err(format!(
+            "case {k} has case_id {}, but this sweep's case {k} is {}: the file comes from another sweep or base design",
+            String::from_utf8_lossy(&info.case_id),
+            String::from_utf8_lossy(&id)
+        ));
+    }
+    if k % n != i {
+        return Err(format!("case {k} is not in shard {i}/{n}"));
+    }
+    Ok(())
+}
+
+/// Read every row of the results file `path` of `plan` (each checked against the plan, as a
+/// merge checks it) and give it to `each` with its [`RowInfo`]; a repeated case is skipped.
+/// Returns the set of cases read. An error of `each` names the file and line.
+pub fn for_each_row(
+    path: &Path,
+    (plan, ids): (&Plan, &CaseIds),
+    each: &mut dyn FnMut(&Record, &RowInfo) -> Result<(), String>,
+) -> Result<CaseSet, PipelineError> {
+    let mut seen = CaseSet::new(plan.len());
+    let Some(mut file) = ResultsFile::open(path)? else {
+        return Ok(seen);
+    };
+    let mut parser = file.parser();
+    let columns = file.columns.clone();
+    let (mut line, mut values, mut scratch) = (String::new(), Vec::new(), String::new());
+    while let Some((_, complete)) = file.next_line(&mut line)? {
+        if !complete && !line.trim().is_empty() {
+            return Err(file.error("the last row is cut short (a run killed while writing it)".into()).into());
+        }
+        if line.trim().is_empty() {
+            continue;
+        }
+        let record = parser.parse(&line).map_err(|m| file.error(m))?;
+        let info = row_info(&record, &columns).map_err(|m| file.error(m))?;
+        check_row(&info, (plan, ids, (0, 1)), &mut values, &mut scratch).map_err(|m| file.error(m))?;
+        if seen.insert(info.case_index) {
+            each(&record, &info).map_err(|m| file.error(m))?;
+        }
+    }
+    Ok(seen)
 }
 
 /// The ranks of a table's rows by case index, for writing rows in case order.

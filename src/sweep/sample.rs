@@ -16,6 +16,14 @@
 //!   `d` of case `k` is `sobol_burley::sample(k, d, seed)`. At most 2¹⁶ samples and 256
 //!   parameters (the crate's limits).
 //!
+//! - **saltelli** (derived by `bmac sensitivity`, never written in a file): the Saltelli
+//!   design of `samples = N` rows over `k` ranges, `N (k + 2)` cases. Case `r` is run `m = r
+//!   mod (k + 2)` of row `j = ⌊r / (k + 2)⌋`: `m = 0` is the row of matrix `A`, `m = 1` of `B`,
+//!   `m = 2 + i` of `A_B^i` (`A` with column `i` from `B`). `A` is dimensions `0 … k − 1` and
+//!   `B` dimensions `k … 2k − 1` of point `j` of the scrambled Sobol stream
+//!   [`crate::numerics::qmc`] with the seed of `(seed, "sensitivity")`. At most 2¹⁶ rows and
+//!   128 parameters.
+//!
 //! A sampler maps its unit coordinate `u ∈ [0, 1)` to a value: `range = [lo, hi]` to `lo +
 //! (hi − lo)·u`, or with `scale = "log"` to `lo·(hi/lo)^u` (log-uniform; `u = 0` gives `lo`
 //! and `u = 1` gives `hi` exactly); `values` of length `m` to the choice `values[⌊u·m⌋]`.
@@ -23,6 +31,7 @@
 use super::case_id::case_id;
 use super::parse::{Domain, Param, ParamValue, Sweep};
 use super::schema::{Sampler, Scale, SWEEP_SCHEMA_VERSION};
+use crate::numerics::qmc;
 
 /// The largest plan: a grid or `samples` beyond this is an error.
 pub const MAX_CASES: u64 = 100_000_000;
@@ -80,6 +89,7 @@ impl Plan {
                     None => return Err(format!("the grid has {product} cases, more than 2^64 (the limit is {limit})")),
                 }
             }
+            Sampler::Saltelli => saltelli_len(sweep, limit)?,
             Sampler::Lhs | Sampler::Sobol => {
                 let n = sweep.samples.ok_or_else(|| format!("the {} sampler needs `samples`", sweep.sampler.name()))?;
                 let cap = if sweep.sampler == Sampler::Sobol { limit.min(SOBOL_MAX_SAMPLES) } else { limit };
@@ -103,7 +113,11 @@ impl Plan {
             }
         };
         let keys = (0..params.len() as u64).map(|d| dimension_key(sweep.seed, d)).collect();
-        Ok(Plan { sampler: sweep.sampler, seed: sweep.seed, params, counts, keys, len })
+        let seed = match sweep.sampler {
+            Sampler::Saltelli => qmc::stream_seed(u64::from(sweep.seed), "sensitivity"),
+            _ => sweep.seed,
+        };
+        Ok(Plan { sampler: sweep.sampler, seed, params, counts, keys, len })
     }
 
     /// The number of cases.
@@ -153,7 +167,7 @@ impl Plan {
                 }
                 values[start..].reverse();
             }
-            Sampler::Lhs | Sampler::Sobol => {
+            Sampler::Lhs | Sampler::Sobol | Sampler::Saltelli => {
                 for (d, p) in self.params.iter().enumerate() {
                     values.push(p.domain.from_unit(self.unit_unchecked(k, d)));
                 }
@@ -203,7 +217,25 @@ impl Plan {
     fn unit_unchecked(&self, k: u64, d: usize) -> f64 {
         match self.sampler {
             Sampler::Sobol => f64::from(sobol_burley::sample(k as u32, d as u32, self.seed)),
+            Sampler::Saltelli => {
+                let (j, m) = self.saltelli_run(k);
+                let from_b = m == 1 || m == 2 + d;
+                let dimension = if from_b { self.params.len() + d } else { d };
+                qmc::unit(self.seed, j as u32, dimension as u32)
+            }
             _ => lhs_unit(self.keys[d], k, self.len),
+        }
+    }
+
+    /// For a Saltelli plan, case `k`'s row `j` and run `m` (`0`: `A`, `1`: `B`, `2 + i`:
+    /// `A_B^i`); `(k, 0)` for the other samplers.
+    pub fn saltelli_run(&self, k: u64) -> (u64, usize) {
+        match self.sampler {
+            Sampler::Saltelli => {
+                let runs = self.params.len() as u64 + 2;
+                (k / runs, (k % runs) as usize)
+            }
+            _ => (k, 0),
         }
     }
 
@@ -260,6 +292,29 @@ impl Domain {
             }
         }
     }
+}
+
+/// The number of cases of a Saltelli plan: `samples (k + 2)` for `k` ranges.
+fn saltelli_len(sweep: &Sweep, limit: u64) -> Result<u64, String> {
+    let k = sweep.params.len();
+    let n = sweep.samples.ok_or("the saltelli design needs `samples`, its number of rows")?;
+    if let Some(p) = sweep.params.iter().find(|p| !matches!(p.domain, Domain::Range { .. })) {
+        return Err(format!("`{}`: the saltelli design takes `range` parameters only", p.key));
+    }
+    if k == 0 || 2 * k > SOBOL_MAX_DIMENSIONS {
+        return Err(format!(
+            "the saltelli design takes 1 to {} `range` parameters, but has {k}",
+            SOBOL_MAX_DIMENSIONS / 2
+        ));
+    }
+    if !(2..=SOBOL_MAX_SAMPLES).contains(&n) {
+        return Err(format!("the saltelli design takes 2 to {SOBOL_MAX_SAMPLES} rows, but has {n}"));
+    }
+    let len = n * (k as u64 + 2);
+    if len > limit {
+        return Err(format!("the saltelli design has {n} × {} = {len} runs, more than the limit of {limit}", k + 2));
+    }
+    Ok(len)
 }
 
 /// `u ∈ [0, 1]` to `[lo, hi]`, uniformly or log-uniformly; the ends map exactly.

@@ -52,6 +52,10 @@ pub enum Sampler {
     Lhs,
     /// Owen-scrambled Sobol sequence with `samples` points.
     Sobol,
+    /// The Saltelli design of `bmac sensitivity` over the `range` parameters: `samples` rows
+    /// of `k + 2` runs each. Not written in files: `bmac sensitivity` derives it from a sweep.
+    #[serde(skip)]
+    Saltelli,
 }
 
 impl Sampler {
@@ -61,10 +65,11 @@ impl Sampler {
             Sampler::Grid => "grid",
             Sampler::Lhs => "lhs",
             Sampler::Sobol => "sobol",
+            Sampler::Saltelli => "saltelli",
         }
     }
 
-    /// Whether the sampler draws `samples` points from `range`s (lhs, sobol).
+    /// Whether the sampler draws `samples` points from `range`s (lhs, sobol, saltelli).
     pub fn is_stochastic(self) -> bool {
         self != Sampler::Grid
     }
