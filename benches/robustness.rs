@@ -76,10 +76,9 @@ fn main() {
                 progress: &|_| {},
                 start: &|_| {},
             };
-            pool.install(|| {
-                bmac::sweep::run::run_sweep(&engine, &settings).unwrap();
-                sensitivity::from_results(&keyed, &sweep, &runs).unwrap()
-            });
+            // The pipeline runs the cases on its own pool of `threads`.
+            bmac::sweep::run::run_sweep(&engine, &settings).unwrap();
+            sensitivity::from_results(&keyed, &sweep, &runs).unwrap();
         });
         println!(
             "| {threads} | {:.3} ms | {:.2} µs | {:.1} ms | {:.2} µs | {:.1} ms | {:.2} |",
