@@ -690,28 +690,7 @@ fn merge(cli: &Cli, args: &MergeArgs) -> Result<Outcome, CliError> {
             "selected": summary.ranked.selected().map(|r| row_json(&summary.ranked.columns, r)),
             "ranked": summary.ranked.top.iter().map(|r| row_json(&summary.ranked.columns, r)).collect::<Vec<_>>(),
         })),
-        Format::Text => {
-            let mut out = format!(
-                "merged {} file(s) into {}: {} rows of the plan's {} cases, {} repeated row(s) dropped, {} feasible\n",
-                summary.files,
-                args.out.display(),
-                summary.rows,
-                summary.plan_cases,
-                summary.duplicates,
-                summary.ranked.feasible
-            );
-            if missing > 0 {
-                out.push_str(&format!("missing {missing} case(s) (case_index case_id):\n"));
-                for (k, id) in &summary.missing {
-                    out.push_str(&format!("{k} {id}\n"));
-                }
-            } else {
-                out.push_str("complete: every case of the plan is present\n");
-            }
-            out.push('\n');
-            out.push_str(&ranked_text(&summary.ranked, &s.objectives, &s.constraints, &s.select));
-            out
-        }
+        Format::Text => merge_text(args, &summary, s),
     };
     let error = (missing > 0).then(|| {
         CliError::Failed(format!(
@@ -720,6 +699,31 @@ fn merge(cli: &Cli, args: &MergeArgs) -> Result<Outcome, CliError> {
         ))
     });
     Ok(Outcome { stdout, error })
+}
+
+/// What `bmac sweep merge` prints as text: the counts, the missing cases and the ranked table.
+fn merge_text(args: &MergeArgs, summary: &run::MergeSummary, s: &Sweep) -> String {
+    let mut out = format!(
+        "merged {} file(s) into {}: {} rows of the plan's {} cases, {} repeated row(s) dropped, {} feasible\n",
+        summary.files,
+        args.out.display(),
+        summary.rows,
+        summary.plan_cases,
+        summary.duplicates,
+        summary.ranked.feasible
+    );
+    let missing = summary.missing.len();
+    if missing > 0 {
+        out.push_str(&format!("missing {missing} case(s) (case_index case_id):\n"));
+        for (k, id) in &summary.missing {
+            out.push_str(&format!("{k} {id}\n"));
+        }
+    } else {
+        out.push_str("complete: every case of the plan is present\n");
+    }
+    out.push('\n');
+    out.push_str(&ranked_text(&summary.ranked, &s.objectives, &s.constraints, &s.select));
+    out
 }
 
 fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {

@@ -220,19 +220,7 @@ pub fn validate(sweep: &Sweep, file: &SourceFile, catalog: &dyn KeyCatalog) -> R
                 help.or_else(|| Some("a sweep varies keys the base design has; `bmac check BASE` lists them".into())),
             ));
         }
-        let ends: Vec<(&str, usize, ParamValue)> = match &p.domain {
-            Domain::Values(vs) => vs.iter().enumerate().map(|(j, v)| ("values", j, v.clone())).collect(),
-            Domain::Linspace { start, stop, .. } => {
-                vec![("linspace", 0, ParamValue::Number(*start)), ("linspace", 1, ParamValue::Number(*stop))]
-            }
-            Domain::Logspace { start, stop, .. } => {
-                vec![("logspace", 0, ParamValue::Number(*start)), ("logspace", 1, ParamValue::Number(*stop))]
-            }
-            Domain::Range { lo, hi, .. } => {
-                vec![("range", 0, ParamValue::Number(*lo)), ("range", 1, ParamValue::Number(*hi))]
-            }
-        };
-        for (list, j, value) in ends {
+        for (list, j, value) in ends(&p.domain) {
             if let Err(rule) = catalog.check(&p.key, &value) {
                 let what = match list {
                     "values" => format!("values[{j}]"),
@@ -266,6 +254,18 @@ pub fn validate(sweep: &Sweep, file: &SourceFile, catalog: &dyn KeyCatalog) -> R
         }
     }
     Ok(())
+}
+
+/// The values of a domain that [`validate`] checks against the key's rule: every one of
+/// `values`, the two ends of the others; with the list's name and the element's index.
+fn ends(domain: &Domain) -> Vec<(&'static str, usize, ParamValue)> {
+    let two = |list, a: f64, b: f64| vec![(list, 0, ParamValue::Number(a)), (list, 1, ParamValue::Number(b))];
+    match domain {
+        Domain::Values(vs) => vs.iter().enumerate().map(|(j, v)| ("values", j, v.clone())).collect(),
+        Domain::Linspace { start, stop, .. } => two("linspace", *start, *stop),
+        Domain::Logspace { start, stop, .. } => two("logspace", *start, *stop),
+        Domain::Range { lo, hi, .. } => two("range", *lo, *hi),
+    }
 }
 
 /// Grid axes up to this many values have every value checked by [`validate`].
@@ -657,6 +657,21 @@ impl Checker<'_> {
         Ok(())
     }
 
+    /// Element `j` of `values`: a number or a name.
+    fn value_element(&self, at: &[&str], j: usize, v: &toml::Value) -> Result<ParamValue, DesignError> {
+        match v {
+            toml::Value::String(s) => Ok(ParamValue::Name(s.clone())),
+            toml::Value::Integer(_) | toml::Value::Float(_) => {
+                Ok(ParamValue::Number(number(v).map_err(|m| self.err(at, format!("values[{j}] {m}"), None))?))
+            }
+            other => Err(self.err(
+                at,
+                format!("values[{j}] must be a number or a name (a string), but is {}", describe(other)),
+                None,
+            )),
+        }
+    }
+
     fn values(&self, si: &str, key: &str, list: &[toml::Value], name_key: bool) -> Result<Domain, DesignError> {
         if list.is_empty() {
             return Err(self.err(
@@ -669,19 +684,7 @@ impl Checker<'_> {
         for (j, v) in list.iter().enumerate() {
             let sj = j.to_string();
             let at = ["vary", si, "values", sj.as_str()];
-            let value = match v {
-                toml::Value::String(s) => ParamValue::Name(s.clone()),
-                toml::Value::Integer(_) | toml::Value::Float(_) => {
-                    ParamValue::Number(number(v).map_err(|m| self.err(&at, format!("values[{j}] {m}"), None))?)
-                }
-                other => {
-                    return Err(self.err(
-                        &at,
-                        format!("values[{j}] must be a number or a name (a string), but is {}", describe(other)),
-                        None,
-                    ))
-                }
-            };
+            let value = self.value_element(&at, j, v)?;
             let is_name = matches!(value, ParamValue::Name(_));
             if let Some(first) = out.first() {
                 let first_is_name = matches!(first, ParamValue::Name(_));
@@ -734,23 +737,7 @@ impl Checker<'_> {
         let start = elem(0, "start")?;
         let stop = elem(1, "stop")?;
         let count_at = ["vary", si, which, "2"];
-        let count = match &list[2] {
-            toml::Value::Integer(n) if *n >= 1 => *n as u64,
-            toml::Value::Integer(n) => {
-                return Err(self.err(
-                    &count_at,
-                    format!("count must be at least 1, but is {n}"),
-                    Some(format!("`{which} = [start, stop, count]`: count is the number of values")),
-                ))
-            }
-            other => {
-                return Err(self.err(
-                    &count_at,
-                    format!("count must be a whole number, but is {}", describe(other)),
-                    None,
-                ))
-            }
-        };
+        let count = self.spaced_count(&count_at, which, &list[2])?;
         if which == "logspace" && (start == 0.0 || stop == 0.0 || (start < 0.0) != (stop < 0.0)) {
             let (j, what, v) = if start == 0.0 { (0, "start", start) } else { (1, "stop", stop) };
             return Err(self.err(
@@ -783,6 +770,19 @@ impl Checker<'_> {
         } else {
             Domain::Logspace { start, stop, count }
         })
+    }
+
+    /// The count of a `linspace` or `logspace`: a whole number of at least 1.
+    fn spaced_count(&self, at: &[&str], which: &str, value: &toml::Value) -> Result<u64, DesignError> {
+        match value {
+            toml::Value::Integer(n) if *n >= 1 => Ok(*n as u64),
+            toml::Value::Integer(n) => Err(self.err(
+                at,
+                format!("count must be at least 1, but is {n}"),
+                Some(format!("`{which} = [start, stop, count]`: count is the number of values")),
+            )),
+            other => Err(self.err(at, format!("count must be a whole number, but is {}", describe(other)), None)),
+        }
     }
 
     fn range(&self, si: &str, key: &str, list: &[toml::Value], scale: Scale) -> Result<Domain, DesignError> {
@@ -923,6 +923,37 @@ impl Checker<'_> {
         Ok(out)
     }
 
+    /// The weights of rule `weighted`: one per objective, each zero or more, one positive.
+    fn weights(&self, w: &[f64], objectives: usize) -> Result<SelectRule, DesignError> {
+        if w.len() != objectives {
+            return Err(self.err(
+                &["select", "weights"],
+                format!(
+                    "one weight per [[objective]]: the sweep has {objectives} objective(s), but {} weight(s)",
+                    w.len()
+                ),
+                None,
+            ));
+        }
+        for (j, x) in w.iter().enumerate() {
+            if !(x.is_finite() && *x >= 0.0) {
+                return Err(self.err(
+                    &["select", "weights", &j.to_string()],
+                    format!("weights[{j}] must be zero or positive, and finite, but is {}", fmt_value(*x)),
+                    None,
+                ));
+            }
+        }
+        if w.iter().all(|x| *x == 0.0) {
+            return Err(self.err(
+                &["select", "weights"],
+                "at least one weight must be positive, but all are 0".into(),
+                None,
+            ));
+        }
+        Ok(SelectRule::Weighted(w.to_vec()))
+    }
+
     fn select(&self, raw: &SweepFile, objectives: usize) -> Result<SelectRule, DesignError> {
         let Some(s) = &raw.select else { return Ok(SelectRule::Lexicographic) };
         let rule = match s.rule {
@@ -943,35 +974,7 @@ impl Checker<'_> {
                 format!("rule `weighted` needs `weights`, one per [[objective]] ({objectives})"),
                 Some(format!("add `weights = [{}]`", vec!["1.0"; objectives].join(", "))),
             )),
-            (schema::RuleKey::Weighted, Some(w)) => {
-                if w.len() != objectives {
-                    return Err(self.err(
-                        &["select", "weights"],
-                        format!(
-                            "one weight per [[objective]]: the sweep has {objectives} objective(s), but {} weight(s)",
-                            w.len()
-                        ),
-                        None,
-                    ));
-                }
-                for (j, x) in w.iter().enumerate() {
-                    if !(x.is_finite() && *x >= 0.0) {
-                        return Err(self.err(
-                            &["select", "weights", &j.to_string()],
-                            format!("weights[{j}] must be zero or positive, and finite, but is {}", fmt_value(*x)),
-                            None,
-                        ));
-                    }
-                }
-                if w.iter().all(|x| *x == 0.0) {
-                    return Err(self.err(
-                        &["select", "weights"],
-                        "at least one weight must be positive, but all are 0".into(),
-                        None,
-                    ));
-                }
-                Ok(SelectRule::Weighted(w.clone()))
-            }
+            (schema::RuleKey::Weighted, Some(w)) => self.weights(w, objectives),
             (_, Some(_)) => Err(self.err(
                 &["select", "weights"],
                 format!("`weights` are used by rule `weighted` only, but the rule is `{rule}`"),

@@ -18,7 +18,7 @@
 //! plan's id of its `case_index`).
 
 use std::fs::{File, OpenOptions};
-use std::io::Write;
+use std::io::{Seek, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -427,23 +427,15 @@ pub fn run_sweep(engine: &Engine, settings: &RunSettings) -> Result<RunSummary, 
     let (mut runs, partial_end) =
         if settings.resume { resume(engine, settings, &partial, &mut table, &mut done)? } else { (Vec::new(), None) };
     let resumed = done.count();
-    let writer = open_partial(engine, &partial, partial_end)?;
+    let (writer, new_start) = open_partial(engine, &partial, partial_end)?;
     let io = |source| WriteError::Io { path: partial.clone(), source };
-    let mut offset = {
-        use std::io::Seek;
-        let mut w = &writer;
-        w.stream_position().map_err(io)?
-    };
-    let new_start = offset;
+    let mut offset = new_start;
 
     let shard_cases = if shard_i < plan.len() { (plan.len() - shard_i).div_ceil(shard_n) } else { 0 };
     let todo = shard_cases - resumed.min(shard_cases);
     let t_resume = started.elapsed().as_secs_f64();
     (settings.start)(todo);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(settings.threads.max(1))
-        .build()
-        .map_err(|e| PipelineError::Usage(format!("cannot start {} threads: {e}", settings.threads)))?;
+    let pool = thread_pool(settings.threads)?;
     // Room for every case's objective values: pages never written (infeasible cases) cost no
     // memory, and the table never grows by copying.
     table.reserve(usize::try_from(todo).unwrap_or(0));
@@ -482,6 +474,14 @@ pub fn run_sweep(engine: &Engine, settings: &RunSettings) -> Result<RunSummary, 
         ],
         ranked: Ranked { columns: engine.columns().clone(), rows, feasible: head.feasible() as u64, top },
     })
+}
+
+/// A pool of `threads` workers (at least one).
+fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, PipelineError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|e| PipelineError::Usage(format!("cannot start {threads} threads: {e}")))
 }
 
 /// Without `--resume`, an existing output or unfinished partial file needs `--force`; both must
@@ -547,14 +547,14 @@ fn resume(
     Ok((runs, partial_end))
 }
 
-/// The partial file: continue the one found (cut back to its last complete line), or start one.
-fn open_partial(engine: &Engine, partial: &Path, partial_end: Option<u64>) -> Result<File, PipelineError> {
+/// The partial file: continue the one found (cut back to its last complete line), or start one;
+/// with the offset where this run's rows begin.
+fn open_partial(engine: &Engine, partial: &Path, partial_end: Option<u64>) -> Result<(File, u64), PipelineError> {
     let io = |source| WriteError::Io { path: partial.to_path_buf(), source };
-    Ok(match partial_end {
+    let file = match partial_end {
         Some(end) => {
             let mut f = OpenOptions::new().write(true).open(partial).map_err(io)?;
             f.set_len(end).map_err(io)?;
-            use std::io::Seek;
             f.seek(std::io::SeekFrom::End(0)).map_err(io)?;
             f
         }
@@ -565,7 +565,9 @@ fn open_partial(engine: &Engine, partial: &Path, partial_end: Option<u64>) -> Re
             }
             f
         }
-    })
+    };
+    let offset = (&file).stream_position().map_err(io)?;
+    Ok((file, offset))
 }
 
 /// Run the `pending` cases in chunks sized to about a quarter second, in parallel in `pool`,
@@ -583,8 +585,6 @@ fn run_cases(
     let mut counts = Counts::default();
     let mut cases: Vec<u64> = Vec::new();
     let mut chunk = 8 * threads;
-    const CHUNK_SECONDS: f64 = 0.25;
-    const MAX_CHUNK: usize = 1 << 13;
     let m = engine.objectives().len();
     // A writer thread appends each chunk's rows while the workers run the next chunk.
     let written: Result<u64, std::io::Error> = std::thread::scope(|scope| {
@@ -623,15 +623,25 @@ fn run_cases(
                 break; // the writer failed; its error is returned below
             }
             (settings.progress)(cases.len() as u64);
-            let per_case = seconds / cases.len() as f64;
-            let fit = if per_case > 0.0 { (CHUNK_SECONDS / per_case) as usize } else { MAX_CHUNK };
-            chunk = fit.clamp(threads, MAX_CHUNK).min(2 * chunk);
+            chunk = next_chunk(seconds / cases.len() as f64, threads, chunk);
         }
         drop(tx);
         writer.join().unwrap_or_else(|_| Err(std::io::Error::other("the writer thread panicked")))
     });
     (counts, written)
 }
+
+/// The next chunk's size: about [`CHUNK_SECONDS`] of cases at `per_case` seconds each, at
+/// least one per thread, at most [`MAX_CHUNK`] and twice the last chunk `last`.
+fn next_chunk(per_case: f64, threads: usize, last: usize) -> usize {
+    let fit = if per_case > 0.0 { (CHUNK_SECONDS / per_case) as usize } else { MAX_CHUNK };
+    fit.clamp(threads, MAX_CHUNK).min(2 * last)
+}
+
+/// Seconds of cases a chunk aims at.
+const CHUNK_SECONDS: f64 = 0.25;
+/// The largest chunk, cases.
+const MAX_CHUNK: usize = 1 << 13;
 
 /// What a merge did.
 #[derive(Debug, Clone)]
