@@ -229,3 +229,90 @@ fn sharding_needs_a_runs_file_and_fixed_parameters_are_named() {
     let warnings = v["warnings"].to_string();
     assert!(warnings.contains("`paper.thickness_um` has no `range`: it is held at the base value"), "{warnings}");
 }
+
+#[test]
+fn a_killed_run_resumes_from_the_sidecar_it_wrote_at_the_start() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let runs = d.join("r.csv");
+    let partial = d.join("r.csv.partial");
+    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("bmac"))
+        .arg("sensitivity")
+        .arg(common::design_path("sensitivity-seed.toml"))
+        .args(["--samples", "8192", "--threads", "1", "--runs"])
+        .arg(&runs)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Kill it once some rows are on disk (about 250 bytes a row).
+    let started = std::time::Instant::now();
+    while std::fs::metadata(&partial).map_or(0, |m| m.len()) < 20_000 && started.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let killed = partial.exists() && !runs.exists();
+    assert!(d.join("r.csv.sweep").exists(), "the sidecar is written before the runs");
+    let (code, resumed, err) = sens(&["--runs", "r.csv", "--resume", "--format", "json"], d);
+    assert_eq!(code, 0, "{err}");
+    let (code, memory, err) = sens(&["--samples", "8192", "--format", "json"], d);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(report(&resumed), report(&memory));
+    eprintln!("killed mid-run: {killed}");
+}
+
+#[test]
+fn runs_files_are_checked_before_their_numbers_are_used() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let (code, _, err) = sens(&["--samples", "16", "--runs", "runs.csv"], d);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(d.join("runs.csv")).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let at = header.iter().position(|c| *c == "actuation_time_s").unwrap();
+    // An edited time: negative, past t_end or emptied while `closes` says true.
+    for (value, says) in [("-5", "= -5"), ("1e9", "= 1000000000"), ("", "= (empty)")] {
+        let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+        let mut fields: Vec<&str> = lines[3].split(',').collect();
+        fields[at] = value;
+        lines[3] = fields.join(",");
+        let sidecar = std::fs::read_to_string(d.join("runs.csv.sweep")).unwrap();
+        std::fs::write(d.join("edited.csv"), lines.join("\n") + "\n").unwrap();
+        std::fs::write(d.join("edited.csv.sweep"), sidecar).unwrap();
+        let (code, _, err) = sens(&["--from", "edited.csv"], d);
+        assert_eq!(code, 2, "{value}");
+        assert!(err.contains("edited.csv:4") && err.contains(says) && err.contains("t_end_s = 300"), "{err}");
+    }
+    // A case twice.
+    let doubled = text.clone() + text.lines().nth(5).unwrap() + "\n";
+    std::fs::write(d.join("doubled.csv"), doubled).unwrap();
+    std::fs::copy(d.join("runs.csv.sweep"), d.join("doubled.csv.sweep")).unwrap();
+    let (code, _, err) = sens(&["--from", "doubled.csv"], d);
+    assert_eq!(code, 2);
+    assert!(err.contains("appears a second time"), "{err}");
+    // No sidecar: N is not guessed.
+    std::fs::copy(d.join("runs.csv"), d.join("bare.csv")).unwrap();
+    let (code, _, err) = sens(&["--from", "bare.csv"], d);
+    assert_eq!(code, 2);
+    assert!(err.contains("pass --samples N"), "{err}");
+    let (code, _, err) = sens(&["--from", "bare.csv", "--samples", "16"], d);
+    assert_eq!(code, 0, "{err}");
+    // The rows of a plain sweep run are not sensitivity runs.
+    let o = bmac()
+        .current_dir(d)
+        .args(["sweep", "run"])
+        .arg(common::design_path("sensitivity-seed.toml"))
+        .args(["--out", "sweep.csv"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let (code, _, err) = sens(&["--from", "sweep.csv"], d);
+    assert_eq!(code, 2);
+    assert!(err.contains("holds the rows of `bmac sweep run`"), "{err}");
+    // A runs file that is one of the outputs is refused before anything runs.
+    let (code, _, err) = sens(&["--samples", "16", "--out", "o", "--runs", "o/sensitivity.csv"], d);
+    assert_eq!(code, 2);
+    assert!(err.contains("is one of the outputs"), "{err}");
+    assert!(!d.join("o/sensitivity.csv").exists());
+}

@@ -11,7 +11,8 @@ use clap::Args;
 use serde_json::json;
 
 use super::sweep::{
-    into_saltelli, load, pipeline, progress_bar, record_sweep, recorded_saltelli, threads, Loaded, ShardArgs,
+    into_saltelli, load, pipeline, progress_bar, record_at_start, record_sweep, recorded, threads, Loaded, Recorded,
+    ShardArgs,
 };
 use super::{to_json, Cli, CliError, Format, Outcome};
 use crate::design::apply::KeyedDesign;
@@ -21,23 +22,24 @@ use crate::robust::sensitivity::{from_results, run, Sensitivity, DEFAULT_ROWS};
 use crate::sim::RunOptions;
 use crate::sweep::engine::Engine;
 use crate::sweep::results::FileFormat;
-use crate::sweep::run::{run_sweep, RunSettings};
+use crate::sweep::run::{partial_path, run_sweep, RunSettings};
 
 /// Arguments of `bmac sensitivity`.
 #[derive(Debug, Args)]
 pub struct SensitivityArgs {
     /// The sweep file; its `[[vary]]` entries with `range` are the parameters.
     pub sweep: PathBuf,
-    /// Rows N of the Saltelli design (N (k + 2) runs); default 1024, or the N that the runs
-    /// file of --from or --resume was written with.
+    /// Rows N of the Saltelli design (N (k + 2) runs; 2 to 65536 rows, 1 to 128 ranges);
+    /// default 1024, or the N that the runs file of --from or --resume was written with. The
+    /// sweep file's own `samples` is for `bmac sweep run`, not for this.
     #[arg(long, value_name = "N")]
     pub samples: Option<u64>,
     /// Write `sensitivity.csv` and `sensitivity.json` into this folder, and the runs into
     /// `DIR/runs.csv` (unless --runs names another file).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Write every run's row to this results file (as `bmac sweep run` writes them), so that
-    /// a killed run resumes and shards merge.
+    /// Write every run's row to this results file (as `bmac sweep run` writes them: JSON lines
+    /// for a `.jsonl` name, CSV otherwise), so that a killed run resumes and shards merge.
     #[arg(long, value_name = "FILE", conflicts_with = "from")]
     pub runs: Option<PathBuf>,
     #[command(flatten)]
@@ -65,17 +67,24 @@ pub fn execute(cli: &Cli, args: &SensitivityArgs) -> Result<Outcome, CliError> {
     let threads = threads(args.threads)?;
     let shard = args.shard.get()?;
     let runs = args.runs.clone().or_else(|| args.out.as_ref().map(|d| d.join("runs.csv")));
-    if runs.is_none() && (args.shard.given() || args.resume) {
-        return Err(CliError::Usage("--shard and --resume need a runs file: pass --runs FILE or --out DIR".into()));
-    }
     if args.from.is_some() && args.shard.given() {
         return Err(CliError::Usage("--from reads finished runs; it takes no --shard".into()));
+    }
+    if runs.is_none() && (args.shard.given() || args.resume) {
+        return Err(CliError::Usage("--shard and --resume need a runs file: pass --runs FILE or --out DIR".into()));
     }
     let rows = rows(args, runs.as_deref())?;
     let (loaded, notes) = into_saltelli(load(cli, &args.sweep)?, rows)?;
     let files = args.out.as_ref().map(|d| (d.join("sensitivity.csv"), d.join("sensitivity.json")));
     if let (Some(dir), Some((c, j))) = (&args.out, &files) {
         std::fs::create_dir_all(dir).map_err(|e| CliError::Failed(format!("cannot create {}: {e}", dir.display())))?;
+        if let Some(r) = runs.as_deref().filter(|r| same_path(r, c) || same_path(r, j)) {
+            return Err(CliError::Usage(format!(
+                "--runs {} is one of the outputs of --out {}: name another runs file",
+                r.display(),
+                dir.display()
+            )));
+        }
         if shard.1 == 1 {
             check_writable(c, args.force)?;
             check_writable(j, args.force)?;
@@ -112,18 +121,40 @@ pub fn execute(cli: &Cli, args: &SensitivityArgs) -> Result<Outcome, CliError> {
 }
 
 /// The rows `N`: `--samples`, else the N recorded beside the runs file that `--from` or
-/// `--resume` reads (an N that differs from the recorded one is an error), else 1024.
+/// `--resume` reads (an N that differs from the recorded one is an error, and so is a file
+/// that records none), else 1024.
 fn rows(args: &SensitivityArgs, runs: Option<&Path>) -> Result<u64, CliError> {
-    let read = args.from.as_deref().or(runs.filter(|_| args.resume));
-    let recorded = read.and_then(recorded_saltelli);
-    match (args.samples, recorded, read) {
-        (Some(n), Some(r), Some(file)) if n != r => Err(CliError::Usage(format!(
-            "{} holds the runs of --samples {r} (recorded beside it in its .sweep file), not {n}: pass --samples {r}",
+    let resumed = runs.filter(|r| args.resume && (r.exists() || partial_path(r).exists()));
+    let Some(file) = args.from.as_deref().or(resumed) else {
+        return Ok(args.samples.unwrap_or(DEFAULT_ROWS));
+    };
+    let shown = if file.exists() || args.from.is_some() { file.to_path_buf() } else { partial_path(file) };
+    match (recorded(file), args.samples) {
+        (Recorded::Saltelli(_, r), Some(n)) if n != r => Err(CliError::Usage(format!(
+            "{} holds the runs of --samples {r} (recorded beside it in {}.sweep), not {n}: pass --samples {r}",
+            shown.display(),
             file.display()
         ))),
-        (Some(n), _, _) => Ok(n),
-        (None, Some(r), _) => Ok(r),
-        (None, None, _) => Ok(DEFAULT_ROWS),
+        (Recorded::Saltelli(_, r), _) => Ok(r),
+        (Recorded::Sweep(_), _) => Err(CliError::Usage(format!(
+            "{} holds the rows of `bmac sweep run`, not the runs of `bmac sensitivity` (its {}.sweep records no `saltelli N`)",
+            shown.display(),
+            file.display()
+        ))),
+        (Recorded::Nothing, Some(n)) => Ok(n),
+        (Recorded::Nothing, None) => Err(CliError::Usage(format!(
+            "{} has no {}.sweep beside it to say how many rows N its design has: pass --samples N",
+            shown.display(),
+            file.display()
+        ))),
+    }
+}
+
+/// Whether `a` and `b` name the same file (both made absolute; neither need exist).
+fn same_path(a: &Path, b: &Path) -> bool {
+    match (std::path::absolute(a), std::path::absolute(b)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
     }
 }
 
@@ -153,6 +184,7 @@ fn run_into(
         progress: &progress,
         start: &start,
     };
+    record_at_start(file, &args.sweep, Some(rows), (args.resume, args.force))?;
     let summary = run_sweep(&engine, &settings).map_err(pipeline)?;
     record_sweep(file, &args.sweep, Some(rows))?;
     bar.finish_and_clear();

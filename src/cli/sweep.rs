@@ -122,6 +122,7 @@ impl ShardArgs {
             return parse_shard(s);
         }
         match (&self.shard_from_env, self.shards) {
+            (Some(_), Some(0)) => Err(CliError::Usage("--shards must be at least 1, but is 0".into())),
             (Some(var), Some(n)) => {
                 let value = std::env::var(var)
                     .map_err(|_| CliError::Usage(format!("--shard-from-env {var}: the variable is not set")))?;
@@ -326,6 +327,7 @@ fn run(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
         progress: &progress,
         start: &start,
     };
+    record_at_start(&args.out, &args.sweep, None, (args.resume, args.force))?;
     let summary = run::run_sweep(&engine, &settings).map_err(pipeline)?;
     record_sweep(&args.out, &args.sweep, None)?;
     bar.finish_and_clear();
@@ -614,28 +616,77 @@ pub fn record_sweep(results: &Path, sweep: &Path, saltelli: Option<u64>) -> Resu
     Ok(())
 }
 
-/// The sweep file recorded beside `results`, if any.
+/// What the sidecar beside a results file records.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Recorded {
+    /// No sidecar (or an empty one).
+    Nothing,
+    /// The rows of `bmac sweep run` (or `merge`) of this sweep file.
+    Sweep(PathBuf),
+    /// The runs of `bmac sensitivity --samples N` of this sweep file.
+    Saltelli(PathBuf, u64),
+}
+
+/// What the sidecar beside `results` records.
+pub fn recorded(results: &Path) -> Recorded {
+    let Ok(text) = std::fs::read_to_string(sidecar(results)) else { return Recorded::Nothing };
+    let mut lines = text.lines();
+    let Some(path) = lines.next().map(|l| PathBuf::from(l.trim())).filter(|p| !p.as_os_str().is_empty()) else {
+        return Recorded::Nothing;
+    };
+    match lines.find_map(|l| l.trim().strip_prefix("saltelli ")?.trim().parse().ok()) {
+        Some(n) => Recorded::Saltelli(path, n),
+        None => Recorded::Sweep(path),
+    }
+}
+
+/// The sweep file recorded beside `results`, if it still exists.
 fn recorded_sweep(results: &Path) -> Option<PathBuf> {
-    let text = std::fs::read_to_string(sidecar(results)).ok()?;
-    let path = PathBuf::from(text.lines().next()?.trim());
-    path.exists().then_some(path)
+    match recorded(results) {
+        Recorded::Sweep(p) | Recorded::Saltelli(p, _) => p.exists().then_some(p),
+        Recorded::Nothing => None,
+    }
 }
 
 /// The Saltelli rows `N` recorded beside `results` (the runs of `bmac sensitivity`), if any.
 pub fn recorded_saltelli(results: &Path) -> Option<u64> {
-    let text = std::fs::read_to_string(sidecar(results)).ok()?;
-    text.lines().find_map(|l| l.trim().strip_prefix("saltelli ")?.trim().parse().ok())
+    match recorded(results) {
+        Recorded::Saltelli(_, n) => Some(n),
+        _ => None,
+    }
 }
 
 /// The sweep file given, or the one recorded beside `results`.
 fn sweep_for(given: &Option<PathBuf>, results: &Path) -> Result<PathBuf, CliError> {
-    given.clone().or_else(|| recorded_sweep(results)).ok_or_else(|| {
-        CliError::Usage(format!(
-            "no sweep file is recorded beside {} ({} is missing or names no file); pass --sweep SWEEP.toml",
-            results.display(),
-            sidecar(results).display()
-        ))
-    })
+    if let Some(p) = given.clone().or_else(|| recorded_sweep(results)) {
+        return Ok(p);
+    }
+    let why = match recorded(results) {
+        Recorded::Sweep(p) | Recorded::Saltelli(p, _) => format!("names {}, which no longer exists", p.display()),
+        Recorded::Nothing => "is missing".into(),
+    };
+    Err(CliError::Usage(format!(
+        "no sweep file is recorded beside {}: {} {why}; pass --sweep SWEEP.toml",
+        results.display(),
+        sidecar(results).display()
+    )))
+}
+
+/// Record the sidecar before a run into `out` starts, so that a killed run's partial file
+/// resumes and merges with what it was: unless the run may yet refuse to replace rows that
+/// are there (without --force, an existing output or partial file keeps its sidecar until
+/// the run has finished).
+pub fn record_at_start(
+    out: &Path,
+    sweep: &Path,
+    saltelli: Option<u64>,
+    (resume, force): (bool, bool),
+) -> Result<(), CliError> {
+    let fresh = !out.exists() && !run::partial_path(out).exists();
+    if force || fresh || (resume && recorded(out) == Recorded::Nothing) {
+        record_sweep(out, sweep, saltelli)?;
+    }
+    Ok(())
 }
 
 /// `loaded` made the Saltelli sweep of `n` rows that `bmac sensitivity` runs (its plan and

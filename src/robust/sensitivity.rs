@@ -82,30 +82,54 @@ struct Finished<'a> {
 }
 
 impl Finished<'_> {
-    /// The three outputs of case `k`, or why it has none.
-    fn outputs(&self, keyed: &KeyedDesign, plan: &Plan, k: u64) -> Result<[f64; 3], String> {
+    /// The three outputs of case `k`, or why it has none. The values are checked against the
+    /// case's own run (a file read back may have been edited): a closing run has an actuation
+    /// time in `(0, t_end]`, a run that never closes has none, and the tip travels less than
+    /// twice the strip's length.
+    /// Without `verify` (values straight from the engine) only a run that never closes looks
+    /// up its `t_end`.
+    fn outputs(&self, keyed: &KeyedDesign, plan: &Plan, k: u64, verify: bool) -> Result<[f64; 3], String> {
         let (j, m) = plan.saltelli_run(k);
         let failed = |why: &str| format!("sensitivity run {k} (row {j}, matrix {m}) failed: {why}");
         if !self.ok {
             return Err(failed(&format!("{}: {}", self.status, self.message)));
         }
-        let travel = self.travel.ok_or_else(|| failed("no finite tip travel"))?;
-        let t = match self.actuation {
-            Some(t) => t,
-            None => t_end(keyed, plan, k).map_err(|m| failed(&m))?,
+        let (t_end, length_mm) = if verify || !self.closes {
+            bounds(keyed, plan, k).map_err(|m| failed(&m))?
+        } else {
+            (f64::INFINITY, f64::INFINITY)
         };
+        let bad = |what: String| format!("sensitivity run {k} (row {j}, matrix {m}): {what}");
+        let t = match (self.closes, self.actuation) {
+            (true, Some(t)) if t > 0.0 && t <= t_end => t,
+            (false, None) => t_end,
+            (closes, t) => {
+                return Err(bad(format!(
+                    "closes = {closes} with actuation_time_s = {}: a closing run has a time in (0, t_end_s = {t_end}], one that never closes has none",
+                    t.map_or("(empty)".to_string(), |t| t.to_string())
+                )))
+            }
+        };
+        let travel = self.travel.filter(|x| x.abs() <= 2.0 * length_mm).ok_or_else(|| {
+            bad(format!(
+                "tip_travel_max_mm = {} is not a travel of a {length_mm} mm strip",
+                self.travel.map_or("(empty)".to_string(), |x| x.to_string())
+            ))
+        })?;
         Ok([t, travel, f64::from(u8::from(self.closes))])
     }
 }
 
-/// The run time `t_end` of case `k` (the censoring time of a case that never closes).
-fn t_end(keyed: &KeyedDesign, plan: &Plan, k: u64) -> Result<f64, String> {
+/// The run time `t_end` (s; the censoring time of a case that never closes) and the strip
+/// length (mm) of case `k`.
+fn bounds(keyed: &KeyedDesign, plan: &Plan, k: u64) -> Result<(f64, f64), String> {
     let mut inputs = keyed.design.inputs.clone();
     for (p, v) in plan.params().iter().zip(plan.case(k).values) {
         let x = v.as_f64().ok_or_else(|| format!("`{}` is not a number", p.key))?;
         keyed.apply(&mut inputs, &p.key, KeyValue::Number(x)).map_err(|m| format!("`{}` = {x}: {m}", p.key))?;
     }
-    Ok(inputs.spec().t_end)
+    let spec = inputs.spec();
+    Ok((spec.t_end, spec.strip_length * 1e3))
 }
 
 fn from_case(r: &CaseResult) -> Finished<'_> {
@@ -127,7 +151,7 @@ pub fn run(keyed: &KeyedDesign, sweep: &Sweep) -> Result<Sensitivity, String> {
     let engine = Engine::new(sweep, &plan, *keyed, &hash, RunOptions::default(), FileFormat::Csv);
     let values: Vec<[f64; 3]> = (0..plan.len())
         .into_par_iter()
-        .map_init(|| engine.scratch(), |s, k| from_case(&engine.run_case(k, s)).outputs(keyed, &plan, k))
+        .map_init(|| engine.scratch(), |s, k| from_case(&engine.run_case(k, s)).outputs(keyed, &plan, k, false))
         .collect::<Result<_, _>>()?;
     Ok(indices(&plan, &values, u64::from(sweep.seed)))
 }
@@ -153,7 +177,7 @@ pub fn from_results(keyed: &KeyedDesign, sweep: &Sweep, path: &Path) -> Result<S
             actuation: info.metrics.get(Metric::ActuationTimeS),
             travel: info.metrics.get(Metric::TipTravelMaxMm),
         };
-        values[info.case_index as usize] = finished.outputs(keyed, &plan, info.case_index)?;
+        values[info.case_index as usize] = finished.outputs(keyed, &plan, info.case_index, true)?;
         Ok(())
     };
     let present = for_each_row(path, (&plan, &ids), &mut each)?;
@@ -192,7 +216,14 @@ pub fn indices(plan: &Plan, values: &[[f64; 3]], master_seed: u64) -> Sensitivit
         part.sort_by_key(|x| x.estimate.st.is_nan());
         rows.extend(part);
     }
-    let warnings = warnings(&rows);
+    let mut warnings = warnings(&rows);
+    let open = values.iter().filter(|v| v[2] == 0.0).count();
+    if open > 0 {
+        warnings.push(format!(
+            "{open} of the {} runs never close: they enter the actuation_time_s indices censored at t_end_s; the p_closes indices say which parameters decide whether the valve closes",
+            values.len()
+        ));
+    }
     Sensitivity { samples: n as u32, runs: plan.len(), rows, warnings }
 }
 /// Rows whose intervals cannot be told apart, and first-order indices negative beyond their

@@ -252,8 +252,9 @@ fn check_row(
 }
 
 /// Read every row of the results file `path` of `plan` (each checked against the plan, as a
-/// merge checks it) and give it to `each` with its [`RowInfo`]; a repeated case is skipped.
-/// Returns the set of cases read. An error of `each` names the file and line.
+/// merge checks it) and give it to `each` with its [`RowInfo`]. A case that appears twice is
+/// an error (a merged file holds each case once). Returns the set of cases read. An error of
+/// `each` names the file and line.
 pub fn for_each_row(
     path: &Path,
     (plan, ids): (&Plan, &CaseIds),
@@ -276,9 +277,14 @@ pub fn for_each_row(
         let record = parser.parse(&line).map_err(|m| file.error(m))?;
         let info = row_info(&record, &columns).map_err(|m| file.error(m))?;
         check_row(&info, (plan, ids, (0, 1)), &mut values, &mut scratch).map_err(|m| file.error(m))?;
-        if seen.insert(info.case_index) {
-            each(&record, &info).map_err(|m| file.error(m))?;
+        if !seen.insert(info.case_index) {
+            let k = info.case_index;
+            return Err(file.error(format!(
+                "case {k} appears a second time: a file of finished runs holds each case once (`bmac sweep merge` keeps the first copy)"
+            ))
+            .into());
         }
+        each(&record, &info).map_err(|m| file.error(m))?;
     }
     Ok(seen)
 }
