@@ -48,5 +48,5 @@ fn every_bad_input_exits_2_with_its_line_and_key_and_writes_nothing() {
         assert!(!series.exists(), "{file}: wrote {}", series.display());
         checked += 1;
     }
-    assert_eq!(checked, 22);
+    assert_eq!(checked, 23);
 }

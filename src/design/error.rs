@@ -181,13 +181,20 @@ impl SourceFile {
                 return self.duplicate_key(s.clone());
             }
         }
+        if let (true, Some(s)) = (message.contains("number overflowed"), &span) {
+            let (table, name) = self.key_on_line(s.start);
+            let key = if table.is_empty() { name } else { format!("{table}.{name}") };
+            let message = "the number overflows: its magnitude is beyond the largest float, 1.8e308".to_string();
+            let help = Some("the key's unit is in its name (`_mm`, `_um`, `_s`): write the value in that unit".into());
+            return self.error_at(span, &key, message, "here", help);
+        }
         self.error_at(span, &key, message, "here", help)
     }
 
-    /// toml 1.x reports a duplicate key without naming it (the document does not parse, so
-    /// the span index is empty): name the key and its table from the text.
-    fn duplicate_key(&self, span: Range<usize>) -> DesignError {
-        let line_start = self.text[..span.start].rfind('\n').map_or(0, |i| i + 1);
+    /// The table and the key written on the line of byte `at`, read from the text (for the
+    /// errors toml 1.x reports before the document parses, without the key's path).
+    fn key_on_line(&self, at: usize) -> (String, String) {
+        let line_start = self.text[..at].rfind('\n').map_or(0, |i| i + 1);
         let line = &self.text[line_start..];
         let name = line.split(['=', '\n']).next().unwrap_or("").trim().trim_matches('"').to_string();
         let table = self.text[..line_start]
@@ -197,6 +204,13 @@ impl SourceFile {
                 l.trim().strip_prefix('[').map(|t| t.trim_start_matches('[').trim_end_matches(']').trim().to_string())
             })
             .unwrap_or_default();
+        (table, name)
+    }
+
+    /// toml 1.x reports a duplicate key without naming it (the document does not parse, so
+    /// the span index is empty): name the key and its table from the text.
+    fn duplicate_key(&self, span: Range<usize>) -> DesignError {
+        let (table, name) = self.key_on_line(span.start);
         let key = if table.is_empty() { name.clone() } else { format!("{table}.{name}") };
         let message = if table.is_empty() {
             format!("duplicate key `{name}`")
