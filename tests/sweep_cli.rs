@@ -596,3 +596,21 @@ fn rank_writes_the_top_animations_and_the_pareto_plot() {
     run(d, &["sweep", "rank", "r.csv", "--plot", "plots"], 2);
     run(d, &["sweep", "rank", "r.csv", "--plot", "plots", "--force"], 0);
 }
+
+#[test]
+fn rank_refuses_a_case_index_past_every_plan() {
+    let (dir, _) = setup(SWEEP);
+    let d = dir.path();
+    run(d, &["sweep", "run", "sweep.toml", "--out", "r.csv"], 0);
+    let text = std::fs::read_to_string(d.join("r.csv")).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let mut fields: Vec<&str> = lines[1].split(',').collect();
+    fields[1] = "5000000000";
+    lines[1] = fields.join(",");
+    std::fs::write(d.join("edited.csv"), lines.join("\n") + "\n").unwrap();
+    let out =
+        bmac().current_dir(d).args(["sweep", "rank", "edited.csv", "--objective", "uptake_ul:min"]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("edited.csv:2: case_index 5000000000 is beyond the largest plan"), "{stderr}");
+}

@@ -20,6 +20,7 @@ use std::io::{BufRead, BufReader, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 use super::metrics::{evaluate, CaseMetrics, Constraint, Metric, Objective};
+use super::sample::MAX_CASES;
 
 /// The columns after the metrics.
 pub const TAIL: [&str; 13] = [
@@ -588,6 +589,9 @@ pub fn row_info(record: &Record, columns: &Columns) -> Result<RowInfo, String> {
         .ok_or_else(|| format!("case_id `{id}` is not 16 hex digits"))?;
     let index = record.text(1);
     let case_index = index.parse::<u64>().map_err(|_| format!("case_index `{index}` is not a whole number"))?;
+    if case_index >= MAX_CASES {
+        return Err(format!("case_index {case_index} is beyond the largest plan ({MAX_CASES} cases)"));
+    }
     let mut metrics = CaseMetrics::default();
     for m in Metric::ALL {
         let v = record.number(columns.metric(m)).map_err(|e| format!("{}: {e}", m.name()))?;
