@@ -22,7 +22,7 @@ use crate::robust::sensitivity::{from_results, run, Sensitivity, DEFAULT_ROWS};
 use crate::sim::RunOptions;
 use crate::sweep::engine::Engine;
 use crate::sweep::results::FileFormat;
-use crate::sweep::run::{partial_path, run_sweep, RunSettings};
+use crate::sweep::run::{partial_path, run_sweep, thread_pool, RunSettings};
 
 /// Arguments of `bmac sensitivity`.
 #[derive(Debug, Args)]
@@ -90,10 +90,7 @@ pub fn execute(cli: &Cli, args: &SensitivityArgs) -> Result<Outcome, CliError> {
             check_writable(j, args.force)?;
         }
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| CliError::Usage(format!("cannot start {threads} threads: {e}")))?;
+    let pool = thread_pool(threads).map_err(pipeline)?;
     let keyed = KeyedDesign { design: &loaded.design, catalog: &loaded.catalog };
     let started = std::time::Instant::now();
     let result = match (&args.from, &runs) {

@@ -11,7 +11,7 @@ use crate::output::animation::{self, AnimationOptions, FrameSpacing};
 use crate::output::plot::{self, Category, ScatterChart, ScatterPoint};
 use crate::output::vtk::Compression;
 use crate::sim::{self, Request, RunOptions};
-use crate::sweep::base::{apply_order, key_value};
+use crate::sweep::base::case_inputs;
 use crate::sweep::metrics::Objective;
 use crate::sweep::run::Ranked;
 
@@ -20,15 +20,9 @@ pub const TOP_FRAMES: usize = 100;
 
 /// The spec of case `case_index` of `loaded`'s plan.
 fn case_spec(loaded: &Loaded, case_index: u64) -> Result<sim::ValveSpec, CliError> {
-    let case = loaded.plan.case(case_index);
     let keyed = crate::design::apply::KeyedDesign { design: &loaded.design, catalog: &loaded.catalog };
-    let mut inputs = loaded.design.inputs.clone();
-    let params = loaded.plan.params();
-    for i in apply_order(params) {
-        keyed
-            .apply(&mut inputs, &params[i].key, key_value(&case.values[i]))
-            .map_err(|m| CliError::Failed(format!("case {case_index}: `{}`: {m}", params[i].key)))?;
-    }
+    let inputs = case_inputs(&keyed, &loaded.plan, case_index)
+        .map_err(|m| CliError::Failed(format!("case {case_index}: {m}")))?;
     Ok(inputs.spec())
 }
 

@@ -16,10 +16,10 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
-use crate::design::apply::{KeyValue, KeyedDesign};
+use crate::design::apply::KeyedDesign;
 use crate::numerics::sobol::{estimate, IndexEstimate, SaltelliOutputs};
 use crate::sim::RunOptions;
-use crate::sweep::base::base_hash;
+use crate::sweep::base::{base_hash, case_inputs};
 use crate::sweep::case_id::CaseIds;
 use crate::sweep::engine::{CaseResult, Engine};
 use crate::sweep::parse::{Domain, Sweep};
@@ -123,12 +123,7 @@ impl Finished<'_> {
 /// The run time `t_end` (s; the censoring time of a case that never closes) and the strip
 /// length (mm) of case `k`.
 fn bounds(keyed: &KeyedDesign, plan: &Plan, k: u64) -> Result<(f64, f64), String> {
-    let mut inputs = keyed.design.inputs.clone();
-    for (p, v) in plan.params().iter().zip(plan.case(k).values) {
-        let x = v.as_f64().ok_or_else(|| format!("`{}` is not a number", p.key))?;
-        keyed.apply(&mut inputs, &p.key, KeyValue::Number(x)).map_err(|m| format!("`{}` = {x}: {m}", p.key))?;
-    }
-    let spec = inputs.spec();
+    let spec = case_inputs(keyed, plan, k)?.spec();
     Ok((spec.t_end, spec.strip_length * 1e3))
 }
 

@@ -5,8 +5,9 @@
 use sha2::{Digest, Sha256};
 
 use super::parse::{KeyCatalog, Param, ParamValue};
+use super::sample::Plan;
 use crate::design::apply::{KeyValue, KeyedDesign};
-use crate::design::{Catalog, Design};
+use crate::design::{Catalog, Design, DesignInputs};
 
 /// A sweep value as the design layer takes it.
 pub fn key_value(value: &ParamValue) -> KeyValue<'_> {
@@ -52,6 +53,19 @@ impl KeyCatalog for BaseKeys<'_> {
 pub fn apply_order(params: &[Param]) -> Vec<usize> {
     let (names, numbers): (Vec<usize>, Vec<usize>) = (0..params.len()).partition(|&i| params[i].is_name());
     names.into_iter().chain(numbers).collect()
+}
+
+/// The inputs of case `k` of `plan`: its values applied to the base of `keyed` in
+/// [`apply_order`]; `Err` names the key whose value the base does not take.
+pub fn case_inputs(keyed: &KeyedDesign, plan: &Plan, k: u64) -> Result<DesignInputs, String> {
+    let case = plan.case(k);
+    let params = plan.params();
+    let mut inputs = keyed.design.inputs.clone();
+    for i in apply_order(params) {
+        let (key, value) = (&params[i].key, &case.values[i]);
+        keyed.apply(&mut inputs, key, key_value(value)).map_err(|m| format!("`{key}` = {value}: {m}"))?;
+    }
+    Ok(inputs)
 }
 
 /// The hash of the resolved base that case ids are built on: 16 hex digits of the SHA-256 of

@@ -483,7 +483,7 @@ pub fn run_sweep(engine: &Engine, settings: &RunSettings) -> Result<RunSummary, 
 }
 
 /// A pool of `threads` workers (at least one).
-fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, PipelineError> {
+pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, PipelineError> {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads.max(1))
         .build()
