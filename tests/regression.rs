@@ -115,7 +115,10 @@ fn suction_beyond_the_capillary_pressure_never_wets() {
         // HSMAC starts with 1e-3 of its first cell wet (0.1 µm): that much bends the strip.
         assert!(r.tip_travel_max < 1e-7, "{fidelity}: {}", r.tip_travel_max);
         assert!(r.warnings.iter().any(|w| w.code == "front-stalls"), "{fidelity}: {:?}", r.warnings);
-        assert_ne!(r.beam_model.name(), "fdm-dynamic", "{fidelity}: a front at rest needs no dynamics");
+        assert!(
+            !r.beam_model.name().ends_with("dynamic") && r.beam_model.name() != "arc-modal",
+            "{fidelity}: a front at rest needs no dynamics"
+        );
     }
 }
 
@@ -209,15 +212,18 @@ fn hht_alpha_steps_match_the_amplification_matrix_and_the_ramp_response() {
 
 #[test]
 fn auto_includes_the_beam_dynamics() {
-    // Seed strip with ψ = 200 mm²/s: the independent dynamic finite-element beam closes at
-    // 0.0537 s, the quasi-static strip at 0.0746 s (dynamic_beam.py).
+    // Seed strip with ψ = 200 mm²/s: the quasi-static strip closes at 0.0746 s; an independent
+    // geometrically exact dynamic chain (issue 18's verifier: 160 links, checked at 320 to
+    // 1e-4) at 0.053654 s. `auto` runs the reduced dynamic strip for the strip's inertia, not the
+    // full model: measured 0.053681 s, 5.0e-4 off (the finite-difference beam: 4.0e-3).
     let text = seed_with("grade = \"whatman-41\"", "grade = \"whatman-41\"\nwashburn_mm2_per_s = 200.0")
         .replace("t_end_s = 300.0", "t_end_s = 5.0");
     let auto = sim::run(&parse(&text).unwrap().spec).unwrap();
-    assert_eq!(auto.beam_model.name(), "fdm-dynamic", "{}", auto.fidelity_reason);
+    assert_eq!(auto.beam_model.name(), "arc-modal", "{}", auto.fidelity_reason);
+    assert_eq!(auto.flow_model.name(), "washburn-exact", "{}", auto.fidelity_reason);
     let t = auto.actuation_time.unwrap();
-    println!("psi 200: auto actuation {t:.5} s ({})", auto.fidelity_reason);
-    assert!(rel(t, 0.0537) < 5e-3, "{t}");
+    println!("psi 200: auto actuation {t:.6} s ({})", auto.fidelity_reason);
+    assert!(rel(t, 0.053654) < 1e-3, "{t}");
     // The seed strip: the quasi-static error (measured against the dynamic beam: 1.6e-4 at
     // ζ = 0.05, 2.8e-3 at ζ = 0.01) is within the budget at ζ = 0.05 and not at ζ = 0.01.
     let seed = |zeta: f64| {
@@ -321,9 +327,14 @@ fn dynamic_step_follows_the_fastest_mode_and_settings_without_effect_warn() {
     let ratio = bmac::beam::modal::first_frequency(&strip.profile(0.0, 0.0))
         / bmac::beam::modal::first_frequency(&strip.profile(strip.length, 0.0));
     assert!((ratio - 3.4).abs() < 0.05, "{ratio}");
+    // `reduced` with `beam_mode = "dynamic"` is the reduced dynamic strip; slowly driven, it
+    // closes where the quasi-static arcs do (1.789146 s; the lag 2ζ/ω₁ is 2e-4 s at most).
     let text = seed_with("fidelity = \"auto\"", "fidelity = \"reduced\"\nbeam_mode = \"dynamic\"");
     let r = sim::run(&parse(&text).unwrap().spec).unwrap();
-    assert!(r.warnings.iter().any(|w| w.code == "beam-mode-ignored"), "{:?}", r.warnings);
+    assert_eq!(r.beam_model.name(), "arc-modal");
+    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+    assert!(rel(r.actuation_time.unwrap(), 1.7891459) < 2e-4, "{:?}", r.actuation_time);
+    assert!(rel(r.tip_travel_max, 8.1095408e-3) < 1e-6, "{}", r.tip_travel_max);
 }
 
 #[test]

@@ -14,6 +14,7 @@ pub mod fdm;
 pub mod kinematics;
 pub mod modal;
 pub mod profile;
+pub mod ritz;
 pub mod stability;
 pub mod statics;
 

@@ -6,7 +6,7 @@ use serde::Serialize;
 use crate::design::robustness::Robustness;
 use crate::materials::section::SeedGroups;
 use crate::robust::RobustSummary;
-use crate::sim::{BeamModel, FlowModel, RunResult, ValveSpec};
+use crate::sim::{RunResult, ValveSpec};
 
 /// Schema name of the run report.
 pub const RUN_SCHEMA: &str = "bmac.run/1";
@@ -110,10 +110,7 @@ impl RunReport {
             full_wet_time_s: result.full_wet_time,
             uptake_ul: result.uptake_at_actuation.map(|v| v * 1e9),
             curvature_wet_per_m: result.curvature_wet,
-            fidelity: match (result.flow_model, result.beam_model) {
-                (FlowModel::WashburnExact, BeamModel::ArcExact) => "reduced",
-                _ => "full",
-            },
+            fidelity: result.flow_model.fidelity(),
             fidelity_reason: result.fidelity_reason.to_string(),
             flow_model: result.flow_model.name(),
             beam_model: result.beam_model.name(),

@@ -18,7 +18,10 @@ pub fn pinned(inputs: &DesignInputs, nominal: &RunResult) -> DesignInputs {
     let mut out = inputs.clone();
     let s = &mut out.solver;
     match (nominal.flow_model, nominal.beam_model) {
-        (FlowModel::WashburnExact, BeamModel::ArcExact) => s.fidelity = Fidelity::Reduced,
+        (FlowModel::WashburnExact, BeamModel::ArcModal) => {
+            (s.fidelity, s.beam_mode) = (Fidelity::Reduced, BeamMode::Dynamic)
+        }
+        (FlowModel::WashburnExact, _) => (s.fidelity, s.beam_mode) = (Fidelity::Reduced, BeamMode::QuasiStatic),
         (_, BeamModel::FdmDynamic) => (s.fidelity, s.beam_mode) = (Fidelity::Full, BeamMode::Dynamic),
         _ => (s.fidelity, s.beam_mode) = (Fidelity::Full, BeamMode::QuasiStatic),
     }

@@ -21,9 +21,11 @@
 //!   Rayleigh quotient of [`crate::beam::stability::fluid_load_fraction`]) at the event is the
 //!   relative change of the travel it causes.
 //!
-//! `auto` runs the reduced model when every estimate is within the budget, and otherwise the
-//! full model, dynamic where the dynamics estimate is over it. An explicit `reduced` always runs
-//! and lists every estimate over the budget as a warning.
+//! `auto` runs the reduced model unless a flow effect is over the budget, with the reduced
+//! dynamic strip (`arc-modal`) where the dynamics estimate is over it; the full model, when a
+//! flow effect needs it, is dynamic where the dynamics estimate is over the budget too. The
+//! strip's inertia alone never selects the full model. An explicit `reduced` always runs and
+//! lists every estimate over the budget as a warning.
 
 use crate::beam::{modal, stability};
 use crate::flow::WashburnPath;
@@ -43,6 +45,17 @@ pub fn dynamics_error(period: f64, t_load: f64, zeta: f64) -> f64 {
     let r = period / t_load;
     let tau = 2.0 * std::f64::consts::PI;
     zeta * r / tau + 2.0 * (r / tau).sqrt() * (-tau * zeta / r).exp()
+}
+
+/// The start-up transient part of [`dynamics_error`], `2 √(r/2π) e^{−2πζ/r}`: what is left of
+/// the strip's dynamics once its quasi-steady lag is accounted for.
+pub fn transient_error(period: f64, t_load: f64, zeta: f64) -> f64 {
+    if t_load <= 0.0 {
+        return f64::INFINITY;
+    }
+    let r = period / t_load;
+    let tau = 2.0 * std::f64::consts::PI;
+    2.0 * (r / tau).sqrt() * (-tau * zeta / r).exp()
 }
 
 /// The relative errors of what the reduced model neglects, for one spec.
@@ -84,19 +97,21 @@ impl std::fmt::Display for Reason {
         match (self.fidelity, self.full, self.flow_needed) {
             (Fidelity::Reduced, _, _) => write!(f, "reduced model requested")?,
             (Fidelity::Full, _, _) => write!(f, "full model requested")?,
+            (_, false, _) if self.beam == BeamModel::ArcModal => {
+                write!(f, "auto: reduced model, flow effects within the {budget:.0e} budget")?
+            }
             (_, false, _) => write!(f, "auto: reduced model, every neglected effect within the {budget:.0e} budget")?,
-            (_, true, true) => write!(f, "auto: full model, flow effects over the {budget:.0e} budget")?,
-            (_, true, false) => write!(f, "auto: full model, beam dynamics over the {budget:.0e} budget")?,
+            (_, true, _) => write!(f, "auto: full model, flow effects over the {budget:.0e} budget")?,
         }
-        if self.full {
-            let beam = match (self.beam_mode, self.beam) {
-                (BeamMode::Auto, BeamModel::FdmDynamic) => "dynamic beam for the strip's inertia",
-                (BeamMode::Auto, _) => "quasi-static beam",
-                (BeamMode::QuasiStatic, _) => "quasi-static beam requested",
-                (BeamMode::Dynamic, _) => "dynamic beam requested",
-            };
-            write!(f, "; {beam}")?;
-        }
+        let dynamic = matches!(self.beam, BeamModel::FdmDynamic | BeamModel::ArcModal);
+        let strip = match (self.beam_mode, dynamic) {
+            (BeamMode::Auto, true) => "; dynamic strip for the strip's inertia",
+            (BeamMode::Auto, false) if self.full => "; quasi-static beam",
+            (BeamMode::Auto, false) => "",
+            (BeamMode::QuasiStatic, _) => "; quasi-static strip requested",
+            (BeamMode::Dynamic, _) => "; dynamic strip requested",
+        };
+        write!(f, "{strip}")?;
         let e = &self.estimates;
         write!(
             f,
@@ -196,6 +211,12 @@ fn neglected(estimates: &Estimates, budget: f64, beam_too: bool) -> Vec<Warning>
 }
 
 /// The models for `spec`, from the estimates of its reduced events.
+///
+/// `auto` runs the reduced model, with the reduced dynamic strip where the quasi-static
+/// strip's dynamics estimate is over the budget; the full model only where a flow effect
+/// (inertia, the fluid-conveying compression) is over it, and then dynamic where the strip's
+/// dynamics are over it too. An explicit `reduced` is quasi-static unless `beam_mode =
+/// "dynamic"` asks for the reduced dynamic strip.
 pub fn choose(spec: &ValveSpec, estimates: Estimates) -> ModelChoice {
     let budget = spec.error_budget;
     let flow_needed = estimates.inertia > budget || estimates.fluid_compression > budget;
@@ -203,26 +224,22 @@ pub fn choose(spec: &ValveSpec, estimates: Estimates) -> ModelChoice {
     let full = match spec.fidelity {
         Fidelity::Reduced => false,
         Fidelity::Full => true,
-        Fidelity::Auto => flow_needed || dynamic_needed,
+        Fidelity::Auto => flow_needed,
     };
-    let (flow, beam) = match (full, spec.beam_mode) {
-        (false, _) => (FlowModel::WashburnExact, BeamModel::ArcExact),
-        (true, BeamMode::Auto) if dynamic_needed => (FlowModel::Hsmac, BeamModel::FdmDynamic),
-        (true, BeamMode::Dynamic) => (FlowModel::Hsmac, BeamModel::FdmDynamic),
-        (true, _) => (FlowModel::Hsmac, BeamModel::FdmQuasiStatic),
+    let dynamic = match (spec.beam_mode, spec.fidelity) {
+        (BeamMode::Dynamic, _) => true,
+        (BeamMode::QuasiStatic, _) => false,
+        (BeamMode::Auto, Fidelity::Reduced) => false,
+        (BeamMode::Auto, _) => dynamic_needed,
     };
-    let mut warnings = Vec::new();
-    if !full && spec.beam_mode == BeamMode::Dynamic {
-        warnings.push(Warning {
-            code: "beam-mode-ignored",
-            message: "beam_mode = \"dynamic\" has no effect: the reduced model's strip is quasi-static".into(),
-            estimated_error: None,
-        });
-    }
+    let (flow, beam) = match (full, dynamic) {
+        (false, false) => (FlowModel::WashburnExact, BeamModel::ArcExact),
+        (false, true) => (FlowModel::WashburnExact, BeamModel::ArcModal),
+        (true, true) => (FlowModel::Hsmac, BeamModel::FdmDynamic),
+        (true, false) => (FlowModel::Hsmac, BeamModel::FdmQuasiStatic),
+    };
     let neglected_flow = if full { Estimates { inertia: 0.0, fluid_compression: 0.0, ..estimates } } else { estimates };
-    if beam != BeamModel::FdmDynamic {
-        warnings.extend(neglected(&neglected_flow, budget, true));
-    }
+    let warnings = neglected(&neglected_flow, budget, !dynamic);
     let reason =
         Reason { fidelity: spec.fidelity, full, flow_needed, beam_mode: spec.beam_mode, beam, budget, estimates };
     ModelChoice { flow, beam, reason, warnings, estimates }

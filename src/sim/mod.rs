@@ -7,6 +7,7 @@
 //! then runs the chosen model (reusing the reduced model's answer when that is the choice) and
 //! records what the [`Request`] asks for. [`run`] does both with no request.
 
+pub mod arc_modal;
 pub mod budget;
 pub mod choice;
 pub mod coupled;
@@ -105,9 +106,10 @@ pub fn run(spec: &ValveSpec) -> Result<RunResult, BudgetExceeded> {
 impl Plan<'_> {
     /// Run the planned model, recording what `options` asks for.
     pub fn run(self, options: &RunOptions) -> (RunResult, Recording) {
-        let (mut result, recording) = match self.choice.flow {
-            FlowModel::WashburnExact => self.run_reduced(options),
-            FlowModel::Hsmac => self.run_full(options),
+        let (mut result, recording) = match (self.choice.flow, self.choice.beam) {
+            (FlowModel::WashburnExact, BeamModel::ArcModal) => self.run_arc_modal(options),
+            (FlowModel::WashburnExact, _) => self.run_reduced(options),
+            (FlowModel::Hsmac, _) => self.run_full(options),
         };
         result.wall_time = self.started.elapsed().as_secs_f64();
         (result, recording)
@@ -203,6 +205,39 @@ impl Plan<'_> {
         ))
     }
 
+    /// The reduced dynamic strip: the reduced model's records outside the dynamic windows, the
+    /// Ritz strip's inside them, and its events.
+    fn run_arc_modal(&self, options: &RunOptions) -> (RunResult, Recording) {
+        let (mut result, mut recording) = self.run_reduced(options);
+        let spec = self.spec;
+        let settings = arc_modal::Settings {
+            gap: spec.gap,
+            t_end: spec.t_end,
+            budget: spec.error_budget,
+            damping_ratio: spec.damping_ratio,
+            stop_at_actuation: options.stop_at_actuation,
+        };
+        let mut qs = |l: f64| self.model.travel(l).ok().map(|t| (t.tip, t.front_point));
+        let run = arc_modal::run(spec, settings, &mut qs);
+        let wetted = |t: f64| self.model.wetted_length(t);
+        result.status = if run.status.is_ok() { result.status } else { run.status.clone() };
+        result.closes = run.actuation_time.is_some();
+        result.actuation_time = run.actuation_time;
+        result.tip_travel_max = run.tip_travel_max;
+        result.uptake_at_actuation =
+            run.actuation_time.map(|t| spec.path.pore_volume_to(spec.path.strip_start() + wetted(t)));
+        result.stopped_at_actuation = options.stop_at_actuation && run.actuation_time.is_some();
+        result.counters.steps = run.steps;
+        result.counters.rejected_steps = run.rejected;
+        result.counters.beam_solves += run.evaluations;
+        for row in &mut recording.series {
+            if let Some((z, front_point)) = run.travel_at(row.time) {
+                (row.tip_travel, row.front_point_travel) = (z, front_point);
+            }
+        }
+        (result, recording)
+    }
+
     fn run_full(&self, options: &RunOptions) -> (RunResult, Recording) {
         let spec = self.spec;
         let coupled_options = coupled::CoupledOptions {
@@ -224,6 +259,7 @@ impl Plan<'_> {
             max_divergence: run.flow.counters.max_divergence,
             beam_solves: run.beam_solves + self.model.evaluations.get(),
             event_iterations: run.event_iterations,
+            rejected_steps: 0,
         };
         let result = RunResult {
             status: run.status.clone(),

@@ -201,6 +201,15 @@ impl FlowModel {
             FlowModel::Hsmac => "hsmac",
         }
     }
+
+    /// The fidelity this flow model belongs to: "reduced" (the exact front, with either the
+    /// quasi-static or the dynamic reduced strip) or "full".
+    pub fn fidelity(self) -> &'static str {
+        match self {
+            FlowModel::WashburnExact => "reduced",
+            FlowModel::Hsmac => "full",
+        }
+    }
 }
 
 /// The beam model that ran.
@@ -212,6 +221,9 @@ pub enum BeamModel {
     FdmQuasiStatic,
     /// Finite-difference beam, HHT-α dynamics.
     FdmDynamic,
+    /// The reduced dynamic strip: the exact arcs plus the strip's inertia in a geometrically
+    /// exact Ritz model of a few degrees of freedom ([`crate::sim::arc_modal`]).
+    ArcModal,
 }
 
 impl BeamModel {
@@ -221,6 +233,7 @@ impl BeamModel {
             BeamModel::ArcExact => "arc-exact",
             BeamModel::FdmQuasiStatic => "fdm-quasi-static",
             BeamModel::FdmDynamic => "fdm-dynamic",
+            BeamModel::ArcModal => "arc-modal",
         }
     }
 }
@@ -241,6 +254,8 @@ pub struct Counters {
     pub beam_solves: u64,
     /// Iterations of the event finders.
     pub event_iterations: u64,
+    /// Time steps rejected by the error control of a dynamic strip.
+    pub rejected_steps: u64,
 }
 
 /// The outcome of one valve simulation.

@@ -20,7 +20,7 @@ use super::schema::SWEEP_SCHEMA_VERSION;
 use crate::design::apply::KeyedDesign;
 use crate::design::robustness::Robustness;
 use crate::design::DesignInputs;
-use crate::sim::{self, BeamModel, FlowModel, RunOptions};
+use crate::sim::{self, RunOptions};
 
 /// The status of a case whose values the design rejects (e.g. a wet modulus above the dry
 /// one after a grade swap).
@@ -388,10 +388,7 @@ impl<'a> Engine<'a> {
     /// A finished run's model, status, warnings and metrics into `r` (and its samples, with
     /// `[robustness]`); a failed status's kind and detail as the message.
     fn record(&self, r: &mut CaseResult, s: &mut Scratch, spec: &sim::ValveSpec, result: &sim::RunResult) {
-        r.fidelity = Some(match (result.flow_model, result.beam_model) {
-            (FlowModel::WashburnExact, BeamModel::ArcExact) => "reduced",
-            _ => "full",
-        });
+        r.fidelity = Some(result.flow_model.fidelity());
         r.beam_model = Some(result.beam_model.name());
         r.status = result.status.name();
         r.warnings = result.warnings.iter().map(|w| w.code).collect();

@@ -16,7 +16,7 @@
 use super::parse::is_name_key;
 use crate::design::apply::{KeyValue, KeyedDesign};
 use crate::numerics::root::{bracketed_root, RootSettings};
-use crate::sim::{self, BeamModel, BudgetExceeded, FlowModel, RunOptions};
+use crate::sim::{self, BudgetExceeded, RunOptions};
 
 /// Intervals sampled over `within` before the root is bracketed.
 pub const SAMPLES: usize = 64;
@@ -354,10 +354,7 @@ pub fn evaluate(keyed: KeyedDesign, key: &str, x: f64, options: &RunOptions) -> 
         margin_mm: travel.filter(|_| ok).map(|t| t - spec.gap * 1e3),
         status: r.status.name(),
         detail: r.status.detail(),
-        fidelity: match (r.flow_model, r.beam_model) {
-            (FlowModel::WashburnExact, BeamModel::ArcExact) => "reduced",
-            _ => "full",
-        },
+        fidelity: r.flow_model.fidelity(),
     })
 }
 

@@ -1,0 +1,476 @@
+//! The strip as a geometrically exact Ritz (Galerkin) model of a few degrees of freedom, for
+//! the reduced dynamic strip (`beam_model = "arc-modal"`; docs/model.md derives it).
+//!
+//! The tangent angle is `θ(s, t) = κ_d s + Σₙ qₙ ψₙ(s, l)`, `ψₙ(s) = ∫₀ˢ Pₙ/EI`, with the
+//! moment shapes `Pₙ = (1 − s/L)ⁿ`, `n = 0 … N−1`, over the current rigidity: the jump of
+//! `EI` at the front is in the basis, and the constant and linear shapes make the static
+//! rotation and travel of the tip exact in the small-rotation limit for any stress-free
+//! curvature. The stress-free curvature enters as a load (its moment `EI κ_h` against
+//! `ψₙ'`), so nothing in the equations is singular when the front starts infinitely fast.
+//!
+//! The centreline is the exact inextensible one, `r = ∫ (cos θ, sin θ)`, and the equations are
+//! those of virtual work with `δr = Σ Jₙ δqₙ`, `Jₙ(s) = ∫₀ˢ n ψₙ` (`n = (−sin θ, cos θ)`):
+//!
+//! `∫ m (r̈ + c ṙ)·Jₙ − ∫ f·Jₙ − F·Jₙ(L) + ∫ EI (θ' − κ_h) ψₙ' = 0`,
+//!
+//! with `m` the mass per length, `c` the mass-proportional damping, `f` the weight per length
+//! and `F` the dead tip force. The basis moves with the front `s_f(l)` (it is rheonomic), so
+//! `θ̇ = Σ q̇ₙ ψₙ + l̇ D H(s − s_f)` with `D = Σ qₙ ΔF Pₙ(s_f)`, `ΔF = 1/EI_w − 1/EI_d`, and
+//! `r̈ = Σ Jₙ q̈ₙ + b`, where `b` holds the centripetal term `−∫ t θ̇²` and, beyond the
+//! front, `E_H n⊥(r − r_f) + E_δ n(s_f)` with `E_H = 2 l̇ D_v + l̈ D + l̇² D_l`,
+//! `E_δ = −s_f' l̇² D` (the front's kink moving through the strip).
+//!
+//! Integrals are Gauss–Legendre on the wet and dry pieces (split at the front), with the
+//! rule's integration matrix for the running integrals `r(s)` and `Jₙ(s)`; every integrand is
+//! smooth inside a piece. The model's static shape is the Galerkin approximation of the arcs;
+//! the reduced dynamic strip adds only its *dynamic deviation* to the exact arcs
+//! (mode acceleration).
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::numerics::gauss::GaussRule;
+
+/// Moment shapes in the basis: the degrees of freedom.
+pub const DOF: usize = 6;
+/// Gauss points on each of the two pieces.
+pub const POINTS_PER_PIECE: usize = 14;
+
+/// A vector of generalized coordinates.
+pub type Coordinates = SVector<f64, DOF>;
+/// A matrix over the generalized coordinates.
+pub type DofMatrix = SMatrix<f64, DOF, DOF>;
+
+/// A uniform stretch of the strip.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RitzSection {
+    /// Bending rigidity, N·m².
+    pub rigidity: f64,
+    /// Stress-free curvature, 1/m.
+    pub eigencurvature: f64,
+    /// Mass per length, kg/m.
+    pub mass: f64,
+}
+
+/// Where the front is and how it moves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrontMotion {
+    /// Wetted length, m.
+    pub wetted: f64,
+    /// Its rate, m/s.
+    pub rate: f64,
+    /// Its acceleration, m/s².
+    pub acceleration: f64,
+}
+
+impl FrontMotion {
+    /// A front at rest at wetted length `wetted`.
+    pub fn at_rest(wetted: f64) -> FrontMotion {
+        FrontMotion { wetted, rate: 0.0, acceleration: 0.0 }
+    }
+}
+
+/// The strip of the Ritz model.
+#[derive(Debug, Clone)]
+pub struct RitzStrip {
+    /// Length, m.
+    pub length: f64,
+    /// Whether the liquid enters at the clamp (else at the tip).
+    pub fed_at_clamp: bool,
+    /// The wet section.
+    pub wet: RitzSection,
+    /// The dry section.
+    pub dry: RitzSection,
+    /// Weight per unit mass `(along, across)`, m/s².
+    pub weight: [f64; 2],
+    /// Dead tip force `(along, across)`, N.
+    pub tip_force: [f64; 2],
+    /// Mass-proportional damping `c`, 1/s.
+    pub damping: f64,
+    rule: GaussRule,
+}
+
+/// What one evaluation gives: the mass matrix, the rest of the equations of motion, and the
+/// tip's state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    /// `Mₙₖ = ∫ m Jₙ·Jₖ`.
+    pub mass: DofMatrix,
+    /// Everything but `M q̈`: `M q̈ + rest = 0`.
+    pub rest: Coordinates,
+    /// The elastic stiffness `Kₙₘ = ∫ Pₙ Pₘ / EI`: the part of `rest` linear in `q` is `K q`.
+    pub stiffness: DofMatrix,
+    /// The tip: `(x, z)`, m.
+    pub tip: [f64; 2],
+    /// The tip's velocity `(ẋ, ż)`, m/s.
+    pub tip_velocity: [f64; 2],
+    /// `J(L)` per coordinate, z component: the tip's travel per unit of each coordinate, m.
+    pub tip_sensitivity: Coordinates,
+    /// Travel of the centreline point at the front, m.
+    pub front_point: f64,
+}
+
+/// Per-node values of one evaluation.
+struct Node {
+    s: f64,
+    weight: f64,
+    mass: f64,
+    eigencurvature: f64,
+    rigidity: f64,
+    beyond: bool,
+    psi: Coordinates,
+    dpsi: Coordinates,
+}
+
+/// The nodes of both pieces, and the basis at the front.
+struct Layout {
+    nodes: Vec<Node>,
+    front: f64,
+    psi_front: Coordinates,
+}
+
+/// Running integrals at the nodes, and their values at the front and at the tip.
+struct Running {
+    r: Vec<[f64; 2]>,
+    jac: Vec<[Coordinates; 2]>,
+    centripetal: Vec<[f64; 2]>,
+    r_front: [f64; 2],
+    r_tip: [f64; 2],
+    jac_tip: [Coordinates; 2],
+}
+
+fn rot90([x, z]: [f64; 2]) -> [f64; 2] {
+    [-z, x]
+}
+
+impl RitzStrip {
+    /// The strip of length `length`, fed at the clamp or the tip, with its wet and dry
+    /// sections, weight per mass `(along, across)`, tip force and damping.
+    pub fn new(
+        length: f64,
+        fed_at_clamp: bool,
+        (wet, dry): (RitzSection, RitzSection),
+        weight: [f64; 2],
+        tip_force: [f64; 2],
+        damping: f64,
+    ) -> RitzStrip {
+        RitzStrip { length, fed_at_clamp, wet, dry, weight, tip_force, damping, rule: GaussRule::new(POINTS_PER_PIECE) }
+    }
+
+    /// Whether any dead load acts.
+    pub fn is_loaded(&self) -> bool {
+        self.weight != [0.0, 0.0] || self.tip_force != [0.0, 0.0]
+    }
+
+    /// Arc length of the front from the clamp for wetted length `l`.
+    pub fn front_arc(&self, l: f64) -> f64 {
+        let l = l.clamp(0.0, self.length);
+        if self.fed_at_clamp {
+            l
+        } else {
+            self.length - l
+        }
+    }
+
+    /// `s_f'(l)`.
+    fn front_direction(&self) -> f64 {
+        if self.fed_at_clamp {
+            1.0
+        } else {
+            -1.0
+        }
+    }
+
+    /// `Pₙ(s)` and `Pₙ'(s)`.
+    fn moment_shape(&self, n: usize, s: f64) -> (f64, f64) {
+        let xi = (1.0 - s / self.length).max(0.0);
+        let k = n as i32;
+        if k == 0 {
+            return (1.0, 0.0);
+        }
+        (xi.powi(k), -(k as f64) * xi.powi(k - 1) / self.length)
+    }
+
+    /// `∫ₐᵇ Pₙ ds`.
+    fn moment_integral(&self, n: usize, a: f64, b: f64) -> f64 {
+        let k = n as i32 + 1;
+        let xi = |s: f64| (1.0 - s / self.length).max(0.0);
+        self.length / k as f64 * (xi(a).powi(k) - xi(b).powi(k))
+    }
+
+    /// `ψ(s)` and `ψ'(s)` in a piece that starts at `a` with values `start`.
+    fn basis_at(&self, s: f64, (a, start): (f64, Coordinates), rigidity: f64) -> (Coordinates, Coordinates) {
+        let mut psi = start;
+        let mut dpsi = Coordinates::zeros();
+        for n in 0..DOF {
+            psi[n] += self.moment_integral(n, a, s) / rigidity;
+            dpsi[n] = self.moment_shape(n, s).0 / rigidity;
+        }
+        (psi, dpsi)
+    }
+
+    /// The nodes of both pieces with their basis values at wetted length `l`.
+    fn layout(&self, l: f64) -> Layout {
+        let front = self.front_arc(l);
+        let mut nodes = Vec::with_capacity(2 * self.rule.len());
+        let mut psi_start = Coordinates::zeros();
+        let mut psi_front = Coordinates::zeros();
+        for (piece, (a, b)) in [(0.0, front), (front, self.length)].into_iter().enumerate() {
+            let wet = (piece == 0) == self.fed_at_clamp;
+            let section = if wet { self.wet } else { self.dry };
+            let half = 0.5 * (b - a);
+            for (x, w) in self.rule.nodes.iter().zip(&self.rule.weights) {
+                let s = a + half * (x + 1.0);
+                let (psi, dpsi) = self.basis_at(s, (a, psi_start), section.rigidity);
+                nodes.push(Node {
+                    s,
+                    weight: half * w,
+                    mass: section.mass,
+                    eigencurvature: section.eigencurvature,
+                    rigidity: section.rigidity,
+                    beyond: piece == 1,
+                    psi,
+                    dpsi,
+                });
+            }
+            psi_start = self.basis_at(b, (a, psi_start), section.rigidity).0;
+            if piece == 0 {
+                psi_front = psi_start;
+            }
+        }
+        Layout { nodes, front, psi_front }
+    }
+
+    /// `ΔF Pₙ(s_f)` and `s_f' ΔF Pₙ'(s_f)`.
+    fn front_jumps(&self, sf: f64) -> (Coordinates, Coordinates) {
+        let flexibility = 1.0 / self.wet.rigidity - 1.0 / self.dry.rigidity;
+        let mut jump = Coordinates::zeros();
+        let mut slope = Coordinates::zeros();
+        for n in 0..DOF {
+            let (p, dp) = self.moment_shape(n, sf);
+            jump[n] = flexibility * p;
+            slope[n] = self.front_direction() * flexibility * dp;
+        }
+        (jump, slope)
+    }
+
+    /// The static coordinates of the unloaded strip at wetted length `l`: the Galerkin
+    /// solution of `K q = F`, `Kₙₘ = ∫ Pₙ Pₘ / EI`, `Fₙ = ∫ (κ_h − κ_d) Pₙ`.
+    pub fn unloaded_static(&self, l: f64) -> Coordinates {
+        let layout = self.layout(l);
+        let mut stiffness = DofMatrix::zeros();
+        let mut load = Coordinates::zeros();
+        for node in &layout.nodes {
+            let w = node.weight * node.rigidity;
+            stiffness += node.dpsi * node.dpsi.transpose() * w;
+            load += node.dpsi * (w * (node.eigencurvature - self.dry.eigencurvature));
+        }
+        stiffness.lu().solve(&load).unwrap_or_else(Coordinates::zeros)
+    }
+
+    /// `Σ qₙ ψₙ'` is the centreline's rotation beyond `κ_d s`; the rotation rate beyond the
+    /// front adds `l̇ D`.
+    fn running(&self, layout: &Layout, q: &Coordinates, v: &Coordinates, rate_beyond: f64) -> Running {
+        let g = self.rule.len();
+        let count = layout.nodes.len();
+        let kd = self.dry.eigencurvature;
+        let mut out = Running {
+            r: vec![[0.0; 2]; count],
+            jac: vec![[Coordinates::zeros(); 2]; count],
+            centripetal: vec![[0.0; 2]; count],
+            r_front: [0.0; 2],
+            r_tip: [0.0; 2],
+            jac_tip: [Coordinates::zeros(); 2],
+        };
+        let (mut r0, mut j0, mut c0) = ([0.0; 2], [Coordinates::zeros(); 2], [0.0; 2]);
+        for piece in 0..2 {
+            let block = &layout.nodes[piece * g..(piece + 1) * g];
+            let half = block[0].weight / self.rule.weights[0];
+            let mut f_t = [[0.0; 2]; POINTS_PER_PIECE];
+            let mut f_j = [[Coordinates::zeros(); 2]; POINTS_PER_PIECE];
+            let mut f_c = [[0.0; 2]; POINTS_PER_PIECE];
+            for (j, node) in block.iter().enumerate() {
+                let (sin, cos) = (kd * node.s + q.dot(&node.psi)).sin_cos();
+                let rate = v.dot(&node.psi) + if node.beyond { rate_beyond } else { 0.0 };
+                f_t[j] = [cos, sin];
+                f_j[j] = [node.psi * -sin, node.psi * cos];
+                f_c[j] = [cos * rate * rate, sin * rate * rate];
+            }
+            for i in 0..g {
+                let row = &self.rule.integration[i];
+                let k = piece * g + i;
+                out.r[k] = r0;
+                out.jac[k] = j0;
+                out.centripetal[k] = c0;
+                for (j, &w) in row.iter().enumerate() {
+                    let hw = half * w;
+                    for c in 0..2 {
+                        out.r[k][c] += hw * f_t[j][c];
+                        out.jac[k][c] += f_j[j][c] * hw;
+                        out.centripetal[k][c] += hw * f_c[j][c];
+                    }
+                }
+            }
+            for (j, &w) in self.rule.weights.iter().enumerate() {
+                let hw = half * w;
+                for c in 0..2 {
+                    r0[c] += hw * f_t[j][c];
+                    j0[c] += f_j[j][c] * hw;
+                    c0[c] += hw * f_c[j][c];
+                }
+            }
+            if piece == 0 {
+                out.r_front = r0;
+            }
+        }
+        out.r_tip = r0;
+        out.jac_tip = j0;
+        out
+    }
+
+    /// The equations of motion at the front `front`, coordinates `q` and rates `v`.
+    pub fn evaluate(&self, front: FrontMotion, q: &Coordinates, v: &Coordinates) -> Evaluation {
+        let layout = self.layout(front.wetted);
+        let (jump, slope) = self.front_jumps(layout.front);
+        let d = jump.dot(q);
+        let rate = front.rate;
+        let e_h = 2.0 * rate * jump.dot(v) + front.acceleration * d + rate * rate * slope.dot(q);
+        let e_delta = -self.front_direction() * rate * rate * d;
+        let theta_f = self.dry.eigencurvature * layout.front + q.dot(&layout.psi_front);
+        let n_f = [-theta_f.sin(), theta_f.cos()];
+        let run = self.running(&layout, q, v, rate * d);
+        let mut mass = DofMatrix::zeros();
+        let mut stiffness = DofMatrix::zeros();
+        let mut rest = Coordinates::zeros();
+        let kd = self.dry.eigencurvature;
+        for (i, node) in layout.nodes.iter().enumerate() {
+            let jn = &run.jac[i];
+            let mut rdot = [v.dot(&jn[0]), v.dot(&jn[1])];
+            let mut b = [-run.centripetal[i][0], -run.centripetal[i][1]];
+            if node.beyond {
+                let rel = rot90([run.r[i][0] - run.r_front[0], run.r[i][1] - run.r_front[1]]);
+                for c in 0..2 {
+                    rdot[c] += rate * d * rel[c];
+                    b[c] += e_h * rel[c] + e_delta * n_f[c];
+                }
+            }
+            let load = [b[0] + self.damping * rdot[0] - self.weight[0], b[1] + self.damping * rdot[1] - self.weight[1]];
+            let wm = node.weight * node.mass;
+            mass += (jn[0] * jn[0].transpose() + jn[1] * jn[1].transpose()) * wm;
+            rest += (jn[0] * load[0] + jn[1] * load[1]) * wm;
+            // The elastic moment EI (θ' − κ_h) against ψₙ'.
+            let excess = kd + q.dot(&node.dpsi) - node.eigencurvature;
+            rest += node.dpsi * (node.weight * node.rigidity * excess);
+            stiffness += node.dpsi * node.dpsi.transpose() * (node.weight * node.rigidity);
+        }
+        rest -= run.jac_tip[0] * self.tip_force[0] + run.jac_tip[1] * self.tip_force[1];
+        let rel = rot90([run.r_tip[0] - run.r_front[0], run.r_tip[1] - run.r_front[1]]);
+        let tip_velocity = [v.dot(&run.jac_tip[0]) + rate * d * rel[0], v.dot(&run.jac_tip[1]) + rate * d * rel[1]];
+        Evaluation {
+            mass,
+            rest,
+            stiffness,
+            tip: run.r_tip,
+            tip_velocity,
+            tip_sensitivity: run.jac_tip[1],
+            front_point: run.r_front[1],
+        }
+    }
+
+    /// The centreline at `count + 1` evenly spaced arc lengths for coordinates `q` at wetted
+    /// length `l`: `(s, x, z, θ)` each, clamp first (exporters draw it).
+    pub fn centreline(&self, l: f64, q: &Coordinates, count: usize) -> Vec<[f64; 4]> {
+        let front = self.front_arc(l);
+        let count = count.max(1);
+        let theta = |s: f64| {
+            let (wet_first, a) = (self.fed_at_clamp, front);
+            let first_piece = s <= a;
+            let wet = first_piece == wet_first;
+            let mut start = Coordinates::zeros();
+            let mut from = 0.0;
+            if !first_piece {
+                let section = if wet_first { self.wet } else { self.dry };
+                start = self.basis_at(a, (0.0, start), section.rigidity).0;
+                from = a;
+            }
+            let section = if wet { self.wet } else { self.dry };
+            self.dry.eigencurvature * s + q.dot(&self.basis_at(s, (from, start), section.rigidity).0)
+        };
+        // Simpson on each interval between stations, each split in two.
+        let h = self.length / count as f64;
+        let mut out = vec![[0.0, 0.0, 0.0, 0.0]];
+        let (mut x, mut z) = (0.0, 0.0);
+        for k in 0..count {
+            let (a, b) = (k as f64 * h, (k + 1) as f64 * h);
+            let (ta, tm, tb) = (theta(a), theta(0.5 * (a + b)), theta(b));
+            x += h / 6.0 * (ta.cos() + 4.0 * tm.cos() + tb.cos());
+            z += h / 6.0 * (ta.sin() + 4.0 * tm.sin() + tb.sin());
+            out.push([b, x, z, tb]);
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn seed(fed_at_clamp: bool) -> RitzStrip {
+        // The seed strip's sections (rounded from `bmac check designs/seed-bmac.toml`).
+        let wet = RitzSection { rigidity: 3.1e-7, eigencurvature: 43.16, mass: 1.17e-3 };
+        let dry = RitzSection { rigidity: 1.8e-6, eigencurvature: 0.0, mass: 6.74e-4 };
+        RitzStrip::new(0.02, fed_at_clamp, (wet, dry), [0.0, 0.0], [0.0, 0.0], 0.0)
+    }
+
+    #[test]
+    fn the_static_small_rotation_tip_is_exact() {
+        // With the constant and linear moment shapes the Galerkin moment reproduces the tip's
+        // rotation ∫ κ_h and travel ∫ (L − s) κ_h of the stress-free curvature exactly (small
+        // rotation): compare the linear travel Σ q ∫∫ψ' with the closed form.
+        for clamp in [true, false] {
+            let strip = seed(clamp);
+            for l in [0.001, 0.005, 0.013] {
+                let q = strip.unloaded_static(l);
+                let layout = strip.layout(l);
+                let (mut rotation, mut travel) = (0.0, 0.0);
+                for node in &layout.nodes {
+                    let curvature = q.dot(&node.dpsi);
+                    rotation += node.weight * curvature;
+                    travel += node.weight * curvature * (0.02 - node.s);
+                }
+                let k = 43.16;
+                let exact_travel = if clamp { k * l * (0.02 - 0.5 * l) } else { 0.5 * k * l * l };
+                // Round-off only: measured 1.3e-12 at most.
+                assert!((rotation - k * l).abs() < 1e-11 * k * l, "{clamp} {l}: {rotation}");
+                assert!((travel - exact_travel).abs() < 1e-11 * exact_travel, "{clamp} {l}: {travel}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_dry_strip_rings_at_the_cantilever_frequencies() {
+        let strip = seed(true);
+        let zero = Coordinates::zeros();
+        let e0 = strip.evaluate(FrontMotion::at_rest(0.0), &zero, &zero);
+        let mut k = nalgebra::DMatrix::zeros(DOF, DOF);
+        let m = nalgebra::DMatrix::from_fn(DOF, DOF, |i, j| e0.mass[(i, j)]);
+        for j in 0..DOF {
+            let mut q = zero;
+            q[j] = 1e-9;
+            let e = strip.evaluate(FrontMotion::at_rest(0.0), &q, &zero);
+            for i in 0..DOF {
+                k[(i, j)] = (e.rest[i] - e0.rest[i]) / 1e-9;
+            }
+        }
+        let l_inv = m.cholesky().unwrap().l().try_inverse().unwrap();
+        let sym = &l_inv * &k * l_inv.transpose();
+        let mut w: Vec<f64> = sym.symmetric_eigenvalues().iter().map(|x| x.sqrt()).collect();
+        w.sort_by(f64::total_cmp);
+        // Cantilever roots βL (Blevins, Table 8-1): 1.8751, 4.6941, 7.8548. Measured errors of
+        // the six-shape basis: 3e-12, 1.4e-5, 3e-3.
+        let base = (1.8e-6 / (6.74e-4 * 0.02f64.powi(4))).sqrt();
+        for (i, beta) in [1.875_104_068_711_961, 4.694_091_132_974_175, 7.854_757_438_237_613].iter().enumerate() {
+            let exact = beta * beta * base;
+            assert!((w[i] / exact - 1.0).abs() < [1e-9, 3e-5, 1e-2][i], "mode {i}: {} vs {exact}", w[i]);
+        }
+    }
+}

@@ -1,0 +1,808 @@
+//! The reduced dynamic strip (`beam_model = "arc-modal"`): the exact quasi-static strip of the
+//! reduced model (the arcs, or the elastica under dead loads) plus the dynamic deviation of the
+//! geometrically exact Ritz strip of [`crate::beam::ritz`] driven by the exact Lucas–Washburn
+//! front: `z = z_qs(l) + z_R(q) − z_R(q_s(l))`, `q_s` the Ritz strip's own static state. This
+//! is the mode-acceleration method with the Ritz basis in place of modes (docs/model.md, "The
+//! reduced dynamic strip").
+//!
+//! Each step integrates the linear part `M q̈ + c M q̇ + K q` (mass, mass-proportional damping,
+//! elastic stiffness, frozen at the step's start) exactly in its modes, with the rest of the
+//! equations (the stress-free curvature's load, the weight, the geometric and the front's
+//! terms) as a load linear over the step (a predictor and two correctors). So the step follows
+//! the load, not the strip's highest mode, which rings undamped under mass-proportional damping
+//! and would hold an ordinary integrator to its period. The step is under error control: the
+//! tip's response to the load's curvature left out by the linear interpolation stays below
+//! [`LOCAL_TOLERANCE`] times the strip length; it is at most 1/24 of the wet period, so that
+//! the events, from the cubic Hermite interpolant of the tip's travel and rate over each step,
+//! are resolved.
+//!
+//! The cost follows the transient, not `t_end`. Once the strip follows its forcing
+//! quasi-statically (its travel and velocity within a fiftieth of the budget of the arcs', and
+//! the lag estimate of [`super::choice::dynamics_error`] below it too) the run hands over to
+//! the quasi-static arcs; it hands back to the dynamics shortly before the front reaches the
+//! end of the strip when the stop of the forcing would ring the strip by more than that, and
+//! stops once the first overshoot after the stop is past (the later, damped ones are lower).
+
+use crate::beam::ritz::{Coordinates, DofMatrix, Evaluation, FrontMotion, RitzSection, RitzStrip, DOF};
+use crate::beam::{dynamics, modal};
+use crate::flow::WashburnPath;
+
+use super::choice;
+use super::result::{BeamFailure, Status};
+use super::spec::{FeedSide, ValveSpec};
+use super::strip::{SectionState, StripModel};
+
+/// Local error of the tip's travel per step, relative to the strip length.
+pub const LOCAL_TOLERANCE: f64 = 1e-8;
+/// Modes whose error the step control bounds (the lowest; the higher ones carry a tip travel
+/// smaller by `n⁻³` and follow their load exactly in the frozen linear part).
+pub const CONTROLLED_MODES: usize = 2;
+/// Step budget.
+pub const MAX_STEPS: u64 = 400_000;
+/// Fraction of the error budget within which the strip counts as quasi-static.
+pub const HANDOVER_FRACTION: f64 = 0.02;
+
+/// The front's motion along the strip.
+#[derive(Debug, Clone)]
+struct Front {
+    path: WashburnPath,
+    strip_start: f64,
+    length: f64,
+    pore_area: f64,
+}
+
+impl Front {
+    fn new(spec: &ValveSpec) -> Front {
+        let lam = &spec.laminate;
+        Front {
+            path: WashburnPath::new(&spec.path, spec.inlet_pressure),
+            strip_start: spec.path.strip_start(),
+            length: spec.strip_length,
+            pore_area: lam.paper.porosity * lam.width * lam.paper.thickness,
+        }
+    }
+
+    fn wetted(&self, t: f64) -> f64 {
+        (self.path.position_at(t) - self.strip_start).clamp(0.0, self.length)
+    }
+
+    /// Front speed at path position `s`, m/s.
+    fn speed(&self, s: f64) -> f64 {
+        let v = self.path.flux_at_front(s) / self.pore_area;
+        if v.is_finite() {
+            v
+        } else {
+            0.0
+        }
+    }
+
+    fn motion(&self, t: f64) -> FrontMotion {
+        let wetted = self.wetted(t);
+        let s = self.strip_start + wetted;
+        if wetted >= self.length || s >= self.path.reach() || t <= 0.0 {
+            return FrontMotion::at_rest(wetted);
+        }
+        let rate = self.speed(s);
+        let h = 1e-5 * wetted.max(1e-9 * self.length);
+        let slope = if wetted > h {
+            (self.speed(s + h) - self.speed(s - h)) / (2.0 * h)
+        } else {
+            (self.speed(s + h) - rate) / h
+        };
+        FrontMotion { wetted, rate, acceleration: slope * rate }
+    }
+
+    fn start_time(&self) -> f64 {
+        if self.path.reach() <= self.strip_start && self.strip_start > 0.0 {
+            return f64::INFINITY;
+        }
+        self.path.time_at(self.strip_start)
+    }
+
+    fn full_time(&self) -> f64 {
+        if self.path.reach() < self.strip_start + self.length {
+            return f64::INFINITY;
+        }
+        self.path.time_at(self.strip_start + self.length)
+    }
+}
+
+fn section(s: &SectionState) -> RitzSection {
+    RitzSection { rigidity: s.section.bending_rigidity, eigencurvature: s.section.eigencurvature, mass: s.mass }
+}
+
+/// The Ritz strip of `spec`, with the mass-proportional damping of the dynamic beam.
+pub fn ritz_strip(spec: &ValveSpec) -> RitzStrip {
+    let strip = StripModel::new(spec);
+    let omega = modal::first_frequency(&strip.profile(strip.length, 0.0));
+    let o = spec.orientation();
+    RitzStrip::new(
+        spec.strip_length,
+        spec.feed_side == FeedSide::Clamp,
+        (section(&strip.wet), section(&strip.dry)),
+        [o.along, o.across],
+        [spec.axial_tension, 0.0],
+        dynamics::damping_per_mass(spec.damping_ratio, omega),
+    )
+}
+
+/// The state at the end of a step.
+#[derive(Debug, Clone)]
+struct State {
+    t: f64,
+    q: Coordinates,
+    v: Coordinates,
+    rest: Coordinates,
+    /// The time and the non-linear load `G` of the step before, for the error estimate.
+    previous: Option<(f64, Coordinates)>,
+}
+
+/// One accepted step's end, for events and records.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// Tip travel, m.
+    pub z: f64,
+    /// Tip travel rate, m/s.
+    pub z_rate: f64,
+    /// Travel of the point at the front, m.
+    pub front_point: f64,
+}
+
+/// What the reduced dynamic strip found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArcModalRun {
+    /// How it ended.
+    pub status: Status,
+    /// First time the tip reaches the gap, s.
+    pub actuation_time: Option<f64>,
+    /// Largest tip travel, m, overshoot included.
+    pub tip_travel_max: f64,
+    /// Time of the largest tip travel, s.
+    pub max_time: f64,
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps.
+    pub rejected: u64,
+    /// Evaluations of the Ritz strip.
+    pub evaluations: u64,
+    /// Dynamic windows `(start, end)`, s: outside them the strip is quasi-static.
+    pub windows: Vec<(f64, f64)>,
+    /// The accepted steps' ends, in time order (every dynamic window).
+    pub samples: Vec<Sample>,
+}
+
+/// The modes of `M q̈ + K q` at one instant: `q = T η`, `Tᵀ M T = I`, `Tᵀ K T = diag(ω²)`.
+struct Modes {
+    transform: DofMatrix,
+    omega2: Coordinates,
+}
+
+impl Modes {
+    fn new(mass: &DofMatrix, stiffness: &DofMatrix) -> Option<Modes> {
+        let chol = mass.cholesky()?;
+        let l_inv = chol.l().try_inverse()?;
+        let sym = l_inv * stiffness * l_inv.transpose();
+        let sym = (sym + sym.transpose()) * 0.5;
+        let eig = sym.symmetric_eigen();
+        let transform = l_inv.transpose() * eig.eigenvectors;
+        Some(Modes { transform, omega2: eig.eigenvalues.map(|w| w.max(0.0)) })
+    }
+
+    /// `η = Tᵀ M q`.
+    fn to_modal(&self, mass: &DofMatrix, q: &Coordinates) -> Coordinates {
+        self.transform.transpose() * (mass * q)
+    }
+
+    /// The exact response over `h` to `−G` linear from `g0` to `g1`, from `(η, η̇)`: the new
+    /// coordinates, rates and accelerations.
+    fn advance(
+        &self,
+        c: f64,
+        (eta, rate): (&Coordinates, &Coordinates),
+        (g0, g1): (&Coordinates, &Coordinates),
+        h: f64,
+    ) -> (Coordinates, Coordinates, Coordinates) {
+        let (f0, f1) = (-(self.transform.transpose() * g0), -(self.transform.transpose() * g1));
+        let mut out = [Coordinates::zeros(); 3];
+        for k in 0..DOF {
+            let (x, v, a) = oscillator(self.omega2[k], c, (eta[k], rate[k]), (f0[k], f1[k]), h);
+            (out[0][k], out[1][k], out[2][k]) = (x, v, a);
+        }
+        (self.transform * out[0], self.transform * out[1], self.transform * out[2])
+    }
+
+    /// The tip's error from a load curvature `curvature` left out over a step `h`: per mode
+    /// the smaller of the quasi-static `|g''| h²/(8 ω²)` and the impulsive `|g''| h⁴/24`.
+    fn tip_error(&self, tip: &Coordinates, curvature: &Coordinates, h: f64) -> f64 {
+        let modal = self.transform.transpose() * curvature;
+        let tip_modal = self.transform.transpose() * tip;
+        let mut order: Vec<usize> = (0..DOF).collect();
+        order.sort_by(|&a, &b| self.omega2[a].total_cmp(&self.omega2[b]));
+        order[..CONTROLLED_MODES]
+            .iter()
+            .map(|&k| {
+                let bound = (h * h / (8.0 * self.omega2[k].max(1e-300))).min(h.powi(4) / 24.0);
+                (tip_modal[k] * modal[k]).abs() * bound
+            })
+            .sum()
+    }
+}
+
+/// `η̈ + c η̇ + ω² η = f₀ + (f₁ − f₀) τ/h` over `[0, h]` from `(η, η̇)`, exactly: `(η, η̇, η̈)`
+/// at `h`.
+fn oscillator(omega2: f64, c: f64, (eta, rate): (f64, f64), (f0, f1): (f64, f64), h: f64) -> (f64, f64, f64) {
+    let slope = (f1 - f0) / h;
+    let (b, a) = if omega2 > 0.0 { (slope / omega2, (f0 - c * slope / omega2) / omega2) } else { (0.0, 0.0) };
+    if omega2 <= 0.0 {
+        // A free coordinate: constant damping only.
+        let x = eta + rate * h + 0.5 * f0 * h * h;
+        let v = rate + f0 * h;
+        return (x, v, f1 - c * v);
+    }
+    let (y0, dy0) = (eta - a, rate - b);
+    let sigma = 0.5 * c;
+    let wd2 = omega2 - sigma * sigma;
+    let (cos, sinc) = if wd2 > 0.0 {
+        let wd = wd2.sqrt();
+        ((wd * h).cos(), (wd * h).sin() / wd)
+    } else if wd2 < 0.0 {
+        let wh = (-wd2).sqrt();
+        ((wh * h).cosh(), (wh * h).sinh() / wh)
+    } else {
+        (1.0, h)
+    };
+    let decay = (-sigma * h).exp();
+    let y = decay * (y0 * cos + (dy0 + sigma * y0) * sinc);
+    let dy = decay * (dy0 * cos - (sigma * dy0 + omega2 * y0) * sinc);
+    let (x, v) = (a + b * h + y, b + dy);
+    (x, v, f1 - c * v - omega2 * x)
+}
+
+/// The exact quasi-static travel of the tip and of the front point at a wetted length.
+pub type QuasiStatic<'a> = &'a mut dyn FnMut(f64) -> Option<(f64, f64)>;
+
+/// The model over one spec.
+struct Model<'a> {
+    strip: RitzStrip,
+    front: Front,
+    qs: QuasiStatic<'a>,
+    /// Coordinate per radian of tip rotation: the scale of each unknown.
+    per_radian: Coordinates,
+    tolerance: f64,
+    evaluations: u64,
+    guess: Coordinates,
+    /// The first period of the wet strip (the slowest) and of the dry one, s.
+    slow: f64,
+    fast: f64,
+}
+
+impl Model<'_> {
+    fn evaluate(&mut self, front: FrontMotion, q: &Coordinates, v: &Coordinates) -> Evaluation {
+        self.evaluations += 1;
+        self.strip.evaluate(front, q, v)
+    }
+
+    /// One step of `dt` from `s` (whose evaluation is `e0`): the linear part `M₀ q̈ + c M₀ q̇ +
+    /// K₀ q` frozen at the step's start and integrated exactly in its modes, the rest `G` (the
+    /// stress-free curvature's load, the weight, the geometric and the front's terms) linear
+    /// over the step, from its value at the start and at the end (a predictor and two
+    /// correctors). Returns the new state, its evaluation, and the error estimate on the tip:
+    /// the response to the curvature of `G` left out by the linear interpolation.
+    fn step(&mut self, s: &State, e0: &Evaluation, dt: f64) -> Option<(State, Evaluation, f64)> {
+        let c = self.strip.damping;
+        let t = s.t + dt;
+        let front = self.front.motion(t);
+        let modes = Modes::new(&e0.mass, &e0.stiffness)?;
+        let g0 = s.rest - e0.stiffness * s.q - e0.mass * s.v * c;
+        let (eta, rate) = (modes.to_modal(&e0.mass, &s.q), modes.to_modal(&e0.mass, &s.v));
+        let mut g1 = g0;
+        let mut result = None;
+        for _ in 0..3 {
+            let (q, v, a) = modes.advance(c, (&eta, &rate), (&g0, &g1), dt);
+            let e = self.evaluate(front, &q, &v);
+            let next = e.rest - e0.stiffness * q - e0.mass * v * c + (e.mass - e0.mass) * a;
+            if !next.iter().all(|x| x.is_finite()) {
+                return None;
+            }
+            g1 = next;
+            result = Some((q, v, a, e));
+        }
+        let (q, v, _, e) = result?;
+        let curvature = match s.previous {
+            Some((tp, gp)) if s.t > tp => ((g1 - g0) / dt - (g0 - gp) / (s.t - tp)) * (2.0 / (dt + s.t - tp)),
+            _ => (g1 - g0) * (2.0 / (dt * dt)),
+        };
+        let error = modes.tip_error(&e0.tip_sensitivity, &curvature, dt);
+        let state = State { t, q, v, rest: e.rest, previous: Some((s.t, g0)) };
+        Some((state, e, error))
+    }
+
+    /// The Ritz strip's static coordinates at wetted length `l` (Newton from the last ones
+    /// under loads; a linear solve without).
+    fn static_at(&mut self, l: f64) -> Option<Coordinates> {
+        let linear = self.strip.unloaded_static(l);
+        if !self.strip.is_loaded() {
+            return Some(linear);
+        }
+        let front = FrontMotion::at_rest(l);
+        let zero = Coordinates::zeros();
+        let mut q = if self.guess.iter().all(|x| *x == 0.0) { linear } else { self.guess };
+        for _ in 0..40 {
+            let r = self.evaluate(front, &q, &zero).rest;
+            let mut jac = DofMatrix::zeros();
+            for k in 0..DOF {
+                let h = 1e-7 * self.per_radian[k];
+                let mut b = q;
+                b[k] += h;
+                jac.set_column(k, &((self.evaluate(front, &b, &zero).rest - r) / h));
+            }
+            let lu = DofMatrix::from_fn(|i, j| jac[(i, j)] * self.per_radian[i] * self.per_radian[j]).lu();
+            let delta = lu.solve(&r.component_mul(&self.per_radian))?.component_mul(&self.per_radian);
+            q -= delta;
+            if delta.component_div(&self.per_radian).amax() < 1e-14 {
+                self.guess = q;
+                return Some(q);
+            }
+        }
+        None
+    }
+
+    /// The Ritz strip's static coordinates at `t` and their rate.
+    fn static_motion(&mut self, t: f64) -> Option<(Coordinates, Coordinates)> {
+        let l = self.front.wetted(t);
+        let q = self.static_at(l)?;
+        let rate = self.front.motion(t).rate;
+        if rate == 0.0 {
+            return Some((q, Coordinates::zeros()));
+        }
+        let h = 1e-6 * l.max(1e-6 * self.strip.length);
+        let ahead = self.static_at((l + h).min(self.strip.length))?;
+        let behind = self.static_at((l - h).max(0.0))?;
+        let span = (l + h).min(self.strip.length) - (l - h).max(0.0);
+        self.guess = q;
+        Some((q, (ahead - behind) * (rate / span)))
+    }
+
+    /// The exact quasi-static travel of the tip and its rate, and the front point's, at `t`.
+    fn quasi_static(&mut self, t: f64) -> Option<(f64, f64, f64)> {
+        let front = self.front.motion(t);
+        let (z, point) = (self.qs)(front.wetted)?;
+        if front.rate == 0.0 {
+            return Some((z, 0.0, point));
+        }
+        let l = front.wetted;
+        let h = 1e-6 * l.max(1e-6 * self.strip.length);
+        let (a, b) = ((l + h).min(self.strip.length), (l - h).max(0.0));
+        let slope = ((self.qs)(a)?.0 - (self.qs)(b)?.0) / (a - b);
+        Some((z, slope * front.rate, point))
+    }
+
+    /// The reported sample of `state` (whose evaluation is `e`): the exact quasi-static
+    /// travel plus the Ritz strip's deviation from its own static state.
+    fn sample(&mut self, state: &State, e: &Evaluation) -> Option<(Sample, Transient)> {
+        let front = self.front.motion(state.t);
+        let (qs, qs_dot) = self.static_motion(state.t)?;
+        let s = self.evaluate(front, &qs, &qs_dot);
+        let (z, z_rate, point) = self.quasi_static(state.t)?;
+        let deviation = (e.tip[1] - s.tip[1], e.tip_velocity[1] - s.tip_velocity[1]);
+        let sample = Sample {
+            t: state.t,
+            z: z + deviation.0,
+            z_rate: z_rate + deviation.1,
+            front_point: point + e.front_point - s.front_point,
+        };
+        let transient = Transient { deviation, static_rate: s.tip_velocity[1], mass: e.mass, stiffness: e.stiffness };
+        Some((sample, transient))
+    }
+
+    /// A state that follows the Ritz strip's static state at `t` (at rest when the front is).
+    fn following(&mut self, t: f64) -> Option<(State, Evaluation)> {
+        let (q, v) = self.static_motion(t)?;
+        let e = self.evaluate(self.front.motion(t), &q, &v);
+        Some((State { t, q, v, rest: e.rest, previous: None }, e))
+    }
+}
+
+/// The Ritz strip's deviation from its static state (travel and rate), the static state's
+/// rate, and the linear part of its equations at one step.
+#[derive(Debug, Clone, Copy)]
+struct Transient {
+    deviation: (f64, f64),
+    static_rate: f64,
+    mass: DofMatrix,
+    stiffness: DofMatrix,
+}
+
+impl Transient {
+    /// The quasi-steady lag `c/ω₁²` of the lowest mode, s, and that mode's frequency.
+    fn lag(&self, damping: f64) -> Option<(f64, f64)> {
+        let modes = Modes::new(&self.mass, &self.stiffness)?;
+        let omega2 = modes.omega2.iter().copied().fold(f64::INFINITY, f64::min);
+        (omega2 > 0.0).then(|| (damping / omega2, omega2.sqrt()))
+    }
+}
+
+/// The cubic Hermite interpolant of the travel over a step, at `x ∈ [0, 1]`.
+fn hermite(p: &Sample, n: &Sample, x: f64) -> f64 {
+    let h = n.t - p.t;
+    let (x2, x3) = (x * x, x * x * x);
+    (2.0 * x3 - 3.0 * x2 + 1.0) * p.z
+        + (x3 - 2.0 * x2 + x) * h * p.z_rate
+        + (-2.0 * x3 + 3.0 * x2) * n.z
+        + (x3 - x2) * h * n.z_rate
+}
+
+/// Where the interpolant's slope turns from + to − inside the step, if it does.
+fn interior_peak(p: &Sample, n: &Sample) -> Option<f64> {
+    if !(p.z_rate > 0.0 && n.z_rate <= 0.0) {
+        return None;
+    }
+    let h = n.t - p.t;
+    // The interpolant's derivative in x, a quadratic.
+    let a = 6.0 * p.z + 3.0 * h * p.z_rate - 6.0 * n.z + 3.0 * h * n.z_rate;
+    let b = -6.0 * p.z - 4.0 * h * p.z_rate + 6.0 * n.z - 2.0 * h * n.z_rate;
+    let c = h * p.z_rate;
+    let slope = |x: f64| (a * x + b) * x + c;
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if slope(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
+/// Where the interpolant first reaches `level` in the step, if it does.
+fn crossing(p: &Sample, n: &Sample, level: f64) -> Option<f64> {
+    if p.z >= level {
+        return Some(p.t);
+    }
+    let end = if n.z >= level {
+        1.0
+    } else {
+        let x = interior_peak(p, n)?;
+        if hermite(p, n, x) < level {
+            return None;
+        }
+        x
+    };
+    let (mut lo, mut hi) = (0.0, end);
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if hermite(p, n, mid) >= level {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(p.t + hi * (n.t - p.t))
+}
+
+/// The events seen so far.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Events {
+    /// The quasi-steady lag of the strip behind the quasi-static one at the last handover, s.
+    lag: f64,
+    actuation: Option<f64>,
+    max: f64,
+    max_time: f64,
+    peaks_after_stop: u32,
+}
+
+impl Events {
+    fn record(&mut self, p: &Sample, n: &Sample, gap: f64, stop: f64) {
+        if self.actuation.is_none() {
+            self.actuation = crossing(p, n, gap);
+        }
+        if n.z > self.max {
+            (self.max, self.max_time) = (n.z, n.t);
+        }
+        if let Some(x) = interior_peak(p, n) {
+            let value = hermite(p, n, x);
+            if value > self.max {
+                (self.max, self.max_time) = (value, p.t + x * (n.t - p.t));
+            }
+            if p.t >= stop {
+                self.peaks_after_stop += 1;
+            }
+        }
+    }
+}
+
+/// Settings of one dynamic run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// Gap, m.
+    pub gap: f64,
+    /// End of simulated time, s.
+    pub t_end: f64,
+    /// Relative error budget.
+    pub budget: f64,
+    /// Damping ratio (for the lag estimate).
+    pub damping_ratio: f64,
+    /// Stop at actuation.
+    pub stop_at_actuation: bool,
+}
+
+/// The period of the strip's first mode, wet (the slowest) and dry (the fastest), s.
+fn periods(spec: &ValveSpec) -> (f64, f64) {
+    let strip = StripModel::new(spec);
+    (modal::first_period(&strip.profile(strip.length, 0.0)), modal::first_period(&strip.profile(0.0, 0.0)))
+}
+
+/// Run the reduced dynamic strip of `spec`, with `qs` the exact quasi-static travel of the tip
+/// and of the front point at a wetted length.
+pub fn run(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRun {
+    let strip = ritz_strip(spec);
+    let (slow, fast) = periods(spec);
+    let rigidity = strip.wet.rigidity.max(strip.dry.rigidity);
+    let per_radian = Coordinates::from_fn(|k, _| (k + 1) as f64 * rigidity / spec.strip_length);
+    let mut model = Model {
+        front: Front::new(spec),
+        qs,
+        per_radian,
+        tolerance: LOCAL_TOLERANCE * spec.strip_length,
+        evaluations: 0,
+        guess: Coordinates::zeros(),
+        slow,
+        fast,
+        strip,
+    };
+    let mut out = ArcModalRun {
+        status: Status::Ok,
+        actuation_time: None,
+        tip_travel_max: f64::NEG_INFINITY,
+        max_time: 0.0,
+        steps: 0,
+        rejected: 0,
+        evaluations: 0,
+        windows: Vec::new(),
+        samples: Vec::new(),
+    };
+    let Some((dry, _, _)) = model.quasi_static(0.0) else { return failed(out, 0.0, &model) };
+    let mut events = Events { lag: 0.0, actuation: None, max: dry, max_time: 0.0, peaks_after_stop: 0 };
+    if settings.gap <= dry {
+        events.actuation = Some(0.0);
+    }
+    let start = model.front.start_time();
+    let full = model.front.full_time();
+    let t_end = settings.t_end;
+    let mut window = Window { start, stop: if full <= t_end { full } else { f64::INFINITY } };
+    while window.start < t_end {
+        let Some((state, e)) = model.following(window.start) else { return failed(out, window.start, &model) };
+        let Some(handover) = integrate(&mut model, &mut out, &mut events, (state, e), &window, settings) else {
+            break;
+        };
+        // Hand back before the forcing stops, if the stop would ring the strip.
+        let resume =
+            (window.stop.is_finite() && handover < window.stop && rings_at_stop(&mut model, &window, settings))
+                .then(|| (window.stop - 4.0 * slow).max(handover));
+        quasi_static_events(&mut model, &mut events, (handover, resume.unwrap_or(t_end)), settings.gap);
+        match resume {
+            Some(restart) if !(settings.stop_at_actuation && events.actuation.is_some()) => window.start = restart,
+            _ => break,
+        }
+    }
+    out.actuation_time = events.actuation;
+    out.tip_travel_max = events.max;
+    out.max_time = events.max_time;
+    out.evaluations = model.evaluations;
+    out
+}
+
+fn failed(mut out: ArcModalRun, time: f64, model: &Model) -> ArcModalRun {
+    out.status = Status::Beam { failure: BeamFailure::StepBudget { steps: out.steps }, time };
+    out.evaluations = model.evaluations;
+    out
+}
+
+/// A dynamic window: where it starts, and when the forcing stops (the front reaches the end of
+/// the strip).
+#[derive(Debug, Clone, Copy)]
+struct Window {
+    start: f64,
+    stop: f64,
+}
+
+/// Whether the stop of the forcing at `window.stop` would ring the strip by more than the
+/// handover fraction of the budget: the quasi-static tip's rate just before the stop over
+/// the wet strip's first frequency, against the travel.
+fn rings_at_stop(model: &mut Model, window: &Window, settings: Settings) -> bool {
+    let before = window.stop * (1.0 - 1e-9);
+    let Some((z, rate, _)) = model.quasi_static(before) else { return true };
+    let amplitude = rate.abs() * model.slow / (2.0 * std::f64::consts::PI);
+    amplitude > HANDOVER_FRACTION * settings.budget * z.abs().max(settings.gap)
+}
+
+/// Integrate one dynamic window from `start`; the time of the handover to the quasi-static
+/// strip, or `None` when the run is over (`t_end`, the overshoots after the stop, actuation
+/// with `stop_at_actuation`, or a failure).
+fn integrate(
+    model: &mut Model,
+    out: &mut ArcModalRun,
+    events: &mut Events,
+    (mut state, mut current): (State, Evaluation),
+    window: &Window,
+    settings: Settings,
+) -> Option<f64> {
+    let begin = state.t;
+    let Some((mut prev, _)) = model.sample(&state, &current) else {
+        out.status = Status::Beam { failure: BeamFailure::StepBudget { steps: out.steps }, time: begin };
+        return None;
+    };
+    out.samples.push(prev);
+    let mut dt = 1e-6 * model.fast;
+    let max_dt = model.slow / 24.0;
+    let mut since_check = 0;
+    let finish = |out: &mut ArcModalRun, t: f64| out.windows.push((begin, t));
+    loop {
+        if state.t >= settings.t_end {
+            finish(out, state.t);
+            return None;
+        }
+        let mut h = dt.min(max_dt).min(settings.t_end - state.t);
+        if state.t < window.stop && state.t + h > window.stop {
+            h = window.stop - state.t;
+        }
+        let accepted = match model.step(&state, &current, h) {
+            Some((next, e, error)) if error <= model.tolerance => {
+                let grow = if error > 0.0 { 0.9 * (model.tolerance / error).cbrt() } else { 2.0 };
+                dt = h * grow.clamp(0.3, 2.0);
+                Some((next, e))
+            }
+            Some((_, _, error)) => {
+                dt = h * (0.9 * (model.tolerance / error).cbrt()).clamp(0.1, 0.9);
+                None
+            }
+            None => {
+                dt = h * 0.25;
+                None
+            }
+        };
+        let Some((next, e)) = accepted else {
+            out.rejected += 1;
+            if out.steps + out.rejected > MAX_STEPS || dt < 1e-15 * state.t.max(model.fast) {
+                out.status = Status::Beam { failure: BeamFailure::StepBudget { steps: out.steps }, time: state.t };
+                finish(out, state.t);
+                return None;
+            }
+            continue;
+        };
+        out.steps += 1;
+        state = next;
+        current = e;
+        let Some((now, transient)) = model.sample(&state, &current) else {
+            out.status = Status::Beam { failure: BeamFailure::StepBudget { steps: out.steps }, time: state.t };
+            finish(out, state.t);
+            return None;
+        };
+        events.record(&prev, &now, settings.gap, window.stop);
+        out.samples.push(now);
+        prev = now;
+        let over = (settings.stop_at_actuation && events.actuation.is_some())
+            || (state.t >= window.stop && events.peaks_after_stop >= 2)
+            || out.steps > MAX_STEPS;
+        if over {
+            finish(out, state.t);
+            return None;
+        }
+        since_check += 1;
+        if since_check >= 4 && state.t < window.stop && state.t - window.start > 3.0 * model.slow {
+            since_check = 0;
+            if quiescent(model, &now, &transient, window, settings, events) {
+                finish(out, state.t);
+                return Some(state.t);
+            }
+        }
+    }
+}
+
+/// Whether the strip at `now` follows the quasi-static strip within the handover fraction of
+/// the budget (`deviation`: the Ritz strip's distance from its static state, travel plus rate
+/// over the wet frequency), and will go on doing so (the lag estimate), with no crossing left
+/// in doubt.
+fn quiescent(
+    model: &Model,
+    now: &Sample,
+    transient: &Transient,
+    window: &Window,
+    settings: Settings,
+    events: &mut Events,
+) -> bool {
+    let limit = HANDOVER_FRACTION * settings.budget;
+    if choice::transient_error(model.slow, now.t - window.start, settings.damping_ratio) > limit {
+        return false;
+    }
+    let Some((lag, omega)) = transient.lag(model.strip.damping) else { return false };
+    let (d, d_rate) = transient.deviation;
+    let off = (d + lag * transient.static_rate).abs() + d_rate.abs() / omega;
+    let scale = now.z.abs().max(settings.gap).max(1e-9);
+    let pending = events.actuation.is_none() && now.z >= settings.gap * (1.0 - 10.0 * limit);
+    let ok = off < limit * scale && !pending;
+    if ok {
+        events.lag = lag;
+    }
+    ok
+}
+
+/// Events of the quasi-static strip over `(from, to)`: the first crossing of the gap (if none
+/// was seen) and the largest travel, from 33 samples in wetted length refined by bisection and
+/// golden section.
+fn quasi_static_events(model: &mut Model, events: &mut Events, (from, to): (f64, f64), gap: f64) {
+    let (la, lb) = (model.front.wetted(from), model.front.wetted(to));
+    let lag = events.lag;
+    let time = |m: &Model, l: f64| (m.front.path.time_at(m.front.strip_start + l) + lag).clamp(from, to.max(from));
+    let travel = |m: &mut Model, l: f64| (m.qs)(l).map_or(f64::NEG_INFINITY, |t| t.0);
+    const SAMPLES: usize = 32;
+    let points: Vec<(f64, f64)> = (0..=SAMPLES)
+        .map(|i| {
+            let l = la + (lb - la) * i as f64 / SAMPLES as f64;
+            (l, travel(model, l))
+        })
+        .collect();
+    if events.actuation.is_none() {
+        if let Some(k) = points.iter().position(|p| p.1 >= gap) {
+            let (mut lo, mut hi) = (points[k.saturating_sub(1)].0, points[k].0);
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                if travel(model, mid) >= gap {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            events.actuation = Some(if k == 0 { from } else { time(model, hi) });
+        }
+    }
+    let best = (0..points.len()).max_by(|&a, &b| points[a].1.total_cmp(&points[b].1)).unwrap_or(0);
+    let (mut lo, mut hi) = (points[best.saturating_sub(1)].0, points[(best + 1).min(SAMPLES)].0);
+    let (mut value, mut at) = (points[best].1, points[best].0);
+    let golden = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..80 {
+        if hi - lo <= 1e-10 * model.front.length {
+            break;
+        }
+        let (a, b) = (hi - golden * (hi - lo), lo + golden * (hi - lo));
+        let (fa, fb) = (travel(model, a), travel(model, b));
+        for (l, f) in [(a, fa), (b, fb)] {
+            if f > value {
+                (value, at) = (f, l);
+            }
+        }
+        if fa >= fb {
+            hi = b;
+        } else {
+            lo = a;
+        }
+    }
+    if value > events.max {
+        events.max = value;
+        events.max_time = time(model, at);
+    }
+}
+
+impl ArcModalRun {
+    /// The tip's travel and the front point's at `t`, if `t` lies in a dynamic window
+    /// (interpolated over its step; outside the windows the strip is quasi-static).
+    pub fn travel_at(&self, t: f64) -> Option<(f64, f64)> {
+        if !self.windows.iter().any(|&(a, b)| t >= a && t <= b) {
+            return None;
+        }
+        let k = self.samples.partition_point(|s| s.t < t);
+        let n = self.samples.get(k)?;
+        if k == 0 || n.t == t {
+            return Some((n.z, n.front_point));
+        }
+        let p = &self.samples[k - 1];
+        if n.t <= p.t {
+            return Some((n.z, n.front_point));
+        }
+        let x = (t - p.t) / (n.t - p.t);
+        Some((hermite(p, n, x), p.front_point + x * (n.front_point - p.front_point)))
+    }
+}
