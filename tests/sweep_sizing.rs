@@ -239,3 +239,48 @@ fn size_for_a_travel_and_for_an_unreachable_time() {
         assert_eq!(out.status.code(), Some(2), "{key}");
     }
 }
+
+/// The seed design shortened to valve A's 15 × 3 mm strip (clamp-fed Grade 41 on Scotch
+/// tape, gap 3 mm so that `auto` keeps the reduced model).
+fn valve_a_strip(dir: &Path) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("designs/seed-bmac.toml"))
+        .unwrap()
+        .replacen("length_mm = 20.0", "length_mm = 15.0", 1)
+        .replacen("width_mm = 4.0", "width_mm = 3.0", 1);
+    let path = dir.join("valve-a-strip.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Issue 19, item 5: `--vary tape.thickness_um --target-travel 3.416051788467889 --within
+/// 30,120` on the 15 mm seed strip reported "not-converged … a jump?". The travel is smooth
+/// there; the Illinois root finder tested a halved end weight (2.85e-9) instead of the end's
+/// value (5.7e-9) against the 3.4e-9 tolerance and stopped early. The reference root,
+/// 118.482077 µm, is the issue's (an independent Python computation, to 6 decimals); bmac's
+/// root is 4.6e-7 µm from it, within its rounding and the 1e-9 tolerance on the travel
+/// (dq/dx = -0.022 mm/µm, so 3.4e-9 mm is 1.5e-7 µm). The 64-interval scan of `--within
+/// 30,120` solves the bracket [117.1875, 118.59375], which is also asked for directly (a
+/// search that brackets elsewhere still tests the case): there the old finder stopped at
+/// 118.4820768 with a travel of 3.416051783 mm and exit 1.
+#[test]
+fn sizing_the_tape_for_a_travel_converges_where_the_jump_test_fired() {
+    let dir = tempfile::tempdir().unwrap();
+    let design = valve_a_strip(dir.path());
+    let target = 3.416051788467889;
+    for within in ["30,120", "117.1875,118.59375"] {
+        let out = bmac()
+            .arg("size")
+            .arg(&design)
+            .args(["--vary", "tape.thickness_um", "--target-travel", &target.to_string(), "--within", within])
+            .args(["--format", "json"])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(0), "{within}: {}", String::from_utf8_lossy(&out.stderr));
+        let v = json(&out.stdout);
+        assert_eq!(v["status"], "ok");
+        let value = v["value"].as_f64().unwrap();
+        assert!((value - 118.482077).abs() < 1e-6, "{within}: tape thickness {value} vs the reference 118.482077 µm");
+        let travel = v["tip_travel_max_mm"].as_f64().unwrap();
+        assert!((travel - target).abs() <= 1e-9 * target, "{within}: travel {travel}");
+    }
+}
