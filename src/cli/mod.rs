@@ -4,6 +4,7 @@ pub mod check;
 pub mod fit;
 pub mod init;
 pub mod materials;
+pub mod progress;
 pub mod reproduce;
 pub mod run;
 pub mod sensitivity;

@@ -10,15 +10,15 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use serde_json::json;
 
+use super::progress::Progress;
 use super::sweep::{
-    into_saltelli, load, pipeline, progress_bar, record_at_start, record_sweep, recorded, threads, Loaded, Recorded,
-    ShardArgs,
+    into_saltelli, load, pipeline, record_at_start, record_sweep, recorded, threads, Loaded, Recorded, ShardArgs,
 };
 use super::{to_json, Cli, CliError, Format, Outcome};
 use crate::design::apply::KeyedDesign;
 use crate::output::atomic::check_writable;
 use crate::output::{sensitivity as table, write_atomic};
-use crate::robust::sensitivity::{from_results, run, Sensitivity, DEFAULT_ROWS};
+use crate::robust::sensitivity::{from_results, run_with_progress, Sensitivity, DEFAULT_ROWS};
 use crate::sim::RunOptions;
 use crate::sweep::engine::Engine;
 use crate::sweep::results::FileFormat;
@@ -60,6 +60,9 @@ pub struct SensitivityArgs {
     /// Overwrite existing output files (and a runs file).
     #[arg(long)]
     pub force: bool,
+    /// No cost estimate and no progress on stderr.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Run the command.
@@ -102,7 +105,13 @@ pub fn execute(cli: &Cli, args: &SensitivityArgs) -> Result<Outcome, CliError> {
             }
             pool.install(|| from_results(&keyed, &loaded.sweep, file)).map_err(pipeline)?
         }
-        (None, None) => pool.install(|| run(&keyed, &loaded.sweep)).map_err(CliError::Failed)?,
+        (None, None) => {
+            let bar = Progress::new("runs", args.quiet);
+            bar.set_total(loaded.plan.len());
+            let done = pool.install(|| run_with_progress(&keyed, &loaded.sweep, &|n| bar.inc(n)));
+            bar.finish();
+            done.map_err(CliError::Failed)?
+        }
     };
     let result = Sensitivity { warnings: notes.into_iter().chain(result.warnings).collect(), ..result };
     let wall = started.elapsed().as_secs_f64();
@@ -166,9 +175,9 @@ fn run_into(
     let keyed = KeyedDesign { design: &loaded.design, catalog: &loaded.catalog };
     let format = FileFormat::from_path(file);
     let engine = Engine::new(&loaded.sweep, &loaded.plan, keyed, &loaded.base_hash, RunOptions::default(), format);
-    let bar = progress_bar();
+    let bar = Progress::new("runs", args.quiet);
     let progress = |n: u64| bar.inc(n);
-    let start = |n: u64| bar.set_length(n);
+    let start = |n: u64| bar.set_total(n);
     let settings = RunSettings {
         out: file.to_path_buf(),
         threads,
@@ -184,7 +193,7 @@ fn run_into(
     record_at_start(file, &args.sweep, Some(rows), (args.resume, args.force))?;
     let summary = run_sweep(&engine, &settings).map_err(pipeline)?;
     record_sweep(file, &args.sweep, Some(rows))?;
-    bar.finish_and_clear();
+    bar.finish();
     let finish = format!(
         "when every shard has run: bmac sweep merge PART... --out RUNS.csv, then bmac sensitivity {} --samples {} --from RUNS.csv",
         args.sweep.display(),

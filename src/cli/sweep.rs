@@ -3,12 +3,12 @@
 //! Every subcommand that reads a sweep file checks it whole, against its base design, before
 //! anything runs or is written: a bad file exits 2 with its line and column.
 
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand, ValueEnum};
 use serde_json::{json, Map, Value};
 
+use super::progress::{approx_seconds, grouped, Progress};
 use super::{load_catalog, to_json, Cli, CliError, Format, Outcome};
 use crate::design::{Catalog, Design, SourceFile};
 use crate::output::atomic::check_writable;
@@ -16,6 +16,7 @@ use crate::output::write_atomic;
 use crate::sim::RunOptions;
 use crate::sweep::base::{base_hash, BaseKeys};
 use crate::sweep::case_id::CaseIds;
+use crate::sweep::cost::{self, SweepCost};
 use crate::sweep::engine::Engine;
 use crate::sweep::results::{push_csv_text, Columns, FileFormat};
 use crate::sweep::run::{self, cpu_time, peak_memory, MergeSettings, PipelineError, Ranked, RankedRow, RunSettings};
@@ -94,6 +95,9 @@ pub struct RunArgs {
     /// Rows of the ranked table to print.
     #[arg(long, default_value_t = 10, value_name = "K")]
     pub top: usize,
+    /// No cost estimate and no progress on stderr.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Which shard of the cases to run.
@@ -311,10 +315,18 @@ fn run(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
     };
     let keyed = crate::design::apply::KeyedDesign { design: &loaded.design, catalog: &loaded.catalog };
     let options = RunOptions { stop_at_actuation: args.stop_at_actuation, ..RunOptions::default() };
+    if !args.quiet {
+        let cost = sweep_cost(&loaded, &options, shard, cost::RUN_CASES);
+        eprintln!(
+            "estimated cost: {}; {} on {threads} thread(s)",
+            cost_text(&cost),
+            approx_seconds(cost.seconds / threads as f64)
+        );
+    }
     let engine = Engine::new(&loaded.sweep, &loaded.plan, keyed, &loaded.base_hash, options, format);
-    let bar = progress_bar();
+    let bar = Progress::new("cases", args.quiet);
     let progress = |n: u64| bar.inc(n);
-    let start = |n: u64| bar.set_length(n);
+    let start = |n: u64| bar.set_total(n);
     let settings = RunSettings {
         out: args.out.clone(),
         threads,
@@ -330,27 +342,8 @@ fn run(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
     record_at_start(&args.out, &args.sweep, None, (args.resume, args.force))?;
     let summary = run::run_sweep(&engine, &settings).map_err(pipeline)?;
     record_sweep(&args.out, &args.sweep, None)?;
-    bar.finish_and_clear();
+    bar.finish();
     Ok(run_text(args, &loaded, &summary, (threads, format, shard)))
-}
-
-/// A progress bar on a terminal; hidden otherwise (CI logs, pipes).
-pub fn progress_bar() -> indicatif::ProgressBar {
-    if std::io::stderr().is_terminal() {
-        let bar = indicatif::ProgressBar::new(0);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:40.cyan/blue} {pos}/{len} cases  {rate}  ETA {eta}  {elapsed} elapsed",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-            .with_key("rate", |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
-                let _ = write!(w, "{:.0} cases/s", state.per_sec());
-            }),
-        );
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    }
 }
 
 /// What `bmac sweep run` prints: the plan, the run, the file, the phases, the statuses and the
@@ -443,8 +436,66 @@ fn domain_text(d: &Domain) -> String {
 /// The first cases of a plan: index, id and the parameter values as text.
 type FirstCases = Vec<(u64, String, Vec<String>)>;
 
+/// The estimated cost of the cases `(i, n)` of `loaded`'s plan, planning at most `limit`.
+fn sweep_cost(loaded: &Loaded, options: &RunOptions, (i, n): (u64, u64), limit: u64) -> SweepCost {
+    let keyed = crate::design::apply::KeyedDesign { design: &loaded.design, catalog: &loaded.catalog };
+    let samples = loaded.sweep.robustness.as_ref().map_or(0, |r| r.samples);
+    cost::estimate(&keyed, &loaded.plan, options, samples, (i, n, limit))
+}
+
+/// The cost line: `200 cases: 60 full/fdm-dynamic (≈ 28 min 47 s), 140 reduced/arc-exact
+/// (< 1 ms); ≈ 28 min 47 s in all on one core`, with what was sampled and how many runs a case makes.
+pub fn cost_text(c: &SweepCost) -> String {
+    let count = |x: f64| grouped(x.round() as u64);
+    let mut parts: Vec<String> = c
+        .models
+        .iter()
+        .map(|m| format!("{} {}/{} ({})", count(m.cases), m.fidelity, m.beam_model, approx_seconds(m.seconds)))
+        .collect();
+    if c.over_budget > 0.0 {
+        parts.push(format!("{} over their work budget (refused)", count(c.over_budget)));
+    }
+    if c.invalid > 0.0 {
+        parts.push(format!("{} invalid", count(c.invalid)));
+    }
+    let mut out =
+        format!("{} cases: {}; {} in all on one core", grouped(c.cases), parts.join(", "), approx_seconds(c.seconds));
+    if c.runs_per_case > 1 {
+        out.push_str(&format!(" (each case runs 1 + {} robustness samples)", c.runs_per_case - 1));
+    }
+    if c.sampled() {
+        out.push_str(&format!(
+            " (estimated from a sample of {} of the {} cases)",
+            grouped(c.planned),
+            grouped(c.cases)
+        ));
+    }
+    out
+}
+
+fn cost_json(c: &SweepCost) -> Value {
+    json!({
+        "cases": c.cases,
+        "planned": c.planned,
+        "sampled": c.sampled(),
+        "runs_per_case": c.runs_per_case,
+        "seconds": c.seconds,
+        "over_budget": c.over_budget,
+        "invalid": c.invalid,
+        "by_model": c.models.iter().map(|m| json!({
+            "fidelity": m.fidelity,
+            "beam_model": m.beam_model,
+            "cases": m.cases,
+            "node_steps": m.work,
+            "seconds": m.seconds,
+        })).collect::<Vec<_>>(),
+        "text": cost_text(c),
+    })
+}
+
 fn check(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
     let loaded = load(cli, &args.sweep)?;
+    let cost = sweep_cost(&loaded, &RunOptions::default(), (0, 1), cost::CHECK_CASES);
     let ids = loaded.ids();
     let n = args.first.min(loaded.plan.len());
     let cases: FirstCases = (0..n)
@@ -454,12 +505,12 @@ fn check(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
         })
         .collect();
     Ok(match args.format {
-        Format::Json => check_json(args, &loaded, &cases),
-        Format::Text => check_text(args, &loaded, cases),
+        Format::Json => check_json(args, &loaded, &cases, &cost),
+        Format::Text => check_text(args, &loaded, cases, &cost),
     })
 }
 
-fn check_json(args: &CheckArgs, loaded: &Loaded, cases: &FirstCases) -> String {
+fn check_json(args: &CheckArgs, loaded: &Loaded, cases: &FirstCases, cost: &SweepCost) -> String {
     let s = &loaded.sweep;
     let base = s.base_path(&args.sweep);
     let params: Vec<Value> = s
@@ -499,11 +550,12 @@ fn check_json(args: &CheckArgs, loaded: &Loaded, cases: &FirstCases) -> String {
         "constraints": s.constraints.iter().map(constraint_text).collect::<Vec<_>>(),
         "rule": s.select.name(),
         "robustness": s.robustness.as_ref().map(super::check::RobustnessJson::new),
+        "cost": cost_json(cost),
         "first_cases": first,
     }))
 }
 
-fn check_text(args: &CheckArgs, loaded: &Loaded, cases: FirstCases) -> String {
+fn check_text(args: &CheckArgs, loaded: &Loaded, cases: FirstCases, cost: &SweepCost) -> String {
     let s = &loaded.sweep;
     let base = s.base_path(&args.sweep);
     let mut out = format!(
@@ -536,6 +588,7 @@ fn check_text(args: &CheckArgs, loaded: &Loaded, cases: FirstCases) -> String {
     if let Some(r) = &s.robustness {
         out.push_str(&super::check::robustness_text(r));
     }
+    out.push_str(&format!("estimated cost: {}\n", cost_text(cost)));
     out.push_str(&format!("\nfirst {} case(s):\n", cases.len()));
     let mut rows: Vec<Vec<String>> = vec![["case_index", "case_id"]
         .iter()

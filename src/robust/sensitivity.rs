@@ -141,12 +141,28 @@ fn from_case(r: &CaseResult) -> Finished<'_> {
 /// Run every case of the Saltelli sweep `sweep` (from [`saltelli`]) on the base of `keyed`
 /// in memory (in parallel; each case as a sweep runs it) and estimate the indices.
 pub fn run(keyed: &KeyedDesign, sweep: &Sweep) -> Result<Sensitivity, String> {
+    run_with_progress(keyed, sweep, &|_| {})
+}
+
+/// [`run`], calling `progress` with the number of runs each time some have finished.
+pub fn run_with_progress(
+    keyed: &KeyedDesign,
+    sweep: &Sweep,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Sensitivity, String> {
     let plan = Plan::new(sweep)?;
     let hash = base_hash(keyed.design, keyed.catalog, &sweep.params);
     let engine = Engine::new(sweep, &plan, *keyed, &hash, RunOptions::default(), FileFormat::Csv);
     let values: Vec<[f64; 3]> = (0..plan.len())
         .into_par_iter()
-        .map_init(|| engine.scratch(), |s, k| from_case(&engine.run_case(k, s)).outputs(keyed, &plan, k, false))
+        .map_init(
+            || engine.scratch(),
+            |s, k| {
+                let out = from_case(&engine.run_case(k, s)).outputs(keyed, &plan, k, false);
+                progress(1);
+                out
+            },
+        )
         .collect::<Result<_, _>>()?;
     Ok(indices(&plan, &values, u64::from(sweep.seed)))
 }

@@ -3,7 +3,8 @@
 //! hour or running out of memory.
 //!
 //! Work is counted in *node-steps*: one node of one banded beam solve (about 0.1 µs on the
-//! reference machine, 2 cores of a CI runner). The other costs are converted to that unit:
+//! reference machine, 2 cores of a CI runner; [`estimated_seconds`] converts work to time with
+//! a constant per model family, measured). The other costs are converted to that unit:
 //! a flow step with the line predictor costs about 4, one HSMAC sweep over a cell 0.04. The
 //! counts are those of the solvers: the HSMAC front crosses at most `max_cell_fraction` of a
 //! cell per step (about 3 steps per cell in practice), the quasi-static beam is re-solved every
@@ -17,11 +18,26 @@ use super::spec::ValveSpec;
 use super::strip::StripModel;
 use crate::beam::modal;
 
-/// Estimated seconds per node-step on the reference machine.
-pub const SECONDS_PER_NODE_STEP: f64 = 1.2e-7;
+/// Seconds per node-step of the reduced model (closed-form front and arcs, or the elastica under
+/// dead loads), of the full model with the quasi-static beam, and of the full model with the
+/// dynamic beam: measured wall time over estimated work, planning included, by
+/// `cargo run --release --example cost_calibration` on this project's machine (2 cores shared
+/// by four developers, release build, 2026-12-18). It measured, in s per node-step: the seed
+/// valve 5.0e-8 (reduced, unloaded, 1.26 µs a run), tip-fed through a 40 mm channel 3.2e-8,
+/// under gravity (the elastica) 5.0e-8; full quasi-static 9.6e-8 and 9.5e-8; full dynamic
+/// 1.02e-6 and 8.4e-7 (the dynamic beam's step count is estimated low, at 40 steps a dry
+/// period). Each constant is the mean of its family's cases, each case the fastest of three
+/// runs (a loaded machine measured up to 1.6 times slower). The conversion is
+/// [`estimated_seconds`]; nothing else multiplies work by a time.
+pub const SECONDS_PER_NODE_STEP_REDUCED: f64 = 4.4e-8;
+/// See [`SECONDS_PER_NODE_STEP_REDUCED`].
+pub const SECONDS_PER_NODE_STEP_QUASI_STATIC: f64 = 9.6e-8;
+/// See [`SECONDS_PER_NODE_STEP_REDUCED`].
+pub const SECONDS_PER_NODE_STEP_DYNAMIC: f64 = 9.3e-7;
 /// Largest memory the recorded outputs of one run may take, bytes.
 pub const MAX_OUTPUT_BYTES: f64 = 1024.0 * 1024.0 * 1024.0;
-/// Default of `[solver] max_work`, node-steps (about two minutes).
+/// Default of `[solver] max_work`, node-steps (about 100 s of the full quasi-static model,
+/// 15 min of the dynamic beam, whose steps the estimate counts low).
 pub const DEFAULT_MAX_WORK: f64 = 1e9;
 
 /// What a run will record besides its result.
@@ -68,11 +84,48 @@ pub enum BudgetExceeded {
     },
 }
 
+/// The model families whose time per node-step differs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum CostModel {
+    /// The closed-form front (any beam model on it).
+    Reduced,
+    /// HSMAC with a quasi-static beam.
+    FullQuasiStatic,
+    /// HSMAC with the dynamic finite-difference beam.
+    FullDynamic,
+}
+
+impl CostModel {
+    /// The family of a run of `flow` and `beam`.
+    pub fn of(flow: FlowModel, beam: BeamModel) -> CostModel {
+        match (flow, beam) {
+            (FlowModel::WashburnExact, _) => CostModel::Reduced,
+            (_, BeamModel::FdmDynamic) => CostModel::FullDynamic,
+            _ => CostModel::FullQuasiStatic,
+        }
+    }
+
+    /// Seconds per node-step.
+    pub fn seconds_per_node_step(self) -> f64 {
+        match self {
+            CostModel::Reduced => SECONDS_PER_NODE_STEP_REDUCED,
+            CostModel::FullQuasiStatic => SECONDS_PER_NODE_STEP_QUASI_STATIC,
+            CostModel::FullDynamic => SECONDS_PER_NODE_STEP_DYNAMIC,
+        }
+    }
+}
+
+/// Estimated wall time of `work` node-steps of a run of `flow` and `beam` on one core, s.
+pub fn estimated_seconds(work: f64, flow: FlowModel, beam: BeamModel) -> f64 {
+    work * CostModel::of(flow, beam).seconds_per_node_step()
+}
+
 /// Estimated work of `spec` run with `choice`, node-steps, and what dominates it.
 pub fn estimate(spec: &ValveSpec, choice: &ModelChoice, reduced_loaded: bool) -> (f64, String, String) {
     let nodes = spec.beam_nodes as f64;
     if choice.flow == FlowModel::WashburnExact {
-        let work = if reduced_loaded { 1000.0 * nodes * 3.0 } else { 1e3 };
+        // Unloaded, the closed forms: the time of about 25 node-steps (1.3 µs measured).
+        let work = if reduced_loaded { 1000.0 * nodes * 3.0 } else { 25.0 };
         return (work, "reduced model".into(), "lower [solver] beam_nodes".into());
     }
     let grid_cells = crate::flow::grid::Grid::new(&spec.path, spec.cells).cells.len() as f64;
@@ -110,7 +163,7 @@ pub fn check(
 ) -> Result<f64, BudgetExceeded> {
     let (work, what, advice) = estimate(spec, choice, reduced_loaded);
     if work > spec.max_work {
-        let seconds = work * SECONDS_PER_NODE_STEP;
+        let seconds = estimated_seconds(work, choice.flow, choice.beam);
         return Err(BudgetExceeded::Work { estimate: work, limit: spec.max_work, seconds, what, advice });
     }
     let cells = if output.field_times > 0 {
