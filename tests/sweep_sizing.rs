@@ -258,10 +258,11 @@ fn valve_a_strip(dir: &Path) -> std::path::PathBuf {
 /// value (5.7e-9) against the 3.4e-9 tolerance and stopped early. The reference root,
 /// 118.482077 µm, is the (an independent Python computation, to 6 decimals); bmac's
 /// root is 4.6e-7 µm from it, within its rounding and the 1e-9 tolerance on the travel
-/// (dq/dx = -0.022 mm/µm, so 3.4e-9 mm is 1.5e-7 µm). The 64-interval scan of `--within
-/// 30,120` solves the bracket [117.1875, 118.59375], which is also asked for directly (a
-/// search that brackets elsewhere still tests the case): there the old finder stopped at
-/// 118.4820768 with a travel of 3.416051783 mm and exit 1.
+/// (dq/dx = -0.022 mm/µm, so 3.4e-9 mm is 1.5e-7 µm). The 64-interval scan of the old search
+/// solved the bracket [117.1875, 118.59375]; the ladder of `--within 30,120` now brackets in
+/// [116, 120], where the old root finder happened to converge, so the old bracket is also
+/// asked for directly: there the old finder stopped at 118.4820768 with a travel of
+/// 3.416051783 mm and exit 1.
 #[test]
 fn sizing_the_tape_for_a_travel_converges_where_the_jump_test_fired() {
     let dir = tempfile::tempdir().unwrap();
@@ -283,4 +284,100 @@ fn sizing_the_tape_for_a_travel_converges_where_the_jump_test_fired() {
         let travel = v["tip_travel_max_mm"].as_f64().unwrap();
         assert!((travel - target).abs() <= 1e-9 * target, "{within}: travel {travel}");
     }
+}
+
+#[test]
+fn size_steps_out_from_the_design_value_by_doubling() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = write_base(dir.path());
+    let (expected, _) = closed_form(TARGET);
+    // No --within: the ladder starts at the design's 10 mm and doubles or halves.
+    let out = bmac()
+        .arg("size")
+        .arg(&base)
+        .args(["--vary", "feed.channel[0].length_mm", "--target-time", "120", "--format", "json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&out.stdout);
+    assert!((v["value"].as_f64().unwrap() - expected).abs() < 1e-6);
+    assert_eq!(v["nominal"], 10.0);
+    assert_eq!(v["default_within"], true);
+    // The key's hard range: zero (no channel) to a kilometre.
+    assert_eq!(v["within"], serde_json::json!([0.0, 1e6]));
+    let (a, b) = (v["bracket"][0].as_f64().unwrap(), v["bracket"][1].as_f64().unwrap());
+    assert!(a < expected && expected < b, "bracket [{a}, {b}] holds {expected}");
+    let ladder = [10.0, 20.0, 5.0, 40.0, 2.5, 80.0];
+    assert!(ladder.contains(&a) && ladder.contains(&b) && b / a == 2.0, "neighbouring ladder points: [{a}, {b}]");
+    // Every run was reduced, and the pilot's estimate counted the same runs.
+    let runs = v["evaluations"].as_u64().unwrap();
+    assert_eq!(
+        v["models"],
+        serde_json::json!([{"fidelity": "reduced", "beam_model": "arc-exact", "runs": runs, "node_steps": v["work"]["node_steps"]}])
+    );
+    assert_eq!(v["estimate"]["runs"].as_u64(), Some(runs));
+    assert!(v["max_work"].as_f64().unwrap() == 1e9, "the design's [solver] max_work");
+
+    // The text summary names the models.
+    let text = bmac()
+        .arg("size")
+        .arg(&base)
+        .args(["--vary", "feed.channel[0].length_mm", "--target-time", "120"])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&text.stdout);
+    assert!(stdout.contains(&format!("{runs}: {runs} reduced (arc-exact)")), "{stdout}");
+}
+
+#[test]
+fn a_search_over_max_work_is_refused_before_it_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = write_base(dir.path());
+    let args = ["--vary", "feed.channel[0].length_mm", "--target-time", "120", "--max-work", "100"];
+    let out = bmac().arg("size").arg(&base).args(args).args(["--format", "json"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("node-steps") && stderr.contains("--max-work") && stderr.contains("reduced arc-exact"),
+        "{stderr}"
+    );
+    let v = json(&out.stdout);
+    assert_eq!(v["status"], "over-budget");
+    assert_eq!(v["max_work"], 100.0);
+    let estimate = v["estimate"]["node_steps"].as_f64().unwrap();
+    assert!(estimate > 100.0, "{estimate}");
+
+    // A dynamic-beam design: each run is a full dynamic run; the pilot plans them all and the
+    // search is refused without running one.
+    let dynamic = dir.path().join("dynamic.toml");
+    std::fs::write(
+        &dynamic,
+        BASE.replace("t_end_s = 600.0", "t_end_s = 600.0\nfidelity = \"full\"\nbeam_mode = \"dynamic\""),
+    )
+    .unwrap();
+    let out = bmac().arg("size").arg(&dynamic).args(&args[..4]).args(["--max-work", "1e8"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("full fdm-dynamic") && stderr.contains("over the limit of 1.00e8"), "{stderr}");
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn size_prints_progress_lines_off_a_terminal_unless_quiet() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = write_base(dir.path());
+    let args = ["--vary", "feed.channel[0].length_mm", "--target-time", "120"];
+    let out = bmac().arg("size").arg(&base).args(args).env("BMAC_PROGRESS_INTERVAL_S", "0").output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let lines: Vec<&str> = stderr.lines().filter(|l| l.starts_with("progress: ")).collect();
+    assert!(!lines.is_empty(), "{stderr}");
+    for l in &lines {
+        assert!(l.contains(" runs (") && l.contains(" runs/s, ETA ") && l.ends_with(" elapsed"), "{l}");
+    }
+    let quiet =
+        bmac().arg("size").arg(&base).args(args).arg("--quiet").env("BMAC_PROGRESS_INTERVAL_S", "0").output().unwrap();
+    assert_eq!(quiet.status.code(), Some(0));
+    assert!(quiet.stderr.is_empty(), "{}", String::from_utf8_lossy(&quiet.stderr));
+    assert_eq!(quiet.stdout, out.stdout);
 }

@@ -6,11 +6,12 @@ use std::path::PathBuf;
 use clap::Args;
 use serde_json::{json, Value};
 
+use super::progress::Progress;
 use super::{load_catalog, to_json, Cli, CliError, Format, Outcome};
 use crate::design::apply::KeyedDesign;
 use crate::sim::RunOptions;
 use crate::sweep::parse::canonical_key;
-use crate::sweep::size::{self, g, SizeError, SizeTarget, RELATIVE_TOLERANCE, SAMPLES};
+use crate::sweep::size::{self, g, SearchCost, SizeError, SizeSettings, SizeTarget, RELATIVE_TOLERANCE};
 
 /// Arguments of `bmac size`.
 #[derive(Debug, Args)]
@@ -26,13 +27,20 @@ pub struct SizeArgs {
     /// Target maximum tip travel, mm.
     #[arg(long, value_name = "MM")]
     pub target_travel: Option<f64>,
-    /// The values to search, in the key's unit (default: a tenth to ten times the design's
-    /// value, or 0 to 100 where it is zero).
+    /// The values to search, in the key's unit (default: the key's hard range). The search
+    /// starts at the design's value and steps outward in ×2 steps either way.
     #[arg(long, value_name = "LO,HI", value_delimiter = ',', allow_negative_numbers = true)]
     pub within: Vec<f64>,
+    /// The work limit of the whole search, node-steps (default: the design's `[solver]
+    /// max_work`, 1e9 unless it sets one): a search estimated over it is refused (exit 2).
+    #[arg(long, value_name = "NODE_STEPS")]
+    pub max_work: Option<f64>,
     /// Stop full-model runs at actuation (the margin is then the travel up to actuation).
     #[arg(long)]
     pub stop_at_actuation: bool,
+    /// No progress on stderr.
+    #[arg(long)]
+    pub quiet: bool,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
@@ -42,23 +50,34 @@ pub struct SizeArgs {
 pub fn execute(cli: &Cli, args: &SizeArgs) -> Result<Outcome, CliError> {
     let key = canonical_key(&args.vary).map_err(|m| CliError::Usage(format!("--vary: {m}")))?;
     let target = size_target(args)?;
+    let within = within(&args.within)?;
+    if let Some(w) = args.max_work.filter(|w| !(w.is_finite() && *w > 0.0)) {
+        return Err(CliError::Usage(format!("--max-work must be a positive number of node-steps, but is {w}")));
+    }
     let catalog = load_catalog(cli)?;
     let design = crate::design::load(&args.design, &catalog)?;
-    let base = design.resolved.iter().find(|v| v.key == key).map(|v| v.value);
-    let (within, default) = search_range(base, &args.within)?;
     let keyed = KeyedDesign { design: &design, catalog: &catalog };
     let options = RunOptions { stop_at_actuation: args.stop_at_actuation, ..RunOptions::default() };
-    let query = Query { args, key: &key, target, within, default };
-    match size::size(keyed, &key, target, within, &options) {
+    let progress = Progress::new("runs", args.quiet);
+    let (start, step) = (|n: u64| progress.set_total(n), || progress.inc(1));
+    let settings = SizeSettings { within, options: &options, max_work: args.max_work, start: &start, step: &step };
+    let query = Query { args, key: &key, target, default: within.is_none() };
+    let result = size::size(keyed, &key, target, &settings);
+    progress.finish();
+    match result {
         Ok(s) => Ok(Outcome { stdout: query.found(&s), error: None }),
         Err(SizeError::Key(m)) => Err(CliError::Usage(m)),
         Err(SizeError::Budget(b)) => Err(CliError::Budget(b)),
-        Err(SizeError::Unreachable { message, range, evaluations }) => {
-            let message = if default {
-                format!("{message} (searched the default --within {},{})", g(within.0), g(within.1))
-            } else {
-                message
-            };
+        Err(SizeError::SearchBudget { message, estimate, max_work }) => {
+            let stdout = query.failed(json!({
+                "status": "over-budget",
+                "message": message,
+                "estimate": cost_json(&estimate),
+                "max_work": max_work,
+            }));
+            Ok(Outcome { stdout, error: Some(CliError::Usage(message)) })
+        }
+        Err(SizeError::Unreachable { message, range, evaluations, cost }) => {
             let (_, unit) = target.quantity();
             let stdout = query.failed(json!({
                 "status": "target-unreachable",
@@ -67,6 +86,7 @@ pub fn execute(cli: &Cli, args: &SizeArgs) -> Result<Outcome, CliError> {
                     "min": qmin, "min_at": xmin, "max": qmax, "max_at": xmax, "unit": unit,
                 })),
                 "evaluations": evaluations,
+                "models": cost_json(&cost)["models"],
             }));
             Ok(Outcome { stdout, error: Some(CliError::Failed(message)) })
         }
@@ -75,6 +95,24 @@ pub fn execute(cli: &Cli, args: &SizeArgs) -> Result<Outcome, CliError> {
             Ok(Outcome { stdout, error: Some(CliError::Failed(message)) })
         }
     }
+}
+
+/// Runs, work and models of a search as JSON.
+fn cost_json(c: &SearchCost) -> Value {
+    json!({
+        "runs": c.runs,
+        "node_steps": c.work,
+        "seconds": c.seconds,
+        "models": c.models.iter().map(|m| json!({
+            "fidelity": m.fidelity, "beam_model": m.beam_model, "runs": m.runs, "node_steps": m.work,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+/// Runs by model as text: `40 reduced (arc-exact), 3 full (fdm-dynamic)`.
+fn models_text(c: &SearchCost) -> String {
+    let parts: Vec<String> = c.models.iter().map(|m| format!("{} {} ({})", m.runs, m.fidelity, m.beam_model)).collect();
+    parts.join(", ")
 }
 
 /// `--target-time S` or `--target-travel MM`, positive and finite.
@@ -88,19 +126,11 @@ fn size_target(args: &SizeArgs) -> Result<SizeTarget, CliError> {
     }
 }
 
-/// The search interval: `--within LO,HI`, or a decade either side of the design's value (0..100
-/// when it is zero or absent); and whether it is the default.
-fn search_range(base: Option<f64>, within: &[f64]) -> Result<((f64, f64), bool), CliError> {
+/// `--within LO,HI`, if given.
+fn within(within: &[f64]) -> Result<Option<(f64, f64)>, CliError> {
     match within {
-        [] => Ok((
-            match base {
-                Some(v) if v > 0.0 => (v / 10.0, v * 10.0),
-                Some(v) if v < 0.0 => (v * 10.0, v / 10.0),
-                _ => (0.0, 100.0),
-            },
-            true,
-        )),
-        [lo, hi] => Ok(((*lo, *hi), false)),
+        [] => Ok(None),
+        [lo, hi] => Ok(Some((*lo, *hi))),
         other => Err(CliError::Usage(format!("--within takes two values LO,HI, but has {}", other.len()))),
     }
 }
@@ -110,7 +140,6 @@ struct Query<'a> {
     args: &'a SizeArgs,
     key: &'a str,
     target: SizeTarget,
-    within: (f64, f64),
     default: bool,
 }
 
@@ -126,7 +155,6 @@ impl Query<'_> {
             "design": self.args.design.display().to_string(),
             "key": self.key,
             "target": target,
-            "within": [self.within.0, self.within.1],
         })
         .as_object()
         .cloned()
@@ -163,10 +191,19 @@ impl Query<'_> {
                 "status": "ok",
                 "run_status": e.status,
                 "fidelity": e.fidelity,
+                "beam_model": e.beam_model,
                 "iterations": s.iterations,
                 "evaluations": s.evaluations,
                 "relative_tolerance": RELATIVE_TOLERANCE,
                 "other_roots": s.other_roots,
+                "within": [s.range.0, s.range.1],
+                "default_within": self.default,
+                "nominal": s.nominal,
+                "bracket": [s.bracket.0, s.bracket.1],
+                "models": cost_json(&s.cost)["models"],
+                "work": cost_json(&s.cost),
+                "estimate": cost_json(&s.estimate),
+                "max_work": s.max_work,
             }))),
             Format::Text => self.found_text(s),
         }
@@ -186,19 +223,27 @@ impl Query<'_> {
             g(self.target.value())
         ));
         out.push_str(&format!(
-            "  search           [{}, {}]{}: {} samples, then {} regula falsi iterations ({} runs, model {})\n",
-            g(self.within.0),
-            g(self.within.1),
-            if self.default { " (default --within)" } else { "" },
-            SAMPLES + 1,
+            "  search           from {} in x2 steps within [{}, {}]{}: bracket [{}, {}], then {} regula falsi iterations\n",
+            g(s.nominal),
+            g(s.range.0),
+            g(s.range.1),
+            if self.default { " (the key's range)" } else { "" },
+            g(s.bracket.0),
+            g(s.bracket.1),
             s.iterations,
+        ));
+        out.push_str(&format!(
+            "  runs             {}: {} (estimated {:.1e} node-steps, {}, of --max-work {:.1e})\n",
             s.evaluations,
-            e.fidelity
+            models_text(&s.cost),
+            s.estimate.work,
+            super::progress::approx_seconds(s.estimate.seconds),
+            s.max_work
         ));
         if !s.other_roots.is_empty() {
             let r: Vec<String> = s.other_roots.iter().map(|x| g(*x)).collect();
             out.push_str(&format!(
-                "  note             the target is also reached near {key} = {} (the smallest value is reported)\n",
+                "  note             the target is also reached near {key} = {} (the one nearest the design's value is reported)\n",
                 r.join(", ")
             ));
         }

@@ -23,6 +23,7 @@ pub mod base;
 pub mod case_id;
 pub mod cost;
 pub mod engine;
+pub mod ladder;
 pub mod metrics;
 pub mod pareto;
 pub mod parse;
@@ -32,6 +33,7 @@ pub mod sample;
 pub mod schema;
 pub mod select;
 pub mod size;
+pub mod size_budget;
 
 pub use case_id::case_id;
 pub use metrics::{evaluate, CaseMetrics, Constraint, Feasibility, Metric, Objective, Sense, Target};
