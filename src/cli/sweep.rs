@@ -10,7 +10,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use serde_json::{json, Map, Value};
 
 use super::{load_catalog, to_json, Cli, CliError, Format, Outcome};
-use crate::design::{Catalog, Design, SourceFile};
+use crate::design::{Catalog, Design, DesignError, SourceFile};
 use crate::output::atomic::check_writable;
 use crate::output::write_atomic;
 use crate::sim::RunOptions;
@@ -264,11 +264,24 @@ pub fn load(cli: &Cli, path: &Path) -> Result<Loaded, CliError> {
     let (sweep, file) = sweep::load(path)?;
     let catalog = load_catalog(cli)?;
     let base = sweep.base_path(path);
-    let design = crate::design::load(&base, &catalog)?;
+    let design = crate::design::load(&base, &catalog).map_err(|e| base_unreadable(e, &file))?;
     sweep::validate(&sweep, &file, &BaseKeys::new(&design, &catalog))?;
     let plan = sweep.plan().map_err(CliError::Usage)?;
     let base_hash = base_hash(&design, &catalog, &sweep.params);
     Ok(Loaded { path: path.to_path_buf(), sweep, file, catalog, design, plan, base_hash })
+}
+
+/// A base design that cannot be read, located at the sweep file's `base =` value (its line
+/// and column); other errors of the base design name the base file itself.
+fn base_unreadable(e: DesignError, sweep_file: &SourceFile) -> DesignError {
+    match e {
+        DesignError::Io { path, source } => sweep_file.error(
+            &["base"],
+            format!("cannot read the base design {}: {source}", path.display()),
+            Some("`base` is relative to the folder of the sweep file".into()),
+        ),
+        other => other,
+    }
 }
 
 pub fn pipeline(e: PipelineError) -> CliError {
@@ -490,7 +503,8 @@ fn check_json(args: &CheckArgs, loaded: &Loaded, cases: &FirstCases) -> String {
         "sweep": args.sweep.display().to_string(),
         "base": base.display().to_string(),
         "base_name": loaded.design.name,
-        "design_hash": loaded.base_hash,
+        "design_hash": loaded.design.inputs.hash(),
+        "base_hash": loaded.base_hash,
         "sampler": s.sampler.name(),
         "seed": s.seed,
         "cases": loaded.plan.len(),
@@ -507,11 +521,11 @@ fn check_text(args: &CheckArgs, loaded: &Loaded, cases: FirstCases) -> String {
     let s = &loaded.sweep;
     let base = s.base_path(&args.sweep);
     let mut out = format!(
-        "{}: valid sweep of base {} (design `{}`, hash {})\n",
+        "{}: valid sweep of base {} (design `{}`, design_hash {})\n",
         args.sweep.display(),
         base.display(),
         loaded.design.name,
-        loaded.base_hash
+        loaded.design.inputs.hash()
     );
     out.push_str(&format!("plan: {} cases ({})\n", loaded.plan.len(), sampler_text(s, &loaded.plan)));
     let width = s.params.iter().map(|p| p.key.len()).max().unwrap_or(0);

@@ -281,18 +281,20 @@ impl<'a> Engine<'a> {
                 Some(AxisText { field, id_line })
             })
             .collect();
-        engine.constant = engine.constant_fields(base_hash);
+        engine.constant = engine.constant_fields(&keyed.design.inputs.hash());
         engine
     }
 
-    /// The fields every row shares: `bmac_version`, `design_hash`, and the separator (and key)
-    /// of `wall_time_s`.
-    fn constant_fields(&self, base_hash: &str) -> Vec<u8> {
+    /// The fields every row shares: `bmac_version`, `design_hash` (the base design's hash as
+    /// `bmac run` prints it, [`DesignInputs::hash`]; the case ids are built on the sweep's
+    /// base hash, which also covers the catalog entries its name values swap in), and the
+    /// separator (and key) of `wall_time_s`.
+    fn constant_fields(&self, design_hash: &str) -> Vec<u8> {
         let version = env!("CARGO_PKG_VERSION");
         let mut constant = Vec::new();
         match self.format {
             FileFormat::Csv => {
-                constant.extend_from_slice(format!(",{version},{base_hash},").as_bytes());
+                constant.extend_from_slice(format!(",{version},{design_hash},").as_bytes());
             }
             FileFormat::Jsonl => {
                 let at = self.columns.tail("bmac_version");
@@ -301,7 +303,7 @@ impl<'a> Engine<'a> {
                 put_json_text(&mut constant, version);
                 constant.push(b',');
                 constant.extend_from_slice(self.json_keys[at + 1].as_bytes());
-                put_json_text(&mut constant, base_hash);
+                put_json_text(&mut constant, design_hash);
                 constant.push(b',');
                 constant.extend_from_slice(self.json_keys[at + 2].as_bytes());
             }
