@@ -111,9 +111,16 @@ fn robust_metrics_need_robustness_and_a_window() {
     let e = parse(format!("{head}[[objective]]\nmetric = \"p_closes\"\nsense = \"max\"\n")).unwrap_err().to_string();
     assert!(e.contains("s.toml:7:") && e.contains("no [robustness]"), "{e}");
     let robust = "[robustness]\nsamples = 8\n[robustness.relative_sd]\n\"paper.porosity\" = 0.01\n";
-    let e =
-        parse(format!("{head}{robust}[[constraint]]\nmetric = \"p_in_window\"\nmin = 0.9\n")).unwrap_err().to_string();
-    assert!(e.contains("no window"), "{e}");
+    // p_in_window needs a window: the sweep's [target], or its base design's (the seed's has
+    // none), so the sweep is checked against the base.
+    let text = format!("{head}{robust}[[constraint]]\nmetric = \"p_in_window\"\nmin = 0.9\n");
+    let file = bmac::design::SourceFile::new("s.toml", text);
+    let sweep = bmac::sweep::parse(&file).unwrap();
+    let (seed, catalog) = (common::shipped("seed-bmac.toml"), bmac::design::Catalog::builtin());
+    let e = bmac::sweep::validate(&sweep, &file, &bmac::sweep::base::BaseKeys::new(&seed, &catalog))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("s.toml:") && e.contains("has a window"), "{e}");
     assert!(parse(format!("{head}{robust}[[constraint]]\nmetric = \"p_closes\"\nmin = 0.99\n")).is_ok());
 }
 
@@ -182,4 +189,43 @@ fn check_reports_the_robustness_table() {
     let o = bmac().arg("check").arg(common::design_path("seed-bmac.toml")).args(["--format", "json"]).output().unwrap();
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(v.get("robustness").is_none());
+}
+
+/// `bmac run` on a design with `[target]` and `[robustness]` (issue 20: `p_in_window` was
+/// always null): the tip-fed strip's times are `t₀ ψ₀/ψ`, lognormal with the spread of ψ, so
+/// the probability of closing in `[t₀, 1.1 t₀]` is `P = Φ(ln 1.1/σ) − Φ(0)` (0.330). The
+/// `N = 256` stratified Sobol points put one point in each `1/N` of ψ's probability, so the
+/// count inside an interval of probability `P` is within 2 of `N P`: `|p_in_window − P| ≤
+/// 2/N` (measured: 0.3281 against 0.3303, 0.56/N). The nominal error and `in_window` are the target's own arithmetic.
+#[test]
+fn bmac_run_reports_the_target_error_and_p_in_window() {
+    let run = |text: &str| -> serde_json::Value {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("target.toml");
+        std::fs::write(&path, text).unwrap();
+        let out = bmac().args(["run", "--format", "json"]).arg(&path).output().unwrap();
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let t0 = run(TIP_FED)["actuation_time_s"].as_f64().unwrap();
+    let (n, cv) = (256usize, 0.1);
+    let target = format!("[target]\nactuation_time_s = {}\nwindow_s = {}\n", 1.05 * t0, 0.05 * t0);
+    let robust =
+        format!("[robustness]\nsamples = {n}\n[robustness.relative_sd]\n\"paper.washburn_mm2_per_s\" = {cv}\n");
+    let v = run(&format!("{TIP_FED}{target}{robust}"));
+    assert_eq!(v["actuation_time_s"].as_f64(), Some(t0));
+    assert_eq!(v["actuation_error_s"].as_f64(), Some((t0 - 1.05 * t0).abs()));
+    assert_eq!(v["in_window"].as_bool(), Some(true));
+    assert_eq!(v["target"]["window_s"].as_f64(), Some(0.05 * t0));
+    let sigma = (1.0f64 + cv * cv).ln().sqrt();
+    let exact = Normal::standard().cdf(1.1f64.ln() / sigma) - 0.5;
+    let p = v["robustness"]["p_in_window"].as_f64().expect("p_in_window with a window");
+    assert!((p - exact).abs() <= 2.0 / n as f64, "p_in_window {p} against {exact}");
+    // Without a window there is no in_window and no p_in_window; without a target, neither
+    // an error.
+    let v = run(&format!("{TIP_FED}[target]\nactuation_time_s = {t0}\n{robust}"));
+    assert_eq!(v["actuation_error_s"].as_f64(), Some(0.0));
+    assert!(v["in_window"].is_null() && v["robustness"]["p_in_window"].is_null());
+    let v = run(TIP_FED);
+    assert!(v["target"].is_null() && v["actuation_error_s"].is_null() && v["in_window"].is_null());
 }

@@ -301,8 +301,10 @@ fn unknown_metric_suggests_the_nearest() {
     assert_bad(&text, (22, 10), "objective", &["unknown variant `uptake_uL`", "did you mean `uptake_ul`?"]);
     let text = edit("\"margin_mm\"", "\"margin\"");
     assert_bad(&text, (26, 10), "constraint", &["did you mean `margin_mm`?"]);
+    // Without a [target] in the sweep, the base design's would do; the template has none.
     let text = edit("[target]\nactuation_time_s = 120.0\nwindow_s = 10.0\n", "");
-    assert_bad(&text, (16, 10), "objective[0].metric", &["no [target]"]);
+    let e = validate(&text).expect_err("no target anywhere");
+    check_error(&e, (16, 10), "objective[0].metric", &["neither the sweep nor its base design has a [target]"]);
     let text = edit("metric = \"uptake_ul\"", "metric = \"actuation_error_s\"");
     assert_bad(&text, (22, 10), "objective[1].metric", &["duplicate objective `actuation_error_s`", "line 19"]);
 }

@@ -119,3 +119,34 @@ fn a_base_design_that_cannot_be_read_is_located_at_the_sweeps_base_line() {
     assert!(stderr.contains("sweep.toml:2:10: `base`: cannot read the base design"), "{stderr}");
     assert!(stderr.contains("missing.toml"), "{stderr}");
 }
+
+#[test]
+fn a_sweeps_target_overrides_its_base_designs_and_check_prints_it() {
+    let dir = setup(GRID);
+    let d = dir.path();
+    // The base design's [target] (60 s) serves a sweep without one; the sweep's replaces it.
+    std::fs::write(d.join("base.toml"), format!("{BASE}[target]\nactuation_time_s = 50.0\nwindow_s = 2.0\n")).unwrap();
+    let no_target = GRID.replace("[target]\nactuation_time_s = 60.0\nwindow_s = 5.0\n", "");
+    std::fs::write(d.join("inherit.toml"), no_target).unwrap();
+    run(d, &["sweep", "run", "inherit.toml", "--out", "inherit.csv"], 0);
+    run(d, &["sweep", "run", "sweep.toml", "--out", "own.csv"], 0);
+    let (inherit, own) = (rows(&d.join("inherit.csv")), rows(&d.join("own.csv")));
+    let mut closing = 0;
+    for (a, b) in inherit.iter().zip(&own) {
+        let Ok(t) = a["actuation_time_s"].parse::<f64>() else { continue };
+        closing += 1;
+        assert_eq!(a["actuation_error_s"].parse::<f64>().unwrap(), (t - 50.0).abs());
+        assert_eq!(b["actuation_error_s"].parse::<f64>().unwrap(), (t - 60.0).abs());
+        assert_eq!(a["in_window"], ((t - 50.0).abs() <= 2.0).to_string());
+    }
+    assert!(closing > 20, "{closing} closing cases");
+    let (text, _) = run(d, &["check", "base.toml"], 0);
+    assert!(text.contains("target: actuation at 50 s +- 2 s"), "{text}");
+    let (json, _) = run(d, &["check", "base.toml", "--format", "json"], 0);
+    let v: Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["target"]["actuation_time_s"].as_f64(), Some(50.0));
+    // A bad [target] in a design file is located.
+    std::fs::write(d.join("bad.toml"), format!("{BASE}[target]\nactuation_time_s = -1.0\n")).unwrap();
+    let (_, stderr) = run(d, &["run", "bad.toml"], 2);
+    assert!(stderr.contains("bad.toml:24:20: `target.actuation_time_s`: must be positive"), "{stderr}");
+}

@@ -29,6 +29,9 @@ struct CheckReport<'a> {
     /// `[robustness]`, when the design has one.
     #[serde(skip_serializing_if = "Option::is_none")]
     robustness: Option<RobustnessJson>,
+    /// `[target]`, when the design has one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    target: Option<crate::design::target::Target>,
 }
 
 /// `[robustness]` as `bmac check` reports it.
@@ -66,6 +69,12 @@ pub fn robustness_text(r: &Robustness) -> String {
     out
 }
 
+/// The text line of `[target]`, as `bmac sweep check` prints a sweep's.
+pub fn target_text(t: &crate::design::target::Target) -> String {
+    let window = t.window_s.map(|w| format!(" +- {w} s")).unwrap_or_default();
+    format!("target: actuation at {} s{window} (design file)\n", t.actuation_time_s)
+}
+
 /// Run the command.
 pub fn execute(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
     let catalog = load_catalog(cli)?;
@@ -79,12 +88,17 @@ pub fn execute(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
             values: &design.resolved,
             catalog_entries: entries,
             robustness: design.robustness.as_ref().map(RobustnessJson::new),
+            target: design.target,
         }),
         Format::Text => {
             let mut out = format!("{}: valid design `{}`\n\n", args.design.display(), design.name);
             let width = design.resolved.iter().map(|v| v.key.len()).max().unwrap_or(0);
             for v in &design.resolved {
                 out.push_str(&format!("{:<width$}  {:>12}  {}\n", v.key, format!("{}", v.value), v.origin));
+            }
+            if let Some(t) = &design.target {
+                out.push('\n');
+                out.push_str(&target_text(t));
             }
             if let Some(r) = &design.robustness {
                 out.push('\n');

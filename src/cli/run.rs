@@ -326,7 +326,8 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
     let (result, recording) = plan.run(&options);
     let hash = design.inputs.hash();
     let mut report =
-        RunReport::new(&design.name, &hash, spec, &result, &seed_groups(&spec.laminate, spec.strip_length));
+        RunReport::new(&design.name, &hash, spec, &result, &seed_groups(&spec.laminate, spec.strip_length))
+            .with_target(design.target);
     let robust_error = robust_report(&design, &catalog, (&result, &options), &hash, &mut report);
     write_csvs(args, &times, &recording, csv::Provenance { design_hash: &hash })?;
     let mut notes = write_vtk(args, spec, &times, &recording, result.actuation_time, &anim_options)?;
@@ -365,7 +366,11 @@ fn robust_report(
     let r = design.robustness.as_ref().filter(|_| nominal.status.is_ok())?;
     let started = std::time::Instant::now();
     let keyed = KeyedDesign { design, catalog };
-    match crate::robust::evaluate(&keyed, &design.inputs, (nominal, options), r, hash, None) {
+    // p_in_window counts the samples inside the [target] window, as a sweep does.
+    let target = design.target.filter(|t| t.window_s.is_some());
+    let window = target.map(|t| move |x: f64| t.in_window(Some(x)));
+    let window = window.as_ref().map(|w| w as &(dyn Fn(f64) -> bool + Sync));
+    match crate::robust::evaluate(&keyed, &design.inputs, (nominal, options), r, hash, window) {
         Ok(summary) => {
             report.robustness = Some(RobustReport::new(r, &summary, started.elapsed().as_secs_f64()));
             None

@@ -261,10 +261,12 @@ impl Loaded {
 
 /// Read the sweep at `path`, its base design, and check one against the other.
 pub fn load(cli: &Cli, path: &Path) -> Result<Loaded, CliError> {
-    let (sweep, file) = sweep::load(path)?;
+    let (mut sweep, file) = sweep::load(path)?;
     let catalog = load_catalog(cli)?;
     let base = sweep.base_path(path);
     let design = crate::design::load(&base, &catalog).map_err(|e| base_unreadable(e, &file))?;
+    // The sweep file's [target] replaces the base design's; without one, the base's holds.
+    sweep.target = sweep.target.or(design.target);
     sweep::validate(&sweep, &file, &BaseKeys::new(&design, &catalog))?;
     let plan = sweep.plan().map_err(CliError::Usage)?;
     let base_hash = base_hash(&design, &catalog, &sweep.params);

@@ -9,6 +9,7 @@ pub mod resolve;
 pub mod robustness;
 pub mod rules;
 pub mod schema;
+pub mod target;
 
 pub use catalog::Catalog;
 pub use error::{DesignError, SourceFile};

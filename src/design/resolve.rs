@@ -188,6 +188,8 @@ pub struct Design {
     pub catalog_entries: Vec<(String, String)>,
     /// `[robustness]`, checked against this design.
     pub robustness: Option<super::robustness::Robustness>,
+    /// `[target]`: the actuation time the valve aims for.
+    pub target: Option<super::target::Target>,
 }
 
 /// Read, parse and validate the design at `path`.
@@ -212,6 +214,7 @@ pub fn parse(file: &SourceFile, catalog: &Catalog) -> Result<Design, DesignError
         resolved: resolver.resolved,
         catalog_entries: resolver.entries,
         robustness: None,
+        target: raw.target.as_ref().map(|t| super::target::parse(t, file)).transpose()?,
     };
     if let Some(section) = &raw.robustness {
         let r = super::robustness::parse(section, file)?;

@@ -29,6 +29,18 @@ pub struct DesignFile {
     pub load: LoadSection,
     /// `[robustness]`: spreads of the properties and a sample count.
     pub robustness: Option<RobustnessSection>,
+    /// `[target]`: the actuation time the valve aims for, and its window.
+    pub target: Option<TargetSection>,
+}
+
+/// `[target]`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TargetSection {
+    /// The actuation time `actuation_error_s` measures against, s.
+    pub actuation_time_s: f64,
+    /// Half-width of the acceptable window around the target, s.
+    pub window_s: Option<f64>,
 }
 
 /// `[robustness]`, in a design or a sweep file: how the properties vary from sheet to sheet.

@@ -4,6 +4,7 @@
 use serde::Serialize;
 
 use crate::design::robustness::Robustness;
+use crate::design::target::Target;
 use crate::materials::section::SeedGroups;
 use crate::robust::RobustSummary;
 use crate::sim::{BeamModel, FlowModel, RunResult, ValveSpec};
@@ -28,6 +29,12 @@ pub struct RunReport {
     pub name: String,
     pub closes: bool,
     pub actuation_time_s: Option<f64>,
+    /// The design's `[target]` (`null` without one).
+    pub target: Option<Target>,
+    /// `|actuation_time_s − target|`; `null` without a target or when the valve never closes.
+    pub actuation_error_s: Option<f64>,
+    /// Whether it closes inside target ± window; `null` without a window.
+    pub in_window: Option<bool>,
     pub gap_mm: f64,
     pub tip_travel_max_mm: Option<f64>,
     pub full_wet_time_s: Option<f64>,
@@ -67,8 +74,8 @@ pub struct RobustReport {
     pub distribution: &'static str,
     pub seed: u64,
     pub relative_sd: std::collections::BTreeMap<String, f64>,
-    /// `samples`, the percentiles, `p_closes` and `p_in_window` (`None` for `bmac run`: a
-    /// design file has no target window; sweeps have one).
+    /// `samples`, the percentiles, `p_closes` and `p_in_window` (`None` without a `[target]`
+    /// window).
     #[serde(flatten)]
     pub summary: RobustSummary,
     /// Wall time of the samples, s.
@@ -105,6 +112,9 @@ impl RunReport {
             name: name.to_string(),
             closes: result.closes,
             actuation_time_s: result.actuation_time,
+            target: None,
+            actuation_error_s: None,
+            in_window: None,
             gap_mm: spec.gap * 1e3,
             tip_travel_max_mm: finite(result.tip_travel_max * 1e3),
             full_wet_time_s: result.full_wet_time,
@@ -136,6 +146,18 @@ impl RunReport {
             wall_time_s: result.wall_time,
             stopped_at_actuation: result.stopped_at_actuation,
             robustness: None,
+        }
+    }
+
+    /// The report measured against `target` (the design's `[target]`): the error and whether
+    /// it closes inside the window, by the same rules as a sweep's metrics.
+    pub fn with_target(self, target: Option<Target>) -> RunReport {
+        let Some(t) = target else { return self };
+        RunReport {
+            target: Some(t),
+            actuation_error_s: self.actuation_time_s.map(|a| t.error(a)),
+            in_window: t.window_s.map(|_| t.in_window(self.actuation_time_s)),
+            ..self
         }
     }
 }

@@ -23,6 +23,9 @@ pub fn run_summary(r: &RunReport) -> String {
         ""
     };
     out.push_str(&format!("max tip travel    {travel}{before}\n"));
+    if let Some(t) = &r.target {
+        out.push_str(&target_line(t, r.actuation_error_s, r.in_window));
+    }
     if let Some(u) = r.uptake_ul {
         out.push_str(&format!("uptake            {u:.4} uL held by the wet paper at actuation\n"));
     }
@@ -60,6 +63,18 @@ pub fn run_summary(r: &RunReport) -> String {
     }
     out.push_str(&format!("wall time         {:.3} ms\n", r.wall_time_s * 1e3));
     out
+}
+
+/// The `[target]` line: the target, the error and whether it closes inside the window.
+fn target_line(t: &crate::design::target::Target, error: Option<f64>, in_window: Option<bool>) -> String {
+    let window = t.window_s.map(|w| format!(" +- {w} s")).unwrap_or_default();
+    let error = error.map(|e| format!("error {e:.4} s")).unwrap_or_else(|| "no error: never closes".into());
+    let inside = match in_window {
+        Some(true) => ", in the window",
+        Some(false) => ", outside the window",
+        None => "",
+    };
+    format!("target            {} s{window}: {error}{inside}\n", t.actuation_time_s)
 }
 
 /// The `[robustness]` lines of the run summary: a percentile that falls among samples that

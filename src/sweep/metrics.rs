@@ -293,30 +293,9 @@ impl CaseMetrics {
     }
 }
 
-/// `[target]`: the actuation time the sweep aims for.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Target {
-    /// Target actuation time, s.
-    pub actuation_time_s: f64,
-    /// Half-width of the acceptable window, s, if given.
-    pub window_s: Option<f64>,
-}
-
-impl Target {
-    /// `actuation_error_s` of a case closing at `actuation_time_s`: `|t − target|`.
-    pub fn error(&self, actuation_time_s: f64) -> f64 {
-        (actuation_time_s - self.actuation_time_s).abs()
-    }
-
-    /// Whether a case closing at `actuation_time_s` closes inside target ± window (a case
-    /// that never closes, or a target without a window, is not in the window).
-    pub fn in_window(&self, actuation_time_s: Option<f64>) -> bool {
-        match (actuation_time_s, self.window_s) {
-            (Some(t), Some(w)) if t.is_finite() => self.error(t) <= w,
-            _ => false,
-        }
-    }
-}
+/// `[target]`: the actuation time a sweep aims for (the design layer's, shared with design
+/// files).
+pub use crate::design::target::Target;
 
 /// `[[objective]]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

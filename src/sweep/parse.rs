@@ -203,9 +203,38 @@ pub fn parse(file: &SourceFile) -> Result<Sweep, DesignError> {
     Checker { file }.sweep(&raw)
 }
 
+/// The metrics that measure against `[target]` need one: `actuation_error_s` its time,
+/// `p_in_window` its window. `sweep.target` is the sweep file's `[target]`, or the base
+/// design's when the sweep file has none (the caller sets it before validating).
+fn check_target_metrics(sweep: &Sweep, file: &SourceFile) -> Result<(), DesignError> {
+    let objectives = sweep.objectives.iter().enumerate().map(|(i, o)| ("objective", i, o.metric));
+    let constraints = sweep.constraints.iter().enumerate().map(|(i, c)| ("constraint", i, c.metric));
+    for (table, i, metric) in objectives.chain(constraints) {
+        let i = i.to_string();
+        let (needs, what) = match metric {
+            Metric::PInWindow if sweep.target.is_none_or(|t| t.window_s.is_none()) => (
+                "counts the samples inside [target] actuation_time_s ± window_s, but neither the sweep nor its base design has a window",
+                "`[target]` with `actuation_time_s` and `window_s`",
+            ),
+            Metric::ActuationErrorS if sweep.target.is_none() => (
+                "measures against [target] actuation_time_s, but neither the sweep nor its base design has a [target]",
+                "`[target]` with `actuation_time_s = ...`",
+            ),
+            _ => continue,
+        };
+        return Err(file.error(
+            &[table, &i, "metric"],
+            format!("`{metric}` {needs}"),
+            Some(format!("add {what} to the sweep file (or to its base design)")),
+        ));
+    }
+    Ok(())
+}
+
 /// Check every varied key and every value the plan can produce against the base design.
 /// Errors point at the key or the value in the sweep file.
 pub fn validate(sweep: &Sweep, file: &SourceFile, catalog: &dyn KeyCatalog) -> Result<(), DesignError> {
+    check_target_metrics(sweep, file)?;
     if let Some(r) = &sweep.robustness {
         robustness::check_keys(r, file, |k| catalog.nominal(k), &catalog.keys())?;
     }
@@ -499,26 +528,7 @@ impl Checker<'_> {
 
     /// `[target]`: a positive actuation time and a window of zero or more.
     fn target(&self, raw: &SweepFile) -> Result<Option<Target>, DesignError> {
-        Ok(match &raw.target {
-            None => None,
-            Some(t) => {
-                if !(t.actuation_time_s.is_finite() && t.actuation_time_s > 0.0) {
-                    return Err(self.err(
-                        &["target", "actuation_time_s"],
-                        format!("must be positive and finite, but is {}", fmt_value(t.actuation_time_s)),
-                        None,
-                    ));
-                }
-                if let Some(w) = t.window_s.filter(|w| !(w.is_finite() && *w >= 0.0)) {
-                    return Err(self.err(
-                        &["target", "window_s"],
-                        format!("must be zero or positive, and finite, but is {}", fmt_value(w)),
-                        None,
-                    ));
-                }
-                Some(Target { actuation_time_s: t.actuation_time_s, window_s: t.window_s })
-            }
-        })
+        raw.target.as_ref().map(|t| crate::design::target::parse(t, self.file)).transpose()
     }
 
     fn samples(&self, raw: &SweepFile) -> Result<Option<u64>, DesignError> {
@@ -824,26 +834,12 @@ impl Checker<'_> {
         Ok(Domain::Range { lo, hi, scale })
     }
 
-    fn needs_target(&self, raw: &SweepFile, path: &[&str], metric: Metric) -> Result<(), DesignError> {
+    fn needs_robustness(&self, raw: &SweepFile, path: &[&str], metric: Metric) -> Result<(), DesignError> {
         if metric.is_robust() && raw.robustness.is_none() {
             return Err(self.err(
                 path,
                 format!("`{metric}` is a statistic over [robustness] samples, but the sweep has no [robustness]"),
                 Some("add `[robustness]` with `samples` and `[robustness.relative_sd]`".into()),
-            ));
-        }
-        if metric == Metric::PInWindow && raw.target.as_ref().is_none_or(|t| t.window_s.is_none()) {
-            return Err(self.err(
-                path,
-                "`p_in_window` counts the samples inside [target] actuation_time_s ± window_s, but the sweep has no window".into(),
-                Some("add `[target]` with `actuation_time_s` and `window_s`".into()),
-            ));
-        }
-        if metric == Metric::ActuationErrorS && raw.target.is_none() {
-            return Err(self.err(
-                path,
-                "`actuation_error_s` measures against [target] actuation_time_s, but the sweep has no [target]".into(),
-                Some("add `[target]` with `actuation_time_s = ...`".into()),
             ));
         }
         Ok(())
@@ -853,7 +849,7 @@ impl Checker<'_> {
         let mut out: Vec<Objective> = Vec::new();
         for (i, o) in raw.objective.iter().enumerate() {
             let si = i.to_string();
-            self.needs_target(raw, &["objective", &si, "metric"], o.metric)?;
+            self.needs_robustness(raw, &["objective", &si, "metric"], o.metric)?;
             if let Some(j) = out.iter().position(|p| p.metric == o.metric) {
                 return Err(self.err(
                     &["objective", &si, "metric"],
@@ -875,7 +871,7 @@ impl Checker<'_> {
         let mut out: Vec<Constraint> = Vec::new();
         for (i, c) in raw.constraint.iter().enumerate() {
             let si = i.to_string();
-            self.needs_target(raw, &["constraint", &si, "metric"], c.metric)?;
+            self.needs_robustness(raw, &["constraint", &si, "metric"], c.metric)?;
             if c.min.is_none() && c.max.is_none() {
                 return Err(self.err(
                     &["constraint", &si],

@@ -104,15 +104,8 @@ pub enum Scale {
     Log,
 }
 
-/// `[target]`.
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct TargetSection {
-    /// The actuation time `actuation_error_s` measures against, s.
-    pub actuation_time_s: f64,
-    /// Half-width of the acceptable window around the target, s.
-    pub window_s: Option<f64>,
-}
+/// `[target]` (the design file's table).
+pub use crate::design::schema::TargetSection;
 
 /// `[[objective]]`.
 #[derive(Debug, Clone, Deserialize, Serialize)]
