@@ -150,3 +150,89 @@ fn a_sweeps_target_overrides_its_base_designs_and_check_prints_it() {
     let (_, stderr) = run(d, &["run", "bad.toml"], 2);
     assert!(stderr.contains("bad.toml:24:20: `target.actuation_time_s`: must be positive"), "{stderr}");
 }
+
+/// The rows of `bmac sweep rank --format csv` as maps from column to text (numbers are
+/// compared as Rust parses them: serde_json's float parsing is not exact to the last bit).
+fn ranked_csv(text: &str) -> Vec<std::collections::BTreeMap<String, String>> {
+    let mut r = csv::Reader::from_reader(text.as_bytes());
+    let header: Vec<String> = r.headers().unwrap().iter().map(str::to_string).collect();
+    r.records().map(|x| header.iter().cloned().zip(x.unwrap().iter().map(str::to_string)).collect()).collect()
+}
+
+fn number(text: &str) -> Option<f64> {
+    (!text.is_empty()).then(|| text.parse().unwrap())
+}
+
+#[test]
+fn stale_rows_stop_rank_merge_and_sensitivity_and_sweep_reranks_on_purpose() {
+    let dir = setup(GRID);
+    let d = dir.path();
+    run(d, &["sweep", "run", "sweep.toml", "--out", "r.csv"], 0);
+    run(d, &["sweep", "run", "sweep.toml", "--shard", "0/2", "--out", "p0.csv"], 0);
+    let sidecar = std::fs::read_to_string(d.join("r.csv.sweep")).unwrap();
+    assert!(sidecar.contains("sweep_sha256 ") && sidecar.contains("target 60 5"), "{sidecar}");
+    // The case: the target moved after the run (60 s to 200 s).
+    std::fs::write(d.join("sweep.toml"), GRID.replace("actuation_time_s = 60.0", "actuation_time_s = 200.0")).unwrap();
+    for args in [
+        &["sweep", "rank", "r.csv"][..],
+        &["sweep", "rank", "r.csv", "--objective", "actuation_error_s:min"],
+        &["sweep", "merge", "p0.csv", "--out", "m.csv"],
+    ] {
+        let (_, stderr) = run(d, args, 2);
+        assert!(
+            stderr.contains("stale") && stderr.contains("its [target] was 60 s +- 5 s and is now 200 s +- 5 s"),
+            "{args:?}: {stderr}"
+        );
+    }
+    assert!(!d.join("m.csv").exists());
+    // --sweep re-ranks on purpose, measuring every row against the new target.
+    let (csv, stderr) =
+        run(d, &["sweep", "rank", "r.csv", "--sweep", "sweep.toml", "--format", "csv", "--top", "0"], 0);
+    assert!(stderr.contains("WARNING: re-ranking r.csv"), "{stderr}");
+    let ranked = ranked_csv(&csv);
+    assert_eq!(ranked.len(), 66);
+    for r in &ranked {
+        match number(&r["actuation_time_s"]) {
+            Some(t) => {
+                assert_eq!(number(&r["actuation_error_s"]), Some((t - 200.0).abs()));
+                assert_eq!(r["in_window"], ((t - 200.0).abs() <= 5.0).to_string());
+            }
+            None => assert_eq!(r["actuation_error_s"], ""),
+        }
+    }
+    // The first row is the feasible one closest to 200 s, the smallest first objective (the
+    // rows' own errors were against 60 s: ranking by them picks another).
+    let feasible: Vec<f64> = ranked
+        .iter()
+        .filter(|r| !r["pareto_rank"].is_empty())
+        .map(|r| number(&r["actuation_error_s"]).unwrap())
+        .collect();
+    assert_eq!(number(&ranked[0]["actuation_error_s"]), Some(feasible.iter().copied().fold(f64::INFINITY, f64::min)));
+    let (old, _) = run(d, &["sweep", "rank", "r.csv", "--objective", "actuation_error_s:min", "--format", "csv"], 2);
+    assert!(old.is_empty());
+    // A changed base design is named too.
+    std::fs::write(d.join("sweep.toml"), GRID).unwrap();
+    run(d, &["sweep", "rank", "r.csv"], 0);
+    std::fs::write(d.join("base.toml"), BASE.replace("gap_mm = 3.0", "gap_mm = 2.5")).unwrap();
+    let (_, stderr) = run(d, &["sweep", "rank", "r.csv"], 2);
+    assert!(stderr.contains("the base design") && stderr.contains("resolves to design_hash"), "{stderr}");
+    // A sidecar of an older bmac (the path only) is accepted with a warning.
+    std::fs::write(d.join("base.toml"), BASE).unwrap();
+    std::fs::write(d.join("r.csv.sweep"), sidecar.lines().next().unwrap().to_string() + "\n").unwrap();
+    let (_, stderr) = run(d, &["sweep", "rank", "r.csv"], 0);
+    assert!(stderr.contains("WARNING") && stderr.contains("records no hashes"), "{stderr}");
+}
+
+#[test]
+fn sensitivity_from_stale_runs_stops() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("base.toml"), BASE).unwrap();
+    let sweep = "schema_version = 1\nbase = \"base.toml\"\nsampler = \"sobol\"\nsamples = 16\n[[vary]]\nkey = \"paper.washburn_mm2_per_s\"\nrange = [7.5, 9.2]\n[[vary]]\nkey = \"paper.hygro_strain_max\"\nrange = [0.0072, 0.0088]\n";
+    std::fs::write(d.join("s.toml"), sweep).unwrap();
+    run(d, &["sensitivity", "s.toml", "--samples", "16", "--runs", "runs.csv"], 0);
+    run(d, &["sensitivity", "s.toml", "--from", "runs.csv"], 0);
+    std::fs::write(d.join("base.toml"), BASE.replace("width_mm = 4.0\n[paper]", "width_mm = 5.0\n[paper]")).unwrap();
+    let (_, stderr) = run(d, &["sensitivity", "s.toml", "--from", "runs.csv"], 2);
+    assert!(stderr.contains("stale") && stderr.contains("the base design"), "{stderr}");
+}

@@ -10,6 +10,7 @@ pub mod sensitivity;
 pub mod size;
 pub mod sweep;
 pub mod sweep_outputs;
+pub mod sweep_sidecar;
 
 use std::path::PathBuf;
 

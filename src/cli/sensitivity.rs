@@ -94,7 +94,10 @@ pub fn execute(cli: &Cli, args: &SensitivityArgs) -> Result<Outcome, CliError> {
     let keyed = KeyedDesign { design: &loaded.design, catalog: &loaded.catalog };
     let started = std::time::Instant::now();
     let result = match (&args.from, &runs) {
-        (Some(from), _) => pool.install(|| from_results(&keyed, &loaded.sweep, from)).map_err(pipeline)?,
+        (Some(from), _) => {
+            super::sweep::check_fresh(from, &loaded, "rerun the sensitivity runs with this sweep file")?;
+            pool.install(|| from_results(&keyed, &loaded.sweep, from)).map_err(pipeline)?
+        }
         (None, Some(file)) => {
             let shard_text = run_into(args, &loaded, file, (threads, shard, rows))?;
             if shard.1 > 1 {
@@ -181,9 +184,9 @@ fn run_into(
         progress: &progress,
         start: &start,
     };
-    record_at_start(file, &args.sweep, Some(rows), (args.resume, args.force))?;
+    record_at_start(file, loaded, Some(rows), (args.resume, args.force))?;
     let summary = run_sweep(&engine, &settings).map_err(pipeline)?;
-    record_sweep(file, &args.sweep, Some(rows))?;
+    record_sweep(file, loaded, Some(rows))?;
     bar.finish_and_clear();
     let finish = format!(
         "when every shard has run: bmac sweep merge PART... --out RUNS.csv, then bmac sensitivity {} --samples {} --from RUNS.csv",

@@ -22,6 +22,11 @@ use crate::sweep::run::{self, cpu_time, peak_memory, MergeSettings, PipelineErro
 use crate::sweep::size::g;
 use crate::sweep::{self, Constraint, Domain, Metric, Objective, Plan, SelectRule, Sweep, SWEEP_SCHEMA_VERSION};
 
+pub use super::sweep_sidecar::{
+    check_fresh, load_for, record_at_start, record_sweep, recorded, recorded_saltelli, recorded_sweep, sweep_for,
+    Recorded,
+};
+
 /// Arguments of `bmac sweep`.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
@@ -249,6 +254,8 @@ pub struct Loaded {
     pub design: Design,
     pub plan: Plan,
     pub base_hash: String,
+    /// The SHA-256 of the sweep file's text (recorded in the results' sidecar).
+    pub sweep_sha256: String,
 }
 
 impl Loaded {
@@ -270,7 +277,8 @@ pub fn load(cli: &Cli, path: &Path) -> Result<Loaded, CliError> {
     sweep::validate(&sweep, &file, &BaseKeys::new(&design, &catalog))?;
     let plan = sweep.plan().map_err(CliError::Usage)?;
     let base_hash = base_hash(&design, &catalog, &sweep.params);
-    Ok(Loaded { path: path.to_path_buf(), sweep, file, catalog, design, plan, base_hash })
+    let sweep_sha256 = super::sweep_sidecar::sweep_sha256(&file.text);
+    Ok(Loaded { path: path.to_path_buf(), sweep, file, catalog, design, plan, base_hash, sweep_sha256 })
 }
 
 /// A base design that cannot be read, located at the sweep file's `base =` value (its line
@@ -342,9 +350,9 @@ fn run(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
         progress: &progress,
         start: &start,
     };
-    record_at_start(&args.out, &args.sweep, None, (args.resume, args.force))?;
+    record_at_start(&args.out, &loaded, None, (args.resume, args.force))?;
     let summary = run::run_sweep(&engine, &settings).map_err(pipeline)?;
-    record_sweep(&args.out, &args.sweep, None)?;
+    record_sweep(&args.out, &loaded, None)?;
     bar.finish_and_clear();
     Ok(run_text(args, &loaded, &summary, (threads, format, shard)))
 }
@@ -613,98 +621,6 @@ fn plan(cli: &Cli, args: &PlanArgs) -> Result<String, CliError> {
     ))
 }
 
-/// The sidecar beside a results file that names the sweep file it came from.
-fn sidecar(results: &Path) -> PathBuf {
-    let mut name = results.as_os_str().to_owned();
-    name.push(".sweep");
-    PathBuf::from(name)
-}
-
-/// Record beside `results` the sweep file that produced it (its absolute path, one line),
-/// then `saltelli N` when the rows are the runs of `bmac sensitivity --samples N`.
-pub fn record_sweep(results: &Path, sweep: &Path, saltelli: Option<u64>) -> Result<(), CliError> {
-    let absolute = std::fs::canonicalize(sweep).unwrap_or_else(|_| sweep.to_path_buf());
-    let mut text = format!("{}\n", absolute.display());
-    if let Some(n) = saltelli {
-        text.push_str(&format!("saltelli {n}\n"));
-    }
-    crate::output::write_atomic(&sidecar(results), text.as_bytes(), true)?;
-    Ok(())
-}
-
-/// What the sidecar beside a results file records.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Recorded {
-    /// No sidecar (or an empty one).
-    Nothing,
-    /// The rows of `bmac sweep run` (or `merge`) of this sweep file.
-    Sweep(PathBuf),
-    /// The runs of `bmac sensitivity --samples N` of this sweep file.
-    Saltelli(PathBuf, u64),
-}
-
-/// What the sidecar beside `results` records.
-pub fn recorded(results: &Path) -> Recorded {
-    let Ok(text) = std::fs::read_to_string(sidecar(results)) else { return Recorded::Nothing };
-    let mut lines = text.lines();
-    let Some(path) = lines.next().map(|l| PathBuf::from(l.trim())).filter(|p| !p.as_os_str().is_empty()) else {
-        return Recorded::Nothing;
-    };
-    match lines.find_map(|l| l.trim().strip_prefix("saltelli ")?.trim().parse().ok()) {
-        Some(n) => Recorded::Saltelli(path, n),
-        None => Recorded::Sweep(path),
-    }
-}
-
-/// The sweep file recorded beside `results`, if it still exists.
-fn recorded_sweep(results: &Path) -> Option<PathBuf> {
-    match recorded(results) {
-        Recorded::Sweep(p) | Recorded::Saltelli(p, _) => p.exists().then_some(p),
-        Recorded::Nothing => None,
-    }
-}
-
-/// The Saltelli rows `N` recorded beside `results` (the runs of `bmac sensitivity`), if any.
-pub fn recorded_saltelli(results: &Path) -> Option<u64> {
-    match recorded(results) {
-        Recorded::Saltelli(_, n) => Some(n),
-        _ => None,
-    }
-}
-
-/// The sweep file given, or the one recorded beside `results`.
-fn sweep_for(given: &Option<PathBuf>, results: &Path) -> Result<PathBuf, CliError> {
-    if let Some(p) = given.clone().or_else(|| recorded_sweep(results)) {
-        return Ok(p);
-    }
-    let why = match recorded(results) {
-        Recorded::Sweep(p) | Recorded::Saltelli(p, _) => format!("names {}, which no longer exists", p.display()),
-        Recorded::Nothing => "is missing".into(),
-    };
-    Err(CliError::Usage(format!(
-        "no sweep file is recorded beside {}: {} {why}; pass --sweep SWEEP.toml",
-        results.display(),
-        sidecar(results).display()
-    )))
-}
-
-/// Record the sidecar before a run into `out` starts, so that a killed run's partial file
-/// resumes and merges with what it was: unless the run may yet refuse to replace rows that
-/// are there (without --force, an existing output or partial file keeps its sidecar until
-/// the run has finished).
-pub fn record_at_start(
-    out: &Path,
-    sweep: &Path,
-    saltelli: Option<u64>,
-    (resume, force): (bool, bool),
-) -> Result<(), CliError> {
-    let fresh = !out.exists() && !run::partial_path(out).exists();
-    if force || fresh || (resume && recorded(out) == Recorded::Nothing) {
-        record_sweep(out, sweep, saltelli)?;
-    }
-    Ok(())
-}
-
 /// `loaded` made the Saltelli sweep of `n` rows that `bmac sensitivity` runs (its plan and
 /// base hash with it), with the notes on what it leaves out.
 pub fn into_saltelli(loaded: Loaded, n: u64) -> Result<(Loaded, Vec<String>), CliError> {
@@ -715,19 +631,16 @@ pub fn into_saltelli(loaded: Loaded, n: u64) -> Result<(Loaded, Vec<String>), Cl
     Ok((Loaded { sweep, plan, base_hash, ..loaded }, notes))
 }
 
-/// The sweep at `path` as the results file `results` ran it: its Saltelli sweep when the
-/// sidecar says the rows are sensitivity runs.
-fn load_for(cli: &Cli, path: &Path, results: &Path) -> Result<(Loaded, Option<u64>), CliError> {
-    let loaded = load(cli, path)?;
-    match recorded_saltelli(results) {
-        Some(n) => Ok((into_saltelli(loaded, n)?.0, Some(n))),
-        None => Ok((loaded, None)),
-    }
-}
-
 fn merge(cli: &Cli, args: &MergeArgs) -> Result<Outcome, CliError> {
     let sweep_path = sweep_for(&args.sweep, &args.parts[0])?;
     let (loaded, saltelli) = load_for(cli, &sweep_path, &args.parts[0])?;
+    for part in &args.parts {
+        check_fresh(
+            part,
+            &loaded,
+            "merge the parts with the sweep file and base design they ran, or rerun the stale parts",
+        )?;
+    }
     let ids = loaded.ids();
     let s = &loaded.sweep;
     let summary = run::merge(&MergeSettings {
@@ -742,7 +655,7 @@ fn merge(cli: &Cli, args: &MergeArgs) -> Result<Outcome, CliError> {
         top: args.top,
     })
     .map_err(pipeline)?;
-    record_sweep(&args.out, &sweep_path, saltelli)?;
+    record_sweep(&args.out, &loaded, saltelli)?;
     let missing = summary.missing.len();
     let stdout = match args.format {
         Format::Json => to_json(&json!({
@@ -794,12 +707,13 @@ fn merge_text(args: &MergeArgs, summary: &run::MergeSummary, s: &Sweep) -> Strin
 }
 
 fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {
-    let path =
-        args.sweep.clone().or_else(|| if args.objectives.is_empty() { recorded_sweep(&args.results) } else { None });
+    let recorded = if args.sweep.is_none() { recorded_sweep(&args.results) } else { None };
+    let path = args.sweep.clone().or_else(|| if args.objectives.is_empty() { recorded.clone() } else { None });
     let loaded = match &path {
         Some(p) => Some(load_for(cli, p, &args.results)?.0),
         None => None,
     };
+    let retarget = rank_check(cli, args, loaded.as_ref(), recorded.as_deref())?;
     let objectives = rank_objectives(args, loaded.as_ref())?;
     let constraints: Vec<Constraint> = loaded.as_ref().map(|l| l.sweep.constraints.clone()).unwrap_or_default();
     let rule = rank_rule(args, loaded.as_ref(), &objectives)?;
@@ -809,7 +723,13 @@ fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {
     let table = if args.top == 0 { usize::MAX } else { args.top };
     let wanted = table.max(vtk_top.as_ref().map_or(0, |v| v.0)).max(if args.plot.is_some() { PLOT_ROWS } else { 0 });
     let wanted = if wanted == usize::MAX { 0 } else { wanted };
-    let ranked = run::rank_file(&args.results, &objectives, &constraints, &rule, wanted).map_err(pipeline)?;
+    let ranked = match retarget {
+        None => run::rank_file(&args.results, &objectives, &constraints, &rule, wanted),
+        Some(target) => rank_retargeted(&args.results, target, |rows| {
+            run::rank_file(rows, &objectives, &constraints, &rule, wanted)
+        }),
+    }
+    .map_err(pipeline)?;
     let mut notes = Vec::new();
     if let (Some((k, dir)), Some(l)) = (&vtk_top, &loaded) {
         for folder in super::sweep_outputs::write_top_animations(l, &ranked, *k, dir, args.force)? {
@@ -824,6 +744,78 @@ fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {
     let ranked = run::Ranked { top: ranked.top.into_iter().take(table).collect(), ..ranked };
     let text = rank_output(args, &ranked, &objectives, &constraints, &rule)?;
     Ok(if notes.is_empty() { text } else { format!("{text}\n{}\n", notes.join("\n")) })
+}
+
+/// What to tell a user whose rows are stale.
+const STALE_RANK: &str = "pass --sweep SWEEP.toml to re-rank these rows on purpose with its objectives, constraints and [target] (actuation_error_s and in_window are recomputed from the rows' times), or rerun the sweep";
+
+/// Check the rows against the sweep that ranks them. Without `--sweep`, the sweep file
+/// recorded beside them must be the one that wrote them (exit 2, saying what changed,
+/// otherwise). With `--sweep FILE` the rows are re-ranked on purpose: a warning says what
+/// changed, and when FILE's target is not the rows' one, the target to measure them against
+/// again is returned (`Some(target)`). `p_in_window` cannot be recounted from the rows.
+fn rank_check(
+    cli: &Cli,
+    args: &RankArgs,
+    loaded: Option<&Loaded>,
+    recorded: Option<&Path>,
+) -> Result<Option<Option<sweep::Target>>, CliError> {
+    if args.sweep.is_none() {
+        match (loaded, recorded) {
+            (Some(l), _) => check_fresh(&args.results, l, STALE_RANK)?,
+            // --objective without --sweep: the recorded sweep still says whether the rows'
+            // actuation_error_s and in_window hold (a recorded file that no longer loads is
+            // not this command's to judge).
+            (None, Some(p)) => {
+                if let Ok((l, _)) = load_for(cli, p, &args.results) {
+                    check_fresh(&args.results, &l, STALE_RANK)?;
+                }
+            }
+            (None, None) => {}
+        }
+        return Ok(None);
+    }
+    let Some(l) = loaded else { return Ok(None) };
+    let changes = super::sweep_sidecar::changes_since(&args.results, l);
+    if changes.is_empty() {
+        return Ok(None);
+    }
+    eprintln!(
+        "WARNING: re-ranking {} with {} on purpose: {}",
+        args.results.display(),
+        l.path.display(),
+        changes.join("; ")
+    );
+    let super::sweep_sidecar::RecordedHashes::Hashes(rows) = super::sweep_sidecar::recorded_hashes(&args.results)
+    else {
+        return Ok(None);
+    };
+    if rows.target == l.sweep.target {
+        return Ok(None);
+    }
+    let mut metrics = l.sweep.objectives.iter().map(|o| o.metric).chain(l.sweep.constraints.iter().map(|c| c.metric));
+    if metrics.any(|m| m == Metric::PInWindow) {
+        return Err(CliError::Usage(format!(
+            "{} ranks by `p_in_window`, which counts the [robustness] samples inside target +- window: the rows counted them against another target, and the samples are not in the rows; rerun the sweep",
+            l.path.display()
+        )));
+    }
+    Ok(Some(l.sweep.target))
+}
+
+/// Rank the rows of `results` measured against `target`: through a copy with
+/// `actuation_error_s` and `in_window` recomputed ([`crate::sweep::retarget`]), removed after.
+fn rank_retargeted(
+    results: &Path,
+    target: Option<sweep::Target>,
+    rank: impl FnOnce(&Path) -> Result<Ranked, PipelineError>,
+) -> Result<Ranked, PipelineError> {
+    let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_nanos()).unwrap_or(0);
+    let ext = results.extension().and_then(|e| e.to_str()).unwrap_or("csv");
+    let copy = std::env::temp_dir().join(format!("bmac-rank-{}-{nanos}.{ext}", std::process::id()));
+    let ranked = crate::sweep::retarget::retarget(results, &copy, target).and_then(|_| rank(&copy));
+    let _ = std::fs::remove_file(&copy);
+    ranked
 }
 
 /// The objectives: `--objective metric:min|max`, or the sweep file's.

@@ -26,6 +26,7 @@ pub mod metrics;
 pub mod pareto;
 pub mod parse;
 pub mod results;
+pub mod retarget;
 pub mod run;
 pub mod sample;
 pub mod schema;
