@@ -236,3 +236,165 @@ fn sensitivity_from_stale_runs_stops() {
     let (_, stderr) = run(d, &["sensitivity", "s.toml", "--from", "runs.csv"], 2);
     assert!(stderr.contains("stale") && stderr.contains("the base design"), "{stderr}");
 }
+
+/// The raw text of field `key` of `bmac run --format json`'s pretty output at `indent`
+/// spaces (2: the report, 4: its `robustness`), `""` for null: compared as text and as Rust
+/// parses it (exact), not through serde_json's float parsing.
+fn json_text(json: &str, key: &str, indent: usize) -> String {
+    let needle = format!("\n{}\"{key}\": ", " ".repeat(indent));
+    let at = json.find(&needle).unwrap_or_else(|| panic!("no {key} in {json}")) + needle.len();
+    let text = json[at..].split([',', '\n']).next().unwrap().trim();
+    if text == "null" {
+        String::new()
+    } else {
+        text.to_string()
+    }
+}
+
+/// Export the first `k` ranked cases of `results` and check that `bmac run` on each gives
+/// the row's metrics bit for bit (the text of each number, and its bits as parsed).
+fn exported_cases_run_to_their_rows(d: &Path, results: &str, k: usize, robust: bool) {
+    let k_text = k.to_string();
+    let (csv, _) =
+        run(d, &["sweep", "rank", results, "--format", "csv", "--top", &k_text, "--export-top", &k_text, "designs"], 0);
+    let ranked = ranked_csv(csv.split("\n\n").next().unwrap());
+    assert_eq!(ranked.len(), k);
+    let mut metrics = vec![
+        ("actuation_time_s", 2),
+        ("actuation_error_s", 2),
+        ("tip_travel_max_mm", 2),
+        ("uptake_ul", 2),
+        ("full_wet_time_s", 2),
+        ("in_window", 2),
+        ("closes", 2),
+    ];
+    if robust {
+        for m in ["actuation_p05_s", "actuation_p50_s", "actuation_p95_s", "p_closes", "p_in_window"] {
+            metrics.push((m, 4));
+        }
+        for m in ["tip_travel_max_p05_mm", "tip_travel_max_p50_mm", "tip_travel_max_p95_mm"] {
+            metrics.push((m, 4));
+        }
+    }
+    for row in &ranked {
+        let file = format!("designs/rank-{:02}-{}.toml", row["position"].parse::<usize>().unwrap(), row["case_id"]);
+        let (json, _) = run(d, &["run", &file, "--format", "json"], 0);
+        for &(m, indent) in &metrics {
+            let got = json_text(&json, m, indent);
+            assert_eq!(got, row[m], "{file}: {m}");
+            if let (Ok(a), Ok(b)) = (got.parse::<f64>(), row[m].parse::<f64>()) {
+                assert_eq!(a.to_bits(), b.to_bits(), "{file}: {m}");
+            }
+        }
+    }
+}
+
+#[test]
+fn an_exported_grid_case_runs_to_its_row_bit_for_bit() {
+    let dir = setup(GRID);
+    let d = dir.path();
+    run(d, &["sweep", "run", "sweep.toml", "--out", "r.csv"], 0);
+    exported_cases_run_to_their_rows(d, "r.csv", 66, false);
+    // One case by its id: the design names the sweep, the case and the date, and keeps the
+    // base's comments; an existing file is kept without --force.
+    let id = rows(&d.join("r.csv"))[7]["case_id"].clone();
+    let (out, _) = run(d, &["sweep", "export", "r.csv", &id, "--out", "case.toml"], 0);
+    assert!(out.contains("wrote case.toml"), "{out}");
+    let text = std::fs::read_to_string(d.join("case.toml")).unwrap();
+    assert!(text.starts_with(&format!("# Case {id} (case_index 7) of the sweep ")), "{text}");
+    assert!(text.contains(" UTC:") && text.contains("# the delay channel"), "{text}");
+    // The same design from export and --export-top, but for the date.
+    let undated = |t: &str| t.lines().filter(|l| !l.contains(" UTC:")).collect::<Vec<_>>().join("\n");
+    let top = std::fs::read_to_string(d.join(format!("designs/rank-{:02}-{id}.toml", position_of(d, &id)))).unwrap();
+    assert_eq!(undated(&text), undated(&top));
+    let (_, stderr) = run(d, &["sweep", "export", "r.csv", &id, "--out", "case.toml"], 2);
+    assert!(stderr.contains("case.toml") && stderr.contains("--force"), "{stderr}");
+    run(d, &["sweep", "export", "r.csv", &id, "--out", "case.toml", "--force"], 0);
+    let (_, stderr) = run(d, &["sweep", "export", "r.csv", "0123456789abcdef", "--out", "none.toml"], 2);
+    assert!(stderr.contains("no row with case_id `0123456789abcdef`"), "{stderr}");
+    // Stale rows are not exported.
+    std::fs::write(d.join("base.toml"), BASE.replace("width_mm = 4.0\n[paper]", "width_mm = 5.0\n[paper]")).unwrap();
+    let (_, stderr) = run(d, &["sweep", "export", "r.csv", &id, "--out", "stale.toml"], 2);
+    assert!(stderr.contains("stale"), "{stderr}");
+    assert!(!d.join("stale.toml").exists());
+}
+
+/// The ranked position of case `id` in `r.csv`.
+fn position_of(d: &Path, id: &str) -> usize {
+    let (csv, _) = run(d, &["sweep", "rank", "r.csv", "--format", "csv", "--top", "0"], 0);
+    ranked_csv(&csv).iter().find(|r| r["case_id"] == id).unwrap()["position"].parse().unwrap()
+}
+
+#[test]
+fn an_exported_lhs_case_runs_to_its_row_bit_for_bit() {
+    // Latin-hypercube values have every digit: the design file must carry them exactly.
+    let lhs = r#"schema_version = 1
+base = "base.toml"
+sampler = "lhs"
+samples = 24
+seed = 7
+[[vary]]
+key = "strip.length_mm"
+range = [10.0, 25.0]
+[[vary]]
+key = "valve.gap_mm"
+range = [0.5, 4.0]
+[[vary]]
+key = "paper.hygro_strain_max"
+range = [0.006, 0.01]
+[[vary]]
+key = "feed.channel[0].width_mm"
+range = [1.0, 6.0]
+scale = "log"
+[target]
+actuation_time_s = 40.0
+[[objective]]
+metric = "actuation_error_s"
+sense = "min"
+"#;
+    let dir = setup(lhs);
+    let d = dir.path();
+    run(d, &["sweep", "run", "sweep.toml", "--out", "r.csv"], 0);
+    exported_cases_run_to_their_rows(d, "r.csv", 24, false);
+}
+
+#[test]
+fn an_exported_robust_case_runs_to_its_row_bit_for_bit() {
+    let robust = r#"schema_version = 1
+base = "base.toml"
+sampler = "grid"
+[[vary]]
+key = "feed.channel[0].length_mm"
+values = [0.0, 5.0, 12.5]
+[[vary]]
+key = "strip.length_mm"
+values = [15.0, 20.0]
+[target]
+actuation_time_s = 30.0
+window_s = 6.0
+[robustness]
+samples = 64
+seed = 3
+[robustness.relative_sd]
+"paper.washburn_mm2_per_s" = 0.1
+"paper.hygro_strain_max" = 0.08
+"tape.thickness_um" = 0.02
+[[objective]]
+metric = "p_in_window"
+sense = "max"
+"#;
+    let dir = setup(robust);
+    let d = dir.path();
+    run(d, &["sweep", "run", "sweep.toml", "--out", "r.csv"], 0);
+    exported_cases_run_to_their_rows(d, "r.csv", 6, true);
+    // The samples are the case's: without its stream_id the design draws other ones.
+    let (csv, _) = run(d, &["sweep", "rank", "r.csv", "--format", "csv", "--top", "1"], 0);
+    let best = &ranked_csv(&csv)[0];
+    let file = format!("designs/rank-01-{}.toml", best["case_id"]);
+    let text = std::fs::read_to_string(d.join(&file)).unwrap();
+    assert!(text.contains(&format!("stream_id = \"{}\"", best["case_id"])), "{text}");
+    let own: String = text.lines().filter(|l| !l.starts_with("stream_id")).map(|l| format!("{l}\n")).collect();
+    std::fs::write(d.join("own.toml"), own).unwrap();
+    let (json, _) = run(d, &["run", "own.toml", "--format", "json"], 0);
+    assert_ne!(json_text(&json, "actuation_p50_s", 4), best["actuation_p50_s"]);
+}

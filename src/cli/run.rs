@@ -370,7 +370,9 @@ fn robust_report(
     let target = design.target.filter(|t| t.window_s.is_some());
     let window = target.map(|t| move |x: f64| t.in_window(Some(x)));
     let window = window.as_ref().map(|w| w as &(dyn Fn(f64) -> bool + Sync));
-    match crate::robust::evaluate(&keyed, &design.inputs, (nominal, options), r, hash, window) {
+    // The stream of (seed, stream_id), by default of (seed, design hash).
+    let stream = r.stream_id.as_deref().unwrap_or(hash);
+    match crate::robust::evaluate(&keyed, &design.inputs, (nominal, options), r, stream, window) {
         Ok(summary) => {
             report.robustness = Some(RobustReport::new(r, &summary, started.elapsed().as_secs_f64()));
             None

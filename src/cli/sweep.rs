@@ -48,6 +48,9 @@ pub enum SweepCommand {
     Merge(MergeArgs),
     /// Rank saved results and print the ranked table.
     Rank(RankArgs),
+    /// Write one case of a results file as a complete design file (`bmac run` on it gives
+    /// the row's metrics).
+    Export(super::sweep_export::ExportArgs),
 }
 
 /// The format of a results file.
@@ -226,6 +229,10 @@ pub struct RankArgs {
     /// rank and case id (`DIR/rank-01-CASEID/strip.pvd`); needs the sweep file.
     #[arg(long, num_args = 2, value_names = ["K", "DIR"])]
     pub vtk_top: Vec<String>,
+    /// Write the design file of each of the first K ranked cases (`DIR/rank-01-CASEID.toml`,
+    /// …), as `bmac sweep export` writes one; needs the sweep file.
+    #[arg(long, num_args = 2, value_names = ["K", "DIR"])]
+    pub export_top: Vec<String>,
     /// Write the Pareto scatter of the first two objectives (SVG and PNG) to this folder.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
@@ -242,6 +249,7 @@ pub fn execute(cli: &Cli, args: &SweepArgs) -> Result<Outcome, CliError> {
         SweepCommand::Plan(a) => plan(cli, a).map(Outcome::from),
         SweepCommand::Merge(a) => merge(cli, a),
         SweepCommand::Rank(a) => rank(cli, a).map(Outcome::from),
+        SweepCommand::Export(a) => super::sweep_export::export(cli, a).map(Outcome::from),
     }
 }
 
@@ -717,11 +725,13 @@ fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {
     let objectives = rank_objectives(args, loaded.as_ref())?;
     let constraints: Vec<Constraint> = loaded.as_ref().map(|l| l.sweep.constraints.clone()).unwrap_or_default();
     let rule = rank_rule(args, loaded.as_ref(), &objectives)?;
-    let vtk_top = vtk_top_arg(args, loaded.is_some())?;
+    let vtk_top = k_dir_arg("--vtk-top", &args.vtk_top, loaded.is_some())?;
+    let export_top = k_dir_arg("--export-top", &args.export_top, loaded.is_some())?;
     // The plot shows the first PLOT_ROWS ranked rows (every row of any but the largest
     // sweeps: feasible ones first); the table, its own count.
     let table = if args.top == 0 { usize::MAX } else { args.top };
-    let wanted = table.max(vtk_top.as_ref().map_or(0, |v| v.0)).max(if args.plot.is_some() { PLOT_ROWS } else { 0 });
+    let tops = vtk_top.as_ref().map_or(0, |v| v.0).max(export_top.as_ref().map_or(0, |v| v.0));
+    let wanted = table.max(tops).max(if args.plot.is_some() { PLOT_ROWS } else { 0 });
     let wanted = if wanted == usize::MAX { 0 } else { wanted };
     let ranked = match retarget {
         None => run::rank_file(&args.results, &objectives, &constraints, &rule, wanted),
@@ -734,6 +744,12 @@ fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {
     if let (Some((k, dir)), Some(l)) = (&vtk_top, &loaded) {
         for folder in super::sweep_outputs::write_top_animations(l, &ranked, *k, dir, args.force)? {
             notes.push(format!("animation: {folder}"));
+        }
+    }
+    if let (Some((k, dir)), Some(l)) = (&export_top, &loaded) {
+        let cases = top_cases(&ranked, *k)?;
+        for file in super::sweep_export::export_top(l, &args.results, &cases, dir, args.force)? {
+            notes.push(format!("design: {file}"));
         }
     }
     if let Some(dir) = &args.plot {
@@ -870,22 +886,41 @@ fn rank_rule(args: &RankArgs, loaded: Option<&Loaded>, objectives: &[Objective])
     Ok(rule)
 }
 
-/// `--vtk-top K DIR`, which needs the sweep file to rebuild the designs.
-fn vtk_top_arg(args: &RankArgs, have_sweep: bool) -> Result<Option<(usize, PathBuf)>, CliError> {
-    let vtk_top = match args.vtk_top.as_slice() {
+/// `--vtk-top K DIR` or `--export-top K DIR` (`flag`), which need the sweep file to rebuild
+/// the designs.
+fn k_dir_arg(flag: &str, values: &[String], have_sweep: bool) -> Result<Option<(usize, PathBuf)>, CliError> {
+    let parsed = match values {
         [k, dir] => Some((
             k.parse::<usize>()
-                .map_err(|_| CliError::Usage(format!("--vtk-top K DIR: K must be a count, but is `{k}`")))?,
+                .map_err(|_| CliError::Usage(format!("{flag} K DIR: K must be a count, but is `{k}`")))?,
             PathBuf::from(dir),
         )),
         _ => None,
     };
-    if vtk_top.is_some() && !have_sweep {
-        return Err(CliError::Usage(
-            "--vtk-top needs the sweep file (--sweep SWEEP.toml) to rebuild the designs".into(),
-        ));
+    if parsed.is_some() && !have_sweep {
+        return Err(CliError::Usage(format!(
+            "{flag} needs the sweep file (--sweep SWEEP.toml) to rebuild the designs"
+        )));
     }
-    Ok(vtk_top)
+    Ok(parsed)
+}
+
+/// The first `k` ranked rows as (position, case_index, case_id).
+fn top_cases(ranked: &Ranked, k: usize) -> Result<Vec<(usize, u64, String)>, CliError> {
+    let (Some(index), Some(id)) = (ranked.columns.position("case_index"), ranked.columns.position("case_id")) else {
+        return Err(CliError::Usage("the results have no case_index and case_id columns".into()));
+    };
+    ranked
+        .top
+        .iter()
+        .take(k)
+        .map(|row| {
+            let case_index = row.fields[index]
+                .parse()
+                .map_err(|_| CliError::Failed(format!("bad case_index `{}`", row.fields[index])))?;
+            Ok((row.position, case_index, row.fields[id].clone()))
+        })
+        .collect()
 }
 
 /// Rows of a results file the Pareto plot shows at most.

@@ -51,6 +51,9 @@ pub struct Robustness {
     /// Master seed (0 when not given).
     pub seed: u64,
     pub spreads: Vec<Spread>,
+    /// The key of the sample stream, when the file gives one (`stream_id`): a design's run
+    /// draws from the stream of (seed, stream_id), by default (seed, design hash).
+    pub stream_id: Option<String>,
 }
 
 /// The path of a spread's value in the file.
@@ -93,8 +96,16 @@ pub fn parse(raw: &RobustnessSection, file: &SourceFile) -> Result<Robustness, D
         DistributionKey::Lognormal => Distribution::Lognormal,
         DistributionKey::Normal => Distribution::Normal,
     };
+    if raw.stream_id.as_ref().is_some_and(|s| s.trim().is_empty()) {
+        return Err(file.error(
+            &["robustness", "stream_id"],
+            "must not be empty".into(),
+            Some("omit it to draw the design's own stream (its hash)".into()),
+        ));
+    }
     let samples = raw.samples as u32;
-    Ok(Robustness { samples, distribution, seed: raw.seed.unwrap_or(0), spreads })
+    let stream_id = raw.stream_id.clone();
+    Ok(Robustness { samples, distribution, seed: raw.seed.unwrap_or(0), spreads, stream_id })
 }
 
 /// Check every key against a design: `nominal(key)` gives the key's resolved value in its

@@ -54,6 +54,9 @@ pub struct RobustnessSection {
     pub distribution: DistributionKey,
     /// Master seed of the sample stream (default 0).
     pub seed: Option<u64>,
+    /// The key of the sample stream (design files only): by default the design's hash; a
+    /// case exported from a sweep sets its case id, so `bmac run` draws the sweep's samples.
+    pub stream_id: Option<String>,
     /// Relative standard deviation per dotted design key.
     #[serde(default)]
     pub relative_sd: std::collections::BTreeMap<String, f64>,

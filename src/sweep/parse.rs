@@ -482,7 +482,7 @@ impl Checker<'_> {
             objectives,
             constraints,
             select,
-            robustness: raw.robustness.as_ref().map(|r| robustness::parse(r, self.file)).transpose()?,
+            robustness: raw.robustness.as_ref().map(|r| self.robustness(r)).transpose()?,
         };
         if let Err(message) = Plan::new(&sweep) {
             let at: &[&str] = if self.file.value_span(&["sampler"]).is_some() { &["sampler"] } else { &["vary"] };
@@ -527,6 +527,19 @@ impl Checker<'_> {
     }
 
     /// `[target]`: a positive actuation time and a window of zero or more.
+    /// `[robustness]` of a sweep: each case draws the stream of its own case id, so the
+    /// table takes no `stream_id`.
+    fn robustness(&self, raw: &crate::design::schema::RobustnessSection) -> Result<Robustness, DesignError> {
+        if raw.stream_id.is_some() {
+            return Err(self.err(
+                &["robustness", "stream_id"],
+                "is for design files: each case of a sweep draws the samples of its own case id".into(),
+                None,
+            ));
+        }
+        robustness::parse(raw, self.file)
+    }
+
     fn target(&self, raw: &SweepFile) -> Result<Option<Target>, DesignError> {
         raw.target.as_ref().map(|t| crate::design::target::parse(t, self.file)).transpose()
     }
