@@ -80,9 +80,7 @@ pub const DEFAULT_VTK_FRAMES: usize = 100;
 const PLOT_PROFILES: usize = 6;
 /// Samples of the plotted time series.
 const PLOT_SAMPLES: usize = 400;
-/// zlib level of `--vtk-zlib`: level 1 encodes a 200-node frame in about 2.6 ms against 13 ms
-/// at level 6, for files 10 % larger (`cargo bench --bench run_outputs`).
-const VTK_ZLIB_LEVEL: u32 = 1;
+use crate::output::vtk_size::{self, ZLIB_LEVEL as VTK_ZLIB_LEVEL};
 
 /// The times each output asks for, and the merged request.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -320,6 +318,11 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
     let times = times(args, spec)?;
     let options = options(args, &times);
     let plan = sim::plan(spec, &options)?;
+    if args.vtk.is_some() {
+        // The frames asked for and the actuation frame, of the beam nodes and the front.
+        vtk_size::check_animation_budget(spec.beam_nodes + 1, times.vtk_frames.len() + 1, args.vtk_zlib, 1)
+            .map_err(|e| CliError::Usage(e.to_string()))?;
+    }
     let compression = if args.vtk_zlib { Compression::Zlib { level: VTK_ZLIB_LEVEL } } else { Compression::None };
     let anim_options = AnimationOptions::new(compression, args.force);
     check_outputs(args, &anim_options.vtk.stem)?;

@@ -11,5 +11,6 @@ pub mod run_plots;
 pub mod sensitivity;
 pub mod table;
 pub mod vtk;
+pub mod vtk_size;
 
 pub use atomic::write_atomic;
