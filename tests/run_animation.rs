@@ -234,8 +234,12 @@ fn run_and_check(root: &Path, name: &str, design: &str, frames: usize) -> usize 
         assert_eq!(vtu.cells % 16, 0, "2 + 2 cells through, 4 across");
         assert_eq!(field_values(&vtu.text, "TimeValue"), vec![*t], "{name} {file}: TimeValue equals the .pvd");
         let sat = vtu.cell("saturation");
-        assert!(sat.iter().all(|a| (0.0..=1.0).contains(a)), "{name} {file}: saturation in [0, 1]");
         let layer = vtu.cell("layer");
+        for (a, l) in sat.iter().zip(layer) {
+            // Paper cells carry the saturation; tape cells NaN (issue 20).
+            let ok = if *l == 0.0 { (0.0..=1.0).contains(a) } else { a.is_nan() };
+            assert!(ok, "{name} {file}: saturation {a} on a cell of layer {l}");
+        }
         assert!(layer.contains(&0.0) && layer.contains(&1.0), "paper and tape cells");
         assert!(vtu.points.iter().all(|v| v.is_finite()));
         let tip = field_values(&vtu.text, "TipPosition");
@@ -308,7 +312,11 @@ fn zlib_frames_read_back() {
         assert!(z.text.contains("compressor=\"vtkZLibDataCompressor\""));
         assert!(z.text.len() < p.text.len() / 2, "{} vs {}", z.text.len(), p.text.len());
         assert_eq!(z.points, p.points);
-        assert_eq!(z.cell_arrays, p.cell_arrays);
+        // Bit for bit, the tape's NaNs included.
+        let bits = |v: &Vtu| -> Vec<(String, Vec<u64>)> {
+            v.cell_arrays.iter().map(|(n, a)| (n.clone(), a.iter().map(|x| x.to_bits()).collect())).collect()
+        };
+        assert!(bits(&z) == bits(&p), "{file}: cell arrays differ between zlib and plain");
     }
 }
 

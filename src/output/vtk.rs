@@ -53,11 +53,11 @@
 //! | where | name | meaning |
 //! |---|---|---|
 //! | cell | `layer` (UInt8) | 0 paper, 1 tape (the pad file has 2) |
-//! | cell | `saturation` | the interval's paper saturation (on every cell of the section, tape cells too; mask with `layer`) |
-//! | cell | `paper_modulus_pa` | the interval's paper modulus, Pa (likewise on the whole section) |
-//! | cell | `hygro_strain` | the interval's hygroscopic strain (likewise) |
-//! | cell | `curvature_per_m` | the interval's curvature, 1/m |
-//! | cell | `bending_stress_pa` | bending stress at the cell's centre height, Pa, linear in `ζ` within a layer between the layer's two face values |
+//! | cell | `saturation` | paper cells: the interval's paper saturation; tape cells: NaN |
+//! | cell | `paper_modulus_pa` | paper cells: the interval's paper modulus, Pa; tape cells: NaN |
+//! | cell | `hygro_strain` | paper cells: the interval's hygroscopic strain; tape cells: NaN |
+//! | cell | `curvature_per_m` | the interval's curvature, 1/m (every cell of the section) |
+//! | cell | `bending_stress_pa` | bending stress at the cell's centre height, Pa, linear in `ζ` within a layer between the layer's two face values (each layer its own) |
 //! | point | `displacement_m` (3 components) | deformed − undeformed position, m (pyvista `warp_by_vector`, ParaView *Warp By Vector* / glyphs) |
 //! | field | `TimeValue` (1 tuple) | the frame's time, s |
 //! | field | `TipPosition` (3 components, 1 tuple) | the reference line's tip, `(x, 0, z)` of the last station, m |
@@ -620,7 +620,8 @@ struct CellArrays {
 }
 
 /// Cell (i, k, j) at (i·nk + k)·nj + j; tape levels k < tape_cells first. The stress varies
-/// linearly across each layer between its face values.
+/// linearly across each layer between its face values; the paper-only arrays are NaN on tape
+/// cells.
 fn cell_arrays(sec: &Section, frame: &Frame, n_cells: usize) -> CellArrays {
     let nk = sec.tape_cells + sec.paper_cells;
     let mut layer = Raw::with_capacity(n_cells);
@@ -635,7 +636,13 @@ fn cell_arrays(sec: &Section, frame: &Frame, n_cells: usize) -> CellArrays {
                 let w = ((k - sec.tape_cells) as f64 + 0.5) / sec.paper_cells as f64;
                 (LAYER_PAPER, s.paper_interface + (s.paper_free_face - s.paper_interface) * w)
             };
-            let row = [iv.saturation, iv.paper_modulus_pa, iv.hygro_strain, iv.curvature_per_m, sigma];
+            // The paper's own fields are NaN on the tape (as on the pad): no reader colours
+            // the tape by the paper's saturation or swelling.
+            let row = if code == LAYER_TAPE {
+                [f64::NAN, f64::NAN, f64::NAN, iv.curvature_per_m, sigma]
+            } else {
+                [iv.saturation, iv.paper_modulus_pa, iv.hygro_strain, iv.curvature_per_m, sigma]
+            };
             for _ in 0..sec.width_cells {
                 layer.u8(code);
                 for (raw, v) in values.iter_mut().zip(row) {
@@ -1065,7 +1072,14 @@ mod tests {
                     assert!((stress[id(i, k, j)] - want * f).abs() < 1e-6 * f * 1e6, "paper stress {i} {k}");
                 }
                 for k in 0..nk {
-                    assert_eq!(sat[id(i, k, j)], i as f64 / n as f64);
+                    // The paper's fields on paper cells only; NaN on the tape.
+                    for name in ["saturation", "paper_modulus_pa", "hygro_strain"] {
+                        let v = cell_array(rb, name)[id(i, k, j)];
+                        assert_eq!(v.is_nan(), k < sec.tape_cells, "{name} at level {k}: {v}");
+                    }
+                    if k >= sec.tape_cells {
+                        assert_eq!(sat[id(i, k, j)], i as f64 / n as f64);
+                    }
                     assert_eq!(cell_array(rb, "curvature_per_m")[id(i, k, j)], kappa);
                 }
             }
@@ -1110,7 +1124,11 @@ mod tests {
         let (a, b) = (read_back(&raw), read_back(&zip));
         assert_eq!(a.points, b.points);
         assert_eq!(a.connectivity, b.connectivity);
-        assert_eq!(a.cell, b.cell);
+        // Bit for bit (the tape's NaNs included).
+        let bits = |rb: &ReadBack| -> Vec<(String, Vec<u64>)> {
+            rb.cell.iter().map(|(n, _, v)| (n.clone(), v.iter().map(|x| x.to_bits()).collect())).collect()
+        };
+        assert!(bits(&a) == bits(&b), "cell arrays differ after decoding");
         assert_eq!(a.point, b.point);
     }
 

@@ -11,7 +11,8 @@ RUN_DIR holds one STEM.pvd, its frames STEM_NNNNNN.vtu and optionally the pad ST
 - strip frames have the cell arrays layer, saturation, paper_modulus_pa, hygro_strain,
   curvature_per_m, bending_stress_pa, the point array displacement_m (3 components), and the
   field arrays TimeValue (1 value) and TipPosition (3 values); all cells are hexahedra with a
-  positive volume (pyvista compute_cell_sizes); the pad has layer == 2;
+  positive volume (pyvista compute_cell_sizes); the pad has layer == 2; saturation,
+  paper_modulus_pa and hygro_strain are NaN on the tape cells (layer 1) and finite on the paper;
 - TipPosition lies on the mesh's tip face: the points whose undeformed x (points minus
   displacement) is largest lie on one straight segment through the reference line's tip, so
   the distance from TipPosition to that line is below 1e-12 m, and its y is 0;
@@ -49,6 +50,8 @@ import pyvista as pv  # noqa: E402
 pv.OFF_SCREEN = True
 
 CELL_ARRAYS = ["layer", "saturation", "paper_modulus_pa", "hygro_strain", "curvature_per_m", "bending_stress_pa"]
+# The paper's own arrays: NaN on tape cells.
+PAPER_ONLY = ["saturation", "paper_modulus_pa", "hygro_strain"]
 POINT_ARRAY = "displacement_m"
 VTK_HEXAHEDRON = 12
 
@@ -78,7 +81,7 @@ def check_same(a, b, what):
     a = np.asarray(a)
     b = np.asarray(b)
     need(a.shape == b.shape, f"{what}: shapes differ between meshio {a.shape} and pyvista {b.shape}")
-    need(np.array_equal(a, b), f"{what}: values differ between meshio and pyvista")
+    need(np.array_equal(a, b, equal_nan=True), f"{what}: values differ between meshio and pyvista")
 
 
 def check_file(path):
@@ -114,6 +117,10 @@ def check_file(path):
     names = list(m.cell_data.keys())
     need(names == CELL_ARRAYS, f"{path}: cell arrays {names}, expected {CELL_ARRAYS}")
     need(set(np.unique(layer)) <= {0, 1}, f"{path}: layer values {np.unique(layer)}")
+    for name in PAPER_ONLY:
+        values = m.cell_data[name][0]
+        need(np.all(np.isnan(values[layer == 1])), f"{path}: {name} is not NaN on the tape cells")
+        need(np.all(np.isfinite(values[layer == 0])), f"{path}: {name} is not finite on the paper cells")
     need("TimeValue" in m.field_data and "TipPosition" in m.field_data, f"{path}: field data {list(m.field_data)}")
     t = np.asarray(m.field_data["TimeValue"]).ravel()
     tip = np.asarray(m.field_data["TipPosition"]).ravel()
