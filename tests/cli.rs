@@ -164,10 +164,12 @@ fn series_csv_has_units_and_is_not_overwritten() {
         "time_s,front_position_mm,wetted_length_mm,tip_travel_mm,front_point_travel_mm,design_hash,bmac_version"
     );
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').take(5).map(|x| x.parse().unwrap()).collect()).collect();
-    assert_eq!(rows.len(), 301);
+    // 301 evenly spaced rows, and 40 packed around the actuation at 1.789 s (one on a whole
+    // second: 1.789 · 2 = 3.578 is not, so all 40 are new).
+    assert_eq!(rows.len(), 341);
     // Row at t = 1 s (t_end 300 s, 300 intervals): front at √(8.344 · 1) mm.
-    assert!((rows[1][0] - 1.0).abs() < 1e-12);
-    assert!((rows[1][1] - 8.344f64.sqrt()).abs() < 1e-6);
+    let at_1 = rows.iter().find(|r| (r[0] - 1.0).abs() < 1e-12).expect("a row at 1 s");
+    assert!((at_1[1] - 8.344f64.sqrt()).abs() < 1e-6);
     // A second run refuses to overwrite, and leaves the file as it was.
     bmac()
         .arg("run")

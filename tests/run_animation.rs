@@ -6,8 +6,8 @@
 //!
 //! Checked on every frame: array names, hexahedra with positive corner Jacobians, the time in
 //! the file equal to the `.pvd`'s, and the tip (`TipPosition`) equal to the `--series` row of
-//! the same time (frames and series rows share their times: `--vtk-frames N+1` with
-//! `--series-samples N`); the actuation frame's tip on the gap to 1e-9 m; the `.pvd` in time
+//! the same time (every frame has a series row: `--vtk-frames N+1` with `--series-samples N`,
+//! and the actuation row); the actuation frame's tip on the gap to 1e-9 m; the `.pvd` in time
 //! order; `--force` and the checks before solving; a run stopped midway leaves a `.pvd` that
 //! opens.
 
@@ -215,9 +215,12 @@ fn run_and_check(root: &Path, name: &str, design: &str, frames: usize) -> usize 
         std::fs::read_dir(&dir).unwrap().filter(|e| e.as_ref().unwrap().path().extension().unwrap() == "vtu");
     assert_eq!(vtu_files.count(), strip.len() + 1, "{name}: the folder holds the listed frames and the pad");
 
-    // Every series row has its frame (the frames end where the run's series ends), plus the
-    // actuation frame.
-    assert_eq!(strip.len(), rows.len() + 1, "{name}: {} frames for {} series rows", strip.len(), rows.len());
+    // Every frame has its series row, the actuation frame too (the frames end where the run's
+    // series ends); the other rows are those packed around the actuation (issue 20).
+    let has_frame = |t: f64| strip.iter().any(|s| (s.0 - t).abs() <= 1e-9 * t.max(1.0));
+    let on_frames = rows.iter().filter(|r| has_frame(r.0)).count();
+    assert_eq!(strip.len(), on_frames, "{name}: {} frames for {on_frames} series rows on them", strip.len());
+    assert!(rows.len() > on_frames, "{name}: rows packed around the actuation");
     // (serde_json's default float parsing may be off by an ulp.)
     let is_act = |t: f64| (t - actuation).abs() <= 1e-14 * actuation;
     let n_act = strip.iter().filter(|s| is_act(s.0)).count();

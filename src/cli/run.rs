@@ -140,7 +140,14 @@ fn plot_times(spec: &ValveSpec) -> PlotTimes {
     }
 }
 
-fn times(args: &RunArgs, spec: &ValveSpec) -> Result<Times, CliError> {
+/// The reduced model's actuation time of `spec` (the reduced model's own, and a close guess of
+/// the full model's), to pack the `--series` rows around before the run.
+fn predicted_actuation(spec: &ValveSpec) -> Option<f64> {
+    sim::reduced::events(&sim::ReducedModel::new(spec), spec.gap, spec.t_end).actuation_time
+}
+
+/// The times of every output; the `--series` rows are packed around `actuation`.
+fn times(args: &RunArgs, spec: &ValveSpec, actuation: Option<f64>) -> Result<Times, CliError> {
     let t_end = spec.t_end;
     if args.series_samples == 0 {
         return Err(CliError::Usage("--series-samples must be at least 1, but is 0".into()));
@@ -162,7 +169,11 @@ fn times(args: &RunArgs, spec: &ValveSpec) -> Result<Times, CliError> {
         Vec::new()
     };
     Ok(Times {
-        csv_series: if args.series.is_some() { Request::series(t_end, args.series_samples) } else { Vec::new() },
+        csv_series: if args.series.is_some() {
+            Request::series_with_event(t_end, args.series_samples, actuation)
+        } else {
+            Vec::new()
+        },
         csv_fields: union(&[&args.field_times]),
         vtk_frames,
         plot: args.plot.is_some().then(|| plot_times(spec)),
@@ -309,13 +320,36 @@ fn write_plots(
     Ok(vec![format!("plots             {} files in {}", files.len(), dir.display())])
 }
 
+/// The full model closes at its own time, near the reduced model's the rows were packed
+/// around: a second run, stopped at actuation, records the row at exactly that time, which is
+/// added to `recording` and `csv_series` (the series times do not change the solution, so the
+/// second run closes at the same time; if it did not, no row is added).
+fn actuation_row(
+    spec: &ValveSpec,
+    result: &RunResult,
+    recording: &mut Recording,
+    csv_series: &mut Vec<f64>,
+) -> Result<(), CliError> {
+    let Some(t) = result.actuation_time.filter(|t| !contains(csv_series, *t)) else { return Ok(()) };
+    let request = Request { series_times: vec![t], ..Request::default() };
+    let options = RunOptions { stop_at_actuation: true, request };
+    let (again, rows) = sim::plan(spec, &options)?.run(&options);
+    let Some(row) = rows.series.into_iter().find(|r| r.time == t && again.actuation_time == Some(t)) else {
+        return Ok(());
+    };
+    recording.series.insert(recording.series.partition_point(|r| r.time < t), row);
+    csv_series.insert(csv_series.partition_point(|x| *x < t), t);
+    Ok(())
+}
+
 /// Run the command: plan (model choice and budgets), check every output can be written, run
 /// once recording what the outputs need, write them, print the report.
 pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
     let catalog = load_catalog(cli)?;
     let design = crate::design::load(&args.design, &catalog)?;
     let spec = &design.spec;
-    let times = times(args, spec)?;
+    let predicted = args.series.as_ref().and_then(|_| predicted_actuation(spec));
+    let mut times = times(args, spec, predicted)?;
     let options = options(args, &times);
     let plan = sim::plan(spec, &options)?;
     if args.vtk.is_some() {
@@ -326,7 +360,10 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
     let compression = if args.vtk_zlib { Compression::Zlib { level: VTK_ZLIB_LEVEL } } else { Compression::None };
     let anim_options = AnimationOptions::new(compression, args.force);
     check_outputs(args, &anim_options.vtk.stem)?;
-    let (result, recording) = plan.run(&options);
+    let (result, mut recording) = plan.run(&options);
+    if args.series.is_some() {
+        actuation_row(spec, &result, &mut recording, &mut times.csv_series)?;
+    }
     let hash = design.inputs.hash();
     let mut report =
         RunReport::new(&design.name, &hash, spec, &result, &seed_groups(&spec.laminate, spec.strip_length));

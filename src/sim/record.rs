@@ -25,6 +25,23 @@ impl Request {
         (0..=samples).map(|k| t_end * k as f64 / samples as f64).collect()
     }
 
+    /// [`Request::series`], with rows packed around an event at `event` (the actuation): a row
+    /// at exactly `event`, and [`EVENT_ROWS`] rows spaced `event / 20` over `(0, 2·event]`
+    /// (those within `t_end`), so that the approach to the event and what follows it are
+    /// resolved however early it comes. Increasing, exact duplicates dropped.
+    pub fn series_with_event(t_end: f64, samples: usize, event: Option<f64>) -> Vec<f64> {
+        let mut out = Self::series(t_end, samples);
+        if let Some(t) = event.filter(|t| t.is_finite() && *t > 0.0 && *t <= t_end) {
+            let half = EVENT_ROWS / 2;
+            let dense = (1..=EVENT_ROWS).filter(|&k| k != half).map(|k| t * k as f64 / half as f64);
+            out.extend(dense.filter(|x| *x <= t_end));
+            out.sort_by(f64::total_cmp);
+            out.dedup();
+            return with_time(&out, Some(t));
+        }
+        out
+    }
+
     /// Whether anything is asked for.
     pub fn is_empty(&self) -> bool {
         self.series_times.is_empty()
@@ -33,6 +50,9 @@ impl Request {
             && !self.frame_at_actuation
     }
 }
+
+/// Rows that [`Request::series_with_event`] packs around an event.
+pub const EVENT_ROWS: usize = 40;
 
 /// The recorded outputs.
 #[derive(Debug, Clone, PartialEq, Default)]

@@ -1,0 +1,68 @@
+//! Output that does not mislead (issue 20, "What a valve designer hits on first use"): one test
+//! per defect, each failing before its fix.
+
+mod common;
+
+use std::path::Path;
+
+use assert_cmd::Command;
+use common::seed_with;
+
+fn bmac() -> Command {
+    Command::cargo_bin("bmac").unwrap()
+}
+
+/// The issue's valve A: a 15 × 3 mm Grade 41 strip, 1 mm gap, fed at the clamp, no channels.
+fn valve_a() -> String {
+    seed_with("length_mm = 20.0", "length_mm = 15.0")
+        .replace("width_mm = 4.0", "width_mm = 3.0")
+        .replace("gap_mm = 3.0", "gap_mm = 1.0")
+}
+
+/// `(time_s, tip_travel_mm)` of each row of a `--series` CSV.
+fn series(path: &Path) -> Vec<(f64, f64)> {
+    let text = std::fs::read_to_string(path).unwrap();
+    text.lines()
+        .skip(1)
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').take(5).map(|x| x.parse().unwrap()).collect();
+            (v[0], v[3])
+        })
+        .collect()
+}
+
+/// Run `design` with `--series`; returns the actuation time, the gap (mm) and the rows.
+fn run_series(dir: &Path, name: &str, design: &str) -> (f64, f64, Vec<(f64, f64)>) {
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, design).unwrap();
+    let csv = dir.join(format!("{name}.csv"));
+    let out = bmac().arg("run").arg(&path).arg("--series").arg(&csv).args(["--format", "json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    (v["actuation_time_s"].as_f64().expect("closes"), v["gap_mm"].as_f64().unwrap(), series(&csv))
+}
+
+/// Before the fix valve A (closing at 0.32 s of t_end = 300 s) had no row between 0 and
+/// 0.75 s. Now a row lies at the actuation time (the CSV's ten significant digits: 5e-10
+/// relative), its tip travel is the gap to the same digits, and rows are spaced at most
+/// t_act / 20 over [0, 1.5 t_act]; for the reduced model and for the full dynamic model (which
+/// closes at its own time, 0.6 % after the reduced model's the rows are packed around).
+#[test]
+fn series_has_a_row_at_the_actuation_time_and_rows_packed_around_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let reduced = valve_a().replace("fidelity = \"auto\"", "fidelity = \"reduced\"");
+    let full = valve_a()
+        .replace("fidelity = \"auto\"", "fidelity = \"full\"\ncells = 40")
+        .replace("t_end_s = 300.0", "t_end_s = 5.0");
+    for (name, design) in [("reduced", reduced), ("full", full)] {
+        let (t_act, gap, rows) = run_series(dir.path(), name, &design);
+        assert!(t_act < 0.75, "{name}: valve A closes early ({t_act} s)");
+        let at = rows.iter().find(|r| (r.0 - t_act).abs() <= 1e-9 * t_act);
+        let at = at.unwrap_or_else(|| panic!("{name}: no row at the actuation time {t_act}"));
+        assert!((at.1 - gap).abs() <= 1e-9 * gap, "{name}: tip {} mm at actuation, gap {gap} mm", at.1);
+        let near: Vec<f64> = rows.iter().map(|r| r.0).filter(|t| *t <= 1.5 * t_act).collect();
+        let widest = near.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
+        assert!(widest <= t_act / 20.0 * (1.0 + 1e-6), "{name}: rows {widest} s apart near actuation");
+        assert!(near.len() >= 30, "{name}: {} rows over [0, 1.5 t_act]", near.len());
+    }
+}
