@@ -66,3 +66,69 @@ fn series_has_a_row_at_the_actuation_time_and_rows_packed_around_it() {
         assert!(near.len() >= 30, "{name}: {} rows over [0, 1.5 t_act]", near.len());
     }
 }
+
+/// `bmac fit` printed the optimiser's Rust debug value (`Converged { ftol: true, xtol: false }`);
+/// now it says in words how the fit ended, in the text and in the JSON.
+#[test]
+fn fit_says_how_it_ended_in_words() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("w.csv");
+    // x = sqrt(8.344 t) mm, rounded to 0.1 mm.
+    std::fs::write(&data, "time_s,front_mm\n1,2.9\n4,5.8\n9,8.7\n16,11.6\n25,14.4\n36,17.3\n").unwrap();
+    for format in ["text", "json"] {
+        let out = bmac()
+            .args(["fit", "wetting"])
+            .arg(&data)
+            .args(["--paper", "whatman-41", "--fluid", "water-20c", "--format", format])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(!text.contains("Converged {") && !text.contains("ftol"), "{text}");
+        assert!(text.contains("converged: the relative"), "{text}");
+    }
+}
+
+/// `bmac check` printed `permeability_m2 0.000000000002` and left out the name-valued keys.
+/// Now every number is in its shortest exact form and the names are there with their origins.
+#[test]
+fn check_prints_short_exact_numbers_and_the_names() {
+    let design = common::design_path("assay-valve-b-substrate.toml");
+    let out = bmac().arg("check").arg(&design).output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    let row = |key: &str| -> Vec<String> {
+        let line = text.lines().find(|l| l.split_whitespace().next() == Some(key));
+        line.unwrap_or_else(|| panic!("no row {key} in {text}")).split_whitespace().map(String::from).collect()
+    };
+    assert_eq!(row("paper.permeability_m2")[1], "2e-12");
+    assert_eq!(row("solver.max_work")[1], "1e9");
+    assert_eq!(row("solver.cells")[1], "200");
+    assert_eq!(row("solver.max_cell_fraction")[1], "0.125");
+    assert!(!text.contains("0.000000000"), "{text}");
+    // Every number reads back exactly (the JSON holds the same values).
+    let json = bmac().arg("check").arg(&design).args(["--format", "json"]).output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    for value in v["values"].as_array().unwrap() {
+        let key = value["key"].as_str().unwrap();
+        let printed: f64 = row(key)[1].parse().unwrap();
+        let want = value["value"].as_f64().unwrap();
+        assert!((printed - want).abs() <= 1e-15 * want.abs(), "{key}: {printed} vs {want}");
+    }
+    // The name-valued keys, with their origins (this file's lines, or the default).
+    for (key, name, origin) in [
+        ("paper.grade", "whatman-41", "design file, line"),
+        ("tape.kind", "scotch-magic-810", "design file, line"),
+        ("fluid.kind", "pbs-20c", "design file, line"),
+        ("feed.side", "clamp", "design file, line"),
+        ("feed.channel[1].grade", "whatman-1", "design file, line 28"),
+        ("environment.gravity", "toward-tape", "design file, line"),
+        ("solver.fidelity", "auto", "default"),
+    ] {
+        let r = row(key);
+        assert_eq!(r[1], name, "{key}");
+        assert!(r[2..].join(" ").starts_with(origin), "{key}: {r:?}");
+        let names = v["names"].as_array().unwrap();
+        assert!(names.iter().any(|n| n["key"] == key && n["value"] == name), "{key} in the JSON names");
+    }
+}

@@ -16,7 +16,7 @@
 //! Jacobian column is zero (the data do not depend on it) is reported as not identifiable and
 //! held at its starting value.
 
-use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
@@ -184,8 +184,8 @@ pub fn fit(model: &impl Model, observed: &[f64], start: &[f64], fit_mask: &[bool
     let x0 = DVector::from_iterator(free.len(), free.iter().map(|&i| start[i].ln()));
     let penalty = 1e6 * scale;
     let problem = Problem { model, observed, base: start.to_vec(), free: free.clone(), x: x0, penalty };
-    let (problem, report) = LevenbergMarquardt::new().with_patience(400).minimize(problem);
-    let termination = format!("{:?}", report.termination);
+    let (problem, report) = LevenbergMarquardt::new().with_patience(PATIENCE).minimize(problem);
+    let termination = termination_text(&report.termination);
     if !report.termination.was_successful() {
         return Err(FitError::NotConverged(termination));
     }
@@ -212,6 +212,43 @@ pub fn fit(model: &impl Model, observed: &[f64], start: &[f64], fit_mask: &[bool
         termination,
         evaluations: report.number_of_evaluations,
     })
+}
+
+/// The Levenberg–Marquardt crate's tolerances (its defaults, `ftol = xtol = gtol`): 30 ε.
+const TOLERANCE: f64 = 30.0 * f64::EPSILON;
+/// Evaluations per parameter (plus one) before the optimiser gives up.
+const PATIENCE: usize = 400;
+
+/// How the optimiser ended, in words (for the reports; the crate's own text is a Rust debug
+/// value such as `Converged { ftol: true, xtol: false }`).
+pub fn termination_text(reason: &TerminationReason) -> String {
+    let tol = format!("{TOLERANCE:.1e}");
+    match reason {
+        TerminationReason::Converged { ftol: true, xtol: true } => format!(
+            "converged: the relative reduction in the sum of squares and the relative step in the parameters fell below {tol}"
+        ),
+        TerminationReason::Converged { ftol: true, .. } => {
+            format!("converged: the relative reduction in the sum of squares fell below {tol}")
+        }
+        TerminationReason::Converged { .. } => {
+            format!("converged: the relative step in the parameters fell below {tol}")
+        }
+        TerminationReason::Orthogonal => {
+            format!("converged: the residuals are orthogonal to the Jacobian's columns (cosine below {tol})")
+        }
+        TerminationReason::ResidualsZero => "converged: the residuals are zero".into(),
+        TerminationReason::LostPatience => format!(
+            "not converged: {PATIENCE} evaluations per parameter (plus one) without meeting the tolerance {tol}"
+        ),
+        TerminationReason::NoImprovementPossible(what) => {
+            format!("not converged: no improvement possible in machine precision ({what} tolerance {tol})")
+        }
+        TerminationReason::Numerical(what) => format!("not converged: a non-finite {what} was computed"),
+        TerminationReason::User(what) => format!("not converged: the model could not be evaluated ({what})"),
+        TerminationReason::NoParameters => "not converged: there is no parameter to fit".into(),
+        TerminationReason::NoResiduals => "not converged: there are no residuals".into(),
+        TerminationReason::WrongDimensions(what) => format!("not converged: wrong dimensions of the {what}"),
+    }
 }
 
 /// Which parameters the data depend on at all, at the start (a zero column cannot be fitted),

@@ -7,7 +7,8 @@ use serde::Serialize;
 
 use super::{load_catalog, to_json, Cli, CliError, Format};
 use crate::design::robustness::Robustness;
-use crate::design::ResolvedValue;
+use crate::design::{ResolvedName, ResolvedValue};
+use crate::output::table::shortest;
 
 /// Arguments of `bmac check`.
 #[derive(Debug, Args)]
@@ -25,6 +26,8 @@ struct CheckReport<'a> {
     name: &'a str,
     valid: bool,
     values: &'a [ResolvedValue],
+    /// The name-valued keys (grades, kinds, feed side, gravity, fidelity, beam mode).
+    names: &'a [ResolvedName],
     catalog_entries: Vec<String>,
     /// `[robustness]`, when the design has one.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -66,6 +69,22 @@ pub fn robustness_text(r: &Robustness) -> String {
     out
 }
 
+/// The text rows `(key, value, origin)`, padded: each number in its shortest exact form, and
+/// each name before the first number of its table (a channel's grade before its length), in
+/// the order given.
+fn rows<'a>(values: impl Iterator<Item = &'a ResolvedValue>, names: &[ResolvedName]) -> Vec<(String, String, String)> {
+    let mut out: Vec<(String, String, String)> =
+        values.map(|v| (v.key.clone(), shortest(v.value), v.origin.to_string())).collect();
+    for n in names.iter().rev() {
+        let table = n.key.rsplit_once('.').map_or("", |(t, _)| t);
+        let at = out.iter().position(|r| r.0.rsplit_once('.').is_some_and(|(t, _)| t == table)).unwrap_or(out.len());
+        out.insert(at, (n.key.clone(), n.value.clone(), n.origin.to_string()));
+    }
+    let key_width = out.iter().map(|r| r.0.len()).max().unwrap_or(0);
+    let value_width = out.iter().map(|r| r.1.len()).max().unwrap_or(0).max(12);
+    out.into_iter().map(|(k, v, o)| (format!("{k:<key_width$}"), format!("{v:>value_width$}"), o)).collect()
+}
+
 /// Run the command.
 pub fn execute(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
     let catalog = load_catalog(cli)?;
@@ -77,14 +96,14 @@ pub fn execute(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
             name: &design.name,
             valid: true,
             values: &design.resolved,
+            names: &design.names,
             catalog_entries: entries,
             robustness: design.robustness.as_ref().map(RobustnessJson::new),
         }),
         Format::Text => {
             let mut out = format!("{}: valid design `{}`\n\n", args.design.display(), design.name);
-            let width = design.resolved.iter().map(|v| v.key.len()).max().unwrap_or(0);
-            for v in &design.resolved {
-                out.push_str(&format!("{:<width$}  {:>12}  {}\n", v.key, format!("{}", v.value), v.origin));
+            for (key, value, origin) in rows(design.resolved.iter(), &design.names) {
+                out.push_str(&format!("{key}  {value}  {origin}\n"));
             }
             if let Some(r) = &design.robustness {
                 out.push('\n');

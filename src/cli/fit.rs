@@ -431,7 +431,7 @@ fn common_text(out: &mut String, parameters: &[ParameterReport], s: &Statistics,
         out.push_str(&format!("{:<24} {:>14.6e} {:<6} {}\n", p.name, p.value, p.unit, interval(p.ci95)));
     }
     out.push_str(&format!(
-        "rows {}  dof {}  residual std {:.4} mm  rms {:.4} mm  max |residual| {:.4} mm  (t quantile {:.3}, {})\n",
+        "rows {}  dof {}  residual std {:.4} mm  rms {:.4} mm  max |residual| {:.4} mm  (t quantile {:.3})\n{}\n",
         s.rows, s.dof, s.residual_std_mm, s.rms_residual_mm, s.max_abs_residual_mm, s.t_quantile, s.termination
     ));
     if s.correlation_names.len() > 1 {

@@ -12,4 +12,4 @@ pub mod schema;
 
 pub use catalog::Catalog;
 pub use error::{DesignError, SourceFile};
-pub use resolve::{load, parse, ChannelInputs, Design, DesignInputs, Origin, ResolvedValue};
+pub use resolve::{load, parse, ChannelInputs, Design, DesignInputs, Origin, ResolvedName, ResolvedValue};

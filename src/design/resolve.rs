@@ -51,6 +51,18 @@ pub struct ResolvedValue {
     pub origin: Origin,
 }
 
+/// One name-valued key as resolved (a catalog grade or kind, the feed side, the gravity, the
+/// solver's fidelity and beam mode), with its origin: the design file's line or the default.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ResolvedName {
+    /// Dotted key, e.g. `paper.grade`.
+    pub key: String,
+    /// The name.
+    pub value: String,
+    /// Where it came from.
+    pub origin: Origin,
+}
+
 /// One delay channel, SI.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChannelInputs {
@@ -184,6 +196,8 @@ pub struct Design {
     pub spec: ValveSpec,
     /// Every numeric value as resolved, in design units.
     pub resolved: Vec<ResolvedValue>,
+    /// Every name-valued key as resolved.
+    pub names: Vec<ResolvedName>,
     /// Catalog names used: (section, name).
     pub catalog_entries: Vec<(String, String)>,
     /// `[robustness]`, checked against this design.
@@ -210,6 +224,7 @@ pub fn parse(file: &SourceFile, catalog: &Catalog) -> Result<Design, DesignError
         inputs,
         spec,
         resolved: resolver.resolved,
+        names: names(file, &raw),
         catalog_entries: resolver.entries,
         robustness: None,
     };
@@ -221,6 +236,44 @@ pub fn parse(file: &SourceFile, catalog: &Catalog) -> Result<Design, DesignError
         design.robustness = Some(r);
     }
     Ok(design)
+}
+
+/// The name-valued keys of `raw`: those given, and the enumerations' defaults.
+fn names(file: &SourceFile, raw: &DesignFile) -> Vec<ResolvedName> {
+    let mut out: Vec<(Vec<String>, String)> = Vec::new();
+    let mut put = |path: &[&str], value: Option<String>| {
+        if let Some(v) = value {
+            out.push((path.iter().map(|p| p.to_string()).collect(), v));
+        }
+    };
+    put(&["paper", "grade"], raw.paper.grade.clone());
+    put(&["tape", "kind"], raw.tape.kind.clone());
+    put(&["fluid", "kind"], raw.fluid.kind.clone());
+    put(&["feed", "side"], Some(serde_name(&raw.feed.side)));
+    for (i, ch) in raw.feed.channel.iter().enumerate() {
+        put(&["feed", "channel", &i.to_string(), "grade"], ch.grade.clone());
+    }
+    put(&["environment", "gravity"], Some(serde_name(&raw.environment.gravity)));
+    put(&["solver", "fidelity"], Some(serde_name(&raw.solver.fidelity)));
+    put(&["solver", "beam_mode"], Some(serde_name(&raw.solver.beam_mode)));
+    out.into_iter()
+        .map(|(path, value)| {
+            let path: Vec<&str> = path.iter().map(String::as_str).collect();
+            let origin = match file.value_span(&path) {
+                Some(span) => Origin::Design { line: file.text[..span.start].matches('\n').count() + 1 },
+                None => Origin::Default,
+            };
+            ResolvedName { key: dotted(&path), value, origin }
+        })
+        .collect()
+}
+
+/// The file spelling of one of the schema's enumerations (its serde name).
+fn serde_name<T: Serialize>(v: &T) -> String {
+    match serde_json::to_value(v) {
+        Ok(serde_json::Value::String(s)) => s,
+        _ => String::new(),
+    }
 }
 
 fn check_version(file: &SourceFile) -> Result<(), DesignError> {

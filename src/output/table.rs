@@ -94,3 +94,14 @@ fn robust_summary(r: &RobustReport) -> String {
     out.push_str(&format!("robust wall time  {:.3} ms\n", r.wall_time_s * 1e3));
     out
 }
+
+/// The shortest text of `x` that reads back to the same number: plain (`0.125`, `200`) or
+/// with an exponent (`2e-12`, `1e9`), whichever is shorter (plain on a tie).
+pub fn shortest(x: f64) -> String {
+    let (plain, exp) = (format!("{x}"), format!("{x:e}"));
+    if exp.len() < plain.len() {
+        exp
+    } else {
+        plain
+    }
+}
