@@ -12,7 +12,7 @@ fn reproduce_json_has_table3_fig7_trends_and_groups() {
     let out = reproduce(&["--format", "json"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    // Table 3 with no fitted parameter: the brief's RMS of about 0.08 mm.
+    // Table 3 with no value fitted (the feed side and point chosen): RMS about 0.08 mm.
     let rms = r["table3"]["rms_mm"].as_f64().unwrap();
     let max = r["table3"]["max_error_mm"].as_f64().unwrap();
     assert!((rms - 0.078).abs() < 0.005 && max < 0.2 && max >= rms, "{rms} {max}");
@@ -55,4 +55,65 @@ fn reproduce_writes_plots_and_refuses_to_overwrite() {
     assert_eq!(again.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
     assert!(reproduce(&["--out", out_dir.to_str().unwrap(), "--force"]).status.success());
+}
+
+/// Before the fix only `reproduce.json` was checked: an existing plot file made it solve
+/// everything, then exit 1. Now each file it writes, left alone in the folder, is refused
+/// before solving with exit 2, named, and nothing else is written.
+#[test]
+fn reproduce_checks_every_file_before_solving() {
+    let dir = tempfile::tempdir().unwrap();
+    let full = dir.path().join("full");
+    assert!(reproduce(&["--out", full.to_str().unwrap()]).status.success());
+    let mut written: Vec<String> =
+        std::fs::read_dir(&full).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    written.sort();
+    assert_eq!(written.len(), 13, "{written:?}");
+    for name in &written {
+        let one = dir.path().join(format!("only-{name}"));
+        std::fs::create_dir(&one).unwrap();
+        std::fs::write(one.join(name), "mine").unwrap();
+        let out = reproduce(&["--out", one.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(name.as_str()) && err.contains("--force"), "{name}: {err}");
+        assert!(out.stdout.is_empty(), "{name}: nothing printed");
+        assert_eq!(std::fs::read_dir(&one).unwrap().count(), 1, "{name}: nothing else written");
+        assert_eq!(std::fs::read_to_string(one.join(name)).unwrap(), "mine");
+    }
+}
+
+/// Issue 19, item 6: the texts said "tip travel grows linearly with the strain" (Figs. 10 and
+/// 12) where the travel is 8.110 mm at 1x against 8.611 mm in proportion to its 0.2x value.
+/// Reference: the circular arc's tip `(1 - cos kL)/k`, with the wet curvature `k = 1/R` of
+/// the report and `L` = 20 mm. A text may say "linear" only where the numbers are linear
+/// (second differences below 1e-3 of the range); Figs. 10 and 12 give both numbers. Fig. 7 is
+/// labelled a consistency check, and Table 3 says what was chosen to fit.
+#[test]
+fn reproduce_texts_claim_no_linearity_the_numbers_do_not_have() {
+    let out = reproduce(&["--format", "json"]);
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let k = 1.0 / r["table3"]["wet_radius_mm"].as_f64().unwrap();
+    let tip = |f: f64| (1.0 - (f * k * 20.0).cos()) / (f * k);
+    for t in r["trends"].as_array().unwrap() {
+        let words = format!("{} {}", t["model_trend"].as_str().unwrap(), t["note"].as_str().unwrap()).to_lowercase();
+        let v: Vec<f64> = t["tip_travel_mm"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        let range = (v[5] - v[0]).abs().max(1e-300);
+        let linear = v.windows(3).all(|w| (w[2] - 2.0 * w[1] + w[0]).abs() <= 1e-3 * range);
+        assert!(linear || !words.contains("linear"), "{}: {words} for {v:?}", t["figure"]);
+    }
+    for i in [0, 2] {
+        let t = &r["trends"][i];
+        let v = t["tip_travel_mm"].as_array().unwrap();
+        assert!((v[5].as_f64().unwrap() - tip(1.0)).abs() < 1e-9 && (v[1].as_f64().unwrap() - tip(0.2)).abs() < 1e-9);
+        let words = format!("{} {}", t["model_trend"], t["note"]);
+        let (at_1, prop) = (format!("{:.3} mm", tip(1.0)), format!("{:.3} mm", 5.0 * tip(0.2)));
+        assert!(words.contains("less than in proportion") && words.contains(&at_1) && words.contains(&prop), "{words}");
+        assert_eq!((at_1.as_str(), prop.as_str()), ("8.110 mm", "8.611 mm"));
+    }
+    assert!(r["fig7"]["check"].as_str().unwrap().starts_with("a consistency check, not a comparison with data"));
+    assert!(r["table3"]["chosen_to_fit"].as_str().unwrap().contains("chosen because they fit"));
+    let text = String::from_utf8_lossy(&reproduce(&[]).stdout).into_owned();
+    assert!(!text.contains("no fitted parameter") && !text.contains("linearly"), "{text}");
+    assert!(text.contains("Fig. 7: wetted length vs time, a consistency check"), "{text}");
 }

@@ -19,6 +19,7 @@ use crate::calibrate::wetting;
 use crate::design::{Catalog, SourceFile};
 use crate::materials::section::{seed_groups, BilayerSection, Layer};
 use crate::materials::GRAVITY;
+use crate::output::folder::check_folder;
 use crate::output::plot::{write_chart, Chart, LineChart, RefLine, Series};
 use crate::output::write_atomic;
 use crate::sim::{self, strip::StripModel, Fidelity, ReducedModel, Request, RunOptions, ValveSpec};
@@ -60,6 +61,8 @@ struct Table3Row {
 struct Table3 {
     point: &'static str,
     feed: &'static str,
+    /// What was chosen to fit: no value is fitted, but the feed side and the point are.
+    chosen_to_fit: &'static str,
     rows: Vec<Table3Row>,
     rms_mm: f64,
     max_error_mm: f64,
@@ -74,6 +77,8 @@ struct Table3 {
 
 #[derive(Debug, Serialize)]
 struct Fig7 {
+    /// What this is: a consistency check of the solver, not a comparison with measured data.
+    check: &'static str,
     /// The paper's Lucas–Washburn coefficient, mm²/s.
     paper_lw_mm2_per_s: f64,
     /// The paper's "C/D" of its CFD model (not the same quantity: brief, section 2).
@@ -151,6 +156,9 @@ fn rms(values: impl Iterator<Item = f64>) -> f64 {
     (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
 }
 
+/// What Table 3's comparison fixed to fit the paper's numbers.
+const TABLE3_CHOICE: &str = "no value is fitted to Table 3, but the feed side (the clamp) and the point compared (the strip point at the front, not the tip) were chosen because they fit it: the paper does not say which it measured";
+
 fn table3(spec: &ValveSpec) -> Table3 {
     let model = ReducedModel::new(spec);
     let rows: Vec<Table3Row> = SEED_TABLE3
@@ -188,6 +196,7 @@ fn table3(spec: &ValveSpec) -> Table3 {
     Table3 {
         point: "front",
         feed: "clamp",
+        chosen_to_fit: TABLE3_CHOICE,
         rms_mm: rms(rows.iter().map(|r| r.difference_mm)),
         max_error_mm: rows.iter().fold(0.0, |m, r| m.max(r.difference_mm.abs())),
         brief_rms_mm: 0.08,
@@ -198,6 +207,9 @@ fn table3(spec: &ValveSpec) -> Table3 {
         rows,
     }
 }
+
+/// What Fig. 7's number is.
+const FIG7_CHECK: &str = "a consistency check, not a comparison with data: bmac's HSMAC front is run with the paper's psi (the catalog's 8.344 mm^2/s) and psi is fitted back to it, so agreement shows that the solver reproduces the Lucas-Washburn front it is given; the paper's measured fronts are not tabulated";
 
 fn fig7(spec: &ValveSpec) -> Result<Fig7, CliError> {
     let psi = spec.laminate.paper.washburn_water * 1e6;
@@ -220,6 +232,7 @@ fn fig7(spec: &ValveSpec) -> Result<Fig7, CliError> {
     let f = wetting::fit_wetting(&t, &l).map_err(|e| CliError::Failed(format!("fitting the HSMAC front: {e}")))?;
     let samples: Vec<[f64; 3]> = t.iter().zip(&l).map(|(&t, &l)| [t, l, wetting::front_mm(psi, t)]).collect();
     Ok(Fig7 {
+        check: FIG7_CHECK,
         paper_lw_mm2_per_s: paper_psi,
         paper_cfd_value: 9.0,
         solver_fit_mm2_per_s: f.washburn_mm2_per_s,
@@ -303,8 +316,8 @@ fn fig10(strip: &mut UniformStrip) -> Trend {
         parameter: LEVELS.to_vec(),
         paper_trend: "deflection grows with the strain loading",
         model_trend: format!(
-            "tip travel grows linearly with the strain: {:.3} mm at 1 x (zeta = {zeta:.3} with the bonded section)",
-            fig10[5]
+            "tip travel grows with the strain, {} (zeta = {zeta:.3} with the bonded section)",
+            proportion_text(&fig10, "x", "the curvature is proportional to the strain")
         ),
         agrees: increasing(&fig10),
         note: "bmac's driver is the mismatch curvature, not the paper's axial tension zeta (which with its sign would reduce the deflection)".into(),
@@ -343,6 +356,30 @@ fn fig11(spec: &ValveSpec) -> Trend {
     }
 }
 
+/// Whether the travel at the last of [`LEVELS`] is in proportion to the first step, in words
+/// with both numbers: an arc's tip `(1 − cos κL)/κ` grows less than its curvature `κ`.
+fn proportion_text(travel: &[f64], unit: &str, driver: &str) -> String {
+    let (first, last) = (LEVELS[1], LEVELS[LEVELS.len() - 1]);
+    let proportional = travel[1] / first * last;
+    let at_end = travel[travel.len() - 1];
+    let deviation = at_end / proportional - 1.0;
+    let at = |level: f64| if unit == "x" { format!("{level:.1} x") } else { format!("{unit} {level:.1}") };
+    if deviation.abs() <= PROPORTIONAL {
+        return format!("in proportion: {at_end:.3} mm at {}", at(last));
+    }
+    let how = if deviation < 0.0 { "less" } else { "more" };
+    format!(
+        "{how} than in proportion: {at_end:.3} mm at {}, against {proportional:.3} mm in proportion to its {:.3} mm at {} ({:+.1} %); {driver}, the travel of the arc's tip (1 - cos kL)/k is not",
+        at(last),
+        travel[1],
+        at(first),
+        100.0 * deviation
+    )
+}
+
+/// Largest relative departure from proportion that [`proportion_text`] calls proportional.
+const PROPORTIONAL: f64 = 1e-3;
+
 fn fig12(strip: &mut UniformStrip) -> Trend {
     let lam = strip.spec.laminate;
     let fig12 =
@@ -357,7 +394,10 @@ fn fig12(strip: &mut UniformStrip) -> Trend {
         paper_trend: "deflection rises with saturation",
         model_trend: format!("tip travel rises from 0 to {:.3} mm (A = {})", fig12[5], lam.paper.hygro_strain_exponent),
         agrees: increasing(&fig12),
-        note: "with A = 1 (not published) the rise is linear in a".into(),
+        note: format!(
+            "with A = 1 (not published) the hygro strain is proportional to a; the travel grows {}",
+            proportion_text(&fig12, "a =", "the curvature is proportional to a")
+        ),
         tip_travel_mm: fig12,
     }
 }
@@ -421,6 +461,15 @@ fn table1(spec: &ValveSpec) -> Table1 {
     }
 }
 
+/// The stems of the plots `--out` writes (each as `.svg` and `.png`), in writing order.
+const PLOT_STEMS: [&str; 6] = ["table3", "fig7", "fig10", "fig12", "fig13", "fig11"];
+
+/// Every file `--out DIR` writes: the plots and `reproduce.json`.
+fn output_files(dir: &Path) -> Vec<PathBuf> {
+    let plots = PLOT_STEMS.iter().flat_map(|s| [dir.join(format!("{s}.svg")), dir.join(format!("{s}.png"))]);
+    plots.chain([dir.join("reproduce.json")]).collect()
+}
+
 fn write_plots(dir: &Path, report: &Report, shapes: &Shapes, force: bool) -> Result<Vec<String>, CliError> {
     std::fs::create_dir_all(dir).map_err(|e| CliError::Failed(format!("cannot create {}: {e}", dir.display())))?;
     let mut charts: Vec<(String, Chart)> =
@@ -438,6 +487,7 @@ fn write_plots(dir: &Path, report: &Report, shapes: &Shapes, force: bool) -> Res
         charts.push((name.clone(), chart.into()));
     }
     charts.push(("fig11".into(), fig11_chart(report).into()));
+    debug_assert!(charts.iter().map(|c| c.0.as_str()).eq(PLOT_STEMS), "PLOT_STEMS lists every chart");
     let mut files = Vec::new();
     for (stem, chart) in &charts {
         let written =
@@ -474,7 +524,7 @@ fn table3_chart(report: &Report) -> LineChart {
 fn fig7_chart(report: &Report) -> LineChart {
     let f7 = &report.fig7;
     LineChart::new(
-        format!("Seed Fig. 7: wetted length (HSMAC fit psi = {:.4} mm^2/s)", f7.solver_fit_mm2_per_s),
+        format!("Seed Fig. 7, consistency check: HSMAC front refitted, psi = {:.4} mm^2/s", f7.solver_fit_mm2_per_s),
         "time (s)",
         "wetted length (mm)",
     )
@@ -521,8 +571,8 @@ fn text(r: &Report) -> String {
 fn table3_text(out: &mut String, r: &Report) {
     let t = &r.table3;
     out.push_str(&format!(
-        "Table 3: deflection vs wetted length; bmac = travel of the point at the front, fed at the clamp (R = {:.2} mm, no fitted parameter)\n",
-        t.wet_radius_mm
+        "Table 3: deflection vs wetted length; bmac = travel of the point at the front, fed at the clamp (R = {:.2} mm)\n  {}\n",
+        t.wet_radius_mm, t.chosen_to_fit
     ));
     out.push_str("  wetted mm   paper mm   bmac mm   bmac - paper mm\n");
     for row in &t.rows {
@@ -545,7 +595,8 @@ fn table3_text(out: &mut String, r: &Report) {
 fn fig7_text(out: &mut String, r: &Report) {
     let f = &r.fig7;
     out.push_str(&format!(
-        "\nFig. 7: wetted length vs time\n  paper Lucas-Washburn psi {:.3} mm^2/s; bmac HSMAC ({} cells) fitted psi {:.5} mm^2/s (95 % {:.5} .. {:.5}), difference {:+.2e} ({:+.2e} relative)\n  paper CFD value 9 (its C/D, not psi): difference {:+.3}\n  largest |HSMAC - LW| front difference {:.4} mm; full wetting {:.3} s (LW {:.3} s)\n",
+        "\nFig. 7: wetted length vs time, {}\n  paper Lucas-Washburn psi {:.3} mm^2/s; bmac HSMAC ({} cells) run with it, psi fitted back {:.5} mm^2/s (95 % {:.5} .. {:.5}), difference {:+.2e} ({:+.2e} relative)\n  paper CFD value 9 (its C/D, not psi): difference {:+.3}\n  largest |HSMAC - LW| front difference {:.4} mm; full wetting {:.3} s (LW {:.3} s)\n",
+        f.check,
         f.paper_lw_mm2_per_s,
         f.cells,
         f.solver_fit_mm2_per_s,
@@ -604,10 +655,8 @@ fn table1_text(out: &mut String, r: &Report) {
 /// Run `bmac reproduce`.
 pub fn execute(args: &ReproduceArgs) -> Result<Outcome, CliError> {
     if let Some(dir) = &args.out {
-        let json = dir.join("reproduce.json");
-        if json.exists() && !args.force {
-            return Err(crate::output::atomic::WriteError::Exists(json).into());
-        }
+        // Every file it will write, checked before solving.
+        check_folder(dir, args.force, |d| output_files(d).into_iter().filter(|p| p.exists()).collect())?;
     }
     let design = seed()?;
     let mut spec = design.spec.clone();
