@@ -132,3 +132,77 @@ fn check_prints_short_exact_numbers_and_the_names() {
         assert!(names.iter().any(|n| n["key"] == key && n["value"] == name), "{key} in the JSON names");
     }
 }
+
+/// The catalog's ψ against the wicking rate each source cites: "130 mm in 30 min" gives
+/// ψ = L²/t = 9.39 mm²/s, where 3MM Chr and Chr 1 carried 6 and 5.5. Reference: L²/t from the
+/// cited numbers; tolerance 1 % (the catalog rounds to 9.4: 0.12 %). No source cites "the
+/// brief"; the new tapes are there with a datasheet or a stated derivation.
+#[test]
+fn catalog_values_match_their_cited_sources() {
+    let catalog = bmac::design::Catalog::builtin();
+    let mut cited = 0;
+    for (name, p) in &catalog.paper {
+        let source = &p.washburn_mm2_per_s.source;
+        let words: Vec<&str> = source.split_whitespace().collect();
+        for w in words.windows(5) {
+            let unit = w[4].trim_end_matches(|c: char| !c.is_alphanumeric());
+            if let (Ok(l), "mm", "in", Ok(t), "min") = (w[0].parse::<f64>(), w[1], w[2], w[3].parse::<f64>(), unit) {
+                let psi = l * l / (t * 60.0);
+                let value = p.washburn_mm2_per_s.value;
+                assert!((value / psi - 1.0).abs() < 0.01, "{name}: psi {value} against L^2/t = {psi:.3} of '{source}'");
+                cited += 1;
+            }
+        }
+    }
+    assert!(cited >= 2, "3MM Chr and Chr 1 cite their rates");
+    let text = bmac::design::catalog::BUILTIN_CATALOG;
+    assert!(!text.contains("brief"), "a source cites the brief");
+    assert!(!text.contains("sets only the HSMAC inertia time"));
+    assert!(text.contains("P_c = psi phi mu / (2 k)"), "the permeability's role in inclined designs");
+    for (tape, thickness_um, modulus_mpa, density) in [
+        ("scotch-magic-810", 58.0, 300.0, 1440.0),
+        // Kapton HN data sheet: 2.5 GPa, 1.42 g/cc; Mylar bulletin: 490 kg/mm² = 4.8 GPa, 1.390 g/cm³.
+        ("kapton-hn-25", 25.4, 2500.0, 1420.0),
+        ("pet-film-50", 50.8, 4800.0, 1390.0),
+        ("packaging-bopp", 60.0, 1200.0, 930.0),
+    ] {
+        let t = &catalog.tape[tape];
+        assert_eq!(
+            (t.thickness_um.value, t.modulus_mpa.value, t.density_kg_m3.value),
+            (thickness_um, modulus_mpa, density)
+        );
+        for v in t.values() {
+            assert!(v.source.len() > 20, "{tape}: a source or a derivation, not '{}'", v.source);
+        }
+    }
+}
+
+/// `fit --write-catalog` wrote the base paper's `measured` values as `estimate` ("taken from
+/// catalog paper whatman-41"). Now every value the fit did not change keeps its quality and
+/// source; the fitted ψ is `measured`, with the fit as its source.
+#[test]
+fn fit_write_catalog_keeps_each_values_quality_and_source() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("w.csv");
+    std::fs::write(&data, "time_s,front_mm\n1,2.9\n4,5.8\n9,8.7\n16,11.6\n25,14.4\n36,17.3\n").unwrap();
+    let out_catalog = dir.path().join("mine.toml");
+    let out = bmac()
+        .args(["fit", "wetting"])
+        .arg(&data)
+        .args(["--paper", "whatman-41", "--fluid", "water-20c", "--name", "mine", "--write-catalog"])
+        .arg(&out_catalog)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let base = &bmac::design::Catalog::builtin().paper["whatman-41"];
+    let written = &bmac::design::Catalog::with_user_file(&out_catalog).unwrap().paper["mine"];
+    for ((key, b, _), (_, w, _)) in base.properties().into_iter().zip(written.properties()) {
+        if key == "washburn_mm2_per_s" {
+            assert_eq!(w.quality.as_str(), "measured");
+            assert!(w.source.starts_with("bmac fit wetting"), "{}", w.source);
+        } else {
+            assert_eq!((w.quality, &w.source), (b.quality, &b.source), "{key}");
+            assert_eq!(w.value, b.value, "{key}");
+        }
+    }
+}

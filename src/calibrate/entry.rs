@@ -3,6 +3,7 @@
 //! `measured`, with the fit and its interval as the source; the others are the base paper's,
 //! with the base's own quality and source (or the design file's line when the design set them).
 
+use crate::design::catalog::PaperEntry;
 use crate::design::keys;
 use crate::design::{Design, Origin};
 use crate::materials::Paper;
@@ -38,24 +39,45 @@ fn quoted(s: &str) -> String {
     out
 }
 
-/// The base paper's quality and source of `key`, from where `design` took it.
-fn provenance(design: Option<&Design>, base_name: &str, key: &str) -> (String, String) {
-    let found = design.and_then(|d| d.resolved.iter().find(|v| v.key == format!("paper.{key}")));
-    match found.map(|v| &v.origin) {
+/// Where the base paper's values come from: a design (each value's origin), or a catalog entry
+/// (each value's quality and source).
+#[derive(Debug, Clone, Copy)]
+pub enum Base<'a> {
+    /// The paper of a design.
+    Design(&'a Design),
+    /// A catalog entry.
+    Entry(&'a PaperEntry),
+    /// Neither: every value is an estimate taken from the base.
+    Unknown,
+}
+
+/// The base paper's quality and source of `key`: kept as they are, from where `base` took it.
+fn provenance(base: Base, base_name: &str, key: &str) -> (String, String) {
+    let origin = match base {
+        Base::Design(d) => d.resolved.iter().find(|v| v.key == format!("paper.{key}")).map(|v| &v.origin),
+        Base::Entry(e) => {
+            if let Some((_, value, _)) = e.properties().into_iter().find(|p| p.0 == key) {
+                return (value.quality.as_str().to_string(), value.source.clone());
+            }
+            None
+        }
+        Base::Unknown => None,
+    };
+    match origin {
         Some(Origin::Catalog { quality, source, .. }) => (quality.clone(), source.clone()),
         Some(Origin::Design { line }) => ("estimate".into(), format!("given in the base design file, line {line}")),
         _ => ("estimate".into(), format!("taken from {base_name}")),
     }
 }
 
-/// A `[paper.NAME]` entry: the base paper `base` (SI; from `design` when there is one, named
-/// `base_name`) with the `fitted` properties replaced.
+/// A `[paper.NAME]` entry: the base paper `base` (SI; from `from`, named `base_name`) with the
+/// `fitted` properties replaced; every other value keeps its quality and source.
 pub fn paper_entry(
     name: &str,
     description: &str,
     base: &Paper,
     base_name: &str,
-    design: Option<&Design>,
+    from: Base,
     fitted: &[Fitted],
 ) -> String {
     let mut out = format!(
@@ -67,7 +89,7 @@ pub fn paper_entry(
         let (value, quality, source) = match fitted.iter().find(|f| f.key == k.name) {
             Some(f) => (f.value, "measured".to_string(), f.source.clone()),
             None => {
-                let (q, s) = provenance(design, base_name, k.name);
+                let (q, s) = provenance(from, base_name, k.name);
                 (si / k.to_si, q, s)
             }
         };

@@ -278,7 +278,12 @@ fn fit_wetting(catalog: &Catalog, args: &WettingArgs) -> Result<Outcome, CliErro
         );
         let fitted = [Fitted { key: "washburn_mm2_per_s", value: water, source }];
         let description = format!("{} calibrated by bmac fit wetting on {}", base_name, common.data.display());
-        let text = entry::paper_entry(name, &description, &paper, &base_name, design.as_ref(), &fitted);
+        let from = match (&design, catalog.paper.get(&args.paper)) {
+            (Some(d), _) => entry::Base::Design(d),
+            (None, Some(e)) => entry::Base::Entry(e),
+            (None, None) => entry::Base::Unknown,
+        };
+        let text = entry::paper_entry(name, &description, &paper, &base_name, from, &fitted);
         write_atomic(path, text.as_bytes(), common.force)?;
         written.catalog = Some(path.display().to_string());
     }
@@ -657,7 +662,8 @@ fn write_deflection_entry(
     let grade = design.catalog_entries.iter().find(|(s, _)| s == "paper").map(|(_, n)| n.clone());
     let base_name = grade.map_or_else(|| "the design's paper".to_string(), |g| format!("catalog paper {g}"));
     let description = format!("{base_name} calibrated by bmac fit deflection on {}", common.data.display());
-    let text = entry::paper_entry(name, &description, &design.inputs.paper, &base_name, Some(design), &fitted);
+    let text =
+        entry::paper_entry(name, &description, &design.inputs.paper, &base_name, entry::Base::Design(design), &fitted);
     write_atomic(path, text.as_bytes(), common.force)?;
     Ok(())
 }
