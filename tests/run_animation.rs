@@ -6,8 +6,8 @@
 //!
 //! Checked on every frame: array names, hexahedra with positive corner Jacobians, the time in
 //! the file equal to the `.pvd`'s, and the tip (`TipPosition`) equal to the `--series` row of
-//! the same time (frames and series rows share their times: `--vtk-frames N+1` with
-//! `--series-samples N`); the actuation frame's tip on the gap to 1e-9 m; the `.pvd` in time
+//! the same time (every frame has a series row: `--vtk-frames N+1` with `--series-samples N`,
+//! and the actuation row); the actuation frame's tip on the gap to 1e-9 m; the `.pvd` in time
 //! order; `--force` and the checks before solving; a run stopped midway leaves a `.pvd` that
 //! opens.
 
@@ -215,9 +215,12 @@ fn run_and_check(root: &Path, name: &str, design: &str, frames: usize) -> usize 
         std::fs::read_dir(&dir).unwrap().filter(|e| e.as_ref().unwrap().path().extension().unwrap() == "vtu");
     assert_eq!(vtu_files.count(), strip.len() + 1, "{name}: the folder holds the listed frames and the pad");
 
-    // Every series row has its frame (the frames end where the run's series ends), plus the
-    // actuation frame.
-    assert_eq!(strip.len(), rows.len() + 1, "{name}: {} frames for {} series rows", strip.len(), rows.len());
+    // Every frame has its series row, the actuation frame too (the frames end where the run's
+    // series ends); the other rows are those packed around the actuation (issue 20).
+    let has_frame = |t: f64| strip.iter().any(|s| (s.0 - t).abs() <= 1e-9 * t.max(1.0));
+    let on_frames = rows.iter().filter(|r| has_frame(r.0)).count();
+    assert_eq!(strip.len(), on_frames, "{name}: {} frames for {on_frames} series rows on them", strip.len());
+    assert!(rows.len() > on_frames, "{name}: rows packed around the actuation");
     // (serde_json's default float parsing may be off by an ulp.)
     let is_act = |t: f64| (t - actuation).abs() <= 1e-14 * actuation;
     let n_act = strip.iter().filter(|s| is_act(s.0)).count();
@@ -234,8 +237,12 @@ fn run_and_check(root: &Path, name: &str, design: &str, frames: usize) -> usize 
         assert_eq!(vtu.cells % 16, 0, "2 + 2 cells through, 4 across");
         assert_eq!(field_values(&vtu.text, "TimeValue"), vec![*t], "{name} {file}: TimeValue equals the .pvd");
         let sat = vtu.cell("saturation");
-        assert!(sat.iter().all(|a| (0.0..=1.0).contains(a)), "{name} {file}: saturation in [0, 1]");
         let layer = vtu.cell("layer");
+        for (a, l) in sat.iter().zip(layer) {
+            // Paper cells carry the saturation; tape cells NaN (issue 20).
+            let ok = if *l == 0.0 { (0.0..=1.0).contains(a) } else { a.is_nan() };
+            assert!(ok, "{name} {file}: saturation {a} on a cell of layer {l}");
+        }
         assert!(layer.contains(&0.0) && layer.contains(&1.0), "paper and tape cells");
         assert!(vtu.points.iter().all(|v| v.is_finite()));
         let tip = field_values(&vtu.text, "TipPosition");
@@ -308,7 +315,11 @@ fn zlib_frames_read_back() {
         assert!(z.text.contains("compressor=\"vtkZLibDataCompressor\""));
         assert!(z.text.len() < p.text.len() / 2, "{} vs {}", z.text.len(), p.text.len());
         assert_eq!(z.points, p.points);
-        assert_eq!(z.cell_arrays, p.cell_arrays);
+        // Bit for bit, the tape's NaNs included.
+        let bits = |v: &Vtu| -> Vec<(String, Vec<u64>)> {
+            v.cell_arrays.iter().map(|(n, a)| (n.clone(), a.iter().map(|x| x.to_bits()).collect())).collect()
+        };
+        assert!(bits(&z) == bits(&p), "{file}: cell arrays differ between zlib and plain");
     }
 }
 

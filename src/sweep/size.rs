@@ -419,7 +419,7 @@ impl<'a> Search<'a> {
         let (flow, beam, work) = (plan.choice.flow, plan.choice.beam, plan.work);
         let seconds = estimated_seconds(work, flow, beam);
         if self.pilot {
-            self.cost.add(fidelity_name(flow), beam.name(), work, seconds);
+            self.cost.add(flow.fidelity(), beam.name(), work, seconds);
             inputs.solver.fidelity = Fidelity::Reduced;
             inputs.solver.beam_mode = BeamMode::QuasiStatic;
             let reduced = inputs.spec();
@@ -430,7 +430,7 @@ impl<'a> Search<'a> {
             return Err(over_limit(self.key, &self.estimate, self.limit, Some((&self.cost, work))));
         }
         let (r, _) = plan.run(self.options);
-        self.cost.add(fidelity_name(r.flow_model), r.beam_model.name(), work, seconds);
+        self.cost.add(r.flow_model.fidelity(), r.beam_model.name(), work, seconds);
         (self.step)();
         Ok(evaluation(x, &spec, &r))
     }
