@@ -30,6 +30,10 @@ use crate::beam::modal;
 /// runs (a loaded machine measured up to 1.6 times slower). The conversion is
 /// [`estimated_seconds`]; nothing else multiplies work by a time.
 pub const SECONDS_PER_NODE_STEP_REDUCED: f64 = 4.4e-8;
+/// Seconds per node-step of the reduced dynamic strip, whose step counts
+/// [`ARC_MODAL_STEP_WORK`] node-steps: 100 µs a step (the seed strip at ψ = 200, 30 and 8.3
+/// mm²/s: 10 000–16 000 steps in 1.1–1.8 s, `bmac run`, same machine and day).
+pub const SECONDS_PER_NODE_STEP_REDUCED_DYNAMIC: f64 = 1.25e-7;
 /// See [`SECONDS_PER_NODE_STEP_REDUCED`].
 pub const SECONDS_PER_NODE_STEP_QUASI_STATIC: f64 = 9.6e-8;
 /// See [`SECONDS_PER_NODE_STEP_REDUCED`].
@@ -89,6 +93,8 @@ pub enum BudgetExceeded {
 pub enum CostModel {
     /// The closed-form front (any beam model on it).
     Reduced,
+    /// The closed-form front with the reduced dynamic strip.
+    ReducedDynamic,
     /// HSMAC with a quasi-static beam.
     FullQuasiStatic,
     /// HSMAC with the dynamic finite-difference beam.
@@ -99,6 +105,7 @@ impl CostModel {
     /// The family of a run of `flow` and `beam`.
     pub fn of(flow: FlowModel, beam: BeamModel) -> CostModel {
         match (flow, beam) {
+            (FlowModel::WashburnExact, BeamModel::ArcModal) => CostModel::ReducedDynamic,
             (FlowModel::WashburnExact, _) => CostModel::Reduced,
             (_, BeamModel::FdmDynamic) => CostModel::FullDynamic,
             _ => CostModel::FullQuasiStatic,
@@ -109,6 +116,7 @@ impl CostModel {
     pub fn seconds_per_node_step(self) -> f64 {
         match self {
             CostModel::Reduced => SECONDS_PER_NODE_STEP_REDUCED,
+            CostModel::ReducedDynamic => SECONDS_PER_NODE_STEP_REDUCED_DYNAMIC,
             CostModel::FullQuasiStatic => SECONDS_PER_NODE_STEP_QUASI_STATIC,
             CostModel::FullDynamic => SECONDS_PER_NODE_STEP_DYNAMIC,
         }

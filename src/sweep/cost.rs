@@ -14,7 +14,7 @@ use super::base::case_inputs;
 use super::sample::Plan;
 use crate::design::apply::KeyedDesign;
 use crate::sim::budget::estimated_seconds;
-use crate::sim::{self, FlowModel, RunOptions};
+use crate::sim::{self, RunOptions};
 
 /// The cases `sweep check` plans at most (about 0.1–0.4 s on two cores).
 pub const CHECK_CASES: u64 = 20_000;
@@ -129,7 +129,7 @@ impl Tally {
             self.over_budget += 1.0;
             return;
         };
-        let fidelity = if p.choice.flow == FlowModel::WashburnExact { "reduced" } else { "full" };
+        let fidelity = p.choice.flow.fidelity();
         let work = p.work * runs as f64;
         let seconds = estimated_seconds(work, p.choice.flow, p.choice.beam);
         self.add(ModelCost { fidelity, beam_model: p.choice.beam.name(), cases: 1.0, work, seconds });
