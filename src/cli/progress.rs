@@ -6,18 +6,24 @@
 //! progress: 1 200/5 400 cases (22 %), 300 cases/s, ETA 14.0 s, 4.0 s elapsed
 //! ```
 //!
-//! and a last line when the work is done, if any line was printed. `--quiet` turns both off.
-//! The interval can be shortened for tests by the environment variable
-//! [`INTERVAL_ENV`] (seconds, e.g. `0` for a line at every update).
+//! and a last line when the work is done, if any line was printed. A line is printed when the
+//! count moves and the interval has passed, and also by a ticker thread when the count has
+//! not moved for an interval (a first chunk of slow cases still shows that the run is alive).
+//! `--quiet` turns both off. The interval can be shortened for tests by the environment
+//! variable [`INTERVAL_ENV`] (seconds, e.g. `0` for a line at every update; the ticker then
+//! wakes every [`MIN_TICK_S`]).
 
 use std::io::{IsTerminal, Write};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 /// Seconds between two progress lines off a terminal.
 pub const INTERVAL_S: f64 = 10.0;
 /// The environment variable that overrides [`INTERVAL_S`] (for tests).
 pub const INTERVAL_ENV: &str = "BMAC_PROGRESS_INTERVAL_S";
+/// The shortest sleep of the ticker thread, s.
+pub const MIN_TICK_S: f64 = 0.05;
 
 /// Progress of a count of items (cases, runs) toward a total.
 pub struct Progress {
@@ -27,7 +33,7 @@ pub struct Progress {
 enum Mode {
     Off,
     Bar(indicatif::ProgressBar),
-    Lines(Lines),
+    Lines(Arc<Lines>, Mutex<Option<std::thread::JoinHandle<()>>>),
 }
 
 /// The state of the line reporter; updated from any thread.
@@ -40,6 +46,8 @@ struct Lines {
     /// Nanoseconds after `started` of the last line (or of the start).
     last: AtomicU64,
     printed: AtomicBool,
+    /// Set when the work is done: the ticker stops.
+    stop: AtomicBool,
 }
 
 impl Progress {
@@ -51,7 +59,7 @@ impl Progress {
         } else if std::io::stderr().is_terminal() {
             Mode::Bar(bar(what))
         } else {
-            Mode::Lines(Lines {
+            let lines = Arc::new(Lines {
                 what,
                 started: Instant::now(),
                 interval: interval(),
@@ -59,7 +67,11 @@ impl Progress {
                 done: AtomicU64::new(0),
                 last: AtomicU64::new(0),
                 printed: AtomicBool::new(false),
-            })
+                stop: AtomicBool::new(false),
+            });
+            let ticker = Arc::clone(&lines);
+            let handle = std::thread::Builder::new().name("progress".into()).spawn(move || ticker.tick()).ok();
+            Mode::Lines(lines, Mutex::new(handle))
         };
         Progress { mode }
     }
@@ -69,7 +81,7 @@ impl Progress {
         match &self.mode {
             Mode::Off => {}
             Mode::Bar(b) => b.set_length(total),
-            Mode::Lines(l) => l.total.store(total, Ordering::Relaxed),
+            Mode::Lines(l, _) => l.total.store(total, Ordering::Relaxed),
         }
     }
 
@@ -78,20 +90,21 @@ impl Progress {
         match &self.mode {
             Mode::Off => {}
             Mode::Bar(b) => b.inc(n),
-            Mode::Lines(l) => {
+            Mode::Lines(l, _) => {
                 l.done.fetch_add(n, Ordering::Relaxed);
                 l.maybe_print();
             }
         }
     }
 
-    /// The work is done: clear the bar, or print a last line if any line was printed.
+    /// The work is done: clear the bar, or stop the ticker and print a last line if any line
+    /// was printed.
     pub fn finish(&self) {
         match &self.mode {
             Mode::Off => {}
             Mode::Bar(b) => b.finish_and_clear(),
-            Mode::Lines(l) => {
-                if l.printed.load(Ordering::Relaxed) {
+            Mode::Lines(l, handle) => {
+                if l.stop_ticker(handle) && l.printed.load(Ordering::Relaxed) {
                     l.print();
                 }
             }
@@ -101,8 +114,12 @@ impl Progress {
 
 impl Drop for Progress {
     fn drop(&mut self) {
-        if let Mode::Bar(b) = &self.mode {
-            b.finish_and_clear();
+        match &self.mode {
+            Mode::Bar(b) => b.finish_and_clear(),
+            Mode::Lines(l, handle) => {
+                l.stop_ticker(handle);
+            }
+            Mode::Off => {}
         }
     }
 }
@@ -132,6 +149,29 @@ fn bar(what: &'static str) -> indicatif::ProgressBar {
 }
 
 impl Lines {
+    /// The ticker: wake every interval (at least [`MIN_TICK_S`]) and print a line if none was
+    /// printed for an interval, until stopped.
+    fn tick(&self) {
+        let sleep = self.interval.max(Duration::from_secs_f64(MIN_TICK_S));
+        while !self.stop.load(Ordering::Relaxed) {
+            std::thread::park_timeout(sleep);
+            if !self.stop.load(Ordering::Relaxed) {
+                self.maybe_print();
+            }
+        }
+    }
+
+    /// Stop the ticker thread and wait for it; whether it was still running.
+    fn stop_ticker(&self, handle: &Mutex<Option<std::thread::JoinHandle<()>>>) -> bool {
+        let was_running = !self.stop.swap(true, Ordering::Relaxed);
+        let taken = handle.lock().map(|mut h| h.take()).unwrap_or(None);
+        if let Some(h) = taken {
+            h.thread().unpark();
+            let _ = h.join();
+        }
+        was_running
+    }
+
     /// Print a line if the interval has passed since the last one (one thread wins the race).
     fn maybe_print(&self) {
         let now = self.started.elapsed().as_nanos().min(u128::from(u64::MAX)) as u64;
@@ -161,7 +201,9 @@ impl Lines {
 pub fn line(what: &str, done: u64, total: u64, elapsed: f64) -> String {
     let rate = if elapsed > 0.0 { done as f64 / elapsed } else { 0.0 };
     let percent = (100 * done.min(total)).checked_div(total).unwrap_or(0);
-    let eta = if done >= total {
+    let eta = if total == 0 {
+        "unknown".to_string()
+    } else if done >= total {
         "0 s".to_string()
     } else if rate > 0.0 {
         duration((total - done) as f64 / rate)
