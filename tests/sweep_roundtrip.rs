@@ -398,3 +398,62 @@ sense = "max"
     let (json, _) = run(d, &["run", "own.toml", "--format", "json"], 0);
     assert_ne!(json_text(&json, "actuation_p50_s", 4), best["actuation_p50_s"]);
 }
+
+#[test]
+fn rank_vtk_top_takes_the_frame_flags_and_one_budget_for_all_its_animations() {
+    let dir = setup(GRID);
+    let d = dir.path();
+    run(d, &["sweep", "run", "sweep.toml", "--out", "r.csv"], 0);
+    let (csv, _) = run(
+        d,
+        &["sweep", "rank", "r.csv", "--format", "csv", "--top", "2", "--vtk-top", "2", "anim"]
+            .into_iter()
+            .chain(["--vtk-frames", "10", "--vtk-until", "120", "--vtk-zlib"])
+            .collect::<Vec<_>>(),
+        0,
+    );
+    let ranked = ranked_csv(csv.split("\n\n").next().unwrap());
+    let times = |pvd: &str| -> Vec<String> {
+        pvd.lines().filter(|l| l.contains("part=\"0\"")).map(|l| l.split('"').nth(1).unwrap().to_string()).collect()
+    };
+    for r in &ranked {
+        let name = format!("rank-{:02}-{}", r["position"].parse::<usize>().unwrap(), r["case_id"]);
+        let pvd = std::fs::read_to_string(d.join("anim").join(&name).join("strip.pvd")).unwrap();
+        // 10 frames over [0, 120 s], and the actuation frame when it closes before 120 s.
+        let closes_early = number(&r["actuation_time_s"]).is_some_and(|t| t < 120.0);
+        assert_eq!(times(&pvd).len(), 10 + usize::from(closes_early), "{pvd}");
+        let vtu = std::fs::read_to_string(d.join("anim").join(&name).join("strip_000000.vtu")).unwrap();
+        assert!(vtu.contains("vtkZLibDataCompressor"), "zlib");
+        // The same frames as `bmac run` of the case's design with the same flags.
+        run(d, &["sweep", "export", "r.csv", &r["case_id"], "--out", &format!("{name}.toml")], 0);
+        let flags = ["--vtk-frames", "10", "--vtk-until", "120", "--vtk-zlib"];
+        run(
+            d,
+            &["run", &format!("{name}.toml"), "--vtk", &format!("run-{name}")]
+                .into_iter()
+                .chain(flags)
+                .collect::<Vec<_>>(),
+            0,
+        );
+        let by_run = std::fs::read_to_string(d.join(format!("run-{name}/strip.pvd"))).unwrap();
+        assert_eq!(times(&pvd), times(&by_run));
+        for f in ["strip_000000.vtu", "strip_000003.vtu"] {
+            assert_eq!(
+                std::fs::read(d.join("anim").join(&name).join(f)).unwrap(),
+                std::fs::read(d.join(format!("run-{name}")).join(f)).unwrap(),
+                "{f}"
+            );
+        }
+    }
+    // Three animations of 500 frames of 201 stations are about 1.24 GB together (one is
+    // 0.41 GB): refused up front, with the estimate, the limit and the flags, writing nothing.
+    let args = ["sweep", "rank", "r.csv", "--vtk-top", "3", "big", "--vtk-frames", "500"];
+    let (_, stderr) = run(d, &args, 2);
+    assert!(
+        stderr.contains("the 3 --vtk-top animations need about 1") && stderr.contains("MB, over the limit of 1074 MB"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("--vtk-frames") && stderr.contains("--vtk-zlib"), "{stderr}");
+    assert!(!d.join("big").exists());
+    run(d, &["sweep", "rank", "r.csv", "--vtk-until", "5"], 2);
+}

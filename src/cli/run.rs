@@ -82,7 +82,7 @@ const PLOT_PROFILES: usize = 6;
 const PLOT_SAMPLES: usize = 400;
 /// zlib level of `--vtk-zlib`: level 1 encodes a 200-node frame in about 2.6 ms against 13 ms
 /// at level 6, for files 10 % larger (`cargo bench --bench run_outputs`).
-const VTK_ZLIB_LEVEL: u32 = 1;
+pub const VTK_ZLIB_LEVEL: u32 = 1;
 
 /// The times each output asks for, and the merged request.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -151,15 +151,7 @@ fn times(args: &RunArgs, spec: &ValveSpec) -> Result<Times, CliError> {
         return Err(CliError::Usage(format!("--field-times must lie in [0, t_end_s = {t_end}], but one is {bad}")));
     }
     let vtk_frames = if args.vtk.is_some() {
-        let until = args.vtk_until.unwrap_or(t_end);
-        if !(until.is_finite() && until > 0.0 && until <= t_end) {
-            return Err(CliError::Usage(format!("--vtk-until must lie in (0, t_end_s = {t_end}], but is {until}")));
-        }
-        let spacing = match args.vtk_every {
-            Some(dt) => FrameSpacing::Every(dt),
-            None => FrameSpacing::Count(args.vtk_frames.unwrap_or(DEFAULT_VTK_FRAMES)),
-        };
-        animation::frame_times(until, spacing).map_err(|e| CliError::Usage(format!("--vtk: {e}")))?
+        vtk_frame_times(t_end, args.vtk_until, args.vtk_every, args.vtk_frames)?
     } else {
         Vec::new()
     };
@@ -169,6 +161,26 @@ fn times(args: &RunArgs, spec: &ValveSpec) -> Result<Times, CliError> {
         vtk_frames,
         plot: args.plot.is_some().then(|| plot_times(spec)),
     })
+}
+
+/// The animation's frame times of a design simulated to `t_end`: `--vtk-every` seconds, or
+/// `--vtk-frames` (default [`DEFAULT_VTK_FRAMES`]) evenly spaced, over `[0, --vtk-until]`
+/// (default `t_end`). What `bmac run --vtk` and `bmac sweep rank --vtk-top` take.
+pub fn vtk_frame_times(
+    t_end: f64,
+    until: Option<f64>,
+    every: Option<f64>,
+    frames: Option<usize>,
+) -> Result<Vec<f64>, CliError> {
+    let until = until.unwrap_or(t_end);
+    if !(until.is_finite() && until > 0.0 && until <= t_end) {
+        return Err(CliError::Usage(format!("--vtk-until must lie in (0, t_end_s = {t_end}], but is {until}")));
+    }
+    let spacing = match every {
+        Some(dt) => FrameSpacing::Every(dt),
+        None => FrameSpacing::Count(frames.unwrap_or(DEFAULT_VTK_FRAMES)),
+    };
+    animation::frame_times(until, spacing).map_err(|e| CliError::Usage(format!("--vtk: {e}")))
 }
 
 fn options(args: &RunArgs, times: &Times) -> RunOptions {

@@ -229,6 +229,19 @@ pub struct RankArgs {
     /// rank and case id (`DIR/rank-01-CASEID/strip.pvd`); needs the sweep file.
     #[arg(long, num_args = 2, value_names = ["K", "DIR"])]
     pub vtk_top: Vec<String>,
+    /// Frames of each --vtk-top animation, evenly spaced over [0, --vtk-until], both ends
+    /// included [default: 100]; the actuation time is added when the valve closes.
+    #[arg(long, value_name = "N", requires = "vtk_top", conflicts_with = "vtk_every")]
+    pub vtk_frames: Option<usize>,
+    /// A frame every SECONDS from 0 to --vtk-until, instead of --vtk-frames.
+    #[arg(long, value_name = "SECONDS", requires = "vtk_top")]
+    pub vtk_every: Option<f64>,
+    /// End of each --vtk-top animation, s [default: each design's t_end_s].
+    #[arg(long, value_name = "SECONDS", requires = "vtk_top")]
+    pub vtk_until: Option<f64>,
+    /// Compress the --vtk-top animations' arrays with zlib.
+    #[arg(long, requires = "vtk_top")]
+    pub vtk_zlib: bool,
     /// Write the design file of each of the first K ranked cases (`DIR/rank-01-CASEID.toml`,
     /// …), as `bmac sweep export` writes one; needs the sweep file.
     #[arg(long, num_args = 2, value_names = ["K", "DIR"])]
@@ -742,7 +755,13 @@ fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {
     .map_err(pipeline)?;
     let mut notes = Vec::new();
     if let (Some((k, dir)), Some(l)) = (&vtk_top, &loaded) {
-        for folder in super::sweep_outputs::write_top_animations(l, &ranked, *k, dir, args.force)? {
+        let frames = super::sweep_outputs::TopFrames {
+            frames: args.vtk_frames,
+            every: args.vtk_every,
+            until: args.vtk_until,
+            zlib: args.vtk_zlib,
+        };
+        for folder in super::sweep_outputs::write_top_animations(l, &ranked, (*k, dir), &frames, args.force)? {
             notes.push(format!("animation: {folder}"));
         }
     }

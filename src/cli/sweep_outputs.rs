@@ -5,9 +5,10 @@
 
 use std::path::Path;
 
+use super::run::VTK_ZLIB_LEVEL;
 use super::sweep::Loaded;
 use super::CliError;
-use crate::output::animation::{self, AnimationOptions, FrameSpacing};
+use crate::output::animation::{self, AnimationOptions};
 use crate::output::plot::{self, Category, ScatterChart, ScatterPoint};
 use crate::output::vtk::Compression;
 use crate::sim::{self, Request, RunOptions};
@@ -15,8 +16,25 @@ use crate::sweep::base::case_inputs;
 use crate::sweep::metrics::Objective;
 use crate::sweep::run::Ranked;
 
-/// Frames of each top design's animation.
-pub const TOP_FRAMES: usize = 100;
+/// The frames of the `--vtk-top` animations: `--vtk-frames`, `--vtk-every`, `--vtk-until`
+/// and `--vtk-zlib`, as `bmac run` takes them.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct TopFrames {
+    pub frames: Option<usize>,
+    pub every: Option<f64>,
+    pub until: Option<f64>,
+    pub zlib: bool,
+}
+
+/// Largest total size of the animations one `sweep rank --vtk-top` writes, bytes (1 GiB).
+pub const MAX_TOP_ANIMATION_BYTES: f64 = 1024.0 * 1024.0 * 1024.0;
+
+/// Bytes the encoder writes per station (beam node or front) and frame, uncompressed and with
+/// `--vtk-zlib`: measured on the seed valve with 100 and 400 beam nodes, 51 frames each
+/// (`bmac run S.toml --vtk DIR --vtk-frames 50 [--vtk-zlib]`, then `du -sb DIR`: 3997 and
+/// 4023 bytes uncompressed, 570 and 553 with zlib), rounded up. The uncompressed size is
+/// fixed by the mesh; the zlib size depends on the values.
+const BYTES_PER_STATION_FRAME: [f64; 2] = [4.1e3, 6.0e2];
 
 /// The spec of case `case_index` of `loaded`'s plan.
 fn case_spec(loaded: &Loaded, case_index: u64) -> Result<sim::ValveSpec, CliError> {
@@ -26,34 +44,61 @@ fn case_spec(loaded: &Loaded, case_index: u64) -> Result<sim::ValveSpec, CliErro
     Ok(inputs.spec())
 }
 
-/// Write the animations of the first `k` ranked designs under `dir`; returns the folders.
-pub fn write_top_animations(
-    loaded: &Loaded,
-    ranked: &Ranked,
-    k: usize,
-    dir: &Path,
-    force: bool,
-) -> Result<Vec<String>, CliError> {
+/// Each of the first `k` ranked designs: its folder name, its spec and its run options.
+type TopDesign = (String, sim::ValveSpec, RunOptions);
+
+/// The first `k` ranked designs with their frame times, refused together (exit 2) when their
+/// animations would be over [`MAX_TOP_ANIMATION_BYTES`].
+fn top_designs(loaded: &Loaded, ranked: &Ranked, k: usize, frames: &TopFrames) -> Result<Vec<TopDesign>, CliError> {
     let (index, id) = (ranked.columns.position("case_index"), ranked.columns.position("case_id"));
     let (Some(index), Some(id)) = (index, id) else {
         return Err(CliError::Usage("the results have no case_index and case_id columns".into()));
     };
-    let mut folders = Vec::new();
+    let mut designs = Vec::new();
+    let mut bytes = 0.0;
     for row in ranked.top.iter().take(k) {
         let case_index: u64 = row.fields[index]
             .parse()
             .map_err(|_| CliError::Failed(format!("bad case_index `{}`", row.fields[index])))?;
         let spec = case_spec(loaded, case_index)?;
-        let frame_times =
-            animation::frame_times(spec.t_end, FrameSpacing::Count(TOP_FRAMES)).map_err(CliError::Failed)?;
+        let times = super::run::vtk_frame_times(spec.t_end, frames.until, frames.every, frames.frames)?;
+        // The frames asked for and the actuation frame, of the beam nodes and the front.
+        let per = BYTES_PER_STATION_FRAME[usize::from(frames.zlib)];
+        bytes += per * (spec.beam_nodes + 1) as f64 * (times.len() + 1) as f64;
         let options = RunOptions {
-            request: Request { frame_times, frame_at_actuation: true, ..Request::default() },
+            request: Request { frame_times: times, frame_at_actuation: true, ..Request::default() },
             ..RunOptions::default()
         };
+        sim::plan(&spec, &options)?; // its work and memory budgets, before any design runs
+        designs.push((format!("rank-{:02}-{}", row.position, row.fields[id]), spec, options));
+    }
+    if bytes > MAX_TOP_ANIMATION_BYTES {
+        return Err(CliError::Usage(format!(
+            "the {} --vtk-top animations need about {:.0} MB, over the limit of {:.0} MB for one command; ask for fewer frames (--vtk-frames, --vtk-every, --vtk-until), fewer designs (--vtk-top K), or compress them (--vtk-zlib, about 7 times smaller)",
+            designs.len(),
+            bytes / 1e6,
+            MAX_TOP_ANIMATION_BYTES / 1e6
+        )));
+    }
+    Ok(designs)
+}
+
+/// Write the animations of the first `k` ranked designs under `dir` (each checked, with the
+/// budget for all of them together, before any is solved); returns the folders.
+pub fn write_top_animations(
+    loaded: &Loaded,
+    ranked: &Ranked,
+    (k, dir): (usize, &Path),
+    frames: &TopFrames,
+    force: bool,
+) -> Result<Vec<String>, CliError> {
+    let compression = if frames.zlib { Compression::Zlib { level: VTK_ZLIB_LEVEL } } else { Compression::None };
+    let mut folders = Vec::new();
+    for (name, spec, options) in top_designs(loaded, ranked, k, frames)? {
         let (result, recording) = sim::plan(&spec, &options)?.run(&options);
-        let folder = dir.join(format!("rank-{:02}-{}", row.position, row.fields[id]));
+        let folder = dir.join(name);
         let frames: Vec<_> = recording.frames.iter().collect();
-        let anim = AnimationOptions::new(Compression::None, force);
+        let anim = AnimationOptions::new(compression, force);
         animation::write_run_animation(&folder, &spec, result.actuation_time, &frames, &anim)
             .map_err(|e| CliError::Failed(format!("cannot write {}: {e}", folder.display())))?;
         folders.push(folder.display().to_string());
