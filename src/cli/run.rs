@@ -80,7 +80,9 @@ pub const DEFAULT_VTK_FRAMES: usize = 100;
 const PLOT_PROFILES: usize = 6;
 /// Samples of the plotted time series.
 const PLOT_SAMPLES: usize = 400;
-use crate::output::vtk_size::{self, ZLIB_LEVEL as VTK_ZLIB_LEVEL};
+use crate::output::vtk_size;
+/// zlib level of `--vtk-zlib` (one constant, kept with the size estimator that encodes with it).
+pub use crate::output::vtk_size::ZLIB_LEVEL as VTK_ZLIB_LEVEL;
 
 /// The times each output asks for, and the merged request.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -156,15 +158,7 @@ fn times(args: &RunArgs, spec: &ValveSpec, actuation: Option<f64>) -> Result<Tim
         return Err(CliError::Usage(format!("--field-times must lie in [0, t_end_s = {t_end}], but one is {bad}")));
     }
     let vtk_frames = if args.vtk.is_some() {
-        let until = args.vtk_until.unwrap_or(t_end);
-        if !(until.is_finite() && until > 0.0 && until <= t_end) {
-            return Err(CliError::Usage(format!("--vtk-until must lie in (0, t_end_s = {t_end}], but is {until}")));
-        }
-        let spacing = match args.vtk_every {
-            Some(dt) => FrameSpacing::Every(dt),
-            None => FrameSpacing::Count(args.vtk_frames.unwrap_or(DEFAULT_VTK_FRAMES)),
-        };
-        animation::frame_times(until, spacing).map_err(|e| CliError::Usage(format!("--vtk: {e}")))?
+        vtk_frame_times(t_end, args.vtk_until, args.vtk_every, args.vtk_frames)?
     } else {
         Vec::new()
     };
@@ -178,6 +172,26 @@ fn times(args: &RunArgs, spec: &ValveSpec, actuation: Option<f64>) -> Result<Tim
         vtk_frames,
         plot: args.plot.is_some().then(|| plot_times(spec)),
     })
+}
+
+/// The animation's frame times of a design simulated to `t_end`: `--vtk-every` seconds, or
+/// `--vtk-frames` (default [`DEFAULT_VTK_FRAMES`]) evenly spaced, over `[0, --vtk-until]`
+/// (default `t_end`). What `bmac run --vtk` and `bmac sweep rank --vtk-top` take.
+pub fn vtk_frame_times(
+    t_end: f64,
+    until: Option<f64>,
+    every: Option<f64>,
+    frames: Option<usize>,
+) -> Result<Vec<f64>, CliError> {
+    let until = until.unwrap_or(t_end);
+    if !(until.is_finite() && until > 0.0 && until <= t_end) {
+        return Err(CliError::Usage(format!("--vtk-until must lie in (0, t_end_s = {t_end}], but is {until}")));
+    }
+    let spacing = match every {
+        Some(dt) => FrameSpacing::Every(dt),
+        None => FrameSpacing::Count(frames.unwrap_or(DEFAULT_VTK_FRAMES)),
+    };
+    animation::frame_times(until, spacing).map_err(|e| CliError::Usage(format!("--vtk: {e}")))
 }
 
 fn options(args: &RunArgs, times: &Times) -> RunOptions {
