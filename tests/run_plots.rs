@@ -96,14 +96,21 @@ fn seed_run_writes_four_charts_with_labels_and_legends() {
             assert!(s.contains(t), "{stem}.svg lacks {t:?}");
         }
     };
+    // The actuation at 1.79 s and the travel's approach to its maximum (about 44 s) are more
+    // than a tenth of the axis apart: a log time axis (issue 20).
     has(
         "tip_travel",
-        &["time (s)", "tip travel toward the tape side (mm)", "gap 3 mm", "actuation 1.79 s", "closes at 1.79 s"],
+        &[
+            "time (s, log scale)",
+            "tip travel toward the tape side (mm)",
+            "gap 3 mm",
+            "actuation 1.79 s",
+            "closes at 1.79 s",
+        ],
     );
-    has(
-        "front",
-        &["time (s)", "front position along the path (mm)", "front (reduced model)", "Lucas-Washburn (exact)"],
-    );
+    // The reduced model's front is the exact Lucas-Washburn curve: one curve (issue 20).
+    has("front", &["time (s)", "front position along the path (mm)", "front = Lucas-Washburn (exact)"]);
+    assert!(!svg("front").contains("front (reduced model)"), "one curve, not two identical ones");
     has(
         "shapes",
         &[
@@ -124,7 +131,7 @@ fn seed_run_writes_four_charts_with_labels_and_legends() {
     // full wetting (1.25 x 47.9 s), not at t_end.
     let (sx, sy) = scales(&shapes);
     assert!((sx / sy - 1.0).abs() < 0.03, "x {sx} px/mm, z {sy} px/mm");
-    let t_max = ticks(&svg("tip_travel")).iter().filter(|t| t.0 > 0.0).map(|t| t.0).fold(0.0, f64::max);
+    let t_max = ticks(&svg("front")).iter().filter(|t| t.0 > 0.0).map(|t| t.0).fold(0.0, f64::max);
     assert!((40.0..=60.0).contains(&t_max), "largest time tick {t_max}");
 
     if let Some(keep) = std::env::var_os("BMAC_RUN_PLOTS") {

@@ -592,6 +592,10 @@ fn rank_writes_the_top_animations_and_the_pareto_plot() {
     }
     let svg = std::fs::read_to_string(d.join("plots/pareto.svg")).unwrap();
     assert!(svg.contains("infeasible") && svg.contains("selected"), "legend");
+    // Issue 20: the front (rank 1) apart from the rest, the front's line, each objective's
+    // direction in its axis label.
+    assert!(svg.contains("Pareto front (rank 1)") && svg.contains("dominated (rank 2 or more)"), "legend");
+    assert!(svg.contains("lower is better") || svg.contains("higher is better"), "direction in the axis label");
     // Existing files are kept without --force.
     run(d, &["sweep", "rank", "r.csv", "--plot", "plots"], 2);
     run(d, &["sweep", "rank", "r.csv", "--plot", "plots", "--force"], 0);

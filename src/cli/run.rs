@@ -134,7 +134,8 @@ fn plot_times(spec: &ValveSpec) -> PlotTimes {
     let end = if wet.is_finite() { (1.25 * wet).min(t_end) } else { t_end };
     PlotTimes {
         range: (0.0, end),
-        series: spaced(0.0, end, PLOT_SAMPLES),
+        // Rows packed around the actuation too, for a log time axis (`run_plots::tip_travel_chart`).
+        series: Request::series_with_event(end, PLOT_SAMPLES, predicted_actuation(spec)),
         shapes: spaced(t_start, t_wet, PLOT_PROFILES),
         fields: spaced(0.0, t_wet, PLOT_PROFILES),
     }

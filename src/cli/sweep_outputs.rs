@@ -8,7 +8,7 @@ use std::path::Path;
 use super::sweep::Loaded;
 use super::CliError;
 use crate::output::animation::{self, AnimationOptions, FrameSpacing};
-use crate::output::plot::{self, Category, ScatterChart, ScatterPoint};
+use crate::output::plot::{self, Category, ScatterChart, ScatterPoint, Series};
 use crate::output::vtk::Compression;
 use crate::sim::{self, Request, RunOptions};
 use crate::sweep::base::case_inputs;
@@ -61,6 +61,14 @@ pub fn write_top_animations(
     Ok(folders)
 }
 
+/// An objective's axis label with its direction, e.g. `actuation_error_s (min: lower is better)`.
+fn direction_label(name: &str, sense: crate::sweep::metrics::Sense) -> String {
+    match sense {
+        crate::sweep::metrics::Sense::Min => format!("{name} (min: lower is better)"),
+        crate::sweep::metrics::Sense::Max => format!("{name} (max: higher is better)"),
+    }
+}
+
 /// Write the Pareto scatter of the first two objectives (or the first against the case
 /// index) of every ranked row; returns the files.
 pub fn write_pareto_plot(
@@ -69,21 +77,36 @@ pub fn write_pareto_plot(
     dir: &Path,
     force: bool,
 ) -> Result<Vec<String>, CliError> {
-    let column = |i: usize| objectives.get(i).map(|o| (ranked.columns.metric(o.metric), o.metric.name()));
-    let Some((x_col, x_name)) = column(0) else { return Err(CliError::Usage("--plot needs an objective".into())) };
-    let (y_col, y_name) = column(1).unwrap_or((ranked.columns.position("case_index").unwrap_or(0), "case_index"));
+    let column = |i: usize| objectives.get(i).map(|o| (ranked.columns.metric(o.metric), o.metric.name(), o.sense));
+    let Some((x_col, x_name, x_sense)) = column(0) else {
+        return Err(CliError::Usage("--plot needs an objective".into()));
+    };
+    let (y_col, y_name, y_label) = match column(1) {
+        Some((col, name, sense)) => (col, name, direction_label(name, sense)),
+        None => (ranked.columns.position("case_index").unwrap_or(0), "case_index", "case_index".to_string()),
+    };
     let title = format!("Pareto front: {x_name} against {y_name}");
-    let mut chart = ScatterChart::new(title, x_name, y_name);
-    chart.category_labels = ["feasible".into(), "infeasible".into(), "selected".into()];
+    let mut chart = ScatterChart::new(title, direction_label(x_name, x_sense), y_label);
+    chart.category_labels =
+        ["Pareto front (rank 1)".into(), "dominated (rank 2 or more) or infeasible".into(), "selected".into()];
     let selected = ranked.selected().map(|r| r.position);
+    let mut front = Vec::new();
     for row in &ranked.top {
         let (Ok(x), Ok(y)) = (row.fields[x_col].parse::<f64>(), row.fields[y_col].parse::<f64>()) else { continue };
+        if row.rank == Some(1) {
+            front.push((x, y));
+        }
         let category = match (Some(row.position) == selected, row.rank) {
             (true, _) => Category::Selected,
-            (false, Some(_)) => Category::Normal,
-            (false, None) => Category::Infeasible,
+            (false, Some(1)) => Category::Normal,
+            (false, _) => Category::Infeasible,
         };
         chart.points.push(ScatterPoint::new(x, y, category));
+    }
+    if objectives.len() >= 2 {
+        // The front through its points in order of the first objective.
+        front.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        chart.lines.push(Series::line("Pareto front", front));
     }
     for name in ["pareto.svg", "pareto.png"] {
         crate::output::atomic::check_writable(&dir.join(name), force).or_else(|e| match e {

@@ -305,6 +305,9 @@ pub struct ScatterChart {
     /// Legend text of the categories `[normal, infeasible, selected]`; a category with no
     /// point has no legend entry.
     pub category_labels: [String; 3],
+    /// Lines drawn under the points (e.g. the Pareto front through its points), each with a
+    /// legend entry; one of fewer than two plottable points is dropped.
+    pub lines: Vec<Series>,
 }
 
 impl ScatterChart {
@@ -317,6 +320,7 @@ impl ScatterChart {
             y: Axis::new(y_label),
             points: Vec::new(),
             category_labels: ["designs".into(), "infeasible".into(), "selected".into()],
+            lines: Vec::new(),
         }
     }
     /// Add a point.
@@ -662,6 +666,22 @@ fn prepare_scatter(c: &ScatterChart) -> Result<Prepared, PlotError> {
     let mut items = Vec::new();
     let mut legend = Vec::new();
     let (mut xs, mut ys) = (Vec::new(), Vec::new());
+    for s in &c.lines {
+        let points: Vec<(f64, f64)> =
+            s.points.iter().copied().filter(|&(x, y)| usable(x, xl) && usable(y, yl)).collect();
+        if points.len() < 2 {
+            continue;
+        }
+        xs.extend(points.iter().map(|p| p.0));
+        ys.extend(points.iter().map(|p| p.1));
+        let colour = s.colour.unwrap_or(PALETTE[0]);
+        items.push(Item::Series { points, colour, line: true, dashed: s.dashed, markers: false });
+        legend.push(LegendEntry {
+            label: s.name.clone(),
+            colour,
+            sample: Sample::Line { dashed: s.dashed, marker: false },
+        });
+    }
     for category in [Category::Infeasible, Category::Normal, Category::Selected] {
         let points: Vec<(f64, f64, Option<String>)> = c
             .points
@@ -686,10 +706,10 @@ fn prepare_scatter(c: &ScatterChart) -> Result<Prepared, PlotError> {
             sample: Sample::Category(category),
         });
     }
-    if items.is_empty() {
+    if !items.iter().any(|i| matches!(i, Item::Scatter { .. })) {
         return Err(PlotError::NoData(c.title.clone()));
     }
-    // Legend order: normal, infeasible, selected.
+    // Legend order: normal, infeasible, then the lines and selected.
     legend.sort_by_key(|e| match e.sample {
         Sample::Category(Category::Normal) => 0,
         Sample::Category(Category::Infeasible) => 1,

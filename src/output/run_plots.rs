@@ -94,10 +94,40 @@ fn with_time_range(mut chart: LineChart, range: Option<(f64, f64)>) -> LineChart
     chart
 }
 
-/// Tip travel against time, with the gap and the actuation time.
+/// The travel's approach to its maximum: the first time the tip travel reaches this fraction
+/// of its largest value in the plotted series.
+const APPROACH: f64 = 0.99;
+/// Events closer to the start than this fraction of the time axis get a log time axis.
+const SQUASHED: f64 = 0.1;
+
+/// The time axis of the tip travel: from 0 to 1.25 × the later of the actuation and the
+/// travel's approach to its maximum (within the data's range), so that both events are framed;
+/// a log axis over the same end, from a twentieth of the earliest event (or the first sample),
+/// when the earliest event would sit in the first tenth of a linear axis. Returns
+/// `(range, log)`.
+fn travel_axis(d: &RunPlotData, travel: &[(f64, f64)]) -> (Option<(f64, f64)>, bool) {
+    let largest = travel.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+    let approach = travel.iter().find(|p| largest > 0.0 && p.1 >= APPROACH * largest).map(|p| p.0);
+    let events: Vec<f64> = d.actuation_time.into_iter().chain(approach).filter(|t| *t > 0.0).collect();
+    let (Some(first), Some(last)) = (events.iter().copied().reduce(f64::min), events.iter().copied().reduce(f64::max))
+    else {
+        return (d.time_range, false);
+    };
+    let data_end = d.time_range.map_or(f64::INFINITY, |r| r.1);
+    let end = (1.25 * last).min(data_end);
+    if first >= SQUASHED * end {
+        return (Some((0.0, end)), false);
+    }
+    let first_sample = travel.iter().map(|p| p.0).find(|t| *t > 0.0).unwrap_or(first);
+    (Some(((first / 20.0).max(first_sample), end)), true)
+}
+
+/// Tip travel against time, with the gap and the actuation time, on a time axis that frames the
+/// actuation and the travel's approach to its maximum ([`travel_axis`]).
 pub fn tip_travel_chart(d: &RunPlotData) -> LineChart {
     let travel: Vec<(f64, f64)> =
         d.series.iter().filter(|r| in_range(r.time, d.time_range)).map(|r| (r.time, r.tip_travel * 1e3)).collect();
+    let (range, log) = travel_axis(d, &travel);
     let title = match d.actuation_time {
         Some(t) => format!("{}: tip travel (closes at {})", d.design, fmt_seconds(t)),
         None => format!("{}: tip travel (does not close)", d.design),
@@ -110,7 +140,11 @@ pub fn tip_travel_chart(d: &RunPlotData) -> LineChart {
             .with_series(Series::markers("tip reaches the gap", vec![(t, d.gap * 1e3)]).coloured(Rgb(214, 39, 40)))
             .with_vline(RefLine::new(t, format!("actuation {}", fmt_seconds(t))));
     }
-    with_time_range(chart, d.time_range)
+    if log {
+        chart = chart.log_x();
+        chart.x.label = "time (s, log scale)".into();
+    }
+    with_time_range(chart, range)
 }
 
 /// Front position along the path against time, with the reference (Lucas–Washburn) curve.
@@ -119,10 +153,17 @@ pub fn front_chart(d: &RunPlotData) -> LineChart {
         d.series.iter().filter(|r| in_range(r.time, d.time_range)).map(|r| (r.time, r.front_position * 1e3)).collect();
     let reference: Vec<(f64, f64)> =
         d.reference_front.iter().filter(|p| in_range(p.0, d.time_range)).map(|&(t, s)| (t, s * 1e3)).collect();
-    let mut chart =
-        LineChart::new(format!("{}: wetting front", d.design), "time (s)", "front position along the path (mm)")
+    let chart =
+        LineChart::new(format!("{}: wetting front", d.design), "time (s)", "front position along the path (mm)");
+    // A model whose front is the reference (the reduced model's exact Lucas–Washburn front) is
+    // drawn once, not as two identical curves.
+    let mut chart = if same_curve(&front, &reference) {
+        chart.with_series(Series::line(format!("front = {}", d.reference_name), front))
+    } else {
+        chart
             .with_series(Series::line(format!("front ({})", d.front_model), front))
-            .with_series(Series::line(d.reference_name.to_string(), reference).dashed());
+            .with_series(Series::line(d.reference_name.to_string(), reference).dashed())
+    };
     if d.strip_start > 0.0 {
         chart =
             chart.with_hline(RefLine::new(d.strip_start * 1e3, format!("strip starts ({})", fmt_mm(d.strip_start))));
@@ -132,6 +173,22 @@ pub fn front_chart(d: &RunPlotData) -> LineChart {
         chart = chart.with_vline(RefLine::new(t, format!("actuation {}", fmt_seconds(t))));
     }
     with_time_range(chart, d.time_range)
+}
+
+/// Whether two curves agree to 1e-9 of their range at every time they share (and share at
+/// least two).
+fn same_curve(a: &[(f64, f64)], b: &[(f64, f64)]) -> bool {
+    let scale = a.iter().chain(b).map(|p| p.1.abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    let mut shared = 0;
+    for p in a {
+        if let Some(q) = b.iter().find(|q| q.0 == p.0) {
+            if (p.1 - q.1).abs() > 1e-9 * scale {
+                return false;
+            }
+            shared += 1;
+        }
+    }
+    shared >= 2
 }
 
 /// The centreline at each frame's time (x along the undeformed strip, z toward the tape), with
@@ -231,6 +288,60 @@ pub fn write_run_plots(dir: &Path, d: &RunPlotData, overwrite: bool) -> Result<V
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn row(time: f64, tip_travel: f64) -> SeriesRow {
+        SeriesRow { time, front_position: 0.0, wetted_length: 0.0, tip_travel, front_point_travel: 0.0 }
+    }
+
+    fn data<'a>(series: &'a [SeriesRow], actuation: f64, front: &'a [(f64, f64)]) -> RunPlotData<'a> {
+        RunPlotData {
+            design: "d",
+            series,
+            reference_front: front,
+            front_model: "reduced model",
+            reference_name: "Lucas-Washburn (exact)",
+            frames: &[],
+            fields: &[],
+            gap: 1e-3,
+            actuation_time: Some(actuation),
+            strip_start: 0.0,
+            path_length: 0.02,
+            time_range: Some((0.0, 100.0)),
+        }
+    }
+
+    /// Issue 20: the time axis ran to 1.25 x the full-wetting time whatever the events, so an
+    /// actuation at 0.32 s sat against the y-axis. A travel `1 - exp(-t/τ)` reaches 99 % of its
+    /// largest value (at t = 100) at τ ln 100 = 4.6 τ: with τ = 2 and the actuation at 3 s the
+    /// axis is linear to 1.25 x 9.2 = 11.5 s; with the actuation at 0.05 s (in the first tenth)
+    /// it is a log axis from 0.05 / 20 (or the first sample) to the same end.
+    #[test]
+    fn the_time_axis_frames_the_actuation_and_the_approach_to_the_maximum() {
+        let series: Vec<SeriesRow> =
+            (0..=2000).map(|k| k as f64 * 0.05).map(|t| row(t, 1.0 - (-t / 2.0).exp())).collect();
+        let largest = 1.0 - (-50.0f64).exp();
+        let approach = series.iter().find(|r| r.tip_travel >= 0.99 * largest).unwrap().time;
+        assert!((approach - 2.0 * 100f64.ln()).abs() < 0.05, "{approach}");
+        let linear = tip_travel_chart(&data(&series, 3.0, &[]));
+        assert!(!linear.x.log);
+        assert_eq!(linear.x.range, Some((0.0, 1.25 * approach)));
+        let log = tip_travel_chart(&data(&series, 0.07, &[]));
+        assert!(log.x.log && log.x.label.contains("log"));
+        assert_eq!(log.x.range, Some((0.05, 1.25 * approach)), "from the first sample after 0");
+    }
+
+    /// The reduced model's front is the Lucas-Washburn curve: drawn once, not twice.
+    #[test]
+    fn a_front_equal_to_its_reference_is_drawn_once() {
+        let series: Vec<SeriesRow> =
+            (0..=10).map(|k| SeriesRow { front_position: (k as f64).sqrt() * 1e-3, ..row(k as f64, 0.0) }).collect();
+        let same: Vec<(f64, f64)> = series.iter().map(|r| (r.time, r.front_position)).collect();
+        let chart = front_chart(&data(&series, 3.0, &same));
+        assert_eq!(chart.series.len(), 1);
+        assert_eq!(chart.series[0].name, "front = Lucas-Washburn (exact)");
+        let other: Vec<(f64, f64)> = same.iter().map(|&(t, s)| (t, 1.01 * s)).collect();
+        assert_eq!(front_chart(&data(&series, 3.0, &other)).series.len(), 2);
+    }
 
     #[test]
     fn labels_are_short() {
