@@ -29,13 +29,6 @@ pub struct TopFrames {
 /// Largest total size of the animations one `sweep rank --vtk-top` writes, bytes (1 GiB).
 pub const MAX_TOP_ANIMATION_BYTES: f64 = 1024.0 * 1024.0 * 1024.0;
 
-/// Bytes the encoder writes per station (beam node or front) and frame, uncompressed and with
-/// `--vtk-zlib`: measured on the seed valve with 100 and 400 beam nodes, 51 frames each
-/// (`bmac run S.toml --vtk DIR --vtk-frames 50 [--vtk-zlib]`, then `du -sb DIR`: 3997 and
-/// 4023 bytes uncompressed, 570 and 553 with zlib), rounded up. The uncompressed size is
-/// fixed by the mesh; the zlib size depends on the values.
-const BYTES_PER_STATION_FRAME: [f64; 2] = [4.1e3, 6.0e2];
-
 /// The spec of case `case_index` of `loaded`'s plan.
 fn case_spec(loaded: &Loaded, case_index: u64) -> Result<sim::ValveSpec, CliError> {
     let keyed = crate::design::apply::KeyedDesign { design: &loaded.design, catalog: &loaded.catalog };
@@ -63,8 +56,7 @@ fn top_designs(loaded: &Loaded, ranked: &Ranked, k: usize, frames: &TopFrames) -
         let spec = case_spec(loaded, case_index)?;
         let times = super::run::vtk_frame_times(spec.t_end, frames.until, frames.every, frames.frames)?;
         // The frames asked for and the actuation frame, of the beam nodes and the front.
-        let per = BYTES_PER_STATION_FRAME[usize::from(frames.zlib)];
-        bytes += per * (spec.beam_nodes + 1) as f64 * (times.len() + 1) as f64;
+        bytes += crate::output::vtk_size::animation_bytes(spec.beam_nodes + 1, times.len() + 1, frames.zlib);
         let options = RunOptions {
             request: Request { frame_times: times, frame_at_actuation: true, ..Request::default() },
             ..RunOptions::default()
