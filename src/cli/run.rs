@@ -20,6 +20,7 @@ use crate::output::json::{RobustReport, RunReport};
 use crate::output::plot::PlotError;
 use crate::output::run_plots::{self, RunPlotData, PLOT_STEMS};
 use crate::output::vtk::{Compression, VtkError};
+use crate::output::vtk_size::{self, ZLIB_LEVEL as VTK_ZLIB_LEVEL};
 use crate::output::{csv, table::run_summary, write_atomic};
 use crate::sim::{self, FlowModel, Recording, Request, RunOptions, RunResult, ValveSpec};
 
@@ -80,7 +81,6 @@ pub const DEFAULT_VTK_FRAMES: usize = 100;
 const PLOT_PROFILES: usize = 6;
 /// Samples of the plotted time series.
 const PLOT_SAMPLES: usize = 400;
-use crate::output::vtk_size::{self, ZLIB_LEVEL as VTK_ZLIB_LEVEL};
 
 /// The times each output asks for, and the merged request.
 #[derive(Debug, Clone, PartialEq, Default)]
