@@ -214,16 +214,21 @@ fn hht_alpha_steps_match_the_amplification_matrix_and_the_ramp_response() {
 fn auto_includes_the_beam_dynamics() {
     // Seed strip with ψ = 200 mm²/s: the quasi-static strip closes at 0.0746 s; an independent
     // geometrically exact dynamic chain (issue 18's verifier: 160 links, checked at 320 to
-    // 1e-4) at 0.053654 s. `auto` runs the reduced dynamic strip for the strip's inertia, not the
-    // full model: measured 0.053681 s, 5.0e-4 off (the finite-difference beam: 4.0e-3).
+    // 1e-4) at 0.053654 s. `auto` runs the dynamic finite-difference beam (measured 0.053868 s,
+    // 4.0e-3 off); the reduced dynamic strip, asked for, gives 0.053681 s (5.0e-4).
     let text = seed_with("grade = \"whatman-41\"", "grade = \"whatman-41\"\nwashburn_mm2_per_s = 200.0")
         .replace("t_end_s = 300.0", "t_end_s = 5.0");
     let auto = sim::run(&parse(&text).unwrap().spec).unwrap();
-    assert_eq!(auto.beam_model.name(), "arc-modal", "{}", auto.fidelity_reason);
-    assert_eq!(auto.flow_model.name(), "washburn-exact", "{}", auto.fidelity_reason);
+    assert_eq!(auto.beam_model.name(), "fdm-dynamic", "{}", auto.fidelity_reason);
     let t = auto.actuation_time.unwrap();
     println!("psi 200: auto actuation {t:.6} s ({})", auto.fidelity_reason);
-    assert!(rel(t, 0.053654) < 1e-3, "{t}");
+    assert!(rel(t, 0.053654) < 5e-3, "{t}");
+    let reduced = sim::run(
+        &parse(&text.replace("fidelity = \"auto\"", "fidelity = \"reduced\"\nbeam_mode = \"dynamic\"")).unwrap().spec,
+    )
+    .unwrap();
+    assert_eq!(reduced.beam_model.name(), "arc-modal");
+    assert!(rel(reduced.actuation_time.unwrap(), 0.053654) < 1e-3, "{:?}", reduced.actuation_time);
     // The seed strip: the quasi-static error (measured against the dynamic beam: 1.6e-4 at
     // ζ = 0.05, 2.8e-3 at ζ = 0.01) is within the budget at ζ = 0.05 and not at ζ = 0.01.
     let seed = |zeta: f64| {
@@ -335,6 +340,12 @@ fn dynamic_step_follows_the_fastest_mode_and_settings_without_effect_warn() {
     assert!(r.warnings.is_empty(), "{:?}", r.warnings);
     assert!(rel(r.actuation_time.unwrap(), 1.7891459) < 2e-4, "{:?}", r.actuation_time);
     assert!(rel(r.tip_travel_max, 8.1095408e-3) < 1e-6, "{}", r.tip_travel_max);
+    // Under its own weight the reduced dynamic strip is not available: quasi-static, with a
+    // warning that says so.
+    let loaded = text.replace("gravity = \"none\"", "gravity = \"toward-tape\"");
+    let r = sim::run(&parse(&loaded).unwrap().spec).unwrap();
+    assert_eq!(r.beam_model.name(), "arc-exact");
+    assert!(r.warnings.iter().any(|w| w.code == "beam-mode-ignored"), "{:?}", r.warnings);
 }
 
 #[test]

@@ -21,11 +21,11 @@
 //!   Rayleigh quotient of [`crate::beam::stability::fluid_load_fraction`]) at the event is the
 //!   relative change of the travel it causes.
 //!
-//! `auto` runs the reduced model unless a flow effect is over the budget, with the reduced
-//! dynamic strip (`arc-modal`) where the dynamics estimate is over it; the full model, when a
-//! flow effect needs it, is dynamic where the dynamics estimate is over the budget too. The
-//! strip's inertia alone never selects the full model. An explicit `reduced` always runs and
-//! lists every estimate over the budget as a warning.
+//! `auto` runs the reduced model when every estimate is within the budget, and otherwise the
+//! full model, dynamic where the dynamics estimate is over it. (The reduced dynamic strip,
+//! `arc-modal`, is not yet chosen by `auto`: on the independent reference table it misses the
+//! budget on events within a few dry periods of the wetting's start; docs/model.md.) An
+//! explicit `reduced` always runs and lists every estimate over the budget as a warning.
 
 use crate::beam::{modal, stability};
 use crate::flow::WashburnPath;
@@ -97,11 +97,9 @@ impl std::fmt::Display for Reason {
         match (self.fidelity, self.full, self.flow_needed) {
             (Fidelity::Reduced, _, _) => write!(f, "reduced model requested")?,
             (Fidelity::Full, _, _) => write!(f, "full model requested")?,
-            (_, false, _) if self.beam == BeamModel::ArcModal => {
-                write!(f, "auto: reduced model, flow effects within the {budget:.0e} budget")?
-            }
             (_, false, _) => write!(f, "auto: reduced model, every neglected effect within the {budget:.0e} budget")?,
-            (_, true, _) => write!(f, "auto: full model, flow effects over the {budget:.0e} budget")?,
+            (_, true, true) => write!(f, "auto: full model, flow effects over the {budget:.0e} budget")?,
+            (_, true, false) => write!(f, "auto: full model, beam dynamics over the {budget:.0e} budget")?,
         }
         let dynamic = matches!(self.beam, BeamModel::FdmDynamic | BeamModel::ArcModal);
         let strip = match (self.beam_mode, dynamic) {
@@ -212,11 +210,10 @@ fn neglected(estimates: &Estimates, budget: f64, beam_too: bool) -> Vec<Warning>
 
 /// The models for `spec`, from the estimates of its reduced events.
 ///
-/// `auto` runs the reduced model, with the reduced dynamic strip where the quasi-static
-/// strip's dynamics estimate is over the budget; the full model only where a flow effect
-/// (inertia, the fluid-conveying compression) is over it, and then dynamic where the strip's
-/// dynamics are over it too. An explicit `reduced` is quasi-static unless `beam_mode =
-/// "dynamic"` asks for the reduced dynamic strip.
+/// `auto` runs the reduced model unless an estimate is over the budget, and otherwise the full
+/// model, dynamic where the dynamics estimate is over it. An explicit `reduced` is
+/// quasi-static unless `beam_mode = "dynamic"` asks for the reduced dynamic strip (unloaded
+/// strips only, for now).
 pub fn choose(spec: &ValveSpec, estimates: Estimates) -> ModelChoice {
     let budget = spec.error_budget;
     let flow_needed = estimates.inertia > budget || estimates.fluid_compression > budget;
@@ -226,20 +223,32 @@ pub fn choose(spec: &ValveSpec, estimates: Estimates) -> ModelChoice {
         Fidelity::Full => true,
         Fidelity::Auto => flow_needed,
     };
-    let dynamic = match (spec.beam_mode, spec.fidelity) {
-        (BeamMode::Dynamic, _) => true,
-        (BeamMode::QuasiStatic, _) => false,
-        (BeamMode::Auto, Fidelity::Reduced) => false,
-        (BeamMode::Auto, _) => dynamic_needed,
+    // The reduced dynamic strip takes no dead loads yet, and misses the budget on events within
+    // a few dry periods of the wetting's start (docs/model.md): only an explicit request runs it.
+    let weight = spec.orientation();
+    let loaded = weight.across != 0.0 || weight.along != 0.0 || spec.axial_tension != 0.0;
+    let reduced_dynamic = !full && spec.beam_mode == BeamMode::Dynamic && !loaded;
+    let full = full || (spec.fidelity == Fidelity::Auto && dynamic_needed);
+    let dynamic = match spec.beam_mode {
+        BeamMode::Dynamic => true,
+        BeamMode::QuasiStatic => false,
+        BeamMode::Auto => full && dynamic_needed,
     };
     let (flow, beam) = match (full, dynamic) {
-        (false, false) => (FlowModel::WashburnExact, BeamModel::ArcExact),
-        (false, true) => (FlowModel::WashburnExact, BeamModel::ArcModal),
+        (false, true) if reduced_dynamic => (FlowModel::WashburnExact, BeamModel::ArcModal),
+        (false, _) => (FlowModel::WashburnExact, BeamModel::ArcExact),
         (true, true) => (FlowModel::Hsmac, BeamModel::FdmDynamic),
         (true, false) => (FlowModel::Hsmac, BeamModel::FdmQuasiStatic),
     };
     let neglected_flow = if full { Estimates { inertia: 0.0, fluid_compression: 0.0, ..estimates } } else { estimates };
-    let warnings = neglected(&neglected_flow, budget, !dynamic);
+    let mut warnings = neglected(&neglected_flow, budget, beam != BeamModel::FdmDynamic && beam != BeamModel::ArcModal);
+    if !full && spec.beam_mode == BeamMode::Dynamic && loaded {
+        warnings.push(Warning {
+            code: "beam-mode-ignored",
+            message: "beam_mode = \"dynamic\" has no effect here: the reduced dynamic strip takes no dead loads (weight, axial force) yet, so the reduced model's strip is quasi-static; fidelity = \"full\" has the dynamic beam".into(),
+            estimated_error: None,
+        });
+    }
     let reason =
         Reason { fidelity: spec.fidelity, full, flow_needed, beam_mode: spec.beam_mode, beam, budget, estimates };
     ModelChoice { flow, beam, reason, warnings, estimates }
