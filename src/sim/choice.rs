@@ -107,7 +107,8 @@ impl std::fmt::Display for Reason {
             (BeamMode::Auto, false) if self.full => "; quasi-static beam",
             (BeamMode::Auto, false) => "",
             (BeamMode::QuasiStatic, _) => "; quasi-static strip requested",
-            (BeamMode::Dynamic, _) => "; dynamic strip requested",
+            (BeamMode::Dynamic, true) => "; dynamic strip requested",
+            (BeamMode::Dynamic, false) => "; dynamic strip requested, not available under dead loads: quasi-static",
         };
         write!(f, "{strip}")?;
         let e = &self.estimates;
