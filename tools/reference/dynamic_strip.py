@@ -132,7 +132,7 @@ O(K) mass-matrix products vs the dense matrix, and the dense matrix vs the kinet
 energy of the exact kinematics by quadrature.
 
 Usage: dynamic_strip.py [--quick] [--workers N] [--reuse]
-  writes dynamic_strip.json (or dynamic_strip_quick.json with --quick: K = 10/20/40,
+  writes dynamic_strip.json (or /tmp/dynamic_strip_quick.json with --quick: K = 10/20/40,
   tol = 1e-4/1e-5, five cases).  --reuse picks up the runs an interrupted invocation
   cached in /tmp.
 """
@@ -1001,7 +1001,7 @@ def main():
         K_COARSE, K_MID, K_FINE, TOL, TOL_FINE = 10, 20, 40, 1e-4, 1e-5
         cases = [(psi, 0.05, feed, gr) for psi in (100.0, 1000.0) for feed in ("clamp", "tip")
                  for gr in ("none",)] + [(300.0, 0.2, "clamp", "toward-tape")]
-        out_name = "dynamic_strip_quick.json"
+        out_name = "/tmp/dynamic_strip_quick.json"
     else:
         K_COARSE, K_MID, K_FINE, TOL, TOL_FINE = 80, 160, 320, 1e-5, 1e-6
         cases = [(psi, zeta, feed, gr) for gr in ("none", "toward-tape") for psi in (30.0, 100.0, 300.0, 1000.0)
@@ -1015,11 +1015,13 @@ def main():
     tasks.sort(key=lambda a: -(a[1] / K_COARSE) ** 1.6 * (4.0 if a[2] < TOL else 1.0)
                * (1.0 if a[0][2] == "clamp" else 0.4))
     results = {}
+    n_reused = 0
     cache = os.path.join("/tmp", "dynamic_strip_runs%s.pkl" % ("_quick" if args.quick else ""))
     if args.reuse and os.path.exists(cache):
         with open(cache, "rb") as f:
             results = pickle.load(f)
         tasks = [t for t in tasks if t not in results]
+    n_reused = len(results)
     print(f"{len(tasks)} runs on {args.workers} worker(s)", flush=True)
     if not tasks:
         pass
@@ -1132,8 +1134,28 @@ def main():
         gravity_sign="toward-tape: weight m g along +z (the curl direction), z measured from the flat "
                      "unloaded line; none: no weight",
         tail_periods=TAIL_PERIODS,
+        readings=dict(
+            gravity="'toward-tape' = the weight m g per length along +z, the side the wet strip curls "
+                    "to (docs/model.md Orientation: +g cos(alpha) across the strip, level strip); the "
+                    "dry sag is then +0.0633 mm and the weight adds to the curl",
+            travel="z of the rod's reference line (the statement's 'mid-plane') at s = L, measured "
+                   "from the flat unloaded clamp tangent; no offset between the mid-plane and the "
+                   "modulus-weighted neutral axis is modelled (a Kirchhoff rod has one line)",
+            inertia="d'Alembert with the current mass: M(th, t) th_tt + centripetal terms = Q; no "
+                    "dM/dt th_t term (m r_tt as written: the water joins at rest relative to the "
+                    "strip and brings no momentum)",
+            damping="force -c m r_t per length with the current (wet or dry) m and c = 2 zeta omega1, "
+                    "omega1 of the fully wet strip, constant in time",
+            initial_state="at rest in the chain's own static equilibrium (flat; with weight its "
+                          "sagged dry shape, 1e-5 from the continuum elastica at K = 320), so the "
+                          "run starts without a spurious transient",
+            actuation="first time z_tip >= gap over [0, t_full + 30 T1]; never reached -> null",
+            maximum="max of z_tip over [0, t_full + 30 T1], refined to the local maximum; the "
+                    "quasi-static maximum is the max over the wetted length l in [0, L]",
+            quasi_static="arcs (no weight) or the exact elastica under the weight at each wetted "
+                         "length; t = l^2/psi"),
         discretisation=dict(
-            space=f"chain of K rigid links, K = {K_FINE} reported ({K_COARSE} for the check); joint "
+            space=f"chain of K rigid links, K = {K_FINE} reported ({K_COARSE} and {K_MID} for the error estimate); joint "
                   "compliance and eigen-rotation = hat-weighted integrals of 1/EI and kappa_h, link "
                   "masses exact, all split exactly at the front",
             time="Radau IIA order 5 (own implementation), error in the modal-displacement norm, "
@@ -1142,11 +1164,13 @@ def main():
             K_reported=K_FINE, tol_reported=TOL, K_levels=[K_COARSE, K_MID, K_FINE],
             tol_check=[TOL, TOL_FINE]),
     )
-    run_info = {f"{k[0]}|{K}|{tol:g}": dict(cpu_s=r["cpu_s"], wall_s=r["wall_s"], **r["stats"],
+    run_info = {f"psi={k[0]:g} zeta={k[1]:g} feed={k[2]} gravity={k[3]} K={K} tol={tol:g}": dict(cpu_s=r["cpu_s"], wall_s=r["wall_s"], **r["stats"],
                                              z_max_refined=r["z_max_refined"])
                 for (k, K, tol), r in results.items()}
     doc = {"_model": model, "_checks": checks, "cases": entries, "_runs": run_info,
            "_timing": dict(wall_s=time.time() - t_start, simulation_cpu_s_total=sim_cpu,
+                           simulation_wall_s_total=sum(r["wall_s"] for r in results.values()),
+                           runs_reused_from_cache=n_reused,
                            main_process_cpu_s=time.process_time() - c_start,
                            workers=args.workers)}
     path = os.path.join(HERE, out_name)
