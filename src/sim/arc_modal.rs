@@ -28,9 +28,11 @@ use crate::beam::{dynamics, modal};
 use crate::flow::WashburnPath;
 
 use super::choice;
+use super::modal_step::Modes;
 use super::result::{BeamFailure, Status};
 use super::spec::{FeedSide, ValveSpec};
 use super::strip::{SectionState, StripModel};
+use super::travel_events::{hermite, Events};
 
 /// Local error of the tip's travel per step, relative to the strip length.
 pub const LOCAL_TOLERANCE: f64 = 1e-8;
@@ -171,93 +173,6 @@ pub struct ArcModalRun {
     pub windows: Vec<(f64, f64)>,
     /// The accepted steps' ends, in time order (every dynamic window).
     pub samples: Vec<Sample>,
-}
-
-/// The modes of `M q̈ + K q` at one instant: `q = T η`, `Tᵀ M T = I`, `Tᵀ K T = diag(ω²)`.
-struct Modes {
-    transform: DofMatrix,
-    omega2: Coordinates,
-}
-
-impl Modes {
-    fn new(mass: &DofMatrix, stiffness: &DofMatrix) -> Option<Modes> {
-        let chol = mass.cholesky()?;
-        let l_inv = chol.l().try_inverse()?;
-        let sym = l_inv * stiffness * l_inv.transpose();
-        let sym = (sym + sym.transpose()) * 0.5;
-        let eig = sym.symmetric_eigen();
-        let transform = l_inv.transpose() * eig.eigenvectors;
-        Some(Modes { transform, omega2: eig.eigenvalues.map(|w| w.max(0.0)) })
-    }
-
-    /// `η = Tᵀ M q`.
-    fn to_modal(&self, mass: &DofMatrix, q: &Coordinates) -> Coordinates {
-        self.transform.transpose() * (mass * q)
-    }
-
-    /// The exact response over `h` to `−G` linear from `g0` to `g1`, from `(η, η̇)`: the new
-    /// coordinates, rates and accelerations.
-    fn advance(
-        &self,
-        c: f64,
-        (eta, rate): (&Coordinates, &Coordinates),
-        (g0, g1): (&Coordinates, &Coordinates),
-        h: f64,
-    ) -> (Coordinates, Coordinates, Coordinates) {
-        let (f0, f1) = (-(self.transform.transpose() * g0), -(self.transform.transpose() * g1));
-        let mut out = [Coordinates::zeros(); 3];
-        for k in 0..DOF {
-            let (x, v, a) = oscillator(self.omega2[k], c, (eta[k], rate[k]), (f0[k], f1[k]), h);
-            (out[0][k], out[1][k], out[2][k]) = (x, v, a);
-        }
-        (self.transform * out[0], self.transform * out[1], self.transform * out[2])
-    }
-
-    /// The tip's error from a load curvature `curvature` left out over a step `h`: per mode
-    /// the smaller of the quasi-static `|g''| h²/(8 ω²)` and the impulsive `|g''| h⁴/24`.
-    fn tip_error(&self, tip: &Coordinates, curvature: &Coordinates, h: f64) -> f64 {
-        let modal = self.transform.transpose() * curvature;
-        let tip_modal = self.transform.transpose() * tip;
-        let mut order: Vec<usize> = (0..DOF).collect();
-        order.sort_by(|&a, &b| self.omega2[a].total_cmp(&self.omega2[b]));
-        order[..CONTROLLED_MODES]
-            .iter()
-            .map(|&k| {
-                let bound = (h * h / (8.0 * self.omega2[k].max(1e-300))).min(h.powi(4) / 24.0);
-                (tip_modal[k] * modal[k]).abs() * bound
-            })
-            .sum()
-    }
-}
-
-/// `η̈ + c η̇ + ω² η = f₀ + (f₁ − f₀) τ/h` over `[0, h]` from `(η, η̇)`, exactly: `(η, η̇, η̈)`
-/// at `h`.
-fn oscillator(omega2: f64, c: f64, (eta, rate): (f64, f64), (f0, f1): (f64, f64), h: f64) -> (f64, f64, f64) {
-    let slope = (f1 - f0) / h;
-    let (b, a) = if omega2 > 0.0 { (slope / omega2, (f0 - c * slope / omega2) / omega2) } else { (0.0, 0.0) };
-    if omega2 <= 0.0 {
-        // A free coordinate: constant damping only.
-        let x = eta + rate * h + 0.5 * f0 * h * h;
-        let v = rate + f0 * h;
-        return (x, v, f1 - c * v);
-    }
-    let (y0, dy0) = (eta - a, rate - b);
-    let sigma = 0.5 * c;
-    let wd2 = omega2 - sigma * sigma;
-    let (cos, sinc) = if wd2 > 0.0 {
-        let wd = wd2.sqrt();
-        ((wd * h).cos(), (wd * h).sin() / wd)
-    } else if wd2 < 0.0 {
-        let wh = (-wd2).sqrt();
-        ((wh * h).cosh(), (wh * h).sinh() / wh)
-    } else {
-        (1.0, h)
-    };
-    let decay = (-sigma * h).exp();
-    let y = decay * (y0 * cos + (dy0 + sigma * y0) * sinc);
-    let dy = decay * (dy0 * cos - (sigma * dy0 + omega2 * y0) * sinc);
-    let (x, v) = (a + b * h + y, b + dy);
-    (x, v, f1 - c * v - omega2 * x)
 }
 
 /// The exact quasi-static travel of the tip and of the front point at a wetted length.
@@ -424,96 +339,6 @@ impl Transient {
     }
 }
 
-/// The cubic Hermite interpolant of the travel over a step, at `x ∈ [0, 1]`.
-fn hermite(p: &Sample, n: &Sample, x: f64) -> f64 {
-    let h = n.t - p.t;
-    let (x2, x3) = (x * x, x * x * x);
-    (2.0 * x3 - 3.0 * x2 + 1.0) * p.z
-        + (x3 - 2.0 * x2 + x) * h * p.z_rate
-        + (-2.0 * x3 + 3.0 * x2) * n.z
-        + (x3 - x2) * h * n.z_rate
-}
-
-/// Where the interpolant's slope turns from + to − inside the step, if it does.
-fn interior_peak(p: &Sample, n: &Sample) -> Option<f64> {
-    if !(p.z_rate > 0.0 && n.z_rate <= 0.0) {
-        return None;
-    }
-    let h = n.t - p.t;
-    // The interpolant's derivative in x, a quadratic.
-    let a = 6.0 * p.z + 3.0 * h * p.z_rate - 6.0 * n.z + 3.0 * h * n.z_rate;
-    let b = -6.0 * p.z - 4.0 * h * p.z_rate + 6.0 * n.z - 2.0 * h * n.z_rate;
-    let c = h * p.z_rate;
-    let slope = |x: f64| (a * x + b) * x + c;
-    let (mut lo, mut hi) = (0.0, 1.0);
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if slope(mid) > 0.0 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    Some(0.5 * (lo + hi))
-}
-
-/// Where the interpolant first reaches `level` in the step, if it does.
-fn crossing(p: &Sample, n: &Sample, level: f64) -> Option<f64> {
-    if p.z >= level {
-        return Some(p.t);
-    }
-    let end = if n.z >= level {
-        1.0
-    } else {
-        let x = interior_peak(p, n)?;
-        if hermite(p, n, x) < level {
-            return None;
-        }
-        x
-    };
-    let (mut lo, mut hi) = (0.0, end);
-    for _ in 0..80 {
-        let mid = 0.5 * (lo + hi);
-        if hermite(p, n, mid) >= level {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    Some(p.t + hi * (n.t - p.t))
-}
-
-/// The events seen so far.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Events {
-    /// The quasi-steady lag of the strip behind the quasi-static one at the last handover, s.
-    lag: f64,
-    actuation: Option<f64>,
-    max: f64,
-    max_time: f64,
-    peaks_after_stop: u32,
-}
-
-impl Events {
-    fn record(&mut self, p: &Sample, n: &Sample, gap: f64, stop: f64) {
-        if self.actuation.is_none() {
-            self.actuation = crossing(p, n, gap);
-        }
-        if n.z > self.max {
-            (self.max, self.max_time) = (n.z, n.t);
-        }
-        if let Some(x) = interior_peak(p, n) {
-            let value = hermite(p, n, x);
-            if value > self.max {
-                (self.max, self.max_time) = (value, p.t + x * (n.t - p.t));
-            }
-            if p.t >= stop {
-                self.peaks_after_stop += 1;
-            }
-        }
-    }
-}
-
 /// Settings of one dynamic run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Settings {
@@ -632,8 +457,7 @@ fn integrate(
 ) -> Option<f64> {
     let begin = state.t;
     let Some((mut prev, _)) = model.sample(&state, &current) else {
-        out.status = Status::Beam { failure: BeamFailure::StepBudget { steps: out.steps }, time: begin };
-        return None;
+        return failed_window(out, begin, begin);
     };
     out.samples.push(prev);
     let mut dt = 1e-6 * model.fast;
@@ -649,27 +473,12 @@ fn integrate(
         if state.t < window.stop && state.t + h > window.stop {
             h = window.stop - state.t;
         }
-        let accepted = match model.step(&state, &current, h) {
-            Some((next, e, error)) if error <= model.tolerance => {
-                let grow = if error > 0.0 { 0.9 * (model.tolerance / error).cbrt() } else { 2.0 };
-                dt = h * grow.clamp(0.3, 2.0);
-                Some((next, e))
-            }
-            Some((_, _, error)) => {
-                dt = h * (0.9 * (model.tolerance / error).cbrt()).clamp(0.1, 0.9);
-                None
-            }
-            None => {
-                dt = h * 0.25;
-                None
-            }
-        };
+        let (accepted, next_dt) = attempt(model, (&state, &current), h);
+        dt = next_dt;
         let Some((next, e)) = accepted else {
             out.rejected += 1;
             if out.steps + out.rejected > MAX_STEPS || dt < 1e-15 * state.t.max(model.fast) {
-                out.status = Status::Beam { failure: BeamFailure::StepBudget { steps: out.steps }, time: state.t };
-                finish(out, state.t);
-                return None;
+                return failed_window(out, begin, state.t);
             }
             continue;
         };
@@ -677,9 +486,7 @@ fn integrate(
         state = next;
         current = e;
         let Some((now, transient)) = model.sample(&state, &current) else {
-            out.status = Status::Beam { failure: BeamFailure::StepBudget { steps: out.steps }, time: state.t };
-            finish(out, state.t);
-            return None;
+            return failed_window(out, begin, state.t);
         };
         events.record(&prev, &now, settings.gap, window.stop);
         out.samples.push(now);
@@ -699,6 +506,27 @@ fn integrate(
                 return Some(state.t);
             }
         }
+    }
+}
+
+/// End a dynamic window that failed at `t`: the step budget's status, and the window so far.
+fn failed_window(out: &mut ArcModalRun, begin: f64, t: f64) -> Option<f64> {
+    out.status = Status::Beam { failure: BeamFailure::StepBudget { steps: out.steps }, time: t };
+    out.windows.push((begin, t));
+    None
+}
+
+/// One step of `h` from `state` under the error control: the new state if accepted, and the
+/// next step to try (grown or cut by the error, or a quarter of `h` when the correctors
+/// gave a value that is not finite).
+fn attempt(model: &mut Model, (state, current): (&State, &Evaluation), h: f64) -> (Option<(State, Evaluation)>, f64) {
+    match model.step(state, current, h) {
+        Some((next, e, error)) if error <= model.tolerance => {
+            let grow = if error > 0.0 { 0.9 * (model.tolerance / error).cbrt() } else { 2.0 };
+            (Some((next, e)), h * grow.clamp(0.3, 2.0))
+        }
+        Some((_, _, error)) => (None, h * (0.9 * (model.tolerance / error).cbrt()).clamp(0.1, 0.9)),
+        None => (None, h * 0.25),
     }
 }
 

@@ -14,12 +14,14 @@ pub mod coupled;
 pub mod dynamic;
 pub mod events;
 pub mod frames;
+mod modal_step;
 pub mod quasi_static;
 pub mod record;
 pub mod reduced;
 pub mod result;
 pub mod spec;
 pub mod strip;
+mod travel_events;
 
 use std::time::Instant;
 

@@ -44,7 +44,8 @@ pub fn retarget(input: &Path, output: &Path, target: Option<Target>) -> Result<u
             &error.map(|e| ryu::Buffer::new().format_finite(e + 0.0).to_string()).unwrap_or(null.into()),
             &mut first,
         );
-        let text = String::from_utf8(std::mem::take(&mut first)).expect("rows are UTF-8");
+        let text = String::from_utf8(std::mem::take(&mut first))
+            .map_err(|_| file.error("a row is not UTF-8 after setting actuation_error_s".into()))?;
         let record = parser.parse(&text).map_err(|m| file.error(m))?;
         let mut bytes = Vec::with_capacity(text.len() + 8);
         record.with_field(window_at, inside.map(|b| if b { "true" } else { "false" }).unwrap_or(null), &mut bytes);
