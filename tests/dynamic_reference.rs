@@ -2,12 +2,12 @@
 //! reference table of `tools/reference/dynamic_strip.py`: a geometrically exact dynamic beam of
 //! the seed strip, written in Python/scipy from docs/model.md alone, over ψ = 30 … 1000 mm²/s,
 //! damping ratios 0.05 and 0.2, gaps 0.3 … 6 mm, clamp and tip feed, with and without weight.
-//! The reduced dynamic strip is not yet within the budget on the whole table (docs/model.md,
-//! "The reduced dynamic strip": it misses early actuations and the tip-fed overshoot). This
-//! test holds it to the budget (1e-3, on the actuation time and on the maximum travel,
-//! overshoot included) where it claims to meet it: fed at the clamp, no weight, actuation at
-//! least ten dry periods after the wetting starts (10 of the table's cases; measured worst
-//! 3.9e-4, ψ = 100 with a 3 mm gap).
+//!
+//! The test holds it to the budget (1e-3) on the largest travel, overshoot included, on every
+//! unloaded case, and on the actuation time wherever it does not warn `dynamics-unvalidated`
+//! (early actuations: docs/model.md, "The reduced dynamic strip"). The stop's ringing (the
+//! strip fed at its tip overshoots when the front reaches the clamp) failed by up to 1.7e-2
+//! before the front's momentum was carried over at the stop.
 
 mod common;
 
@@ -24,7 +24,8 @@ struct Case {
     gap_mm: f64,
     actuation: Option<f64>,
     travel_max_mm: f64,
-    uncertainty: f64,
+    time_uncertainty: f64,
+    travel_uncertainty: f64,
 }
 
 fn cases() -> Vec<Case> {
@@ -42,7 +43,8 @@ fn cases() -> Vec<Case> {
             gap_mm: c["gap_mm"].as_f64().unwrap(),
             actuation: c["actuation_time_s"].as_f64(),
             travel_max_mm: c["tip_travel_max_mm"].as_f64().unwrap(),
-            uncertainty: c["uncertainty_rel"].as_f64().unwrap_or(0.0),
+            time_uncertainty: c["actuation_time_uncertainty_rel"].as_f64().unwrap_or(0.0),
+            travel_uncertainty: c["tip_travel_max_uncertainty_rel"].as_f64().unwrap_or(0.0),
         })
         .collect()
 }
@@ -61,41 +63,45 @@ fn design(c: &Case) -> String {
         .replace("t_end_s = 300.0", &format!("t_end_s = {t_end}"))
 }
 
+/// One case run: its name, whether bmac warned `dynamics-unvalidated`, and the errors of the
+/// actuation time and of the largest travel against the table (its uncertainty added).
+fn compare(c: &Case) -> (String, bool, f64, f64) {
+    let r = bmac::sim::run(&parse(&design(c)).unwrap().spec).unwrap();
+    assert_eq!(r.beam_model.name(), "arc-modal");
+    let name = format!("psi {} zeta {} {} {} gap {}", c.psi, c.zeta, c.feed, c.gravity, c.gap_mm);
+    let time = match (c.actuation, r.actuation_time) {
+        (Some(a), Some(b)) => rel(b, a),
+        (None, None) => 0.0,
+        _ => f64::INFINITY,
+    };
+    let travel = rel(r.tip_travel_max * 1e3, c.travel_max_mm);
+    let warned = r.warnings.iter().any(|w| w.code == "dynamics-unvalidated");
+    (name, warned, time + c.time_uncertainty, travel + c.travel_uncertainty)
+}
+
 #[test]
-fn the_reduced_dynamic_strip_meets_the_budget_on_the_reference_table() {
+fn the_reduced_dynamic_strip_meets_the_budget_where_it_does_not_warn() {
     let all = cases();
     assert!(all.len() >= 48, "the table holds {} cases", all.len());
-    // The dry strip's first period, from the table's model: 2π/489.22 rad/s.
-    let dry_period = 2.0 * std::f64::consts::PI / 489.220_989_258_976_26;
-    let cases: Vec<&Case> = all
-        .iter()
-        .filter(|c| c.feed == "clamp" && c.gravity == "none" && c.actuation.is_some_and(|t| t >= 10.0 * dry_period))
-        .collect();
-    assert_eq!(cases.len(), 10, "cases in the claimed regime");
-    let errors: Vec<(String, f64, f64)> = cases
-        .par_iter()
-        .map(|&c| {
-            let r = bmac::sim::run(&parse(&design(c)).unwrap().spec).unwrap();
-            assert_eq!(r.beam_model.name(), "arc-modal");
-            let name = format!("psi {} zeta {} {} {} gap {}", c.psi, c.zeta, c.feed, c.gravity, c.gap_mm);
-            let time = match (c.actuation, r.actuation_time) {
-                (Some(a), Some(b)) => rel(b, a),
-                (None, None) => 0.0,
-                _ => f64::INFINITY,
-            };
-            let travel = rel(r.tip_travel_max * 1e3, c.travel_max_mm);
-            (name, time + c.uncertainty, travel + c.uncertainty)
-        })
-        .collect();
-    let worst = errors.iter().map(|e| e.1.max(e.2)).fold(0.0, f64::max);
-    for (name, time, travel) in &errors {
-        println!("{name}: actuation {time:.2e}, maximum travel {travel:.2e}");
+    // Every unloaded case: the strip without weight (the reduced dynamic strip takes no dead
+    // loads; under them it warns beam-mode-ignored and runs quasi-static).
+    let cases: Vec<&Case> = all.iter().filter(|c| c.gravity == "none").collect();
+    assert_eq!(cases.len(), 64, "unloaded cases");
+    let errors: Vec<(String, bool, f64, f64)> = cases.par_iter().map(|&c| compare(c)).collect();
+    for (name, warned, time, travel) in &errors {
+        println!("{name}: actuation {time:.2e}, maximum travel {travel:.2e}{}", if *warned { " (warned)" } else { "" });
     }
-    let over: Vec<_> = errors.iter().filter(|e| e.1 > 1e-3 || e.2 > 1e-3).collect();
-    assert!(
-        over.is_empty(),
-        "{} of {} cases over the 1e-3 budget (worst {worst:.2e}): {over:?}",
-        over.len(),
-        errors.len()
-    );
+    // The largest travel, overshoot included, on every case (measured worst 1.4e-4, the
+    // reference's uncertainty included).
+    let worst_travel = errors.iter().map(|e| e.3).fold(0.0, f64::max);
+    assert!(worst_travel <= 1e-3, "largest travel off by {worst_travel:.2e}");
+    // The actuation time where it does not warn (measured: 39 of 64 cases, worst 9.8e-4 with
+    // the reference's uncertainty).
+    let unwarned: Vec<_> = errors.iter().filter(|e| !e.1).collect();
+    assert!(unwarned.len() >= 36, "only {} of 64 cases unwarned", unwarned.len());
+    let over: Vec<_> = unwarned.iter().filter(|e| e.2 > 1e-3).collect();
+    assert!(over.is_empty(), "{} unwarned cases over the 1e-3 budget: {over:?}", over.len());
+    // The warning is not idle: most warned cases are over the budget (measured 19 of 25).
+    let warned_over = errors.iter().filter(|e| e.1 && e.2 > 1e-3).count();
+    assert!(warned_over >= errors.iter().filter(|e| e.1).count() / 2, "the warning fires where the budget holds");
 }

@@ -214,15 +214,17 @@ fn hht_alpha_steps_match_the_amplification_matrix_and_the_ramp_response() {
 fn auto_includes_the_beam_dynamics() {
     // Seed strip with ψ = 200 mm²/s: the quasi-static strip closes at 0.0746 s; an independent
     // geometrically exact dynamic chain (issue 18's verifier: 160 links, checked at 320 to
-    // 1e-4) at 0.053654 s. `auto` runs the dynamic finite-difference beam (measured 0.053868 s,
-    // 4.0e-3 off); the reduced dynamic strip, asked for, gives 0.053681 s (5.0e-4).
+    // 1e-4) at 0.053654 s. `auto` runs the reduced dynamic strip (the actuation comes 5.8 dry
+    // periods after the wetting starts, where it is validated), 0.053681 s (5.0e-4); the dynamic
+    // finite-difference beam gave 0.053868 s (4.0e-3 off).
     let text = seed_with("grade = \"whatman-41\"", "grade = \"whatman-41\"\nwashburn_mm2_per_s = 200.0")
         .replace("t_end_s = 300.0", "t_end_s = 5.0");
     let auto = sim::run(&parse(&text).unwrap().spec).unwrap();
-    assert_eq!(auto.beam_model.name(), "fdm-dynamic", "{}", auto.fidelity_reason);
+    assert_eq!(auto.beam_model.name(), "arc-modal", "{}", auto.fidelity_reason);
     let t = auto.actuation_time.unwrap();
     println!("psi 200: auto actuation {t:.6} s ({})", auto.fidelity_reason);
-    assert!(rel(t, 0.053654) < 5e-3, "{t}");
+    assert!(rel(t, 0.053654) < 1e-3, "{t}");
+    assert!(auto.warnings.is_empty(), "{:?}", auto.warnings);
     let reduced = sim::run(
         &parse(&text.replace("fidelity = \"auto\"", "fidelity = \"reduced\"\nbeam_mode = \"dynamic\"")).unwrap().spec,
     )

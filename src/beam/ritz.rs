@@ -107,6 +107,10 @@ pub struct Evaluation {
     pub tip_sensitivity: Coordinates,
     /// Travel of the centreline point at the front, m.
     pub front_point: f64,
+    /// The generalized momentum of the front's share of the velocity, `∫ m Jₙ·l̇ D n⊥(r −
+    /// r_f)` beyond the front, per unit mass-matrix velocity: when the front stops, `M q̇`
+    /// takes it over (the strip's velocity does not jump).
+    pub front_momentum: Coordinates,
 }
 
 /// Per-node values of one evaluation.
@@ -341,9 +345,11 @@ impl RitzStrip {
         let mut mass = DofMatrix::zeros();
         let mut stiffness = DofMatrix::zeros();
         let mut rest = Coordinates::zeros();
+        let mut front_momentum = Coordinates::zeros();
         let kd = self.dry.eigencurvature;
         for (i, node) in layout.nodes.iter().enumerate() {
             let jn = &run.jac[i];
+            let wm = node.weight * node.mass;
             let mut rdot = [v.dot(&jn[0]), v.dot(&jn[1])];
             let mut b = [-run.centripetal[i][0], -run.centripetal[i][1]];
             if node.beyond {
@@ -352,9 +358,9 @@ impl RitzStrip {
                     rdot[c] += rate * d * rel[c];
                     b[c] += e_h * rel[c] + e_delta * n_f[c];
                 }
+                front_momentum += (jn[0] * rel[0] + jn[1] * rel[1]) * (wm * rate * d);
             }
             let load = [b[0] + self.damping * rdot[0] - self.weight[0], b[1] + self.damping * rdot[1] - self.weight[1]];
-            let wm = node.weight * node.mass;
             mass += (jn[0] * jn[0].transpose() + jn[1] * jn[1].transpose()) * wm;
             rest += (jn[0] * load[0] + jn[1] * load[1]) * wm;
             // The elastic moment EI (θ' − κ_h) against ψₙ'.
@@ -373,6 +379,7 @@ impl RitzStrip {
             tip_velocity,
             tip_sensitivity: run.jac_tip[1],
             front_point: run.r_front[1],
+            front_momentum,
         }
     }
 

@@ -30,6 +30,7 @@ use crate::flow::WashburnPath;
 use super::choice;
 use super::modal_step::Modes;
 use super::result::{BeamFailure, Status};
+use super::settling;
 use super::spec::{FeedSide, ValveSpec};
 use super::strip::{SectionState, StripModel};
 use super::travel_events::{hermite, Events};
@@ -191,9 +192,35 @@ struct Model<'a> {
     /// The first period of the wet strip (the slowest) and of the dry one, s.
     slow: f64,
     fast: f64,
+    /// The strip's profiles, for the wet strip's first frequency.
+    profiles: StripModel,
 }
 
 impl Model<'_> {
+    /// The quasi-static tip travel at wetted length `l` (−∞ where it has none).
+    fn travel(&mut self, l: f64) -> f64 {
+        (self.qs)(l).map_or(f64::NEG_INFINITY, |t| t.0)
+    }
+
+    /// The quasi-steady lag of the tip behind the quasi-static strip at wetted length `l`, s:
+    /// following a static state that moves at `q̇ₛ`, the linear part `M q̈ + c M q̇ + K q`
+    /// settles at `q − qₛ = −c K⁻¹ M q̇ₛ`; the tip's share of it over its rate.
+    fn lag_at(&mut self, l: f64) -> f64 {
+        let length = self.strip.length;
+        let h = 1e-6 * l.max(1e-6 * length);
+        let (a, b) = ((l + h).min(length), (l - h).max(0.0));
+        let (Some(q), Some(qa), Some(qb)) = (self.static_at(l), self.static_at(a), self.static_at(b)) else {
+            return 0.0;
+        };
+        let dq = (qa - qb) / (a - b);
+        let e = self.evaluate(FrontMotion::at_rest(l), &q, &Coordinates::zeros());
+        let rate = e.tip_sensitivity.dot(&dq);
+        match e.stiffness.lu().solve(&(e.mass * dq)) {
+            Some(x) if rate.abs() > 0.0 => self.strip.damping * e.tip_sensitivity.dot(&x) / rate,
+            _ => 0.0,
+        }
+    }
+
     fn evaluate(&mut self, front: FrontMotion, q: &Coordinates, v: &Coordinates) -> Evaluation {
         self.evaluations += 1;
         self.strip.evaluate(front, q, v)
@@ -312,9 +339,22 @@ impl Model<'_> {
         Some((sample, transient))
     }
 
-    /// A state that follows the Ritz strip's static state at `t` (at rest when the front is).
-    fn following(&mut self, t: f64) -> Option<(State, Evaluation)> {
-        let (q, v) = self.static_motion(t)?;
+    /// The front stops at `stop` (it reached the end of the strip): the velocity it carried
+    /// beyond itself passes to the coordinates, `M Δq̇ = ∫ m J·l̇ D n⊥(r − r_f)`, so that the
+    /// strip's momentum does not jump. Returns the evaluation after the stop.
+    fn front_stop(&mut self, state: &mut State, stop: f64) -> Option<Evaluation> {
+        let before = self.evaluate(self.front.motion(stop * (1.0 - 1e-12)), &state.q, &state.v);
+        state.v += before.mass.lu().solve(&before.front_momentum)?;
+        let e = self.evaluate(self.front.motion(stop), &state.q, &state.v);
+        state.rest = e.rest;
+        state.previous = None;
+        Some(e)
+    }
+
+    /// A state at `t` that follows the Ritz strip's static state `lag` late (at rest when the
+    /// front is).
+    fn following(&mut self, t: f64, lag: f64) -> Option<(State, Evaluation)> {
+        let (q, v) = self.static_motion((t - lag).max(self.front.start_time()))?;
         let e = self.evaluate(self.front.motion(t), &q, &v);
         Some((State { t, q, v, rest: e.rest, previous: None }, e))
     }
@@ -362,6 +402,11 @@ fn periods(spec: &ValveSpec) -> (f64, f64) {
 
 /// Run the reduced dynamic strip of `spec`, with `qs` the exact quasi-static travel of the tip
 /// and of the front point at a wetted length.
+///
+/// It steps only where an event needs the dynamics ([`super::settling`]): from the wetting's
+/// start while the start transient can still reach the gap or the largest travel, and over
+/// the stop of the forcing where its ringing is over half the budget. Elsewhere the events are
+/// the quasi-static strip's, `c/ω₁²` late.
 pub fn run(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRun {
     let strip = ritz_strip(spec);
     let (slow, fast) = periods(spec);
@@ -377,6 +422,7 @@ pub fn run(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRun
         slow,
         fast,
         strip,
+        profiles: StripModel::new(spec),
     };
     let mut out = ArcModalRun {
         status: Status::Ok,
@@ -390,27 +436,23 @@ pub fn run(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRun
         samples: Vec::new(),
     };
     let Some((dry, _, _)) = model.quasi_static(0.0) else { return failed(out, 0.0, &model) };
-    let mut events = Events { lag: 0.0, actuation: None, max: dry, max_time: 0.0, peaks_after_stop: 0 };
+    let mut events = Events { actuation: None, max: dry, max_time: 0.0, peaks_after_stop: 0 };
     if settings.gap <= dry {
         events.actuation = Some(0.0);
     }
     let start = model.front.start_time();
     let full = model.front.full_time();
-    let t_end = settings.t_end;
-    let mut window = Window { start, stop: if full <= t_end { full } else { f64::INFINITY } };
-    while window.start < t_end {
-        let Some((state, e)) = model.following(window.start) else { return failed(out, window.start, &model) };
-        let Some(handover) = integrate(&mut model, &mut out, &mut events, (state, e), &window, settings) else {
-            break;
-        };
-        // Hand back before the forcing stops, if the stop would ring the strip.
-        let resume =
-            (window.stop.is_finite() && handover < window.stop && rings_at_stop(&mut model, &window, settings))
-                .then(|| (window.stop - 4.0 * slow).max(handover));
-        quasi_static_events(&mut model, &mut events, (handover, resume.unwrap_or(t_end)), settings.gap);
-        match resume {
-            Some(restart) if !(settings.stop_at_actuation && events.actuation.is_some()) => window.start = restart,
-            _ => break,
+    let window = Window { start, stop: if full <= settings.t_end { full } else { f64::INFINITY } };
+    let plan = Plan::new(&mut model, &window, settings);
+    if let Some(plan) = plan.filter(|_| start < settings.t_end) {
+        if let Some(resume) = stretches(&mut model, &mut out, &mut events, &window, &plan, settings) {
+            let stop = Window { start: resume, ..window };
+            let lag = model.lag_at(model.strip.length);
+            if let Some((state, e)) = model.following(resume, lag) {
+                integrate(&mut model, &mut out, &mut events, (state, e), &stop, &plan, settings);
+            } else {
+                failed_window(&mut out, resume, resume);
+            }
         }
     }
     out.actuation_time = events.actuation;
@@ -418,6 +460,116 @@ pub fn run(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRun
     out.max_time = events.max_time;
     out.evaluations = model.evaluations;
     out
+}
+
+/// The start window (stepped where the transient can make an event) and the quasi-static
+/// stretch after it, with the stop's closed-form ringing where it is small; the time from
+/// which the stop must be stepped, if it must.
+fn stretches(
+    model: &mut Model,
+    out: &mut ArcModalRun,
+    events: &mut Events,
+    window: &Window,
+    plan: &Plan,
+    settings: Settings,
+) -> Option<f64> {
+    let mut from = window.start;
+    if !plan.clear(model, events, from) {
+        let Some((state, e)) = model.following(from, 0.0) else {
+            failed_window(out, from, from);
+            return None;
+        };
+        from = integrate(model, out, events, (state, e), window, plan, settings)?;
+    }
+    let (stepped, ring) = match plan.stop {
+        Stop::Stepped => (Some((window.stop - model.slow).max(from)), None),
+        Stop::Closed(peak, at) => (None, Some((peak, at))),
+        Stop::Quiet => (None, None),
+    };
+    quasi_static_events(model, events, (from, stepped.unwrap_or(settings.t_end)), settings.gap);
+    if let Some((peak, at)) = ring.filter(|_| !(settings.stop_at_actuation && events.actuation.is_some())) {
+        let z = model.quasi_static(window.stop * (1.0 - 1e-12)).map_or(f64::NEG_INFINITY, |q| q.0);
+        if z + peak > events.max {
+            (events.max, events.max_time) = (z + peak, window.stop + at);
+        }
+    }
+    stepped.filter(|_| !(settings.stop_at_actuation && events.actuation.is_some()))
+}
+
+/// How the stop of the forcing is taken.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Stop {
+    /// No stop within the run, or one whose ringing is below the handover fraction.
+    Quiet,
+    /// The first mode's free ringing in closed form: its peak above the final travel, m, and
+    /// its time after the stop, s.
+    Closed(f64, f64),
+    /// Stepped from one wet period before the stop.
+    Stepped,
+}
+
+/// Where the run needs the dynamics.
+#[derive(Debug, Clone, Copy)]
+struct Plan {
+    start: f64,
+    /// From here the start transient is below the handover fraction of the budget, s.
+    settled: f64,
+    /// The largest quasi-static travel after `settled`, m.
+    late_max: f64,
+    stop: Stop,
+    damping_ratio: f64,
+    gap: f64,
+}
+
+impl Plan {
+    fn new(model: &mut Model, window: &Window, settings: Settings) -> Option<Plan> {
+        let limit = HANDOVER_FRACTION * settings.budget;
+        let settled = window.start + settling::settling_time(model.slow, settings.damping_ratio, limit);
+        let end = settings.t_end.min(window.stop);
+        let late_max = if settled < end {
+            let (la, lb) = (model.front.wetted(settled), model.front.wetted(end));
+            quasi_static_peak(model, la, lb).0
+        } else {
+            f64::NEG_INFINITY
+        };
+        let stop =
+            if window.stop.is_finite() { stop_kind(model, window.stop, settled, settings)? } else { Stop::Quiet };
+        Some(Plan {
+            start: window.start,
+            settled,
+            late_max,
+            stop,
+            damping_ratio: settings.damping_ratio,
+            gap: settings.gap,
+        })
+    }
+
+    /// Whether from `t` on no event can come from the start transient: the gap (if not yet
+    /// reached) and the largest travel after the settling both clear its envelope.
+    fn clear(&self, model: &mut Model, events: &Events, t: f64) -> bool {
+        let to = self.settled.min(model.front.full_time());
+        let span = (self.start, t, to);
+        let period = (model.slow, self.damping_ratio);
+        let mut qs = |t: f64| model.quasi_static(t).map(|q| q.0);
+        let gap_clear = events.actuation.is_some() || settling::envelope_below(&mut qs, span, period, self.gap);
+        gap_clear && settling::envelope_below(&mut qs, span, period, self.late_max.max(events.max))
+    }
+}
+
+/// How the stop at `stop` is taken: its ringing against the travel, in closed form when the
+/// start transient has settled by then and the ringing is below half the budget.
+fn stop_kind(model: &mut Model, stop: f64, settled: f64, settings: Settings) -> Option<Stop> {
+    let (z, rate, _) = model.quasi_static(stop * (1.0 - 1e-9))?;
+    let omega = modal::first_frequency(&model.profiles.profile(model.strip.length, 0.0));
+    let (peak, at) = settling::stop_overshoot(rate, omega, model.strip.damping);
+    let scale = z.abs().max(settings.gap);
+    Some(if peak <= HANDOVER_FRACTION * settings.budget * scale {
+        Stop::Quiet
+    } else if stop >= settled && peak <= 0.5 * settings.budget * scale {
+        Stop::Closed(peak, at)
+    } else {
+        Stop::Stepped
+    })
 }
 
 fn failed(mut out: ArcModalRun, time: f64, model: &Model) -> ArcModalRun {
@@ -434,16 +586,6 @@ struct Window {
     stop: f64,
 }
 
-/// Whether the stop of the forcing at `window.stop` would ring the strip by more than the
-/// handover fraction of the budget: the quasi-static tip's rate just before the stop over
-/// the wet strip's first frequency, against the travel.
-fn rings_at_stop(model: &mut Model, window: &Window, settings: Settings) -> bool {
-    let before = window.stop * (1.0 - 1e-9);
-    let Some((z, rate, _)) = model.quasi_static(before) else { return true };
-    let amplitude = rate.abs() * model.slow / (2.0 * std::f64::consts::PI);
-    amplitude > HANDOVER_FRACTION * settings.budget * z.abs().max(settings.gap)
-}
-
 /// Integrate one dynamic window from `start`; the time of the handover to the quasi-static
 /// strip, or `None` when the run is over (`t_end`, the overshoots after the stop, actuation
 /// with `stop_at_actuation`, or a failure).
@@ -453,6 +595,7 @@ fn integrate(
     events: &mut Events,
     (mut state, mut current): (State, Evaluation),
     window: &Window,
+    plan: &Plan,
     settings: Settings,
 ) -> Option<f64> {
     let begin = state.t;
@@ -483,8 +626,15 @@ fn integrate(
             continue;
         };
         out.steps += 1;
+        let stopped = state.t < window.stop && next.t >= window.stop;
         state = next;
         current = e;
+        if stopped {
+            let Some(after) = model.front_stop(&mut state, window.stop) else {
+                return failed_window(out, begin, state.t);
+            };
+            current = after;
+        }
         let Some((now, transient)) = model.sample(&state, &current) else {
             return failed_window(out, begin, state.t);
         };
@@ -499,14 +649,28 @@ fn integrate(
             return None;
         }
         since_check += 1;
-        if since_check >= 4 && state.t < window.stop && state.t - window.start > 3.0 * model.slow {
+        if since_check >= 4 && state.t < window.stop {
             since_check = 0;
-            if quiescent(model, &now, &transient, window, settings, events) {
+            if handover(model, (&now, &transient), (window, plan), settings, events) {
                 finish(out, state.t);
                 return Some(state.t);
             }
         }
     }
+}
+
+/// Whether the start window hands over to the quasi-static strip at `now`: no event is left to
+/// the start transient, or the strip follows the quasi-static one already.
+fn handover(
+    model: &mut Model,
+    (now, transient): (&Sample, &Transient),
+    (window, plan): (&Window, &Plan),
+    settings: Settings,
+    events: &Events,
+) -> bool {
+    let start_window = window.start == plan.start;
+    (start_window && plan.clear(model, events, now.t))
+        || (now.t - window.start > 3.0 * model.slow && quiescent(model, now, transient, window, settings, events))
 }
 
 /// End a dynamic window that failed at `t`: the step budget's status, and the window so far.
@@ -540,7 +704,7 @@ fn quiescent(
     transient: &Transient,
     window: &Window,
     settings: Settings,
-    events: &mut Events,
+    events: &Events,
 ) -> bool {
     let limit = HANDOVER_FRACTION * settings.budget;
     if choice::transient_error(model.slow, now.t - window.start, settings.damping_ratio) > limit {
@@ -551,44 +715,32 @@ fn quiescent(
     let off = (d + lag * transient.static_rate).abs() + d_rate.abs() / omega;
     let scale = now.z.abs().max(settings.gap).max(1e-9);
     let pending = events.actuation.is_none() && now.z >= settings.gap * (1.0 - 10.0 * limit);
-    let ok = off < limit * scale && !pending;
-    if ok {
-        events.lag = lag;
-    }
-    ok
+    off < limit * scale && !pending
 }
 
-/// Events of the quasi-static strip over `(from, to)`: the first crossing of the gap (if none
-/// was seen) and the largest travel, from 33 samples in wetted length refined by bisection and
-/// golden section.
-fn quasi_static_events(model: &mut Model, events: &mut Events, (from, to): (f64, f64), gap: f64) {
-    let (la, lb) = (model.front.wetted(from), model.front.wetted(to));
-    let lag = events.lag;
-    let time = |m: &Model, l: f64| (m.front.path.time_at(m.front.strip_start + l) + lag).clamp(from, to.max(from));
-    let travel = |m: &mut Model, l: f64| (m.qs)(l).map_or(f64::NEG_INFINITY, |t| t.0);
-    const SAMPLES: usize = 32;
-    let points: Vec<(f64, f64)> = (0..=SAMPLES)
+/// Samples of the quasi-static travel over a stretch of wetted length.
+const QS_SAMPLES: usize = 32;
+
+/// The quasi-static travel at [`QS_SAMPLES`] + 1 wetted lengths over `[la, lb]`.
+fn quasi_static_points(model: &mut Model, la: f64, lb: f64) -> Vec<(f64, f64)> {
+    (0..=QS_SAMPLES)
         .map(|i| {
-            let l = la + (lb - la) * i as f64 / SAMPLES as f64;
-            (l, travel(model, l))
+            let l = la + (lb - la) * i as f64 / QS_SAMPLES as f64;
+            (l, model.travel(l))
         })
-        .collect();
-    if events.actuation.is_none() {
-        if let Some(k) = points.iter().position(|p| p.1 >= gap) {
-            let (mut lo, mut hi) = (points[k.saturating_sub(1)].0, points[k].0);
-            for _ in 0..80 {
-                let mid = 0.5 * (lo + hi);
-                if travel(model, mid) >= gap {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            events.actuation = Some(if k == 0 { from } else { time(model, hi) });
-        }
-    }
+        .collect()
+}
+
+/// The largest quasi-static travel over `[la, lb]` of wetted length and where it is: the
+/// largest of the samples refined by golden section.
+fn quasi_static_peak(model: &mut Model, la: f64, lb: f64) -> (f64, f64) {
+    let points = quasi_static_points(model, la, lb);
+    peak_of(model, &points)
+}
+
+fn peak_of(model: &mut Model, points: &[(f64, f64)]) -> (f64, f64) {
     let best = (0..points.len()).max_by(|&a, &b| points[a].1.total_cmp(&points[b].1)).unwrap_or(0);
-    let (mut lo, mut hi) = (points[best.saturating_sub(1)].0, points[(best + 1).min(SAMPLES)].0);
+    let (mut lo, mut hi) = (points[best.saturating_sub(1)].0, points[(best + 1).min(points.len() - 1)].0);
     let (mut value, mut at) = (points[best].1, points[best].0);
     let golden = 0.5 * (5f64.sqrt() - 1.0);
     for _ in 0..80 {
@@ -596,7 +748,7 @@ fn quasi_static_events(model: &mut Model, events: &mut Events, (from, to): (f64,
             break;
         }
         let (a, b) = (hi - golden * (hi - lo), lo + golden * (hi - lo));
-        let (fa, fb) = (travel(model, a), travel(model, b));
+        let (fa, fb) = (model.travel(a), model.travel(b));
         for (l, f) in [(a, fa), (b, fb)] {
             if f > value {
                 (value, at) = (f, l);
@@ -608,6 +760,32 @@ fn quasi_static_events(model: &mut Model, events: &mut Events, (from, to): (f64,
             lo = a;
         }
     }
+    (value, at)
+}
+
+/// Events of the quasi-static strip over `(from, to)`, each `c/ω₁²` late (the first mode's
+/// lag at its wetted length): the first crossing of the gap (if none was seen), by bisection
+/// from the samples, and the largest travel.
+fn quasi_static_events(model: &mut Model, events: &mut Events, (from, to): (f64, f64), gap: f64) {
+    let (la, lb) = (model.front.wetted(from), model.front.wetted(to));
+    let time =
+        |m: &mut Model, l: f64| (m.front.path.time_at(m.front.strip_start + l) + m.lag_at(l)).clamp(from, to.max(from));
+    let points = quasi_static_points(model, la, lb);
+    if events.actuation.is_none() {
+        if let Some(k) = points.iter().position(|p| p.1 >= gap) {
+            let (mut lo, mut hi) = (points[k.saturating_sub(1)].0, points[k].0);
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                if model.travel(mid) >= gap {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            events.actuation = Some(if k == 0 { from } else { time(model, hi) });
+        }
+    }
+    let (value, at) = peak_of(model, &points);
     if value > events.max {
         events.max = value;
         events.max_time = time(model, at);

@@ -132,9 +132,13 @@ pub fn estimated_seconds(work: f64, flow: FlowModel, beam: BeamModel) -> f64 {
 pub fn estimate(spec: &ValveSpec, choice: &ModelChoice, reduced_loaded: bool) -> (f64, String, String) {
     let nodes = spec.beam_nodes as f64;
     if choice.beam == BeamModel::ArcModal {
-        let steps = arc_modal_steps(spec);
+        let steps = arc_modal_steps(spec, choice.estimates.stepped_span);
         let what = format!("{steps:.1e} steps of the reduced dynamic strip");
-        return (steps * ARC_MODAL_STEP_WORK, what, "lower [solver] t_end_s or raise [solver] damping_ratio".into());
+        return (
+            25.0 + steps * ARC_MODAL_STEP_WORK,
+            what,
+            "lower [solver] t_end_s or raise [solver] damping_ratio".into(),
+        );
     }
     if choice.flow == FlowModel::WashburnExact {
         // Unloaded, the closed forms: the time of about 25 node-steps (1.3 µs measured).
@@ -156,22 +160,20 @@ pub fn estimate(spec: &ValveSpec, choice: &ModelChoice, reduced_loaded: bool) ->
     }
 }
 
-/// Work of one step of the reduced dynamic strip, node-steps (about 100 µs: five evaluations
-/// of the Ritz strip and the static states; measured on the seed strip at ψ = 200, 30 and
-/// 8.3 mm²/s, 10 000–16 000 steps in 1.1–1.8 s).
-pub const ARC_MODAL_STEP_WORK: f64 = 800.0;
+/// Work of one step of the reduced dynamic strip, node-steps (about 60 µs: five evaluations
+/// of the Ritz strip and the static states; measured on the seed strip with a 0.5 mm gap,
+/// 1 204 steps in 74 ms).
+pub const ARC_MODAL_STEP_WORK: f64 = 500.0;
 
-/// Steps of the reduced dynamic strip: about 240 per wet period over the transient (its decay
-/// to the hand-over, `ln(1e5)/(ζ ω₁)`, or the wetting if shorter) plus eight periods.
-fn arc_modal_steps(spec: &ValveSpec) -> f64 {
+/// Steps of the reduced dynamic strip: about 1 500 per wet period of the time it steps (the
+/// wetting's start is stepped finely), at least 300 when it steps at all.
+fn arc_modal_steps(spec: &ValveSpec, span: f64) -> f64 {
+    if span <= 0.0 {
+        return 0.0;
+    }
     let strip = StripModel::new(spec);
     let slow = modal::first_period(&strip.profile(strip.length, 0.0));
-    let front = crate::flow::WashburnPath::new(&spec.path, spec.inlet_pressure);
-    let start = front.time_at(spec.path.strip_start()).min(spec.t_end);
-    let end = front.full_wet_time().min(spec.t_end);
-    let omega = 2.0 * std::f64::consts::PI / slow;
-    let decay = 1e5f64.ln() / (spec.damping_ratio.max(1e-3) * omega);
-    240.0 * (decay.min((end - start).max(0.0)) + 8.0 * slow) / slow
+    (1500.0 * span / slow).max(300.0)
 }
 
 /// Dynamic beam steps: 40 per period of the dry strip over the wetting, and the ring-down.

@@ -28,12 +28,11 @@
 //! explicit `reduced` always runs and lists every estimate over the budget as a warning.
 
 use crate::beam::{modal, stability};
-use crate::flow::WashburnPath;
 
-use super::reduced::ReducedEvents;
+use super::reduced::{ReducedEvents, ReducedModel};
 use super::result::{BeamModel, FlowModel, Warning};
+use super::settling;
 use super::spec::{BeamMode, Fidelity, ValveSpec};
-use super::strip::StripModel;
 
 /// The relative error of a quasi-static strip for an event `t_load` after the liquid reached
 /// it, for a first period `period` and damping ratio `zeta`: the lag `ζ r / 2π` plus twice
@@ -69,6 +68,85 @@ pub struct Estimates {
     pub fluid_compression: f64,
     /// The first bending period of the fully wet strip, s.
     pub wet_period: f64,
+    /// Whether the reduced dynamic strip is validated to the budget for these events (against
+    /// the independent reference table; [`reduced_dynamic_validated`]).
+    pub reduced_dynamic_validated: bool,
+    /// The time the reduced dynamic strip would step, s ([`stepped_span`]).
+    pub stepped_span: f64,
+}
+
+/// The time the reduced dynamic strip steps, estimated from the quasi-static events: from the
+/// wetting's start to the actuation when that comes before the start transient settles, and
+/// three wet periods over the stop when the stop rings by more than half the budget or before
+/// the settling.
+fn stepped_span(spec: &ValveSpec, model: &ReducedModel, events: &ReducedEvents, ringing: f64) -> f64 {
+    let strip = model.strip();
+    let wet = modal::first_period(&strip.profile(strip.length, 0.0));
+    let reached = model.strip_start_time();
+    let limit = super::arc_modal::HANDOVER_FRACTION * spec.error_budget;
+    let settled = reached + settling::settling_time(wet, spec.damping_ratio, limit);
+    let start = events.actuation_time.filter(|t| *t < settled).map_or(0.0, |t| (t - reached).max(0.0));
+    let stops_early = events.full_wet_time.is_some_and(|t| t < settled);
+    let stop = if ringing > limit && (stops_early || ringing > 0.5 * spec.error_budget) { 3.0 * wet } else { 0.0 };
+    (start + stop).min(spec.t_end)
+}
+
+/// Dry first periods from the wetting's start before which an actuation is left to the
+/// dynamic beam: earlier, the load's start excites a flexural wave that the reduced dynamic
+/// strip's six moment shapes do not resolve (docs/model.md).
+pub const EARLY_EVENT_PERIODS: f64 = 2.0;
+/// The wet fraction of a strip fed at its tip below which its stepped response is left to the
+/// dynamic beam: the moment shapes `(1 − s/L)ⁿ` resolve a shorter wet stretch at the tip
+/// poorly (docs/model.md).
+pub const TIP_WET_FRACTION: f64 = 0.25;
+/// Dry periods before which a stepped actuation of a strip fed at its tip is left to the
+/// dynamic beam.
+pub const TIP_EARLY_EVENT_PERIODS: f64 = 4.0;
+
+/// Whether the reduced dynamic strip meets the budget on the actuation of `events`: fed at
+/// the clamp, an actuation at least [`EARLY_EVENT_PERIODS`] dry periods after the wetting's
+/// start; fed at the tip, either after the start transient has settled (the strip is then the
+/// lagged quasi-static one) or with at least [`TIP_WET_FRACTION`] of it wet and
+/// [`TIP_EARLY_EVENT_PERIODS`] dry periods after the start.
+pub fn reduced_dynamic_validated(spec: &ValveSpec, model: &ReducedModel, events: &ReducedEvents) -> bool {
+    let Some(t) = events.actuation_time.filter(|t| t.is_finite() && *t > 0.0) else { return true };
+    let strip = model.strip();
+    let reached = model.strip_start_time();
+    let dry = modal::first_period(&strip.profile(0.0, 0.0));
+    if t - reached < EARLY_EVENT_PERIODS * dry {
+        return false;
+    }
+    if spec.feed_side != super::spec::FeedSide::Tip {
+        return true;
+    }
+    let wet = modal::first_period(&strip.profile(strip.length, 0.0));
+    let limit = super::arc_modal::HANDOVER_FRACTION * spec.error_budget;
+    let settled = reached + settling::settling_time(wet, spec.damping_ratio, limit);
+    let resolved = model.wetted_length(t) >= TIP_WET_FRACTION * strip.length;
+    t >= settled || (resolved && t - reached >= TIP_EARLY_EVENT_PERIODS * dry)
+}
+
+/// The stop's ringing relative to the largest travel: when the front reaches the end of the
+/// strip while the tip still rises, the strip overshoots its final shape (in closed form,
+/// [`settling::stop_overshoot`]); the quasi-static strip leaves it out.
+fn stop_ringing(spec: &ValveSpec, model: &ReducedModel, events: &ReducedEvents) -> f64 {
+    if !events.full_wet_time.is_some_and(|t| t.is_finite() && t <= spec.t_end) {
+        return 0.0;
+    }
+    let strip = model.strip();
+    let length = strip.length;
+    let h = 1e-6 * length;
+    let travel = |l: f64| model.travel(l).map(|t| t.tip);
+    let (Ok(end), Ok(before)) = (travel(length), travel(length - h)) else { return 0.0 };
+    let front = model.front();
+    let speed = strip.front_speed(front.flux_at_front(spec.path.strip_start() + length - h));
+    let rate = (end - before) / h * speed;
+    if !rate.is_finite() || rate <= 0.0 {
+        return 0.0;
+    }
+    let omega = modal::first_frequency(&strip.profile(length, 0.0));
+    let (peak, _) = settling::stop_overshoot(rate, omega, 2.0 * spec.damping_ratio * omega);
+    peak / events.tip_travel_max.abs().max(spec.gap)
 }
 
 /// Why the models were chosen; formatted only when shown (a sweep of a million cases never
@@ -97,6 +175,9 @@ impl std::fmt::Display for Reason {
         match (self.fidelity, self.full, self.flow_needed) {
             (Fidelity::Reduced, _, _) => write!(f, "reduced model requested")?,
             (Fidelity::Full, _, _) => write!(f, "full model requested")?,
+            (_, false, _) if self.beam == BeamModel::ArcModal => {
+                write!(f, "auto: reduced model, beam dynamics over the {budget:.0e} budget")?
+            }
             (_, false, _) => write!(f, "auto: reduced model, every neglected effect within the {budget:.0e} budget")?,
             (_, true, true) => write!(f, "auto: full model, flow effects over the {budget:.0e} budget")?,
             (_, true, false) => write!(f, "auto: full model, beam dynamics over the {budget:.0e} budget")?,
@@ -162,7 +243,8 @@ fn event_times(events: &ReducedEvents) -> Vec<f64> {
 }
 
 /// The estimates of `spec` from the reduced model's `events`.
-pub fn estimates(spec: &ValveSpec, front: &WashburnPath, strip: &StripModel, events: &ReducedEvents) -> Estimates {
+pub fn estimates(spec: &ValveSpec, model: &ReducedModel, events: &ReducedEvents) -> Estimates {
+    let (front, strip) = (model.front(), model.strip());
     let times = event_times(events);
     let earliest = times.iter().copied().fold(f64::INFINITY, f64::min);
     let inertia = if earliest.is_finite() { inertia_error(inertia_time(spec), earliest) } else { 0.0 };
@@ -175,6 +257,8 @@ pub fn estimates(spec: &ValveSpec, front: &WashburnPath, strip: &StripModel, eve
         .filter(|t| **t > reached)
         .map(|t| dynamics_error(period, t - reached, spec.damping_ratio))
         .fold(0.0, f64::max);
+    let ringing = stop_ringing(spec, model, events);
+    let dynamics = dynamics.max(ringing);
     let fluid_compression = times
         .iter()
         .map(|&t| {
@@ -184,7 +268,9 @@ pub fn estimates(spec: &ValveSpec, front: &WashburnPath, strip: &StripModel, eve
         })
         .filter(|f| f.is_finite())
         .fold(0.0, f64::max);
-    Estimates { inertia, dynamics, fluid_compression, wet_period: period }
+    let reduced_dynamic_validated = reduced_dynamic_validated(spec, model, events);
+    let stepped_span = stepped_span(spec, model, events, ringing);
+    Estimates { inertia, dynamics, fluid_compression, wet_period: period, reduced_dynamic_validated, stepped_span }
 }
 
 /// The neglected effects of `estimates` over `budget`, as warnings.
@@ -224,16 +310,22 @@ pub fn choose(spec: &ValveSpec, estimates: Estimates) -> ModelChoice {
         Fidelity::Full => true,
         Fidelity::Auto => flow_needed,
     };
-    // The reduced dynamic strip takes no dead loads yet, and misses the budget on events within
-    // a few dry periods of the wetting's start (docs/model.md): only an explicit request runs it.
+    // The reduced dynamic strip takes no dead loads yet; `auto` runs it where it is validated
+    // (docs/model.md), and the dynamic beam elsewhere.
     let weight = spec.orientation();
     let loaded = weight.across != 0.0 || weight.along != 0.0 || spec.axial_tension != 0.0;
-    let reduced_dynamic = !full && spec.beam_mode == BeamMode::Dynamic && !loaded;
-    let full = full || (spec.fidelity == Fidelity::Auto && dynamic_needed);
+    let auto_reduced_dynamic = spec.fidelity == Fidelity::Auto
+        && spec.beam_mode != BeamMode::QuasiStatic
+        && !flow_needed
+        && dynamic_needed
+        && !loaded
+        && estimates.reduced_dynamic_validated;
+    let reduced_dynamic = !full && !loaded && (spec.beam_mode == BeamMode::Dynamic || auto_reduced_dynamic);
+    let full = full || (spec.fidelity == Fidelity::Auto && dynamic_needed && !auto_reduced_dynamic);
     let dynamic = match spec.beam_mode {
         BeamMode::Dynamic => true,
         BeamMode::QuasiStatic => false,
-        BeamMode::Auto => full && dynamic_needed,
+        BeamMode::Auto => dynamic_needed,
     };
     let (flow, beam) = match (full, dynamic) {
         (false, true) if reduced_dynamic => (FlowModel::WashburnExact, BeamModel::ArcModal),
@@ -247,6 +339,13 @@ pub fn choose(spec: &ValveSpec, estimates: Estimates) -> ModelChoice {
         warnings.push(Warning {
             code: "beam-mode-ignored",
             message: "beam_mode = \"dynamic\" has no effect here: the reduced dynamic strip takes no dead loads (weight, axial force) yet, so the reduced model's strip is quasi-static; fidelity = \"full\" has the dynamic beam".into(),
+            estimated_error: None,
+        });
+    }
+    if beam == BeamModel::ArcModal && !estimates.reduced_dynamic_validated {
+        warnings.push(Warning {
+            code: "dynamics-unvalidated",
+            message: format!("the reduced dynamic strip is validated to the budget only for actuations at least {EARLY_EVENT_PERIODS} dry periods after the wetting starts (and, fed at the tip, once the start transient has settled, or four dry periods in with a quarter of the strip wet); this actuation is earlier, so its time may be off by more than the {budget:.0e} budget (up to 2.5e-2 on the reference table): fidelity = \"full\" runs the dynamic beam"),
             estimated_error: None,
         });
     }

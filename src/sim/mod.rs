@@ -19,6 +19,7 @@ pub mod quasi_static;
 pub mod record;
 pub mod reduced;
 pub mod result;
+mod settling;
 pub mod spec;
 pub mod strip;
 mod travel_events;
@@ -64,7 +65,7 @@ pub fn plan<'a>(spec: &'a ValveSpec, options: &RunOptions) -> Result<Plan<'a>, B
     let started = Instant::now();
     let model = ReducedModel::new(spec);
     let events = reduced::events(&model, spec.gap, spec.t_end);
-    let estimates = choice::estimates(spec, model.front(), model.strip(), &events);
+    let estimates = choice::estimates(spec, &model, &events);
     let mut choice = choice::choose(spec, estimates);
     if let Some(w) = front_warning(spec, &model) {
         choice.warnings.push(w);

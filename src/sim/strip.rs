@@ -80,6 +80,11 @@ impl StripModel {
         self.weight != [0.0, 0.0] || self.axial_tension != 0.0
     }
 
+    /// The front's speed for a volume flux `flux` through the strip's pores, m/s.
+    pub fn front_speed(&self, flux: f64) -> f64 {
+        flux / self.pore_area
+    }
+
     /// The fluid-conveying compression `m_f (u/φ)²` (scaled) for a strip flux `flux`, N.
     pub fn fluid_compression(&self, flux: f64) -> f64 {
         let speed = flux / self.pore_area;

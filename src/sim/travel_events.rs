@@ -66,8 +66,6 @@ pub(super) fn crossing(p: &Sample, n: &Sample, level: f64) -> Option<f64> {
 /// The events seen so far.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Events {
-    /// The quasi-steady lag of the strip behind the quasi-static one at the last handover, s.
-    pub(super) lag: f64,
     pub(super) actuation: Option<f64>,
     pub(super) max: f64,
     pub(super) max_time: f64,
