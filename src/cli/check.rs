@@ -6,8 +6,10 @@ use clap::Args;
 use serde::Serialize;
 
 use super::{load_catalog, to_json, Cli, CliError, Format};
+use crate::design::plausible;
 use crate::design::robustness::Robustness;
 use crate::design::{ResolvedName, ResolvedValue};
+use crate::output::json::WarningReport;
 use crate::output::table::shortest;
 
 /// Arguments of `bmac check`.
@@ -35,6 +37,8 @@ struct CheckReport<'a> {
     /// `[target]`, when the design has one.
     #[serde(skip_serializing_if = "Option::is_none")]
     target: Option<crate::design::target::Target>,
+    /// Values no real B-MaC valve has (`implausible-value`), as `bmac run` reports them.
+    warnings: Vec<WarningReport>,
 }
 
 /// `[robustness]` as `bmac check` reports it.
@@ -99,6 +103,10 @@ pub fn execute(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
     let catalog = load_catalog(cli)?;
     let design = crate::design::load(&args.design, &catalog)?;
     let entries: Vec<String> = design.catalog_entries.iter().map(|(s, n)| format!("{s}.{n}")).collect();
+    let warnings: Vec<WarningReport> = plausible::warnings(&design.inputs)
+        .into_iter()
+        .map(|w| WarningReport { code: w.code, message: w.message, estimated_error: w.estimated_error })
+        .collect();
     Ok(match args.format {
         Format::Json => to_json(&CheckReport {
             schema: "bmac.check/1",
@@ -109,6 +117,7 @@ pub fn execute(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
             catalog_entries: entries,
             robustness: design.robustness.as_ref().map(RobustnessJson::new),
             target: design.target,
+            warnings,
         }),
         Format::Text => {
             let mut out = format!("{}: valid design `{}`\n\n", args.design.display(), design.name);
@@ -122,6 +131,10 @@ pub fn execute(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
             if let Some(r) = &design.robustness {
                 out.push('\n');
                 out.push_str(&robustness_text(r));
+            }
+            for (i, w) in warnings.iter().enumerate() {
+                out.push_str(if i == 0 { "\nwarning: " } else { "warning: " });
+                out.push_str(&format!("{}: {}\n", w.code, w.message));
             }
             out
         }

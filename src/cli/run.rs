@@ -375,7 +375,8 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
     let compression = if args.vtk_zlib { Compression::Zlib { level: VTK_ZLIB_LEVEL } } else { Compression::None };
     let anim_options = AnimationOptions::new(compression, args.force);
     check_outputs(args, &anim_options.vtk.stem)?;
-    let (result, mut recording) = plan.run(&options);
+    let (mut result, mut recording) = plan.run(&options);
+    result.warnings.splice(0..0, crate::design::plausible::warnings(&design.inputs));
     if args.series.is_some() {
         actuation_row(spec, &result, &mut recording, &mut times.csv_series)?;
     }

@@ -5,6 +5,7 @@ pub mod apply;
 pub mod catalog;
 pub mod error;
 pub mod keys;
+pub mod plausible;
 pub mod resolve;
 pub mod robustness;
 pub mod rules;

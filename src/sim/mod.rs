@@ -99,6 +99,16 @@ fn front_warning(spec: &ValveSpec, model: &ReducedModel) -> Option<Warning> {
     Some(Warning { code: "front-stalls", message, estimated_error: None })
 }
 
+/// `x` to five significant digits, in plain form for ordinary magnitudes (`4.6885`, `1000`).
+fn significant(x: f64) -> String {
+    let rounded: f64 = format!("{x:.4e}").parse().unwrap_or(x);
+    if rounded != 0.0 && (rounded.abs() < 1e-3 || rounded.abs() >= 1e6) {
+        format!("{rounded:e}")
+    } else {
+        format!("{rounded}")
+    }
+}
+
 /// Run the simulation of `spec` to `t_end` with the default options. A run over the work
 /// budget gives its budget error as a result too, so sweeps never stop on one case.
 pub fn run(spec: &ValveSpec) -> Result<RunResult, BudgetExceeded> {
@@ -113,8 +123,32 @@ impl Plan<'_> {
             (FlowModel::WashburnExact, _) => self.run_reduced(options),
             (FlowModel::Hsmac, _) => self.run_full(options),
         };
+        if !result.closes && result.status.is_ok() {
+            result.warnings.extend(self.gap_warning());
+        }
         result.wall_time = self.started.elapsed().as_secs_f64();
         (result, recording)
+    }
+
+    /// `gap-unreachable` when the gap is larger than the largest travel of the quasi-static
+    /// strip up to full wetting (the events' own maximum when the strip is wet through by
+    /// `t_end`, otherwise the reduced model's over the whole wetting).
+    fn gap_warning(&self) -> Option<Warning> {
+        let wet_through = self.model.wetted_length(self.spec.t_end) >= self.spec.strip_length;
+        let reach = if wet_through && self.events.status.is_ok() {
+            self.events.tip_travel_max
+        } else {
+            reduced::full_wetting_travel_max(&self.model).ok()?
+        };
+        (self.spec.gap > reach).then(|| Warning {
+            code: "gap-unreachable",
+            message: format!(
+                "the gap, {} mm, is larger than the largest tip travel the strip reaches as it wets fully, {} mm (the reduced model's quasi-static strip): it does not close at any t_end",
+                significant(self.spec.gap * 1e3),
+                significant(reach * 1e3)
+            ),
+            estimated_error: None,
+        })
     }
 
     fn base(&self) -> RunResult {

@@ -194,6 +194,18 @@ pub fn events(model: &ReducedModel, gap: f64, t_end: f64) -> ReducedEvents {
     }
 }
 
+/// The largest tip travel of the quasi-static strip as it wets, from dry to fully wet, m:
+/// the largest gap it can close (at any time, if the front gets that far), whatever `t_end`.
+pub fn full_wetting_travel_max(model: &ReducedModel) -> Result<f64, Status> {
+    let length = model.strip.length;
+    let (_, (_, travel), _) = if model.is_loaded() {
+        sampled_events(model, f64::INFINITY, length)?
+    } else {
+        arc_events(model, f64::INFINITY, length)
+    };
+    Ok(travel)
+}
+
 type Located = (Option<f64>, (f64, f64), u64);
 
 /// Events of an unloaded strip, from the closed forms of the module doc.

@@ -383,6 +383,9 @@ impl<'a> Engine<'a> {
                 self.record(&mut r, s, &spec, &result);
             }
         }
+        if crate::design::plausible::any(&s.inputs) {
+            r.warnings.insert(0, crate::design::plausible::CODE);
+        }
         self.finish(&mut r, started);
         r
     }
