@@ -41,7 +41,7 @@ pub fn run_summary(r: &RunReport) -> String {
         1e3 / r.curvature_wet_per_m
     ));
     out.push_str(&format!(
-        "seed groups       zeta {:.4e}, eta {:.4e} s^2, q {:.4e} 1/m (bonded section)\n",
+        "Table 1 groups    zeta {:.4e}, eta {:.4e} s^2, q {:.4e} 1/m (Kumar et al. 2023, bonded section)\n",
         r.seed_zeta, r.seed_eta_s2, r.seed_q_per_m
     ));
     out.push_str(&format!("feed side         {}\n", r.feed_side));
