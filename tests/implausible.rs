@@ -156,12 +156,16 @@ fn a_loaded_strip_names_its_full_wetting_travel_whatever_t_end() {
 fn the_seed_valve_warns_neither_and_a_short_t_end_is_not_unreachable() {
     let dir = tempfile::tempdir().unwrap();
     let seed = common::seed_with("", "");
-    assert_eq!(codes(&json_of(dir.path(), "seed.toml", &seed, &["run"])), Vec::<String>::new());
-    assert_eq!(codes(&json_of(dir.path(), "seed.toml", &seed, &["check"])), Vec::<String>::new());
+    // Only the two warnings of this test count (the seed valve also warns damping-sensitive).
+    let ours = |json: &Value| -> Vec<String> {
+        codes(json).into_iter().filter(|c| c == "implausible-value" || c == "gap-unreachable").collect()
+    };
+    assert_eq!(ours(&json_of(dir.path(), "seed.toml", &seed, &["run"])), Vec::<String>::new());
+    assert_eq!(ours(&json_of(dir.path(), "seed.toml", &seed, &["check"])), Vec::<String>::new());
     // It closes at 1.79 s: stopped at 1 s it has not, but the gap is within reach.
     let early = json_of(dir.path(), "early.toml", &seed.replace("t_end_s = 300.0", "t_end_s = 1.0"), &["run"]);
     assert_eq!(early["closes"], false);
-    assert_eq!(codes(&early), Vec::<String>::new());
+    assert_eq!(ours(&early), Vec::<String>::new());
 }
 
 #[test]
@@ -212,5 +216,8 @@ fn a_sweep_row_carries_the_warning_of_its_case() {
     let rows: Vec<(String, String)> =
         reader.records().map(|r| r.unwrap()).map(|r| (r[length].to_string(), r[warnings].to_string())).collect();
     // The 15 um strip: its length, and its 3 mm gap longer than the strip; it never closes.
-    assert_eq!(rows, [("0.015".into(), "implausible-value;gap-unreachable".into()), ("20.0".into(), String::new())]);
+    assert_eq!(rows.len(), 2);
+    assert_eq!(rows[0], ("0.015".into(), "implausible-value;gap-unreachable".into()));
+    assert_eq!(rows[1].0, "20.0");
+    assert!(!rows[1].1.contains("implausible-value") && !rows[1].1.contains("gap-unreachable"), "{:?}", rows[1]);
 }

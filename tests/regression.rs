@@ -224,7 +224,8 @@ fn auto_includes_the_beam_dynamics() {
     let t = auto.actuation_time.unwrap();
     println!("psi 200: auto actuation {t:.6} s ({})", auto.fidelity_reason);
     assert!(rel(t, 0.053654) < 1e-3, "{t}");
-    assert!(auto.warnings.is_empty(), "{:?}", auto.warnings);
+    let codes: Vec<&str> = auto.warnings.iter().map(|w| w.code).collect();
+    assert_eq!(codes, ["damping-sensitive"], "{:?}", auto.warnings);
     let reduced = sim::run(
         &parse(&text.replace("fidelity = \"auto\"", "fidelity = \"reduced\"\nbeam_mode = \"dynamic\"")).unwrap().spec,
     )
@@ -339,7 +340,9 @@ fn dynamic_step_follows_the_fastest_mode_and_settings_without_effect_warn() {
     let text = seed_with("fidelity = \"auto\"", "fidelity = \"reduced\"\nbeam_mode = \"dynamic\"");
     let r = sim::run(&parse(&text).unwrap().spec).unwrap();
     assert_eq!(r.beam_model.name(), "arc-modal");
-    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+    // Its one warning: across damping ratios 0.02-0.3 the lag alone moves 1.79 s by 1.1e-3.
+    let codes: Vec<&str> = r.warnings.iter().map(|w| w.code).collect();
+    assert_eq!(codes, ["damping-sensitive"], "{:?}", r.warnings);
     assert!(rel(r.actuation_time.unwrap(), 1.7891459) < 2e-4, "{:?}", r.actuation_time);
     assert!(rel(r.tip_travel_max, 8.1095408e-3) < 1e-6, "{}", r.tip_travel_max);
     // Under its own weight the reduced dynamic strip is not available: quasi-static, with a
@@ -425,4 +428,29 @@ fn full_model_enters_a_paper_of_higher_capillary_pressure() {
     let e = rel(full.actuation_time.unwrap(), reduced.actuation_time.unwrap());
     // Measured 5.1e-5 at 200 cells (the HSMAC front).
     assert!(e < 2e-4, "{e}");
+}
+
+#[test]
+fn the_damping_spread_bounds_the_reduced_dynamic_strips_own_spread() {
+    // `damping-sensitive` estimates how far the times move across damping ratios 0.02-0.3; the
+    // reduced dynamic strip (within 1e-3 of the independent chain on this regime,
+    // tests/dynamic_reference.rs) run at both ends measures it. Measured: the seed valve at 3 mm
+    // moves 1.19e-3 (estimate 1.78e-3), at ψ = 200 it moves 0.44 (estimate 0.49).
+    for (psi, low_bound) in [("8.344", 1.1e-3), ("200.0", 0.4)] {
+        let text = seed_with("grade = \"whatman-41\"", &format!("grade = \"whatman-41\"\nwashburn_mm2_per_s = {psi}"))
+            .replace("fidelity = \"auto\"", "fidelity = \"reduced\"\nbeam_mode = \"dynamic\"");
+        let at = |zeta: f64| {
+            let t =
+                text.replace("beam_mode = \"dynamic\"", &format!("beam_mode = \"dynamic\"\ndamping_ratio = {zeta}"));
+            sim::run(&parse(&t).unwrap().spec).unwrap()
+        };
+        let (low, nominal, high) = (at(0.02), at(0.05), at(0.3));
+        let t = |r: &sim::RunResult| r.actuation_time.unwrap();
+        let moved = (t(&high) - t(&low)).abs() / t(&nominal);
+        let warning = nominal.warnings.iter().find(|w| w.code == "damping-sensitive").expect("warned");
+        let estimate = warning.estimated_error.unwrap();
+        println!("psi {psi}: moved {moved:.3e}, estimate {estimate:.3e}");
+        assert!(moved > low_bound, "{moved}");
+        assert!(estimate >= moved && estimate <= 2.0 * moved, "estimate {estimate} against {moved}");
+    }
 }

@@ -73,6 +73,28 @@ pub struct Estimates {
     pub reduced_dynamic_validated: bool,
     /// The time the reduced dynamic strip would step, s ([`stepped_span`]).
     pub stepped_span: f64,
+    /// How far the reported times move across the plausible damping ratios
+    /// ([`PLAUSIBLE_DAMPING`]), relative ([`damping_spread`]).
+    pub damping_spread: f64,
+}
+
+/// The damping ratios a wet paper strip plausibly has, mass- or stiffness-proportional: the
+/// damping of wet paper is not measured (the catalog's 0.05 is an estimate).
+pub const PLAUSIBLE_DAMPING: (f64, f64) = (0.02, 0.3);
+
+/// How far an event `t_load` after the wetting starts moves across the plausible damping
+/// ratios, relative: the lag `ζ r/2π` over the range, plus the change of the start-up
+/// transient `2 √(r/2π) e^{−2πζ/r}` between its ends. For the first mode the lag `2ζ/ω₁` and
+/// the decay `ζω₁` are the same whether the damping is mass- or stiffness-proportional, so
+/// the estimate covers both.
+pub fn damping_spread(period: f64, t_load: f64) -> f64 {
+    if t_load <= 0.0 {
+        return 0.0;
+    }
+    let (low, high) = PLAUSIBLE_DAMPING;
+    let r = period / t_load;
+    let lag = (high - low) * r / (2.0 * std::f64::consts::PI);
+    lag + (transient_error(period, t_load, low) - transient_error(period, t_load, high)).abs()
 }
 
 /// The time the reduced dynamic strip steps, estimated from the quasi-static events: from the
@@ -257,6 +279,8 @@ pub fn estimates(spec: &ValveSpec, model: &ReducedModel, events: &ReducedEvents)
         .filter(|t| **t > reached)
         .map(|t| dynamics_error(period, t - reached, spec.damping_ratio))
         .fold(0.0, f64::max);
+    let damping_spread =
+        times.iter().filter(|t| **t > reached).map(|t| damping_spread(period, t - reached)).fold(0.0, f64::max);
     let ringing = stop_ringing(spec, model, events);
     let dynamics = dynamics.max(ringing);
     let fluid_compression = times
@@ -270,7 +294,15 @@ pub fn estimates(spec: &ValveSpec, model: &ReducedModel, events: &ReducedEvents)
         .fold(0.0, f64::max);
     let reduced_dynamic_validated = reduced_dynamic_validated(spec, model, events);
     let stepped_span = stepped_span(spec, model, events, ringing);
-    Estimates { inertia, dynamics, fluid_compression, wet_period: period, reduced_dynamic_validated, stepped_span }
+    Estimates {
+        inertia,
+        dynamics,
+        fluid_compression,
+        wet_period: period,
+        reduced_dynamic_validated,
+        stepped_span,
+        damping_spread,
+    }
 }
 
 /// The neglected effects of `estimates` over `budget`, as warnings.
@@ -340,6 +372,14 @@ pub fn choose(spec: &ValveSpec, estimates: Estimates) -> ModelChoice {
             code: "beam-mode-ignored",
             message: "beam_mode = \"dynamic\" has no effect here: the reduced dynamic strip takes no dead loads (weight, axial force) yet, so the reduced model's strip is quasi-static; fidelity = \"full\" has the dynamic beam".into(),
             estimated_error: None,
+        });
+    }
+    if estimates.damping_spread > budget {
+        let (low, high) = PLAUSIBLE_DAMPING;
+        warnings.push(Warning {
+            code: "damping-sensitive",
+            message: format!("the reported times move by up to {:.1e} (relative) across the plausible damping ratios {low}-{high} of wet paper, mass- or stiffness-proportional (budget {budget:.0e}); the damping ratio ({}) is an estimate: measure it, or give [robustness] \"solver.damping_ratio\" a spread", estimates.damping_spread, spec.damping_ratio),
+            estimated_error: Some(estimates.damping_spread),
         });
     }
     if beam == BeamModel::ArcModal && !estimates.reduced_dynamic_validated {
