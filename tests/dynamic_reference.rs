@@ -105,3 +105,42 @@ fn the_reduced_dynamic_strip_meets_the_budget_where_it_does_not_warn() {
     let warned_over = errors.iter().filter(|e| e.1 && e.2 > 1e-3).count();
     assert!(warned_over >= errors.iter().filter(|e| e.1).count() / 2, "the warning fires where the budget holds");
 }
+
+#[test]
+fn the_reduced_dynamic_strips_frames_are_its_own_shape() {
+    // The seed valve at 0.5 mm closes at 0.036094 s under the reduced dynamic strip, 13 % before
+    // the quasi-static arcs (0.041424 s): its frame at actuation must have the tip at the gap
+    // (within the step's interpolation), not the arcs' shape at that time, and a frame after
+    // the dynamics (t = 30 s) is the arcs' own.
+    let text = seed_with("gap_mm = 3.0", "gap_mm = 0.5");
+    let design = parse(&text).unwrap();
+    let options = bmac::sim::RunOptions {
+        request: bmac::sim::record::Request {
+            frame_times: vec![0.02, 30.0],
+            frame_at_actuation: true,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let (r, recording) = bmac::sim::plan(&design.spec, &options).unwrap().run(&options);
+    assert_eq!(r.beam_model.name(), "arc-modal");
+    let t = r.actuation_time.unwrap();
+    assert!(rel(t, 0.036094) < 1e-4, "{t}");
+    let at = recording.frames.iter().find(|f| (f.time - t).abs() < 1e-12).expect("frame at actuation");
+    let tip = at.tip().z;
+    assert!(rel(tip, 0.5e-3) < 2e-3, "tip at actuation {tip}");
+    // The arcs alone would put the tip well short of the gap then (0.036/0.041 of the way in √t).
+    let quasi =
+        bmac::sim::run(&parse(&text.replace("fidelity = \"auto\"", "fidelity = \"reduced\"")).unwrap().spec).unwrap();
+    assert!(quasi.actuation_time.unwrap() > 1.1 * t);
+    let late = recording.frames.iter().find(|f| f.time == 30.0).unwrap();
+    let plain = {
+        let o = bmac::sim::RunOptions {
+            request: bmac::sim::record::Request { frame_times: vec![30.0], ..Default::default() },
+            ..Default::default()
+        };
+        let spec = &parse(&text.replace("fidelity = \"auto\"", "fidelity = \"reduced\"")).unwrap().spec;
+        bmac::sim::plan(spec, &o).unwrap().run(&o).1.frames[0].tip().z
+    };
+    assert!((late.tip().z - plain).abs() < 1e-12, "{} against {plain}", late.tip().z);
+}

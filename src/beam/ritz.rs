@@ -383,6 +383,14 @@ impl RitzStrip {
         }
     }
 
+    /// The curvature `Σ qₙ ψₙ'(s)` that coordinates `q` add at arc length `s` beyond `κ_d`,
+    /// for wetted length `l`, 1/m.
+    pub fn curvature_of(&self, l: f64, q: &Coordinates, s: f64) -> f64 {
+        let wet = (s <= self.front_arc(l)) == self.fed_at_clamp;
+        let rigidity = if wet { self.wet.rigidity } else { self.dry.rigidity };
+        (0..DOF).map(|n| q[n] * self.moment_shape(n, s).0 / rigidity).sum()
+    }
+
     /// The centreline at `count + 1` evenly spaced arc lengths for coordinates `q` at wetted
     /// length `l`: `(s, x, z, θ)` each, clamp first (exporters draw it).
     pub fn centreline(&self, l: f64, q: &Coordinates, count: usize) -> Vec<[f64; 4]> {

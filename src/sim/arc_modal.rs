@@ -40,6 +40,8 @@ pub const LOCAL_TOLERANCE: f64 = 1e-8;
 /// Modes whose error the step control bounds (the lowest; the higher ones carry a tip travel
 /// smaller by `n⁻³` and follow their load exactly in the frozen linear part).
 pub const CONTROLLED_MODES: usize = 2;
+/// Evaluations of the load over a step: a predictor and its correctors.
+pub const CORRECTIONS: usize = 3;
 /// Step budget.
 pub const MAX_STEPS: u64 = 400_000;
 /// Fraction of the error budget within which the strip counts as quasi-static.
@@ -151,6 +153,8 @@ pub struct Sample {
     pub z_rate: f64,
     /// Travel of the point at the front, m.
     pub front_point: f64,
+    /// The Ritz strip's coordinates.
+    pub q: Coordinates,
 }
 
 /// What the reduced dynamic strip found.
@@ -241,7 +245,7 @@ impl Model<'_> {
         let (eta, rate) = (modes.to_modal(&e0.mass, &s.q), modes.to_modal(&e0.mass, &s.v));
         let mut g1 = g0;
         let mut result = None;
-        for _ in 0..3 {
+        for _ in 0..CORRECTIONS {
             let (q, v, a) = modes.advance(c, (&eta, &rate), (&g0, &g1), dt);
             let e = self.evaluate(front, &q, &v);
             let next = e.rest - e0.stiffness * q - e0.mass * v * c + (e.mass - e0.mass) * a;
@@ -334,6 +338,7 @@ impl Model<'_> {
             z: z + deviation.0,
             z_rate: z_rate + deviation.1,
             front_point: point + e.front_point - s.front_point,
+            q: state.q,
         };
         let transient = Transient { deviation, static_rate: s.tip_velocity[1], mass: e.mass, stiffness: e.stiffness };
         Some((sample, transient))
@@ -793,6 +798,22 @@ fn quasi_static_events(model: &mut Model, events: &mut Events, (from, to): (f64,
 }
 
 impl ArcModalRun {
+    /// The Ritz strip's coordinates at `t`, if `t` lies in a dynamic window (linear over its
+    /// step).
+    pub fn coordinates_at(&self, t: f64) -> Option<Coordinates> {
+        if !self.windows.iter().any(|&(a, b)| t >= a && t <= b) {
+            return None;
+        }
+        let k = self.samples.partition_point(|s| s.t < t);
+        let n = self.samples.get(k)?;
+        if k == 0 || n.t <= self.samples[k - 1].t {
+            return Some(n.q);
+        }
+        let p = &self.samples[k - 1];
+        let x = (t - p.t) / (n.t - p.t);
+        Some(p.q + (n.q - p.q) * x)
+    }
+
     /// The tip's travel and the front point's at `t`, if `t` lies in a dynamic window
     /// (interpolated over its step; outside the windows the strip is quasi-static).
     pub fn travel_at(&self, t: f64) -> Option<(f64, f64)> {

@@ -100,6 +100,28 @@ pub fn frame(
     StripFrame { time, wetted_length, stations, intervals }
 }
 
+/// `frame` moved by a dynamic deviation: `delta(s)` the change of `(x, z, θ)` at arc length
+/// `s`, `curvature(s)` the change of the curvature; the layers' stresses follow it.
+pub fn deviated(
+    mut frame: StripFrame,
+    laminate: &Laminate,
+    profile: &StripProfile,
+    delta: impl Fn(f64) -> [f64; 3],
+    curvature: impl Fn(f64) -> f64,
+) -> StripFrame {
+    for st in &mut frame.stations {
+        let [dx, dz, dt] = delta(st.s);
+        (st.x, st.z, st.theta) = (st.x + dx, st.z + dz, st.theta + dt);
+    }
+    for (k, iv) in frame.intervals.iter_mut().enumerate() {
+        let (a, b) = (frame.stations[k], frame.stations[k + 1]);
+        let mid = 0.5 * (a.s + b.s);
+        let theta = 0.5 * (a.theta + b.theta);
+        *iv = interval(laminate, profile, mid, iv.curvature + curvature(mid), theta, iv.saturation);
+    }
+    frame
+}
+
 /// The state of the interval around arc length `s`, at rotation `theta`.
 fn interval(laminate: &Laminate, profile: &StripProfile, s: f64, curvature: f64, theta: f64, a: f64) -> IntervalState {
     let section = laminate.section_at(a);

@@ -272,7 +272,37 @@ impl Plan<'_> {
                 (row.tip_travel, row.front_point_travel) = (z, front_point);
             }
         }
+        if !recording.frames.is_empty() || options.request.frame_at_actuation {
+            let times = record::with_time(
+                &options.request.frame_times,
+                run.actuation_time.filter(|_| options.request.frame_at_actuation),
+            );
+            recording.frames = times.iter().filter_map(|&t| self.arc_modal_frame(&run, t)).collect();
+        }
         (result, recording)
+    }
+
+    /// The reduced dynamic strip's frame at `t`: the reduced model's, moved by the Ritz strip's
+    /// deviation from its own static state (mode acceleration on the whole centreline).
+    fn arc_modal_frame(&self, run: &arc_modal::ArcModalRun, t: f64) -> Option<frames::StripFrame> {
+        let frame = self.reduced_frame(t).ok()?;
+        let Some(q) = run.coordinates_at(t) else { return Some(frame) };
+        let ritz = arc_modal::ritz_strip(self.spec);
+        let l = self.model.wetted_length(t);
+        let qs = ritz.unloaded_static(l);
+        const COUNT: usize = 512;
+        let (moved, rest) = (ritz.centreline(l, &q, COUNT), ritz.centreline(l, &qs, COUNT));
+        let h = self.spec.strip_length / COUNT as f64;
+        let delta = |s: f64| {
+            let x = (s / h).clamp(0.0, COUNT as f64);
+            let k = (x.floor() as usize).min(COUNT - 1);
+            let w = x - k as f64;
+            let d = |i: usize, c: usize| moved[i][c] - rest[i][c];
+            [1, 2, 3].map(|c| (1.0 - w) * d(k, c) + w * d(k + 1, c))
+        };
+        let dq = q - qs;
+        let profile = self.model.strip().profile(l, 0.0);
+        Some(frames::deviated(frame, &self.spec.laminate, &profile, delta, |s| ritz.curvature_of(l, &dq, s)))
     }
 
     fn run_full(&self, options: &RunOptions) -> (RunResult, Recording) {
