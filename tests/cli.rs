@@ -358,3 +358,40 @@ fn paper_without_grade_needs_every_property() {
     let seed = common::shipped("seed-bmac.toml");
     assert_eq!(custom.spec, seed.spec);
 }
+
+#[test]
+fn the_papers_damping_ratio_comes_from_the_catalog_with_its_quality() {
+    // Each built-in paper carries a damping ratio (an estimate: wet paper's damping is not
+    // published); a design without `[solver] damping_ratio` takes its grade's, a design value
+    // wins, and a user catalog entry without one falls back to the table default 0.05.
+    let out = bmac().args(["materials", "--format", "json"]).output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for (name, paper) in v["paper"].as_object().unwrap() {
+        assert_eq!(paper["damping_ratio"]["quality"], "estimate", "{name}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let builtin = bmac::design::catalog::BUILTIN_CATALOG;
+    let start = builtin.find("[paper.whatman-41]").unwrap();
+    let end = builtin[start..].find("\n\n").unwrap() + start;
+    let entry = builtin[start..end].replace("whatman-41]", "lab-batch-8]");
+    let entry = entry.replace("damping_ratio = { value = 0.05,", "damping_ratio = { value = 0.12,");
+    let cat = dir.path().join("lab.toml");
+    std::fs::write(&cat, &entry).unwrap();
+    let check = |catalog: &Path, design: &str| -> String {
+        let path = dir.path().join("d.toml");
+        std::fs::write(&path, design).unwrap();
+        let out = bmac().arg("--catalog").arg(catalog).arg("check").arg(&path).output().unwrap();
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+        let text = String::from_utf8(out.stdout).unwrap();
+        text.lines().find(|l| l.starts_with("solver.damping_ratio")).unwrap().to_string()
+    };
+    let grade = common::seed_with("whatman-41", "lab-batch-8");
+    let line = check(&cat, &grade);
+    assert!(line.contains("0.12") && line.contains("catalog lab-batch-8 (estimate"), "{line}");
+    let given = grade.replace("t_end_s = 300.0", "t_end_s = 300.0\ndamping_ratio = 0.2");
+    assert!(check(&cat, &given).contains("0.2"), "{}", check(&cat, &given));
+    let without: String = entry.lines().filter(|l| !l.starts_with("damping_ratio")).collect::<Vec<_>>().join("\n");
+    std::fs::write(&cat, without).unwrap();
+    let line = check(&cat, &grade);
+    assert!(line.contains("0.05") && line.contains("default"), "{line}");
+}

@@ -64,6 +64,10 @@ pub struct PaperEntry {
     pub hygro_strain_exponent: Sourced,
     pub washburn_mm2_per_s: Sourced,
     pub permeability_m2: Sourced,
+    /// The wet strip's modal damping ratio, the default of `[solver] damping_ratio` for a
+    /// design of this grade (optional in a user catalog: 0.05 otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping_ratio: Option<Sourced>,
 }
 
 /// A tape. Units in the key names.
@@ -183,9 +187,13 @@ impl PaperEntry {
         ]
     }
 
-    /// Every property with its key and rule.
+    /// Every property with its key and rule (the damping ratio last, where given).
     pub fn properties(&self) -> Vec<Property<'_>> {
-        with_keys(&keys::PAPER, &self.values())
+        let mut out = with_keys(&keys::PAPER, &self.values());
+        if let Some(d) = &self.damping_ratio {
+            out.push(("damping_ratio", d, super::rules::DAMPING));
+        }
+        out
     }
 }
 

@@ -342,6 +342,15 @@ impl Resolver<'_> {
         )
     }
 
+    /// `[solver] damping_ratio`: from the design, else the paper grade's catalog entry, else the
+    /// table default.
+    fn damping_ratio(&mut self, given: Option<f64>, grade: Option<&str>) -> Result<f64, DesignError> {
+        let catalog = self.catalog;
+        let entry = grade.and_then(|g| catalog.paper.get(g).and_then(|p| p.damping_ratio.as_ref()).map(|s| (g, s)));
+        let k = keys::find("solver", "damping_ratio").expect("a key of the table");
+        self.pick(&["solver", "damping_ratio"], &k, given, entry, keys::default_of("solver", "damping_ratio"))
+    }
+
     /// A numeric key of the non-material sections, with its table default.
     fn number(&mut self, section: &str, name: &str, given: Option<f64>) -> Result<f64, DesignError> {
         let k = keys::find(section, name).expect("a key of the table");
@@ -483,7 +492,7 @@ impl Resolver<'_> {
         Ok(n)
     }
 
-    fn solver(&mut self, raw: &schema::SolverSection) -> Result<SolverInputs, DesignError> {
+    fn solver(&mut self, raw: &schema::SolverSection, grade: Option<&str>) -> Result<SolverInputs, DesignError> {
         let defaults = HsmacSettings::default();
         let cells = self.count("cells", raw.cells, 200)?;
         let beam_nodes = match raw.beam_nodes {
@@ -512,7 +521,7 @@ impl Resolver<'_> {
             t_end: self.number("solver", "t_end_s", raw.t_end_s)?,
             cells,
             beam_nodes,
-            damping_ratio: self.number("solver", "damping_ratio", raw.damping_ratio)?,
+            damping_ratio: self.damping_ratio(raw.damping_ratio, grade)?,
             error_budget: self.number("solver", "error_budget", raw.error_budget)?,
             max_work: self.number("solver", "max_work", raw.max_work)?,
             hsmac,
@@ -552,7 +561,7 @@ impl Resolver<'_> {
             path_incline: self.number("environment", "path_incline_deg", raw.environment.path_incline_deg)?,
             axial_tension: self.number("load", "axial_tension_n", raw.load.axial_tension_n)?,
             dynamic_pressure_scale: self.number("load", "dynamic_pressure_scale", raw.load.dynamic_pressure_scale)?,
-            solver: self.solver(&raw.solver)?,
+            solver: self.solver(&raw.solver, raw.paper.grade.as_deref())?,
         })
     }
 }
