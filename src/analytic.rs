@@ -85,9 +85,9 @@ pub fn table3_rms(mut model: impl FnMut(f64) -> f64) -> f64 {
 }
 
 /// Front position with flow inertia: Bosanquet's momentum balance of the liquid column of a
-/// uniform strip, `ρ d(l u)/dt = P − μ l u / k`, `dl/dt = u / φ` (`u` the Darcy velocity), from
-/// `l(0) = l0`, `u(0) = 0`; for `l0 → 0` its solution is `l² = ψ (t − τ (1 − e^{−t/τ}))`,
-/// `τ = ρ k / μ`.
+/// uniform strip, `(ρ/φ) d(l u)/dt = P − μ l u / k`, `dl/dt = u / φ` (`u` the Darcy velocity,
+/// `u/φ` the liquid's), from `l(0) = l0`, `u(0) = 0`; for `l0 → 0` its solution is
+/// `l² = ψ (t − τ (1 − e^{−t/τ}))`, `τ = ρ k / (μ φ)`.
 ///
 /// Integrated by classical RK4 with `steps` equal steps to `time` in `(y = l u, l)`; returns
 /// `l(time)`, m.
@@ -102,7 +102,7 @@ pub fn inertial_front(
     time: f64,
     steps: usize,
 ) -> f64 {
-    let rhs = |y: f64, l: f64| ((drive - viscosity * y / permeability) / density, y / (l * porosity));
+    let rhs = |y: f64, l: f64| (porosity * (drive - viscosity * y / permeability) / density, y / (l * porosity));
     let h = time / steps as f64;
     let (mut y, mut l) = (0.0, l0);
     for _ in 0..steps {

@@ -111,9 +111,9 @@ fn pressure_is_linear_behind_the_front_and_atmospheric_ahead() {
         let mut wet = 0;
         let front = flow.position_at(snap.time);
         // Linear from the inlet to the front, less the momentum the joining liquid takes there,
-        // ρ Q²/(φ A²) (1.3e-7 of P_c at 8 s); to round-off otherwise.
+        // ρ Q²/(φ² A²) (1.7e-7 of P_c at 8 s); to round-off otherwise.
         let q = snap.darcy_velocity[0] * area;
-        let joining = m.density * q * q / (m.porosity * area * area);
+        let joining = m.density * q * q / (m.porosity * m.porosity * area * area);
         for (x, p) in snap.centres.iter().zip(&snap.pressure) {
             if *x < front {
                 let linear = -(pc - joining) * x / front;
@@ -170,7 +170,7 @@ fn early_times_follow_the_inertial_ode_then_washburn() {
     let mut spec = parse(&text).unwrap().spec;
     spec.fidelity = bmac::sim::Fidelity::Full;
     let m = spec.path.segments[0].medium;
-    let tau = m.density * m.permeability / m.viscosity;
+    let tau = m.inertia_time();
     // Start from a column of 10 µm at rest, so the acceleration phase is resolved by the steps.
     spec.hsmac = HsmacSettings { max_step: tau / 400.0, initial_fill: 0.1, ..spec.hsmac };
     spec.t_end = 30.0 * tau;
@@ -192,7 +192,7 @@ fn early_times_follow_the_inertial_ode_then_washburn() {
     println!("worst relative difference to the inertial ODE: {worst:.2e}");
     // Measured 1.0e-3 (the step bound tau/400 limits it); 3x margin.
     assert!(worst < 3e-3, "{worst}");
-    // Inertia holds the front back at first; the Washburn limit takes over after ρk/μ.
+    // Inertia holds the front back at first; the Washburn limit takes over after ρk/(μφ).
     let early = ode(0.25 * tau, 50_000);
     assert!(early < 0.8 * analytic::washburn_front(m.washburn(), 0.25 * tau));
     let late = flow.position_at(30.0 * tau);
@@ -303,14 +303,14 @@ fn hsmac_fields_match_the_exact_fields() {
 
 #[test]
 fn inertial_start_converges_to_bosanquet_whatever_the_initial_length() {
-    // A coarse paper (k = 5e-10 m², τ = ρk/μ = 0.5 ms) and a 2 mm strip: the front reaches
-    // 0.1 mm about 2.4 τ in (Washburn: 1.2 ms), where inertia still holds it back by a third.
+    // A coarse paper (k = 5e-10 m², τ = ρk/(μφ) = 0.66 ms) and a 2 mm strip: the front reaches
+    // 0.1 mm about 2.5 τ in (Washburn: 1.2 ms), where inertia still holds it back by a third.
     let text = seed_with("grade = \"whatman-41\"", "grade = \"whatman-41\"\npermeability_m2 = 5e-10")
         .replace("length_mm = 20.0", "length_mm = 2.0");
     let mut spec = parse(&text).unwrap().spec;
     spec.t_end = 0.05;
     let m = spec.path.segments[0].medium;
-    let (psi, tau) = (m.washburn(), m.density * m.permeability / m.viscosity);
+    let (psi, tau) = (m.washburn(), m.inertia_time());
     let (s, t_ref) = (1e-4, {
         // Bosanquet: the time at which l = 0.1 mm, by bisection of the closed form.
         let (mut lo, mut hi) = (0.0, 1.0);
@@ -336,4 +336,35 @@ fn inertial_start_converges_to_bosanquet_whatever_the_initial_length() {
     assert!(errors.windows(2).all(|w| w[1] < w[0]), "{errors:?}");
     assert!(errors[3] < 2e-3, "{errors:?}");
     assert!(rel(arrival(400, 1e-2), arrival(400, 1e-3)) < 1e-3);
+}
+
+#[test]
+fn inertial_delay_is_rho_k_over_mu_phi() {
+    // Issue 19, item 8. The liquid's momentum per unit pore volume is `ρ u/φ` (`u` the Darcy
+    // velocity), so Bosanquet's column `d(ρ l u/φ)/dt = P_c − μ l u/k` relaxes on
+    // `τ = ρk/(μφ)` and reaches a length `l` at `t` with `l²/ψ = t − τ (1 − e^{−t/τ})`
+    // (docs/model.md). tools/reference/statics.json, case 7: τ = 2.6566e-6 s for the seed's
+    // paper (k = 2e-12 m², φ = 0.75).
+    let seed = parse(&seed_with("fidelity = \"auto\"", "fidelity = \"full\"")).unwrap().spec;
+    let m = seed.path.segments[0].medium;
+    let tau_seed = m.density * m.permeability / (m.viscosity * m.porosity);
+    assert!(rel(tau_seed, 2.6565535595475715e-6) < 1e-12, "{tau_seed}");
+    // A coarse paper (k = 5e-10 m², τ = 0.66 ms) and a 2 mm strip, so the delay is resolved.
+    let text = seed_with("grade = \"whatman-41\"", "grade = \"whatman-41\"\npermeability_m2 = 5e-10")
+        .replace("length_mm = 20.0", "length_mm = 2.0");
+    let mut spec = parse(&text).unwrap().spec;
+    spec.t_end = 0.05;
+    spec.cells = 400;
+    spec.hsmac.initial_fill = 1e-3;
+    let m = spec.path.segments[0].medium;
+    let (psi, tau) = (m.washburn(), m.density * m.permeability / (m.viscosity * m.porosity));
+    let flow = coupled::flow_only(&spec, &[]).0;
+    for s in [1e-4, 2e-4, 4e-4] {
+        let t = flow.time_at_position(s).unwrap();
+        // The delay behind Washburn, against the closed form's at the same time.
+        let ratio = (t - s * s / psi) / (tau * (1.0 - (-t / tau).exp()));
+        println!("l = {:.1} mm at {t:.4e} s = {:.2} tau: delay / closed form {ratio:.4}", s * 1e3, t / tau);
+        // Measured within 1.4e-3 (400 cells); with τ = ρk/μ it was 0.788 at 0.1 mm.
+        assert!((ratio - 1.0).abs() < 1e-2, "{ratio}");
+    }
 }

@@ -79,7 +79,7 @@ fn maximum_travel_includes_the_run_end() {
 
 #[test]
 fn auto_runs_the_reduced_model_where_inertia_is_within_the_budget() {
-    // A 1 mm strip of the seed's materials: τ = ρk/μ = 1.99e-6 s against 0.12 s of wetting.
+    // A 1 mm strip of the seed's materials: τ = ρk/(μφ) = 2.66e-6 s against 0.12 s of wetting.
     let text = seed_with("length_mm = 20.0", "length_mm = 1.0");
     let r = sim::run(&parse(&text).unwrap().spec).unwrap();
     assert_eq!(r.flow_model.name(), "washburn-exact", "{}", r.fidelity_reason);

@@ -36,10 +36,16 @@ impl Cell {
         viscosity * d / (self.permeability * self.area)
     }
 
-    /// Hydraulic inertance of a length `d` of this cell, `ρ d / A`, kg/m⁴ (seed eq. 6 treats
-    /// the Darcy velocity's inertia with the fluid density).
+    /// Hydraulic inertance of a length `d` of this cell, `ρ d / (φ A)`, kg/m⁴: the liquid
+    /// moves at the pore velocity `u/φ`, so its momentum per unit pore volume is `ρ u/φ` for the
+    /// Darcy velocity `u = Q/A` (seed eq. 6 has `ρ u`, without the `1/φ`; docs/model.md).
     pub fn inertance(&self, d: f64, density: f64) -> f64 {
-        density * d / self.area
+        density * d / (self.porosity * self.area)
+    }
+
+    /// The inertia time of this cell's paper, `L/r = ρ k / (μ φ)`, s.
+    pub fn inertia_time(&self, density: f64, viscosity: f64) -> f64 {
+        density * self.permeability / (viscosity * self.porosity)
     }
 }
 

@@ -6,10 +6,11 @@
 //! paper, width and incline ([`Grid`]).
 //!
 //! **Momentum** (seed eq. 6 integrated between two pressure points, per face):
-//! `L dQ/dt = P_left − P_right − r Q + ρ g_x d`, with inertance `L = ρ ∫dx/A`, Darcy
-//! resistance `r = μ ∫dx/(kA)` and distance `d`. The drag is implicit (the explicit form needs
-//! steps below `ρk/μ` ≈ µs). The capillary term of seed eq. 6 is replaced by a pressure jump at
-//! the front: the liquid just behind the meniscus is at `−P_c`, drawing liquid into dry paper.
+//! `L dQ/dt = P_left − P_right − r Q + ρ g_x d`, with inertance `L = ρ ∫dx/(φA)` (the pore
+//! velocity is `u/φ`), Darcy resistance `r = μ ∫dx/(kA)` and distance `d`. The drag is
+//! implicit (the explicit form needs steps below `L/r = ρk/(μφ)` ≈ µs). The capillary term of
+//! seed eq. 6 is replaced by a pressure jump at the front: the liquid just behind the meniscus
+//! is at `−P_c`, drawing liquid into dry paper.
 //! The inlet is at the reservoir head `P_in`; dry paper is atmospheric (0).
 //!
 //! **Continuity** `∂(A u)/∂x = 0` in every full cell: `D_i = Q_{i+1} − Q_i = 0`.
@@ -30,9 +31,9 @@
 //!
 //! **Column momentum.** The liquid that joins the column at the front starts from rest, so the
 //! column's momentum balance is Bosanquet's `d(L Q)/dt = ΔP − R Q`: besides `L dQ/dt` it pays
-//! `Q dL/dt = ρ Q² / (φ A_f²)` at the front. Without it (the seed's `ρ ∂u/∂t` alone) the start
+//! `Q dL/dt = ρ Q² / (φ² A_f²)` at the front. Without it (the seed's `ρ ∂u/∂t` alone) the start
 //! depends on the arbitrary initial wet length and does not converge as the grid refines; with
-//! it the front follows `l² = ψ (t − τ (1 − e^{−t/τ}))`, `τ = ρk/μ`, whatever that length.
+//! it the front follows `l² = ψ (t − τ (1 − e^{−t/τ}))`, `τ = ρk/(μφ)`, whatever that length.
 //!
 //! **VOF.** The front cell holds a fraction. The liquid volume `V` advances by the trapezoidal
 //! rule `V' = V + ½(Q_f + Q_f') Δt` (implicit in the front position, solved by a bracketed
@@ -41,7 +42,7 @@
 //!
 //! **Time step.** Adaptive: at most `max_cell_fraction` of the front cell per step, growing
 //! by at most `growth` per step (by default `1 + 20 · max_cell_fraction / cells`), starting at
-//! `10 τ / cells` (`τ = ρ k / μ`), so that every step limit refines with the grid.
+//! `10 τ / cells` (`τ = ρ k / (μ φ)`), so that every step limit refines with the grid.
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the stencils of seed eqs. 17–20
 
@@ -254,8 +255,7 @@ pub struct HsmacSolver {
 impl HsmacSolver {
     /// A solver on `grid`, with the first cell wet to `initial_fill` and the liquid at rest.
     pub fn new(grid: Grid, cond: FlowConditions, settings: HsmacSettings) -> Self {
-        let tau =
-            grid.cells.iter().map(|c| cond.density * c.permeability / cond.viscosity).fold(f64::INFINITY, f64::min);
+        let tau = grid.cells.iter().map(|c| c.inertia_time(cond.density, cond.viscosity)).fold(f64::INFINITY, f64::min);
         let volume = settings.initial_fill.clamp(1e-12, 1.0) * grid.cells[0].pore_volume();
         let n = grid.cells.len();
         let literal = (!settings.predictor).then(|| Literal {
@@ -366,10 +366,12 @@ impl HsmacSolver {
     }
 
     /// The momentum the liquid joining the column at the front takes from rest, per unit of
-    /// flux: `ρ Q⁰ / (φ A²)` (Bosanquet's `ρ d(l u)/dt` less the column's own `ρ l du/dt`),
-    /// linearised about the last flux.
+    /// flux: `dL/dt = ρ Q⁰ / (φ² A²)` for `L = ρ l/(φA)` and `dl/dt = Q⁰/(φA)` (Bosanquet's
+    /// `d(ρ l u/φ)/dt` less the column's own `(ρ l/φ) du/dt`), linearised about the last flux.
     fn joining(&self, front: &Cell) -> f64 {
-        self.cond.density * self.flux.max(0.0) / (front.porosity * front.area * front.area)
+        // Divided twice, not by the square, which underflows for an extreme porosity.
+        let phi_a = front.porosity * front.area;
+        self.cond.density * (self.flux.max(0.0) / phi_a) / phi_a
     }
 
     fn solve(&mut self, f: usize, a: f64, dt: f64) -> Result<Solved, FlowFailure> {

@@ -127,6 +127,12 @@ impl WickingMedium {
     pub fn washburn(&self) -> f64 {
         2.0 * self.permeability * self.capillary_pressure / (self.porosity * self.viscosity)
     }
+
+    /// The inertia time of the liquid column, `τ = ρ k / (μ φ)`, s: its momentum per unit pore
+    /// volume is `ρ u/φ` for the Darcy velocity `u`, against the drag `μ u/k` (docs/model.md).
+    pub fn inertia_time(&self) -> f64 {
+        self.density * self.permeability / (self.viscosity * self.porosity)
+    }
 }
 
 impl Paper {

@@ -6,7 +6,7 @@
 //! numbers, and compared with the error budget (`[solver] error_budget`, default 1e-3; brief,
 //! section 6):
 //!
-//! - **flow inertia**: the Bosanquet solution `l² = ψ (t − τ (1 − e^{−t/τ}))`, `τ = ρ k / μ`,
+//! - **flow inertia**: the Bosanquet solution `l² = ψ (t − τ (1 − e^{−t/τ}))`, `τ = ρ k / (μ φ)`,
 //!   which HSMAC integrates, delays an event at time `t` by about `τ`, a relative error `τ/t`
 //!   ([`inertia_error`]), taken at the earliest reported time (actuation, the maximum travel,
 //!   full wetting);
@@ -136,19 +136,21 @@ pub struct ModelChoice {
 }
 
 /// The relative delay of an event at time `t` from flow inertia of time `τ`: Bosanquet's
-/// column, `ρ d(l u)/dt = P − μ l u / k`, reaches a length at `t + τ (1 − e^{−t/τ})`, a
+/// column, `(ρ/φ) d(l u)/dt = P − μ l u / k`, reaches a length at `t + τ (1 − e^{−t/τ})`, a
 /// relative delay of about `τ/t`; half as much again is allowed for a path of several
 /// segments, each relaxing on its own.
 pub fn inertia_error(tau: f64, t: f64) -> f64 {
     if tau <= 0.0 || t <= 0.0 {
         return 0.0;
     }
-    1.5 * tau * (1.0 - (-t / tau).exp()) / t
+    // `expm1`: `1 − e^{−t/τ}` is `t/τ`, not 0, for `τ ≫ t` (an extreme porosity).
+    -1.5 * tau * (-t / tau).exp_m1() / t
 }
 
-/// The inertia time `ρ k / μ` of the slowest-relaxing segment of the path, s.
+/// The inertia time `ρ k / (μ φ)` of the slowest-relaxing segment of the path, s (the
+/// liquid's momentum per unit pore volume is `ρ u/φ` for the Darcy velocity `u`).
 pub fn inertia_time(spec: &ValveSpec) -> f64 {
-    spec.path.segments.iter().map(|s| s.medium.density * s.medium.permeability / s.medium.viscosity).fold(0.0, f64::max)
+    spec.path.segments.iter().map(|s| s.medium.inertia_time()).fold(0.0, f64::max)
 }
 
 /// The reported times of `events` (actuation, maximum, full wetting), s.

@@ -43,8 +43,9 @@ Wetting front (sharp, Darcy + capillary pressure P_c = psi phi mu/(2k)):
 Multi-segment path (no gravity), segment j starting at s_j:
     (sum_{i<j} l_i w_j/w_i + (s - s_j)) ds = (psi/2) dt
  => t = T_j + (2/psi)(C_j x + x^2/2),  x = s - s_j.
-Bosanquet-type inertia (case 7):
-    rho l du/dt = P_c - mu l u/k,  dl/dt = u/phi,  tau = rho k/mu;
+Bosanquet-type inertia (case 7): the liquid moves at the pore velocity u/phi (u the Darcy
+velocity), so its momentum per unit pore volume is rho u/phi, against the Darcy drag mu u/k:
+    (rho/phi) l du/dt = P_c - mu l u/k,  dl/dt = u/phi,  tau = rho k/(mu phi);
  in units T = t/tau, L = l/sqrt(psi tau): L dU/dT = 1/2 - L U, dL/dT = U,
  integrated as (L, w=LU, D=T-L^2) so that the delay D is integrated directly.
 """
@@ -537,8 +538,8 @@ def case6():
 
 def case7(p):
     c = "7_inertia"
-    tau = p["rho_w"] * p["k"] / p["mu"]
-    put(c, "tau = rho k/mu", tau, "s")
+    tau = p["rho_w"] * p["k"] / (p["mu"] * p["phi"])
+    put(c, "tau = rho k/(mu phi)", tau, "s")
     L1 = 1e-3
     tw = L1 ** 2 / p["psi"]
     put(c, "L=1mm t_full_wet (Washburn)", tw, "s")
@@ -587,7 +588,7 @@ def case7(p):
                         events=[lambda T, y: y[0] - targets[-1] / lc])
         CHECKS[f"{c} literal form, l=1mm delay/tau with l0={l0:g} m"] = sol.y_events[0][0][2]
 
-    # Conservative Bosanquet form rho d(l u)/dt = P_c - mu l u/k (same tau):
+    # Conservative Bosanquet form (rho/phi) d(l u)/dt = P_c - mu l u/k (same tau):
     # d(LU)/dT = 1/2 - LU  =>  D = T - L^2 = 1 - exp(-T) - L0^2  -> 1 (delay = tau)
     def fb(T, y):
         Lx, w, D = y
