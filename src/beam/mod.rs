@@ -7,8 +7,10 @@
 //! - [`fdm`]: the linear finite-difference beam in moment form, the dynamic mode's operator;
 //! - [`dynamics`]: HHT-α time stepping of that beam;
 //! - [`modal`]: the first bending frequency of a profile (Rayleigh quotient);
-//! - [`stability`]: buckling checks of the dynamic beam.
+//! - [`stability`]: buckling checks of the dynamic beam;
+//! - [`contact`]: whether a centreline meets itself or turns past a full turn.
 
+pub mod contact;
 pub mod dynamics;
 pub mod fdm;
 pub mod kinematics;

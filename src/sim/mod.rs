@@ -69,6 +69,9 @@ pub fn plan<'a>(spec: &'a ValveSpec, options: &RunOptions) -> Result<Plan<'a>, B
     if let Some(w) = front_warning(spec, &model) {
         choice.warnings.push(w);
     }
+    if let Some(w) = events.self_contact.as_ref().map(contact_warning) {
+        choice.warnings.push(w);
+    }
     let output = budget::OutputSize {
         series_samples: options.request.series_times.len(),
         field_times: options.request.field_times.len(),
@@ -97,6 +100,24 @@ fn front_warning(spec: &ValveSpec, model: &ReducedModel) -> Option<Warning> {
         )
     };
     Some(Warning { code: "front-stalls", message, estimated_error: None })
+}
+
+/// A warning that the strip touches itself, from the reduced model's quasi-static shape.
+fn contact_warning(c: &reduced::SelfContact) -> Warning {
+    let how = match c.contact {
+        crate::beam::contact::Contact::FullTurn(turn) => {
+            format!("the strip's tip turns past a full turn ({turn:.4} rad)")
+        }
+        crate::beam::contact::Contact::Crossing(a, b) => {
+            format!("the strip's centreline crosses itself ({:.3} mm and {:.3} mm from the clamp)", a * 1e3, b * 1e3)
+        }
+    };
+    let message = format!(
+        "{how} at t = {:.6e} s (wetted length {:.3} mm): the strip would pass through itself, so the travel after that is not physical (quasi-static reduced shape; the strip's thickness is not counted)",
+        c.time,
+        c.wetted * 1e3
+    );
+    Warning { code: "self-contact", message, estimated_error: None }
 }
 
 /// Run the simulation of `spec` to `t_end` with the default options. A run over the work

@@ -15,9 +15,14 @@
 //!
 //! With loads, or with a curved dry part, the travel is sampled and refined by the event
 //! finders. Either way the wetted length maps to time by the exact front formula.
+//!
+//! **Self-contact.** An unloaded strip meets itself exactly when its wet arc closes,
+//! `|κ| l = 2π` ([`crate::beam::contact`]); a loaded one is checked at the samples and the
+//! first contact bisected between them.
 
 use std::cell::Cell;
 
+use crate::beam::contact::{self, Contact};
 use crate::beam::statics::{StaticFailure, StaticShape, StaticSolver};
 use crate::flow::WashburnPath;
 use crate::numerics::root::{bracketed_root, RootSettings};
@@ -117,6 +122,16 @@ impl ReducedModel {
         Ok(Travel { tip: shape.pose_at(self.strip.length).z, front_point: shape.pose_at(self.strip.front_arc(l)).z })
     }
 
+    /// How the strip touches itself at wetted length `l`, if it does: for an unloaded strip
+    /// when its wet arc closes, `|κ| l ≥ 2π` (exact); otherwise on the shape's chords.
+    pub fn contact_at(&self, l: f64) -> Result<Option<Contact>, StaticFailure> {
+        if !self.is_loaded() {
+            let turn = self.strip.wet.section.eigencurvature * l.clamp(0.0, self.strip.length);
+            return Ok((turn.abs() >= 2.0 * std::f64::consts::PI).then_some(Contact::FullTurn(turn)));
+        }
+        Ok(contact::self_contact(&self.shape(l)?.pieces))
+    }
+
     /// The closed-form travel of an unloaded strip with a straight dry part.
     fn arc_travel(&self, l: f64) -> Travel {
         self.evaluations.set(self.evaluations.get() + 1);
@@ -160,6 +175,19 @@ pub struct ReducedEvents {
     pub full_wet_time: Option<f64>,
     /// Iterations of the event refinements.
     pub iterations: u64,
+    /// The first time the strip touches itself, if by `t_end`.
+    pub self_contact: Option<SelfContact>,
+}
+
+/// The first self-contact of a strip.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SelfContact {
+    /// Time, s.
+    pub time: f64,
+    /// Wetted strip length, m.
+    pub wetted: f64,
+    /// How it touches.
+    pub contact: Contact,
 }
 
 /// Samples of the travel curve used to bracket events when it is not a closed form.
@@ -173,7 +201,7 @@ pub fn events(model: &ReducedModel, gap: f64, t_end: f64) -> ReducedEvents {
     let found = if model.is_loaded() { sampled_events(model, gap, l_end) } else { Ok(arc_events(model, gap, l_end)) };
     let time = |l: f64| if l <= 0.0 { 0.0 } else { model.time_at_wetted_length(l).min(t_end) };
     match found {
-        Ok((crossing, (l_max, travel_max), iterations)) => ReducedEvents {
+        Ok((crossing, (l_max, travel_max), iterations, touch)) => ReducedEvents {
             status: Status::Ok,
             actuation_time: crossing.map(time),
             actuation_wetted: crossing,
@@ -181,6 +209,7 @@ pub fn events(model: &ReducedModel, gap: f64, t_end: f64) -> ReducedEvents {
             max_time: time(l_max).min(if l_max >= l_end { t_end } else { f64::INFINITY }),
             full_wet_time,
             iterations,
+            self_contact: touch.map(|(l, contact)| SelfContact { time: time(l), wetted: l, contact }),
         },
         Err(status) => ReducedEvents {
             status,
@@ -190,11 +219,14 @@ pub fn events(model: &ReducedModel, gap: f64, t_end: f64) -> ReducedEvents {
             max_time: f64::NAN,
             full_wet_time,
             iterations: 0,
+            self_contact: None,
         },
     }
 }
 
-type Located = (Option<f64>, (f64, f64), u64);
+/// The crossing, the maximum (wetted length, travel), the refinements' iterations, and the
+/// wetted length and kind of the first self-contact.
+type Located = (Option<f64>, (f64, f64), u64, Option<(f64, Contact)>);
 
 /// Events of an unloaded strip, from the closed forms of the module doc.
 fn arc_events(model: &ReducedModel, gap: f64, l_end: f64) -> Located {
@@ -207,11 +239,14 @@ fn arc_events(model: &ReducedModel, gap: f64, l_end: f64) -> Located {
     };
     let (peak, end) = (tip(rise_end), tip(l_end));
     let maximum = if end > peak { (l_end, end) } else { (rise_end, peak) };
+    let full_turn = 2.0 * std::f64::consts::PI;
+    let closes = full_turn / k.abs();
+    let touch = (closes <= l_end).then_some((closes, Contact::FullTurn(full_turn.copysign(k))));
     if gap <= 0.0 {
-        return (Some(0.0), maximum, 0);
+        return (Some(0.0), maximum, 0, touch);
     }
     if peak < gap {
-        return (None, maximum, 0);
+        return (None, maximum, 0, touch);
     }
     let crossing = match model.strip.feed_side {
         FeedSide::Tip => (1.0 - k * gap).acos() / k,
@@ -222,7 +257,7 @@ fn arc_events(model: &ReducedModel, gap: f64, l_end: f64) -> Located {
             root.map(|o| o.x).unwrap_or(rise_end)
         }
     };
-    (Some(crossing.min(rise_end)), maximum, 0)
+    (Some(crossing.min(rise_end)), maximum, 0, touch)
 }
 
 /// Events of a loaded strip: sampled in wetted length, refined by the event finders.
@@ -230,14 +265,39 @@ fn sampled_events(model: &ReducedModel, gap: f64, l_end: f64) -> Result<Located,
     let time = |l: f64| model.time_at_wetted_length(l);
     let tip = |l: f64| model.travel(l).map(|t| t.tip).map_err(|e| static_status(e, time(l)));
     let mut samples = Vec::with_capacity(EVENT_SAMPLES + 1);
+    let mut touch = None;
     for i in 0..=EVENT_SAMPLES {
         let l = l_end * i as f64 / EVENT_SAMPLES as f64;
-        samples.push((l, tip(l)?));
+        // One shape gives the tip and the contact.
+        let shape = model.shape(l).map_err(|e| static_status(e, time(l)))?;
+        samples.push((l, shape.pose_at(model.strip.length).z));
+        if let (None, Some(found)) = (touch, contact::self_contact(&shape.pieces)) {
+            touch = Some(first_contact(model, samples.iter().rev().nth(1).map_or(0.0, |s| s.0), (l, found)));
+        }
         if l_end == 0.0 {
             break;
         }
     }
     let (crossing, maximum) = events::crossing_and_maximum(tip, &samples, gap, time)?;
     let iterations = (crossing.map_or(0, |c| c.iterations) + maximum.iterations) as u64;
-    Ok((crossing.map(|c| c.x), (maximum.x, maximum.value), iterations))
+    Ok((crossing.map(|c| c.x), (maximum.x, maximum.value), iterations, touch))
+}
+
+/// Bisections of the first contact between two samples of the wetted length.
+pub const CONTACT_BISECTIONS: usize = 40;
+
+/// The first wetted length of contact in `(free, touching]`, and its kind, by bisection (a
+/// shape that fails to solve counts as free: the contact reported is always one found).
+fn first_contact(model: &ReducedModel, mut free: f64, mut touching: (f64, Contact)) -> (f64, Contact) {
+    for _ in 0..CONTACT_BISECTIONS {
+        let mid = 0.5 * (free + touching.0);
+        if mid <= free || mid >= touching.0 {
+            break;
+        }
+        match model.contact_at(mid) {
+            Ok(Some(found)) => touching = (mid, found),
+            _ => free = mid,
+        }
+    }
+    touching
 }
