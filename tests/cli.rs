@@ -356,5 +356,12 @@ fn paper_without_grade_needs_every_property() {
     );
     let custom = common::parse(&full).unwrap();
     let seed = common::shipped("seed-bmac.toml");
-    assert_eq!(custom.spec, seed.spec);
+    // All but where the permeability came from: given, it is not the catalog's estimate.
+    assert_eq!(
+        (&custom.spec.estimated_permeability[..], &seed.spec.estimated_permeability[..]),
+        (&[false][..], &[true][..])
+    );
+    let same_provenance = bmac::sim::ValveSpec { estimated_permeability: vec![true], ..custom.spec };
+    assert_eq!(same_provenance, seed.spec);
+    assert_eq!(custom.inputs.hash(), seed.inputs.hash());
 }

@@ -3,7 +3,7 @@
 //! SI through the key table; names swap catalog entries, re-resolving only the properties that
 //! came from the catalog (a property the base design gives keeps its value).
 
-use super::catalog::{Catalog, Sourced};
+use super::catalog::{Catalog, Quality, Sourced};
 use super::keys::{self, Key};
 use super::resolve::{Design, DesignInputs, Origin};
 use super::rules::Rule;
@@ -206,6 +206,7 @@ impl KeyedDesign<'_> {
 
     fn swap(&self, inputs: &mut DesignInputs, section: &str, channel: Option<usize>, name: &str) {
         let c = self.catalog;
+        let estimate = |name: &str| c.paper[name].permeability_m2.quality == Quality::Estimate;
         match (section, channel) {
             ("paper", Some(i)) => {
                 let (values, mut si) = (c.paper[name].values(), inputs.paper.to_si());
@@ -213,10 +214,16 @@ impl KeyedDesign<'_> {
                     si[k] = values[k].value * keys::PAPER[k].to_si;
                 }
                 inputs.channels[i].paper = Some(Paper::from_si(si));
+                let flags = &mut inputs.estimated_permeability.channels;
+                flags.resize(inputs.channels.len(), false);
+                flags[i] = estimate(name);
             }
             ("paper", None) => {
                 let si = self.swapped("paper", &keys::PAPER, c.paper[name].values(), inputs.paper.to_si());
                 inputs.paper = Paper::from_si(si);
+                if self.came_from_catalog("paper", "permeability_m2") {
+                    inputs.estimated_permeability.strip = estimate(name);
+                }
             }
             ("tape", _) => {
                 inputs.tape =
@@ -266,6 +273,10 @@ fn set_number(inputs: &mut DesignInputs, key: &str, k: Key, channel: Option<usiz
             let mut v = inputs.paper.to_si();
             v[index(&keys::PAPER)] = si;
             inputs.paper = Paper::from_si(v);
+            // A permeability the sweep or the sample sets is not the catalog's estimate.
+            if name == "permeability_m2" {
+                inputs.estimated_permeability.strip = false;
+            }
         }
         "tape" => {
             let mut v = inputs.tape.to_si();

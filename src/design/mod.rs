@@ -13,4 +13,6 @@ pub mod target;
 
 pub use catalog::Catalog;
 pub use error::{DesignError, SourceFile};
-pub use resolve::{load, parse, ChannelInputs, Design, DesignInputs, Origin, ResolvedName, ResolvedValue};
+pub use resolve::{
+    load, parse, ChannelInputs, Design, DesignInputs, EstimatedPermeability, Origin, ResolvedName, ResolvedValue,
+};

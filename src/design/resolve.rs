@@ -6,7 +6,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::catalog::{Catalog, Sourced};
+use super::catalog::{Catalog, Quality, Sourced};
 use super::error::{dotted, fmt_value, nearest, DesignError, SourceFile};
 use super::keys::{self, Key};
 use super::schema::{self, BeamModeKey, DesignFile, FeedSideKey, FidelityKey, GravityKey};
@@ -76,8 +76,18 @@ pub struct ChannelInputs {
     pub paper: Option<Paper>,
 }
 
+/// Which papers' permeabilities are the catalog's estimates (quality `estimate`, not given by
+/// the design): where they come from, not what they are, so the design's hash leaves it out.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct EstimatedPermeability {
+    /// The strip's paper (and every channel without a grade of its own).
+    pub strip: bool,
+    /// Each channel's own grade, by channel index (`false` without one).
+    pub channels: Vec<bool>,
+}
+
 /// Every input of a design, resolved to SI: what a [`ValveSpec`] is built from.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Clone, PartialEq)]
 pub struct DesignInputs {
     /// Strip length, m.
     pub strip_length: f64,
@@ -109,6 +119,50 @@ pub struct DesignInputs {
     pub dynamic_pressure_scale: f64,
     /// `[solver]`.
     pub solver: SolverInputs,
+    /// Which permeabilities are estimates (not hashed).
+    pub estimated_permeability: EstimatedPermeability,
+}
+
+/// By hand, to leave the provenance out: [`DesignInputs::hash`] is a hash of this text, and it
+/// is the derived format of the inputs (the destructuring fails to compile on a new field).
+impl std::fmt::Debug for DesignInputs {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let DesignInputs {
+            strip_length,
+            width,
+            strip_incline,
+            paper,
+            tape,
+            fluid,
+            channels,
+            feed_side,
+            inlet_pressure,
+            gap,
+            gravity,
+            path_incline,
+            axial_tension,
+            dynamic_pressure_scale,
+            solver,
+            estimated_permeability: _,
+        } = self;
+        f.debug_struct("DesignInputs")
+            .field("strip_length", strip_length)
+            .field("width", width)
+            .field("strip_incline", strip_incline)
+            .field("paper", paper)
+            .field("tape", tape)
+            .field("fluid", fluid)
+            .field("channels", channels)
+            .field("feed_side", feed_side)
+            .field("inlet_pressure", inlet_pressure)
+            .field("gap", gap)
+            .field("gravity", gravity)
+            .field("path_incline", path_incline)
+            .field("axial_tension", axial_tension)
+            .field("dynamic_pressure_scale", dynamic_pressure_scale)
+            .field("solver", solver)
+            .finish()
+    }
 }
 
 /// `[solver]`, resolved.
@@ -160,6 +214,12 @@ impl DesignInputs {
             .map(|c| segment(c.length, c.width, c.incline, c.paper.as_ref().unwrap_or(&self.paper)))
             .collect();
         segments.push(segment(self.strip_length, self.width, self.strip_incline, &self.paper));
+        let est = &self.estimated_permeability;
+        let mut estimated: Vec<bool> = (self.channels.iter().enumerate())
+            .filter(|(_, c)| c.length > 0.0)
+            .map(|(i, c)| if c.paper.is_some() { est.channels.get(i).copied().unwrap_or(false) } else { est.strip })
+            .collect();
+        estimated.push(est.strip);
         let s = &self.solver;
         ValveSpec {
             path: FeedPath { segments },
@@ -180,6 +240,7 @@ impl DesignInputs {
             beam_mode: s.beam_mode,
             error_budget: s.error_budget,
             max_work: s.max_work,
+            estimated_permeability: estimated,
         }
     }
 }
@@ -429,19 +490,31 @@ impl Resolver<'_> {
         Ok(Fluid::from_si(self.material("fluid", &keys::FLUID, given, entry)?))
     }
 
-    /// A channel's own grade: its wicking properties from the catalog, the rest the strip's.
-    fn channel_paper(&mut self, index: usize, grade: &str, strip: &Paper) -> Result<Paper, DesignError> {
+    /// A channel's own grade: its wicking properties from the catalog, the rest the strip's;
+    /// and whether its permeability is an estimate.
+    fn channel_paper(&mut self, index: usize, grade: &str, strip: &Paper) -> Result<(Paper, bool), DesignError> {
         let i = index.to_string();
         let e = self.lookup("paper", grade, &self.catalog.paper, &["feed", "channel", &i, "grade"])?;
         let (values, mut si) = (e.values(), strip.to_si());
         for k in keys::CHANNEL_PAPER {
             si[k] = values[k].value * keys::PAPER[k].to_si;
         }
-        Ok(Paper::from_si(si))
+        Ok((Paper::from_si(si), e.permeability_m2.quality == Quality::Estimate))
     }
 
-    fn channels(&mut self, raw: &[schema::ChannelSection], strip: &Paper) -> Result<Vec<ChannelInputs>, DesignError> {
-        let mut out = Vec::with_capacity(raw.len());
+    /// Whether the strip paper's permeability came from the catalog as an estimate.
+    fn strip_permeability_estimated(&self) -> bool {
+        let from_estimate = |o: &Origin| matches!(o, Origin::Catalog { quality, .. } if quality == "estimate");
+        self.resolved.iter().any(|v| v.key == "paper.permeability_m2" && from_estimate(&v.origin))
+    }
+
+    /// The channels, and whether each one's own grade has an estimated permeability.
+    fn channels(
+        &mut self,
+        raw: &[schema::ChannelSection],
+        strip: &Paper,
+    ) -> Result<(Vec<ChannelInputs>, Vec<bool>), DesignError> {
+        let (mut out, mut estimated) = (Vec::with_capacity(raw.len()), Vec::with_capacity(raw.len()));
         for (i, ch) in raw.iter().enumerate() {
             let idx = i.to_string();
             let [length_key, width_key, incline_key] = keys::CHANNEL;
@@ -462,13 +535,14 @@ impl Resolver<'_> {
                 }
                 None => None,
             };
-            let paper = match &ch.grade {
-                Some(g) => Some(self.channel_paper(i, g, strip)?),
-                None => None,
+            let (paper, estimate) = match &ch.grade {
+                Some(g) => self.channel_paper(i, g, strip).map(|(p, e)| (Some(p), e))?,
+                None => (None, false),
             };
             out.push(ChannelInputs { length, width, incline, paper });
+            estimated.push(estimate);
         }
-        Ok(out)
+        Ok((out, estimated))
     }
 
     fn count(&mut self, name: &str, value: Option<usize>, default: usize) -> Result<usize, DesignError> {
@@ -529,7 +603,9 @@ impl Resolver<'_> {
         let paper = self.paper(&raw.paper)?;
         let tape = self.tape(&raw.tape)?;
         let fluid = self.fluid(&raw.fluid)?;
-        let channels = self.channels(&raw.feed.channel, &paper)?;
+        let (channels, estimated_channels) = self.channels(&raw.feed.channel, &paper)?;
+        let estimated_permeability =
+            EstimatedPermeability { strip: self.strip_permeability_estimated(), channels: estimated_channels };
         Ok(DesignInputs {
             strip_length,
             width,
@@ -553,6 +629,7 @@ impl Resolver<'_> {
             axial_tension: self.number("load", "axial_tension_n", raw.load.axial_tension_n)?,
             dynamic_pressure_scale: self.number("load", "dynamic_pressure_scale", raw.load.dynamic_pressure_scale)?,
             solver: self.solver(&raw.solver)?,
+            estimated_permeability,
         })
     }
 }

@@ -15,6 +15,7 @@ pub mod dynamic;
 pub mod events;
 pub mod frames;
 mod modal_step;
+pub mod permeability;
 pub mod quasi_static;
 pub mod record;
 pub mod reduced;
@@ -70,6 +71,9 @@ pub fn plan<'a>(spec: &'a ValveSpec, options: &RunOptions) -> Result<Plan<'a>, B
         choice.warnings.push(w);
     }
     if let Some(w) = events.self_contact.as_ref().map(contact_warning) {
+        choice.warnings.push(w);
+    }
+    if let Some(w) = permeability::warning(spec, &events) {
         choice.warnings.push(w);
     }
     let output = budget::OutputSize {

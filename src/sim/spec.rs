@@ -119,6 +119,9 @@ pub struct ValveSpec {
     pub error_budget: f64,
     /// Largest estimated work of a run, in node-steps (see [`crate::sim::budget`]).
     pub max_work: f64,
+    /// Which path segments' permeabilities are estimates, one flag per segment of `path`: a
+    /// run says how much its times depend on them ([`crate::sim::permeability`]).
+    pub estimated_permeability: Vec<bool>,
 }
 
 impl ValveSpec {
