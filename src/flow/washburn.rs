@@ -97,15 +97,45 @@ impl Piece {
             return level;
         }
         let end = self.stall().unwrap_or(self.length).min(self.length);
-        if self.time_for(end) <= tau {
+        let t_end = self.time_for(end);
+        if t_end <= tau {
             return end;
         }
+        // At a stall the time is infinite: bracket the root below it, where it is finite.
+        let (lo, hi) = if t_end.is_finite() {
+            ((0.0, 0.0), (end, t_end))
+        } else {
+            match self.below_stall(end, tau) {
+                Some(bracket) => bracket,
+                None => return end,
+            }
+        };
         let settings = RootSettings { x_tolerance: 1e-15 * end, f_tolerance: 1e-15 * tau, max_iterations: 200 };
-        let t = |u: f64| Ok::<f64, ()>(self.time_for(u).min(1e300));
-        match bracketed_root(t, (0.0, 0.0), (end, self.time_for(end).min(1e300)), tau, settings) {
+        let t = |u: f64| Ok::<f64, ()>(self.time_for(u));
+        match bracketed_root(t, lo, hi, tau, settings) {
             Ok(out) => out.x,
             Err(()) => level.min(end),
         }
+    }
+
+    /// A bracket `((u₀, t₀), (u₁, t₁))` of the time `tau` below the stall at `end`, both times
+    /// finite: the distance to the stall halved until the time there has reached `tau` (it grows
+    /// like `−ln(1 − u/end)`); `None` when that takes the distance to round-off (the front is
+    /// at the stall to machine precision).
+    fn below_stall(&self, end: f64, tau: f64) -> Option<((f64, f64), (f64, f64))> {
+        let mut lo = (0.0, 0.0);
+        for k in 1..64 {
+            let u = end * (1.0 - 0.5f64.powi(k));
+            let t = self.time_for(u);
+            if u >= end || !t.is_finite() {
+                return None;
+            }
+            if t >= tau {
+                return Some((lo, (u, t)));
+            }
+            lo = (u, t);
+        }
+        None
     }
 }
 
