@@ -8,6 +8,7 @@ mod common;
 use assert_cmd::Command;
 use bmac::analytic::SEED_TABLE3;
 use bmac::calibrate::deflection::{fit_deflection, orient, Abscissa, DeflectionModel, Parameter, Point, Sign};
+use bmac::calibrate::least_squares::Unidentified;
 use bmac::calibrate::wetting::{fit_wetting, front_mm};
 use bmac::design::Catalog;
 use common::{design_path, rel, shipped};
@@ -127,7 +128,7 @@ fn seed_table3_gives_the_independent_strain() {
 }
 
 #[test]
-fn the_exponent_is_not_identifiable_and_the_wet_modulus_correlates() {
+fn the_exponent_is_not_identifiable_and_the_wet_modulus_only_with_the_strain() {
     let design = shipped("seed-bmac.toml");
     let catalog = Catalog::builtin();
     let parameters = vec![Parameter::HygroStrainMax, Parameter::Exponent, Parameter::ModulusWet];
@@ -135,9 +136,22 @@ fn the_exponent_is_not_identifiable_and_the_wet_modulus_correlates() {
     let lengths: Vec<f64> = SEED_TABLE3.iter().map(|(l, _)| l * 1e-3).collect();
     let d: Vec<f64> = SEED_TABLE3.iter().map(|(_, w)| -w).collect();
     let f = fit_deflection(&model, &Abscissa::WettedLength(lengths), &d).unwrap().fit;
-    assert_eq!(f.identifiable, vec![true, false, true]);
+    // Table 3's deflections determine the strain and the wet modulus only together: before,
+    // both were reported identifiable with intervals of thousands of times their values. Now
+    // the modulus is held at its design value with the reason, and the strain keeps a finite
+    // interval.
+    assert_eq!(f.identifiable, vec![true, false, false]);
     assert_eq!(f.values[1], 1.0);
-    assert!(f.correlation[0][2].abs() > 0.95, "{:?}", f.correlation);
+    assert_eq!(f.unidentified[1], Some(Unidentified::Ignored));
+    match &f.unidentified[2] {
+        Some(Unidentified::Together { partner: Some(0), correlation, condition }) => {
+            assert!(correlation.abs() > 0.95 || *condition > 1e6, "{correlation} {condition}")
+        }
+        other => panic!("{other:?}"),
+    }
+    let (lo, hi) = f.ci95[0];
+    assert!(lo.is_finite() && hi.is_finite() && hi - lo < f.values[0], "{lo} {hi}");
+    assert!(f.ci95[2].0.is_nan());
 }
 
 fn bmac() -> Command {
@@ -273,4 +287,46 @@ fn cli_fit_rejects_bad_and_short_data_naming_the_row() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("`wetted_length_mm` or `time_s`"));
+}
+
+/// Synthetic deflections of the seed strip at `lengths` (m) for the strain 0.008 and the wet
+/// modulus 20 MPa, with a reading error of `sigma` mm.
+fn deflection_replicate(model: &DeflectionModel, lengths: &[f64], seed: u64, sigma: f64) -> Vec<f64> {
+    let truth = model.travel_mm(&[0.008, 20.0], lengths).unwrap();
+    let mut rng = StdRng::seed_from_u64(seed);
+    truth.iter().map(|d| d + sigma * normal(&mut rng)).collect()
+}
+
+#[test]
+fn the_joint_wet_modulus_fit_never_returns_a_meaningless_interval() {
+    let design = shipped("seed-bmac.toml");
+    let catalog = Catalog::builtin();
+    let parameters = vec![Parameter::HygroStrainMax, Parameter::ModulusWet];
+    let model = DeflectionModel { design: &design, catalog: &catalog, point: Point::Front, parameters };
+    // Table 3's wetted lengths: the two are not separable (issue 19: 60 replicates gave 18
+    // null intervals, 7 without a warning, and intervals like eps +- 7 800, all "identifiable").
+    let table3: Vec<f64> = SEED_TABLE3.iter().map(|(l, _)| l * 1e-3).collect();
+    let mut held = 0;
+    for seed in 0..60 {
+        let d = deflection_replicate(&model, &table3, seed, 0.05);
+        let f = fit_deflection(&model, &Abscissa::WettedLength(table3.clone()), &d).unwrap().fit;
+        for i in 0..2 {
+            if f.identifiable[i] {
+                let (lo, hi) = f.ci95[i];
+                assert!(
+                    lo.is_finite() && hi.is_finite(),
+                    "replicate {seed}: a null interval on an identifiable parameter"
+                );
+                assert!(hi - lo < 2.0 * f.values[i], "replicate {seed}: interval [{lo}, {hi}] for {}", f.values[i]);
+            } else {
+                assert!(f.unidentified[i].is_some(), "replicate {seed}: held without a reason");
+                held += 1;
+            }
+        }
+    }
+    println!("table 3 lengths: {held} of 120 parameters held");
+    assert_eq!(held, 60, "the wet modulus is held in every replicate");
+    // Unloaded, the shape depends on the two only through the stress-free curvature, so no
+    // choice of wetted lengths separates them (measured: 0 of 200 replicates over 1-20 mm);
+    // under the strip's weight the rigidity enters too (docs/model.md, "Calibration").
 }

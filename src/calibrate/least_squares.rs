@@ -15,6 +15,15 @@
 //! factor is 2.09, not 1.96), and the correlation matrix is `Cᵢⱼ / √(Cᵢᵢ Cⱼⱼ)`. A parameter whose
 //! Jacobian column is zero (the data do not depend on it) is reported as not identifiable and
 //! held at its starting value.
+//!
+//! **Identifiability at the optimum.** Parameters the data depend on only together (a product,
+//! a ratio) leave `JᵀJ` singular or nearly so, and their intervals are then meaningless (±7 800
+//! on a strain of 0.008). At the optimum, the Jacobian scaled to relative changes, `J diag(p)`,
+//! is decomposed: where its condition number exceeds [`MAX_CONDITION`], the covariance is not
+//! finite, or two parameters correlate beyond [`MAX_CORRELATION`], the parameter that carries
+//! most of the weakest direction (the right singular vector of the smallest singular value) is
+//! not identifiable: it is held at its starting value with the reason and its correlation, and
+//! the rest are fitted again. No interval is returned for a held parameter.
 
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
@@ -42,8 +51,10 @@ pub struct Fit {
     pub std_errors: Vec<f64>,
     /// 95 % confidence intervals `(lo, hi)` (NaN where not identifiable).
     pub ci95: Vec<(f64, f64)>,
-    /// Whether the data depend on each parameter at all.
+    /// Whether the data determine each parameter (fitted ones only).
     pub identifiable: Vec<bool>,
+    /// Why a requested parameter is not identifiable (`None` where it is, or is not fitted).
+    pub unidentified: Vec<Option<Unidentified>>,
     /// Correlation matrix of the parameters (NaN rows and columns where not identifiable).
     pub correlation: Vec<Vec<f64>>,
     /// Residuals `observed − predicted` at the optimum, one per row.
@@ -58,6 +69,33 @@ pub struct Fit {
     pub termination: String,
     /// Model evaluations of the optimiser.
     pub evaluations: usize,
+}
+
+/// Why the data do not determine a parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Unidentified {
+    /// The data do not depend on it.
+    Ignored,
+    /// The data determine it only together with others: its largest correlation (with the
+    /// parameter of that index) and the scaled Jacobian's condition number.
+    Together { partner: Option<usize>, correlation: f64, condition: f64 },
+}
+
+impl Unidentified {
+    /// In words, with the parameters' `names`.
+    pub fn describe(&self, names: &[&str]) -> String {
+        match self {
+            Unidentified::Ignored => "the data do not depend on it".into(),
+            Unidentified::Together { partner, correlation, condition } => {
+                let with = match partner.and_then(|i| names.get(i)) {
+                    Some(name) if correlation.is_finite() => format!(" ({name}: correlation {correlation:.4})"),
+                    Some(name) => format!(" ({name}: correlation undefined)"),
+                    None => String::new(),
+                };
+                format!("the data determine it only together with the others{with}; the scaled Jacobian's condition number is {condition:.2e}")
+            }
+        }
+    }
 }
 
 /// Why a fit failed.
@@ -168,16 +206,80 @@ fn jacobian_in_parameters(model: &impl Model, p: &[f64], rows: usize) -> Result<
     Ok(jac)
 }
 
+/// The scaled Jacobian's condition number beyond which the data cannot determine the
+/// parameters separately (a relative error of the data amplified 10⁶ times).
+pub const MAX_CONDITION: f64 = 1e6;
+/// The correlation beyond which two parameters cannot be told apart.
+pub const MAX_CORRELATION: f64 = 0.999;
+
 /// Fit `model` to `observed` from `start` (all positive). `fit_mask[i]` says whether parameter
-/// `i` is fitted (otherwise it is held at its start value).
+/// `i` is fitted (otherwise it is held at its start value). A parameter the data do not
+/// determine is held with its reason, and the rest are fitted again.
 pub fn fit(model: &impl Model, observed: &[f64], start: &[f64], fit_mask: &[bool]) -> Result<Fit, FitError> {
     let n = observed.len();
     let requested = fit_mask.iter().filter(|f| **f).count();
     if n < requested + 2 {
         return Err(FitError::TooFewRows { rows: n, parameters: requested, needed: requested + 2 });
     }
-    let (identifiable, scale) = identifiable(model, observed, start, fit_mask)?;
-    let free: Vec<usize> = (0..start.len()).filter(|&j| identifiable[j]).collect();
+    let (mut identifiable, scale) = identifiable(model, observed, start, fit_mask)?;
+    let mut unidentified: Vec<Option<Unidentified>> =
+        (0..start.len()).map(|j| (fit_mask[j] && !identifiable[j]).then_some(Unidentified::Ignored)).collect();
+    loop {
+        let mut f = fit_free(model, observed, start, &identifiable, scale)?;
+        match weakest(model, &f, n)? {
+            Some((j, reason)) if identifiable.iter().filter(|x| **x).count() > 1 || !f.std_errors[j].is_finite() => {
+                identifiable[j] = false;
+                unidentified[j] = Some(reason);
+                if !identifiable.iter().any(|x| *x) {
+                    return Err(FitError::NothingToFit);
+                }
+            }
+            _ => {
+                f.unidentified = unidentified;
+                return Ok(f);
+            }
+        }
+    }
+}
+
+/// The parameter the fit `f` cannot determine, if any, with the reason: the largest share of
+/// the weakest direction of the scaled Jacobian, where that direction is ill-conditioned or
+/// the covariance says so.
+fn weakest(model: &impl Model, f: &Fit, n: usize) -> Result<Option<(usize, Unidentified)>, FitError> {
+    let free: Vec<usize> = (0..f.values.len()).filter(|&j| f.identifiable[j]).collect();
+    let full = jacobian_in_parameters(model, &f.values, n).map_err(FitError::NotConverged)?;
+    let scaled = DMatrix::from_fn(n, free.len(), |i, a| full[(i, free[a])] * f.values[free[a]]);
+    let svd = scaled.svd(false, true);
+    let (Some(vt), sv) = (svd.v_t, svd.singular_values) else { return Ok(None) };
+    let (low, high) = (sv.iter().copied().fold(f64::INFINITY, f64::min), sv.iter().copied().fold(0.0, f64::max));
+    let condition = if low > 0.0 { high / low } else { f64::INFINITY };
+    let row = (0..sv.len()).min_by(|&a, &b| sv[a].total_cmp(&sv[b])).unwrap_or(0);
+    let a = (0..free.len()).max_by(|&x, &y| vt[(row, x)].abs().total_cmp(&vt[(row, y)].abs())).unwrap_or(0);
+    let j = free[a];
+    let partner = free
+        .iter()
+        .copied()
+        .filter(|&i| i != j)
+        .max_by(|&x, &y| f.correlation[j][x].abs().total_cmp(&f.correlation[j][y].abs()));
+    let correlation = partner.map(|i| f.correlation[j][i]);
+    let covariance_bad = !f.std_errors[j].is_finite();
+    let correlated = correlation.is_some_and(|c| !c.is_finite() || c.abs() > MAX_CORRELATION);
+    if !(condition > MAX_CONDITION || covariance_bad || correlated) {
+        return Ok(None);
+    }
+    Ok(Some((j, Unidentified::Together { partner, correlation: correlation.unwrap_or(f64::NAN), condition })))
+}
+
+/// The fit of the parameters marked `free` (the others held at `start`).
+fn fit_free(
+    model: &impl Model,
+    observed: &[f64],
+    start: &[f64],
+    is_free: &[bool],
+    scale: f64,
+) -> Result<Fit, FitError> {
+    let n = observed.len();
+    let free: Vec<usize> = (0..start.len()).filter(|&j| is_free[j]).collect();
     if free.is_empty() {
         return Err(FitError::NothingToFit);
     }
@@ -192,18 +294,16 @@ pub fn fit(model: &impl Model, observed: &[f64], start: &[f64], fit_mask: &[bool
     let values = problem.params_at(&problem.x);
     let predicted = model.predict(&values).map_err(FitError::NotConverged)?;
     let residuals: Vec<f64> = observed.iter().zip(&predicted).map(|(o, p)| o - p).collect();
-    let k = free.len();
-    let dof = n - k;
-    let ssr: f64 = residuals.iter().map(|r| r * r).sum();
-    let variance = ssr / dof as f64;
+    let dof = n - free.len();
+    let variance = residuals.iter().map(|r| r * r).sum::<f64>() / dof as f64;
     let t_quantile = StudentsT::new(0.0, 1.0, dof as f64).map(|d| d.inverse_cdf(0.975)).unwrap_or(f64::NAN);
-
     let (std_errors, ci95, correlation) = uncertainties(model, (&values, n), &free, variance, t_quantile)?;
     Ok(Fit {
         values,
         std_errors,
         ci95,
-        identifiable,
+        identifiable: is_free.to_vec(),
+        unidentified: vec![None; start.len()],
         correlation,
         residuals,
         residual_std: variance.sqrt(),
@@ -327,5 +427,28 @@ mod tests {
         assert_eq!(f.values[1], 7.0);
         assert!(f.std_errors[1].is_nan());
         assert!(matches!(fit(&model, &[1.0], &[0.5, 7.0], &[true, false]), Err(FitError::TooFewRows { .. })));
+    }
+
+    #[test]
+    fn parameters_the_data_see_only_together_are_held_with_the_reason() {
+        // y = a b x: only the product is determined. One of the two is held (with its reason
+        // and no interval), and the other then fits the product exactly: a b = 6.
+        let xs: Vec<f64> = (1..12).map(|i| i as f64).collect();
+        let obs: Vec<f64> =
+            xs.iter().enumerate().map(|(i, x)| 6.0 * x + if i % 2 == 0 { 1e-3 } else { -1e-3 }).collect();
+        let model = |p: &[f64]| Ok(xs.iter().map(|x| p[0] * p[1] * x).collect());
+        let f = fit(&model, &obs, &[1.0, 2.0], &[true, true]).unwrap();
+        assert_eq!(f.identifiable.iter().filter(|x| **x).count(), 1, "{:?}", f.identifiable);
+        let held = f.identifiable.iter().position(|x| !x).unwrap();
+        let why = f.unidentified[held].as_ref().unwrap().describe(&["a", "b"]);
+        assert!(why.contains("condition number") && why.contains(["b", "a"][held]), "{why}");
+        assert!(f.std_errors[held].is_nan() && f.ci95[held].0.is_nan());
+        assert!((f.values[0] * f.values[1] - 6.0).abs() < 1e-4, "{:?}", f.values);
+        // y = a x + b x²: both determined, nothing held.
+        let obs2: Vec<f64> = xs.iter().map(|x| 2.0 * x + 0.5 * x * x).collect();
+        let model2 = |p: &[f64]| Ok(xs.iter().map(|x| p[0] * x + p[1] * x * x).collect());
+        let f2 = fit(&model2, &obs2, &[1.0, 1.0], &[true, true]).unwrap();
+        assert_eq!(f2.identifiable, vec![true, true]);
+        assert!(f2.unidentified.iter().all(Option::is_none));
     }
 }

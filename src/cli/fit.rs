@@ -170,6 +170,8 @@ struct ParameterReport {
     value: f64,
     start: f64,
     identifiable: bool,
+    /// Why it is not identifiable, with its correlation (null where it is).
+    reason: Option<String>,
     std_error: Option<f64>,
     ci95: Option<[f64; 2]>,
 }
@@ -210,13 +212,20 @@ fn statistics(fit: &Fit, names: Vec<&'static str>) -> Statistics {
     }
 }
 
-fn parameter_report(fit: &Fit, i: usize, name: &'static str, unit: &'static str, start: f64) -> ParameterReport {
+fn parameter_report(
+    (fit, names): (&Fit, &[&str]),
+    i: usize,
+    name: &'static str,
+    unit: &'static str,
+    start: f64,
+) -> ParameterReport {
     ParameterReport {
         name,
         unit,
         value: fit.values[i],
         start,
         identifiable: fit.identifiable[i],
+        reason: fit.unidentified.get(i).cloned().flatten().map(|u| u.describe(names)),
         std_error: finite(fit.std_errors[i]),
         ci95: fit.identifiable[i].then_some([fit.ci95[i].0, fit.ci95[i].1]),
     }
@@ -402,10 +411,11 @@ fn wetting_report(
     let inclined = fitted.inclined.as_ref().map(|(_, _, f)| f);
     let k = fitted.permeability().map(pair);
     let pc = inclined.filter(|f| f.fit.identifiable[1]).map(|f| pair(f.capillary_pressure_pa));
-    let mut parameters = vec![parameter_report(fit, 0, "washburn_mm2_per_s", "mm2/s", fit.values[0])];
+    let all = ["washburn_mm2_per_s", "permeability_m2"];
+    let mut parameters = vec![parameter_report((fit, &all), 0, "washburn_mm2_per_s", "mm2/s", fit.values[0])];
     let mut names = vec!["washburn_mm2_per_s"];
     if fitted.inclined.is_some() {
-        parameters.push(parameter_report(fit, 1, "permeability_m2", "m2", paper.permeability));
+        parameters.push(parameter_report((fit, &all), 1, "permeability_m2", "m2", paper.permeability));
         names.push("permeability_m2");
     }
     WettingReport {
@@ -657,10 +667,11 @@ fn fit_deflection(catalog: &Catalog, args: &DeflectionArgs) -> Result<Outcome, C
     if let Some(dir) = &common.plot {
         written.plots = deflection_plots(dir, &model, &result, &x, &x_name, &deflections, common.force)?;
     }
+    let names: Vec<&str> = parameters.iter().map(|p| p.name()).collect();
     let parameter_reports: Vec<ParameterReport> = parameters
         .iter()
         .enumerate()
-        .map(|(i, p)| parameter_report(fit, i, p.name(), units[i], p.value_in(&design)))
+        .map(|(i, p)| parameter_report((fit, &names), i, p.name(), units[i], p.value_in(&design)))
         .collect();
     let report = DeflectionReport {
         schema: "bmac.fit-deflection/1",
@@ -745,9 +756,10 @@ fn fit_warnings(fit: &Fit, parameters: &[Parameter], names: &[&str]) -> Vec<Stri
     let mut warnings = Vec::new();
     for (i, p) in parameters.iter().enumerate() {
         if !fit.identifiable[i] {
-            let why = match p {
-                Parameter::Exponent => "behind bmac's sharp front the paper is saturated (a = 1), so eps_h = eps_max a^A does not depend on A",
-                _ => "the modelled deflection does not change with it",
+            let why = match (p, fit.unidentified[i].as_ref()) {
+                (Parameter::Exponent, _) => "behind bmac's sharp front the paper is saturated (a = 1), so eps_h = eps_max a^A does not depend on A".to_string(),
+                (_, Some(reason)) => reason.describe(names),
+                _ => "the modelled deflection does not change with it".to_string(),
             };
             warnings.push(format!(
                 "{} cannot be fitted from deflection data: {why}; it is held at {}",
