@@ -235,8 +235,10 @@ fn auto_includes_the_beam_dynamics() {
     // The seed strip: the quasi-static error (measured against the dynamic beam: 1.6e-4 at
     // ζ = 0.05, 2.8e-3 at ζ = 0.01) is within the budget at ζ = 0.05 and not at ζ = 0.01.
     let seed = |zeta: f64| {
+        // To 3 s: the actuation (1.79 s) is what is compared, and the dynamic beam's cost follows t_end.
         let text =
-            seed_with("fidelity = \"auto\"", &format!("fidelity = \"full\"\ncells = 100\ndamping_ratio = {zeta}"));
+            seed_with("fidelity = \"auto\"", &format!("fidelity = \"full\"\ncells = 100\ndamping_ratio = {zeta}"))
+                .replace("t_end_s = 300.0", "t_end_s = 3.0");
         parse(&text).unwrap().spec
     };
     for (zeta, measured) in [(0.05, 1.6e-4), (0.01, 2.8e-3)] {
