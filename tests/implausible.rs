@@ -133,6 +133,10 @@ fn a_gap_beyond_reach_warns_implausible_and_unreachable_with_the_travel() {
     let short_max = short["tip_travel_max_mm"].as_f64().unwrap();
     assert!(short_max < 0.5 * reference, "{short_max}");
     assert_eq!(unreachable_travel(&short), travel);
+    // `bmac check` says so too, with the same travel (before: only `implausible-value`).
+    let check = json_of(dir.path(), "g.toml", &text, &["check"]);
+    assert_eq!(codes(&check), ["implausible-value", "gap-unreachable"], "{check}");
+    assert_eq!(unreachable_travel(&check), travel);
 }
 
 #[test]

@@ -103,8 +103,11 @@ pub fn execute(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
     let catalog = load_catalog(cli)?;
     let design = crate::design::load(&args.design, &catalog)?;
     let entries: Vec<String> = design.catalog_entries.iter().map(|(s, n)| format!("{s}.{n}")).collect();
+    // The plan is the reduced model's answer (microseconds unloaded): what it says of the gap.
+    let plan = crate::sim::plan(&design.spec, &crate::sim::RunOptions::default()).ok();
     let warnings: Vec<WarningReport> = plausible::warnings(&design.inputs)
         .into_iter()
+        .chain(plan.and_then(|p| p.gap_warning()))
         .map(|w| WarningReport { code: w.code, message: w.message, estimated_error: w.estimated_error })
         .collect();
     Ok(match args.format {

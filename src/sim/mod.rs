@@ -159,7 +159,7 @@ impl Plan<'_> {
     /// `gap-unreachable` when the gap is larger than the largest travel of the quasi-static
     /// strip up to full wetting (the events' own maximum when the strip is wet through by
     /// `t_end`, otherwise the reduced model's over the whole wetting).
-    fn gap_warning(&self) -> Option<Warning> {
+    pub fn gap_warning(&self) -> Option<Warning> {
         let wet_through = self.model.wetted_length(self.spec.t_end) >= self.spec.strip_length;
         let reach = if wet_through && self.events.status.is_ok() {
             self.events.tip_travel_max
