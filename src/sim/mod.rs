@@ -302,17 +302,22 @@ impl Plan<'_> {
                 &options.request.frame_times,
                 run.actuation_time.filter(|_| options.request.frame_at_actuation),
             );
-            recording.frames = times.iter().filter_map(|&t| self.arc_modal_frame(&run, t)).collect();
+            let ritz = arc_modal::ritz_strip(spec);
+            recording.frames = times.iter().filter_map(|&t| self.arc_modal_frame(&run, &ritz, t)).collect();
         }
         (result, recording)
     }
 
     /// The reduced dynamic strip's frame at `t`: the reduced model's, moved by the Ritz strip's
     /// deviation from its own static state (mode acceleration on the whole centreline).
-    fn arc_modal_frame(&self, run: &arc_modal::ArcModalRun, t: f64) -> Option<frames::StripFrame> {
+    fn arc_modal_frame(
+        &self,
+        run: &arc_modal::ArcModalRun,
+        ritz: &crate::beam::ritz::RitzStrip,
+        t: f64,
+    ) -> Option<frames::StripFrame> {
         let frame = self.reduced_frame(t).ok()?;
         let Some(q) = run.coordinates_at(t) else { return Some(frame) };
-        let ritz = arc_modal::ritz_strip(self.spec);
         let l = self.model.wetted_length(t);
         let qs = ritz.unloaded_static(l);
         const COUNT: usize = 512;
