@@ -18,8 +18,9 @@
 //! the `n⁴` of the plain fourth-order stencil (which has no correct digit left at 10⁵ nodes).
 //! Boundary rows use ghost nodes: the clamp's `w' = 0` as `w₋₁ = w₁`; the tip's `M = 0` and
 //! transverse force `M' + P w' = −F_tip` by central differences through the ghost node.
-//! The interleaved unknowns `[w₀, M₀, w₁, M₁, …]` give a band of five diagonals each side,
-//! factorised in O(n) ([`crate::numerics::banded`]).
+//! The interleaved unknowns `[w₀, M₀, w₁, M₁, …]` give a band of five diagonals each side
+//! ([`crate::numerics::banded`] factorises it in O(n)); each node's two rows couple only its
+//! neighbours, so [`solve`] eliminates 2 × 2 node blocks instead ([`super::blocks`]).
 //!
 //! **Sharp fronts.** Properties come from a piecewise-constant [`StripProfile`]; every node
 //! takes the average over its dual cell of `κ_h`, of the compliance `1/EI` and of the masses,
@@ -76,20 +77,23 @@ impl NodalBeam {
             interval_compression: Vec::with_capacity(n),
             interval_tension: Vec::with_capacity(n),
         };
+        let tensioned = profile.tip_force[0] != 0.0 || profile.pieces.iter().any(|p| p.load_along != 0.0);
+        let tension = |a: f64, b: f64| if tensioned { profile.mean_tension(a, b) } else { 0.0 };
+        let mut within = Within::new(profile);
         for i in 0..n {
             let x = i as f64 * h;
             let (a, b) = ((x - h / 2.0).max(0.0), (x + h / 2.0).min(length));
-            let [k, c, m, q, p] = profile.average(a, b);
+            let ([k, c, m, q, p], rigidity) = within.average(a, b);
             out.eigencurvature.push(k);
-            out.rigidity.push(1.0 / c);
+            out.rigidity.push(rigidity.unwrap_or(1.0 / c));
             out.mass.push(m);
             out.load.push(q);
-            out.compression.push(p - profile.mean_tension(a, b));
+            out.compression.push(p - tension(a, b));
             let end = if i + 1 < n { (x + h).min(length) } else { length };
             let start = if i + 1 < n { x } else { (length - h / 2.0).max(0.0) };
-            let tension = profile.mean_tension(start, end);
-            out.interval_compression.push(profile.average(start, end)[4] - tension);
-            out.interval_tension.push(tension);
+            let pulled = tension(start, end);
+            out.interval_compression.push(within.average(start, end).0[4] - pulled);
+            out.interval_tension.push(pulled);
         }
         out
     }
@@ -97,6 +101,48 @@ impl NodalBeam {
     /// Node count.
     pub fn nodes(&self) -> usize {
         self.rigidity.len()
+    }
+}
+
+/// The profile's averages over intervals that move from the clamp to the tip: an interval
+/// inside one piece takes that piece's values (no quadrature), the others the profile's own
+/// average. Nodes ask in increasing order, so the piece is found from the last one.
+struct Within<'a> {
+    profile: &'a StripProfile,
+    /// Each piece's (κ_h, 1/EI, m, q, P).
+    values: Vec<[f64; 5]>,
+    /// Index and start of the piece the last interval began in.
+    piece: usize,
+    start: f64,
+}
+
+impl<'a> Within<'a> {
+    fn new(profile: &'a StripProfile) -> Within<'a> {
+        let values = profile
+            .pieces
+            .iter()
+            .map(|p| [p.eigencurvature, 1.0 / p.rigidity, p.mass, p.load, p.compression])
+            .collect();
+        Within { profile, values, piece: 0, start: 0.0 }
+    }
+
+    /// The averages of (κ_h, 1/EI, m, q, P) over `[a, b]`, as [`StripProfile::average`], and
+    /// the piece's `EI` when the interval lies in one piece.
+    fn average(&mut self, a: f64, b: f64) -> ([f64; 5], Option<f64>) {
+        let pieces = &self.profile.pieces;
+        if a < self.start {
+            (self.piece, self.start) = (0, 0.0);
+        }
+        while self.piece + 1 < pieces.len() && a >= self.start + pieces[self.piece].length {
+            self.start += pieces[self.piece].length;
+            self.piece += 1;
+        }
+        let p = &pieces[self.piece];
+        if b <= self.start + p.length && b > a {
+            (self.values[self.piece], Some(p.rigidity))
+        } else {
+            (self.profile.average(a, b), None)
+        }
     }
 }
 
@@ -140,8 +186,15 @@ pub struct BeamSolution {
 /// Band half-widths of the interleaved system.
 const BAND: usize = 5;
 
-/// Assemble and solve the beam of `beam` with `terms`.
+/// Solve the beam of `beam` with `terms`: the system of [`assemble`] by block elimination of
+/// its 2 × 2 node blocks ([`super::blocks`]).
 pub fn solve(beam: &NodalBeam, terms: &SolveTerms) -> Result<BeamSolution, Singular> {
+    super::blocks::solve(beam, terms)
+}
+
+/// Assemble and solve the beam of `beam` with `terms` by the band LU with partial pivoting of
+/// the interleaved unknowns (the reference [`solve`] is checked against).
+pub fn solve_banded(beam: &NodalBeam, terms: &SolveTerms) -> Result<BeamSolution, Singular> {
     let (a, mut b) = assemble(beam, terms);
     let lu: BandLu = a.factor()?;
     lu.solve(&mut b);
@@ -232,13 +285,16 @@ impl StripShape {
     pub fn new(profile: &StripProfile, beam: &NodalBeam, solution: &BeamSolution) -> StripShape {
         let h = beam.spacing;
         let n = beam.nodes();
-        let mut breaks: Vec<f64> = (0..n).map(|i| i as f64 * h).collect();
-        let mut s = 0.0;
-        for p in &profile.pieces[..profile.pieces.len() - 1] {
-            s += p.length;
-            breaks.push(s);
+        // The nodes and the profile's breakpoints, both in order, merged.
+        let mut breaks: Vec<f64> = Vec::with_capacity(n + profile.pieces.len());
+        let mut inner = profile.breakpoints().into_iter().peekable();
+        for x in (0..n).map(|i| i as f64 * h) {
+            while let Some(b) = inner.next_if(|&b| b < x) {
+                breaks.push(b);
+            }
+            breaks.push(x);
         }
-        breaks.sort_by(f64::total_cmp);
+        breaks.extend(inner);
         breaks.dedup_by(|a, b| (*a - *b).abs() < 1e-15 * h);
         let moment_at = |x: f64| {
             let i = ((x / h) as usize).min(n - 2);

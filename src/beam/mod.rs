@@ -5,10 +5,12 @@
 //! - [`statics`]: quasi-static shapes with large rotations (closed-form arcs without loads,
 //!   Newton on the finite-difference elastica with them), and their stability;
 //! - [`fdm`]: the linear finite-difference beam in moment form, the dynamic mode's operator;
+//! - [`blocks`]: its system solved by block elimination of the 2 × 2 node blocks;
 //! - [`dynamics`]: HHT-α time stepping of that beam;
 //! - [`modal`]: the first bending frequency of a profile (Rayleigh quotient);
 //! - [`stability`]: buckling checks of the dynamic beam.
 
+pub mod blocks;
 pub mod dynamics;
 pub mod fdm;
 pub mod kinematics;

@@ -125,6 +125,9 @@ impl StripProfile {
     /// Mean axial tension over `[a, b]` from the dead loads (`F_x` at the tip plus the
     /// along-strip loads beyond each point), N.
     pub fn mean_tension(&self, a: f64, b: f64) -> f64 {
+        if self.tip_force[0] == 0.0 && self.pieces.iter().all(|p| p.load_along == 0.0) {
+            return 0.0;
+        }
         if b <= a {
             return self.resultant_beyond(a)[0];
         }

@@ -99,9 +99,10 @@ impl BandMatrix {
             // Pivot: largest |a(i, k)| for i in k..=k+kl.
             let last = (k + kl).min(n - 1);
             let mut p = k;
-            let mut best = self.get(k, k).abs();
+            let mut best = self.data[k * w + kl].abs();
             for i in k + 1..=last {
-                let v = self.get(i, k).abs();
+                // Entry (i, k), inside the band since i − k ≤ kl.
+                let v = self.data[i * w + kl + k - i].abs();
                 if v > best {
                     best = v;
                     p = i;
@@ -125,14 +126,21 @@ impl BandMatrix {
             if pivot < 0.0 {
                 info.det_sign = -info.det_sign;
             }
+            let inverse = 1.0 / pivot;
             for i in k + 1..=last {
                 let ik = self.index(i, k);
-                let factor = self.data[ik] / pivot;
-                self.data[ik] = factor;
-                if factor != 0.0 {
-                    let (row_i, row_k) = (i * w + kl - i, k * w + kl - k);
-                    for j in k + 1..=col_end {
-                        self.data[row_i + j] -= factor * self.data[row_k + j];
+                // Most entries under the pivot of the beam's band are structural zeros: skip
+                // their division (0 / pivot is 0) and their row update.
+                if self.data[ik] != 0.0 {
+                    let factor = self.data[ik] * inverse;
+                    self.data[ik] = factor;
+                    // Row k's columns k+1..=col_end lie before row i's in the storage: split
+                    // there, so the update is one loop over two slices (no index checks).
+                    let (head, tail) = self.data.split_at_mut(i * w);
+                    let src = &head[k * w + kl + 1..=k * w + kl + col_end - k];
+                    let dst = &mut tail[kl + k + 1 - i..=kl + col_end - i];
+                    for (d, s) in dst.iter_mut().zip(src) {
+                        *d -= factor * s;
                     }
                 }
             }
@@ -155,21 +163,22 @@ impl BandLu {
     pub fn solve(&self, b: &mut [f64]) {
         let a = &self.matrix;
         let n = a.n;
-        let kl = a.lower;
+        let (kl, w) = (a.lower, a.width());
         for k in 0..n {
             b.swap(k, self.perm[k]);
             let last = (k + kl).min(n - 1);
             for i in k + 1..=last {
-                b[i] -= a.data[a.index(i, k)] * b[k];
+                b[i] -= a.data[i * w + kl + k - i] * b[k];
             }
         }
         for k in (0..n).rev() {
             let col_end = (k + kl + a.upper).min(n - 1);
+            let row = &a.data[k * w + kl..k * w + kl + col_end - k + 1];
             let mut s = b[k];
-            for j in k + 1..=col_end {
-                s -= a.data[a.index(k, j)] * b[j];
+            for (r, x) in row[1..].iter().zip(&b[k + 1..=col_end]) {
+                s -= r * x;
             }
-            b[k] = s / a.data[a.index(k, k)];
+            b[k] = s / row[0];
         }
     }
 }
