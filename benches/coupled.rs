@@ -117,8 +117,14 @@ fn budget_rows(spec: &ValveSpec) {
     }
     let mut s = spec.clone();
     (s.cells, s.beam_nodes, s.beam_mode) = (100_000, 100_000, sim::BeamMode::Dynamic);
-    let refused = sim::plan(&s, &options).expect_err("over budget");
-    println!("| dynamic run at 100 000 nodes | refused up front: {refused} |");
+    // Its steps follow the transient (issue 18), so it is within the budget: planned, not run.
+    match sim::plan(&s, &options) {
+        Ok(plan) => println!(
+            "| dynamic run at 100 000 nodes: estimated work | {:.2e} node-steps, within the budget |",
+            plan.work
+        ),
+        Err(refused) => println!("| dynamic run at 100 000 nodes | refused up front: {refused} |"),
+    }
 }
 
 fn main() {

@@ -15,8 +15,11 @@
 //! | seed, gravity toward the tape | reduced arc-exact | 6.0e5 | 2.991e-2 s | 4.99e-8 |
 //! | seed, full, quasi-static, t_end 30 s | full fdm-quasi-static | 1.7e5 | 1.629e-2 s | 9.61e-8 |
 //! | seed, full, quasi-static, gap 5 mm | full fdm-quasi-static | 1.7e5 | 1.619e-2 s | 9.54e-8 |
-//! | seed, full, dynamic, t_end 4 s | full fdm-dynamic | 3.6e6 | 3.650e0 s | 1.02e-6 |
-//! | seed, full, dynamic, gap 0.5 mm, t_end 2 s | full fdm-dynamic | 2.3e6 | 1.972e0 s | 8.44e-7 |
+//! | seed, full, dynamic, t_end 4 s | full fdm-dynamic | 6.0e5 | 2.958e-2 s | 4.91e-8 |
+//! | seed, full, dynamic, gap 0.5 mm, t_end 2 s | full fdm-dynamic | 6.0e5 | 7.434e-2 s | 1.23e-7 |
+//!
+//! (The dynamic rows remeasured on the same machine after the dynamic beam's steps came under
+//! error control, issue 18: before, 3.6e6 and 2.3e6 node-steps in 3.65 s and 1.97 s.)
 //!
 //! Each wall time is the fastest of three runs of this example (the machine is shared: at a
 //! load average of 6.5 the same cases measured up to 1.6 times slower).

@@ -24,7 +24,9 @@ fn ten_cells_answer_and_the_largest_runs_are_in_the_budget_or_refused() {
         sim::plan(&spec, &sim::RunOptions::default()).map(|p| p.work)
     };
     assert!(big(BeamMode::QuasiStatic).unwrap() < 1e9);
-    assert!(big(BeamMode::Dynamic).is_err());
+    // The dynamic beam too, since its steps follow the transient (1 311 steps at 10 000 nodes,
+    // as at 200; 1.9 s, most of it the flow): about 3e8 node-steps.
+    assert!(big(BeamMode::Dynamic).unwrap() < 1e9);
     // A 20 000-cell quasi-static run answers (0.5 s at 10 000 cells on this machine).
     let text = seed_with("fidelity = \"auto\"", "fidelity = \"full\"\ncells = 20000");
     let r = sim::run(&parse(&text).unwrap().spec).unwrap();

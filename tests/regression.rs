@@ -124,17 +124,23 @@ fn suction_beyond_the_capillary_pressure_never_wets() {
 
 #[test]
 fn work_budget_refuses_oversized_runs_up_front() {
-    let full = |cells: usize, mode: &str| {
-        let text =
-            seed_with("fidelity = \"auto\"", &format!("fidelity = \"full\"\ncells = {cells}\nbeam_mode = \"{mode}\""));
+    let full = |cells: usize, mode: &str, max_work: f64| {
+        let text = seed_with(
+            "fidelity = \"auto\"",
+            &format!("fidelity = \"full\"\ncells = {cells}\nbeam_mode = \"{mode}\"\nmax_work = {max_work:e}"),
+        );
         let spec = parse(&text).unwrap().spec;
         sim::plan(&spec, &sim::RunOptions::default()).map(|p| p.work)
     };
     // The quasi-static full model now costs O(cells): 100 000 cells are within the budget.
-    let (w1, w2) = (full(1_000, "quasi-static").unwrap(), full(100_000, "quasi-static").unwrap());
+    let (w1, w2) = (full(1_000, "quasi-static", 1e9).unwrap(), full(100_000, "quasi-static", 1e9).unwrap());
     assert!((w2 / w1 - 100.0).abs() < 1.0, "work grows as {}", w2 / w1);
-    // A 100 000-node dynamic run is refused, with the estimate, the limit and the setting.
-    let err = full(100_000, "dynamic").unwrap_err().to_string();
+    // So is the dynamic beam since its steps follow the transient (about 3e8 node-steps at
+    // 100 000 nodes); below its estimate it is refused, with the estimate, the limit and the
+    // setting.
+    let dynamic = full(100_000, "dynamic", 1e9).unwrap();
+    assert!(dynamic > 1e8 && dynamic < 1e9, "{dynamic:e}");
+    let err = full(100_000, "dynamic", 1e8).unwrap_err().to_string();
     assert!(err.contains("node-steps") && err.contains("max_work") && err.contains("beam_nodes"), "{err}");
     // So is a series that would not fit in memory.
     let seed = common::shipped("seed-bmac.toml").spec;

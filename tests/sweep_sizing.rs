@@ -347,18 +347,19 @@ fn a_search_over_max_work_is_refused_before_it_runs() {
     let estimate = v["estimate"]["node_steps"].as_f64().unwrap();
     assert!(estimate > 100.0, "{estimate}");
 
-    // A dynamic-beam design: each run is a full dynamic run; the pilot plans them all and the
-    // search is refused without running one.
+    // A dynamic-beam design: each run is a full dynamic run (about 6e5 node-steps since the
+    // beam's steps follow the transient); the pilot plans them all and the search is refused
+    // without running one.
     let dynamic = dir.path().join("dynamic.toml");
     std::fs::write(
         &dynamic,
         BASE.replace("t_end_s = 600.0", "t_end_s = 600.0\nfidelity = \"full\"\nbeam_mode = \"dynamic\""),
     )
     .unwrap();
-    let out = bmac().arg("size").arg(&dynamic).args(&args[..4]).args(["--max-work", "1e8"]).output().unwrap();
+    let out = bmac().arg("size").arg(&dynamic).args(&args[..4]).args(["--max-work", "1e6"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("full fdm-dynamic") && stderr.contains("over the limit of 1.00e8"), "{stderr}");
+    assert!(stderr.contains("full fdm-dynamic") && stderr.contains("over the limit of 1.00e6"), "{stderr}");
     assert!(out.stdout.is_empty());
 }
 

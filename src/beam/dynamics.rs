@@ -138,6 +138,61 @@ impl Newmark {
         }
     }
 
+    /// A quasi-static step (of `dt`, for the record): the deflection in equilibrium with the loads
+    /// of `beam` and `terms` and with the damping force `c ẇ` of the strip moving at `velocity`
+    /// (the lag `c/k` of a strip that follows a slow forcing), `R(w) = −c m ẇ`. The state keeps
+    /// `velocity` until [`Newmark::follow`] sets the new one; its acceleration is zero.
+    pub fn quasi_static_step(
+        &mut self,
+        beam: &NodalBeam,
+        terms: &SolveTerms,
+        velocity: &[f64],
+    ) -> Result<BeamSolution, Singular> {
+        let c = self.damping_per_mass;
+        let history = (0..beam.nodes()).map(|i| -c * beam.mass[i] * velocity[i]).collect();
+        let lag = DynamicTerms { static_weight: 1.0, diagonal_per_mass: 0.0, history };
+        let solution = fdm::solve(beam, &SolveTerms { dynamic: Some(lag), ..terms.clone() })?;
+        let with_load = terms.external_moment.is_none();
+        self.deflection.copy_from_slice(&solution.deflection);
+        self.velocity.copy_from_slice(velocity);
+        self.acceleration.fill(0.0);
+        for (i, r) in self.residual.iter_mut().enumerate() {
+            *r = if i == 0 { 0.0 } else { fdm::static_residual(beam, &solution.unknowns, i, with_load) };
+        }
+        Ok(solution)
+    }
+
+    /// Replace the velocity by `velocity` and the acceleration by the one the equation of motion
+    /// gives the state with it, `ẅ = −R/m − (c/m) ẇ` (for masses per length `mass`): the state
+    /// of a strip that follows its forcing quasi-statically at that rate, with none of the
+    /// velocity and acceleration that HHT-α's steps far longer than a period leave behind (they
+    /// ring at `(α − 1)/(α + 1)` per step, a numerical mode of the method, not the strip's).
+    pub fn follow(&mut self, velocity: Vec<f64>, mass: &[f64]) {
+        for (i, a) in self.acceleration.iter_mut().enumerate() {
+            *a = if mass[i] > 0.0 { -self.residual[i] / mass[i] - self.damping_per_mass * velocity[i] } else { 0.0 };
+        }
+        self.velocity = velocity;
+    }
+
+    /// The estimate of the local error of the last step's deflection, root-mean-square over
+    /// the nodes, from the accelerations before it (`previous`): `Δt² |β − 1/6| |ẅₙ₊₁ − ẅₙ|`
+    /// (Zienkiewicz and Xie 1991). It is the third-order term of the Taylor series that the
+    /// Newmark update truncates, with `u‴` taken as the step's change of acceleration over
+    /// `Δt`: zero while the beam follows a load quadratic in time, `|β − 1/6| (ωΔt)³` of the
+    /// amplitude of a mode that rings at `ω`. The mean square, not the largest, so that the
+    /// spike of acceleration at the node the wetting front crosses counts for its share of the
+    /// strip.
+    pub fn local_error(&self, previous: &[f64]) -> f64 {
+        let beta = (1.0 + self.alpha).powi(2) / 4.0;
+        let squares: f64 = self.acceleration.iter().zip(previous).map(|(a, b)| (a - b) * (a - b)).sum();
+        self.dt * self.dt * (beta - 1.0 / 6.0).abs() * (squares / self.acceleration.len() as f64).sqrt()
+    }
+
+    /// The root-mean-square deflection over the nodes, m.
+    pub fn rms_deflection(&self) -> f64 {
+        (self.deflection.iter().map(|w| w * w).sum::<f64>() / self.deflection.len() as f64).sqrt()
+    }
+
     /// Advance one step with the loads of `beam` and `terms` at the new time.
     pub fn step(&mut self, beam: &NodalBeam, terms: &SolveTerms) -> Result<BeamSolution, Singular> {
         let k = Coefficients::new(self.alpha, self.dt);

@@ -322,6 +322,50 @@ impl StripShape {
     pub fn poses(&self) -> Vec<Pose> {
         poses(&self.pieces)
     }
+
+    /// The poses of the tip and of arc length `at`, and the rates of the tip's travel for the
+    /// nodal rates `rates` (velocities, accelerations, …) of a beam with node spacing `spacing`:
+    /// for a velocity field
+    /// `ż_tip = ∫ κ̇(s) (x_tip − x(s)) ds` (the time derivative of `z = ∫ sin θ ds` with
+    /// `θ̇ = ∫₀ˢ κ̇`), by the trapezoidal rule on the nodes, where the constitutive rows make
+    /// the curvature the second difference of the deflection, so `κ̇ᵢ = (ẇᵢ₋₁ − 2ẇᵢ + ẇᵢ₊₁)/h²`
+    /// (the clamp's ghost node mirrors node 1; the tip's arm is zero). For an acceleration field
+    /// the same sum is the tip's acceleration less the centripetal part, quadratic in the rates.
+    pub fn tip_rates<const K: usize>(&self, spacing: f64, at: f64, rates: [&[f64]; K]) -> ([Pose; 2], [f64; K]) {
+        let h = spacing;
+        let n = rates.first().map_or(0, |r| r.len());
+        let all = self.poses();
+        let tip = all[all.len() - 1];
+        let at_pose = self.pose_among(&all, at);
+        let mut arms = vec![0.0; n];
+        let mut s = 0.0;
+        for (k, pose) in all.iter().enumerate() {
+            let i = (s / h).round() as usize;
+            if i < n && (s - i as f64 * h).abs() <= 1e-9 * h {
+                arms[i] = tip.x - pose.x;
+            }
+            s += self.pieces.get(k).map_or(0.0, |p| p.length);
+        }
+        let rate = |v: &[f64]| {
+            let clamp = 2.0 * (v[1] - v[0]) / (h * h) * arms[0] * h / 2.0;
+            let inner: f64 = (1..n - 1).map(|i| (v[i - 1] - 2.0 * v[i] + v[i + 1]) / (h * h) * arms[i] * h).sum();
+            clamp + inner
+        };
+        ([tip, at_pose], rates.map(rate))
+    }
+
+    /// The pose at arc length `s` from the poses at the pieces' starts (`all`, from
+    /// [`StripShape::poses`]), as [`StripShape::pose_at`] gives it.
+    fn pose_among(&self, all: &[Pose], s: f64) -> Pose {
+        let mut start = 0.0;
+        for (p, pose) in self.pieces.iter().zip(all) {
+            if s <= start + p.length {
+                return pose.advance((s - start).max(0.0), p.curvature);
+            }
+            start += p.length;
+        }
+        all[all.len() - 1]
+    }
 }
 
 /// Moment about each node of `beam` of every dead load beyond it (distributed loads across

@@ -126,7 +126,7 @@ impl RunReport {
             beam_model: result.beam_model.name(),
             status: result.status.name(),
             failure: result.status.kind(),
-            status_detail: result.status.detail(),
+            status_detail: result.status_detail(),
             warnings,
             feed_side: spec.feed_side.name(),
             strip_length_mm: spec.strip_length * 1e3,

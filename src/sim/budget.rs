@@ -8,9 +8,10 @@
 //! a flow step with the line predictor costs about 4, one HSMAC sweep over a cell 0.04. The
 //! counts are those of the solvers: the HSMAC front crosses at most `max_cell_fraction` of a
 //! cell per step (about 3 steps per cell in practice), the quasi-static beam is re-solved every
-//! 1 % of the strip and for the event refinements (about 400 solves), the dynamic beam takes 40
-//! steps per first period of the strip's fastest state (dry) over the wetting and a 40-period
-//! ring-down. Recorded outputs (series, fields) are bounded by the memory they need.
+//! 1 % of the strip and for the event refinements (about 400 solves), the dynamic beam takes
+//! about 30 steps per first period of the strip's fastest state (dry) while the vibration the
+//! wetting starts decays, and a few hundred more ([`dynamic_steps`]). Recorded outputs (series,
+//! fields) are bounded by the memory they need.
 
 use super::choice::ModelChoice;
 use super::result::{BeamModel, FlowModel};
@@ -25,8 +26,9 @@ use crate::beam::modal;
 /// by four developers, release build, 2026-12-18). It measured, in s per node-step: the seed
 /// valve 5.0e-8 (reduced, unloaded, 1.26 µs a run), tip-fed through a 40 mm channel 3.2e-8,
 /// under gravity (the elastica) 5.0e-8; full quasi-static 9.6e-8 and 9.5e-8; full dynamic
-/// 1.02e-6 and 8.4e-7 (the dynamic beam's step count is estimated low, at 40 steps a dry
-/// period). Each constant is the mean of its family's cases, each case the fastest of three
+/// (remeasured once its steps came under error control) 4.9e-8 and 1.23e-7 (the seed valve to
+/// 4 s, and at gap 0.5 mm to 2 s: 30 and 74 ms). Each constant is the mean of its family's
+/// cases, each case the fastest of three
 /// runs (a loaded machine measured up to 1.6 times slower). The conversion is
 /// [`estimated_seconds`]; nothing else multiplies work by a time.
 pub const SECONDS_PER_NODE_STEP_REDUCED: f64 = 4.4e-8;
@@ -37,11 +39,10 @@ pub const SECONDS_PER_NODE_STEP_REDUCED_DYNAMIC: f64 = 1.25e-7;
 /// See [`SECONDS_PER_NODE_STEP_REDUCED`].
 pub const SECONDS_PER_NODE_STEP_QUASI_STATIC: f64 = 9.6e-8;
 /// See [`SECONDS_PER_NODE_STEP_REDUCED`].
-pub const SECONDS_PER_NODE_STEP_DYNAMIC: f64 = 9.3e-7;
+pub const SECONDS_PER_NODE_STEP_DYNAMIC: f64 = 8.6e-8;
 /// Largest memory the recorded outputs of one run may take, bytes.
 pub const MAX_OUTPUT_BYTES: f64 = 1024.0 * 1024.0 * 1024.0;
-/// Default of `[solver] max_work`, node-steps (about 100 s of the full quasi-static model,
-/// 15 min of the dynamic beam, whose steps the estimate counts low).
+/// Default of `[solver] max_work`, node-steps (about 100 s of the full model).
 pub const DEFAULT_MAX_WORK: f64 = 1e9;
 
 /// What a run will record besides its result.
@@ -174,15 +175,20 @@ fn arc_modal_steps(spec: &ValveSpec) -> f64 {
     240.0 * (decay.min((end - start).max(0.0)) + 8.0 * slow) / slow
 }
 
-/// Dynamic beam steps: 40 per period of the dry strip over the wetting, and the ring-down.
+/// Dynamic beam steps ([`super::dynamic`]): about 30 per period of the dry strip while the
+/// vibration the wetting starts decays to the hand-over (`ln(4000)/(ζ ω₁)` at the
+/// mass-proportional damping's decay rate, or the wetting if shorter; measured 22–30 on the
+/// clamp-fed seed strip and the 20.26 mm strip of issue 18, far fewer on tip-fed strips), the
+/// quasi-static steps (a hundred over the wetting) and the dynamic stretch at full wetting.
 fn dynamic_steps(spec: &ValveSpec) -> f64 {
     let strip = StripModel::new(spec);
     let fastest = modal::first_period(&strip.profile(0.0, 0.0));
-    let slowest = modal::first_period(&strip.profile(strip.length, 0.0));
+    let omega = modal::first_frequency(&strip.profile(strip.length, 0.0));
     let front = crate::flow::WashburnPath::new(&spec.path, spec.inlet_pressure);
     let start = front.time_at(spec.path.strip_start()).min(spec.t_end);
     let end = front.full_wet_time().min(spec.t_end);
-    40.0 * (end - start).max(0.0) / fastest + 40.0 * 40.0 * slowest / fastest
+    let decay = 4000f64.ln() / (spec.damping_ratio.max(1e-3) * omega);
+    30.0 * decay.min((end - start).max(0.0)) / fastest + 2.0 * super::dynamic::STEPS_PER_PERIOD + 130.0
 }
 
 /// Refuse `spec` with `choice` if its work or its outputs are over the limits.

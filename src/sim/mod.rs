@@ -13,6 +13,7 @@ pub mod choice;
 pub mod coupled;
 pub mod dynamic;
 pub mod events;
+mod forcing;
 pub mod frames;
 mod modal_step;
 pub mod quasi_static;
@@ -20,6 +21,7 @@ pub mod record;
 pub mod reduced;
 pub mod result;
 pub mod spec;
+pub mod step_control;
 pub mod strip;
 mod travel_events;
 
@@ -230,6 +232,7 @@ impl Plan<'_> {
             run.actuation_time.map(|t| spec.path.pore_volume_to(spec.path.strip_start() + wetted(t)));
         result.stopped_at_actuation = options.stop_at_actuation && run.actuation_time.is_some();
         result.counters.steps = run.steps;
+        result.counters.dynamic_steps = run.steps;
         result.counters.rejected_steps = run.rejected;
         result.counters.beam_solves += run.evaluations;
         for row in &mut recording.series {
@@ -250,9 +253,9 @@ impl Plan<'_> {
             frame_at_actuation: options.request.frame_at_actuation,
         };
         let strip = strip::StripModel::new(spec);
-        let run = match self.choice.beam {
+        let (run, dynamic_steps) = match self.choice.beam {
             BeamModel::FdmDynamic => dynamic::run(spec, &strip, &coupled_options),
-            _ => quasi_static::run(spec, &strip, &coupled_options),
+            _ => (quasi_static::run(spec, &strip, &coupled_options), dynamic::StepCounts::default()),
         };
         let counters = Counters {
             steps: run.flow.counters.steps,
@@ -261,7 +264,8 @@ impl Plan<'_> {
             max_divergence: run.flow.counters.max_divergence,
             beam_solves: run.beam_solves + self.model.evaluations.get(),
             event_iterations: run.event_iterations,
-            rejected_steps: 0,
+            dynamic_steps: dynamic_steps.accepted,
+            rejected_steps: dynamic_steps.rejected,
         };
         let result = RunResult {
             status: run.status.clone(),

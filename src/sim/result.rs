@@ -254,6 +254,9 @@ pub struct Counters {
     pub beam_solves: u64,
     /// Iterations of the event finders.
     pub event_iterations: u64,
+    /// Time steps taken (accepted) by a dynamic strip: the full model's dynamic beam or the
+    /// reduced dynamic strip (0 for a quasi-static one).
+    pub dynamic_steps: u64,
     /// Time steps rejected by the error control of a dynamic strip.
     pub rejected_steps: u64,
 }
@@ -289,6 +292,23 @@ pub struct RunResult {
     pub wall_time: f64,
     /// Whether the run stopped at actuation (maximum travel and wetting only up to then).
     pub stopped_at_actuation: bool,
+}
+
+impl RunResult {
+    /// The status detail of the output contract: the failure's, with its counters, and for a
+    /// dynamic strip the time steps it took and the ones its error control rejected.
+    pub fn status_detail(&self) -> Option<String> {
+        let steps = matches!(self.beam_model, BeamModel::FdmDynamic | BeamModel::ArcModal).then(|| {
+            format!(
+                "dynamic strip: {} time steps taken, {} rejected by the error control",
+                self.counters.dynamic_steps, self.counters.rejected_steps
+            )
+        });
+        match (self.status.detail(), steps) {
+            (Some(failure), Some(steps)) => Some(format!("{failure}; {steps}")),
+            (failure, steps) => failure.or(steps),
+        }
+    }
 }
 
 /// One sample of the time series.
