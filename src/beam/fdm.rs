@@ -18,8 +18,9 @@
 //! the `n⁴` of the plain fourth-order stencil (which has no correct digit left at 10⁵ nodes).
 //! Boundary rows use ghost nodes: the clamp's `w' = 0` as `w₋₁ = w₁`; the tip's `M = 0` and
 //! transverse force `M' + P w' = −F_tip` by central differences through the ghost node.
-//! The interleaved unknowns `[w₀, M₀, w₁, M₁, …]` give a band of five diagonals each side,
-//! factorised in O(n) ([`crate::numerics::banded`]).
+//! The interleaved unknowns `[w₀, M₀, w₁, M₁, …]` give a band of five diagonals each side
+//! ([`crate::numerics::banded`] factorises it in O(n)); each node's two rows couple only its
+//! neighbours, so [`solve`] eliminates 2 × 2 node blocks instead ([`super::blocks`]).
 //!
 //! **Sharp fronts.** Properties come from a piecewise-constant [`StripProfile`]; every node
 //! takes the average over its dual cell of `κ_h`, of the compliance `1/EI` and of the masses,
@@ -76,20 +77,23 @@ impl NodalBeam {
             interval_compression: Vec::with_capacity(n),
             interval_tension: Vec::with_capacity(n),
         };
+        let tensioned = profile.tip_force[0] != 0.0 || profile.pieces.iter().any(|p| p.load_along != 0.0);
+        let tension = |a: f64, b: f64| if tensioned { profile.mean_tension(a, b) } else { 0.0 };
+        let mut within = Within::new(profile);
         for i in 0..n {
             let x = i as f64 * h;
             let (a, b) = ((x - h / 2.0).max(0.0), (x + h / 2.0).min(length));
-            let [k, c, m, q, p] = profile.average(a, b);
+            let ([k, c, m, q, p], rigidity) = within.average(a, b);
             out.eigencurvature.push(k);
-            out.rigidity.push(1.0 / c);
+            out.rigidity.push(rigidity.unwrap_or(1.0 / c));
             out.mass.push(m);
             out.load.push(q);
-            out.compression.push(p - profile.mean_tension(a, b));
+            out.compression.push(p - tension(a, b));
             let end = if i + 1 < n { (x + h).min(length) } else { length };
             let start = if i + 1 < n { x } else { (length - h / 2.0).max(0.0) };
-            let tension = profile.mean_tension(start, end);
-            out.interval_compression.push(profile.average(start, end)[4] - tension);
-            out.interval_tension.push(tension);
+            let pulled = tension(start, end);
+            out.interval_compression.push(within.average(start, end).0[4] - pulled);
+            out.interval_tension.push(pulled);
         }
         out
     }
@@ -97,6 +101,48 @@ impl NodalBeam {
     /// Node count.
     pub fn nodes(&self) -> usize {
         self.rigidity.len()
+    }
+}
+
+/// The profile's averages over intervals that move from the clamp to the tip: an interval
+/// inside one piece takes that piece's values (no quadrature), the others the profile's own
+/// average. Nodes ask in increasing order, so the piece is found from the last one.
+struct Within<'a> {
+    profile: &'a StripProfile,
+    /// Each piece's (κ_h, 1/EI, m, q, P).
+    values: Vec<[f64; 5]>,
+    /// Index and start of the piece the last interval began in.
+    piece: usize,
+    start: f64,
+}
+
+impl<'a> Within<'a> {
+    fn new(profile: &'a StripProfile) -> Within<'a> {
+        let values = profile
+            .pieces
+            .iter()
+            .map(|p| [p.eigencurvature, 1.0 / p.rigidity, p.mass, p.load, p.compression])
+            .collect();
+        Within { profile, values, piece: 0, start: 0.0 }
+    }
+
+    /// The averages of (κ_h, 1/EI, m, q, P) over `[a, b]`, as [`StripProfile::average`], and
+    /// the piece's `EI` when the interval lies in one piece.
+    fn average(&mut self, a: f64, b: f64) -> ([f64; 5], Option<f64>) {
+        let pieces = &self.profile.pieces;
+        if a < self.start {
+            (self.piece, self.start) = (0, 0.0);
+        }
+        while self.piece + 1 < pieces.len() && a >= self.start + pieces[self.piece].length {
+            self.start += pieces[self.piece].length;
+            self.piece += 1;
+        }
+        let p = &pieces[self.piece];
+        if b <= self.start + p.length && b > a {
+            (self.values[self.piece], Some(p.rigidity))
+        } else {
+            (self.profile.average(a, b), None)
+        }
     }
 }
 
@@ -140,8 +186,15 @@ pub struct BeamSolution {
 /// Band half-widths of the interleaved system.
 const BAND: usize = 5;
 
-/// Assemble and solve the beam of `beam` with `terms`.
+/// Solve the beam of `beam` with `terms`: the system of [`assemble`] by block elimination of
+/// its 2 × 2 node blocks ([`super::blocks`]).
 pub fn solve(beam: &NodalBeam, terms: &SolveTerms) -> Result<BeamSolution, Singular> {
+    super::blocks::solve(beam, terms)
+}
+
+/// Assemble and solve the beam of `beam` with `terms` by the band LU with partial pivoting of
+/// the interleaved unknowns (the reference [`solve`] is checked against).
+pub fn solve_banded(beam: &NodalBeam, terms: &SolveTerms) -> Result<BeamSolution, Singular> {
     let (a, mut b) = assemble(beam, terms);
     let lu: BandLu = a.factor()?;
     lu.solve(&mut b);
@@ -232,13 +285,16 @@ impl StripShape {
     pub fn new(profile: &StripProfile, beam: &NodalBeam, solution: &BeamSolution) -> StripShape {
         let h = beam.spacing;
         let n = beam.nodes();
-        let mut breaks: Vec<f64> = (0..n).map(|i| i as f64 * h).collect();
-        let mut s = 0.0;
-        for p in &profile.pieces[..profile.pieces.len() - 1] {
-            s += p.length;
-            breaks.push(s);
+        // The nodes and the profile's breakpoints, both in order, merged.
+        let mut breaks: Vec<f64> = Vec::with_capacity(n + profile.pieces.len());
+        let mut inner = profile.breakpoints().into_iter().peekable();
+        for x in (0..n).map(|i| i as f64 * h) {
+            while let Some(b) = inner.next_if(|&b| b < x) {
+                breaks.push(b);
+            }
+            breaks.push(x);
         }
-        breaks.sort_by(f64::total_cmp);
+        breaks.extend(inner);
         breaks.dedup_by(|a, b| (*a - *b).abs() < 1e-15 * h);
         let moment_at = |x: f64| {
             let i = ((x / h) as usize).min(n - 2);
@@ -265,6 +321,50 @@ impl StripShape {
     /// Poses at every breakpoint, clamp to tip.
     pub fn poses(&self) -> Vec<Pose> {
         poses(&self.pieces)
+    }
+
+    /// The poses of the tip and of arc length `at`, and the rates of the tip's travel for the
+    /// nodal rates `rates` (velocities, accelerations, …) of a beam with node spacing `spacing`:
+    /// for a velocity field
+    /// `ż_tip = ∫ κ̇(s) (x_tip − x(s)) ds` (the time derivative of `z = ∫ sin θ ds` with
+    /// `θ̇ = ∫₀ˢ κ̇`), by the trapezoidal rule on the nodes, where the constitutive rows make
+    /// the curvature the second difference of the deflection, so `κ̇ᵢ = (ẇᵢ₋₁ − 2ẇᵢ + ẇᵢ₊₁)/h²`
+    /// (the clamp's ghost node mirrors node 1; the tip's arm is zero). For an acceleration field
+    /// the same sum is the tip's acceleration less the centripetal part, quadratic in the rates.
+    pub fn tip_rates<const K: usize>(&self, spacing: f64, at: f64, rates: [&[f64]; K]) -> ([Pose; 2], [f64; K]) {
+        let h = spacing;
+        let n = rates.first().map_or(0, |r| r.len());
+        let all = self.poses();
+        let tip = all[all.len() - 1];
+        let at_pose = self.pose_among(&all, at);
+        let mut arms = vec![0.0; n];
+        let mut s = 0.0;
+        for (k, pose) in all.iter().enumerate() {
+            let i = (s / h).round() as usize;
+            if i < n && (s - i as f64 * h).abs() <= 1e-9 * h {
+                arms[i] = tip.x - pose.x;
+            }
+            s += self.pieces.get(k).map_or(0.0, |p| p.length);
+        }
+        let rate = |v: &[f64]| {
+            let clamp = 2.0 * (v[1] - v[0]) / (h * h) * arms[0] * h / 2.0;
+            let inner: f64 = (1..n - 1).map(|i| (v[i - 1] - 2.0 * v[i] + v[i + 1]) / (h * h) * arms[i] * h).sum();
+            clamp + inner
+        };
+        ([tip, at_pose], rates.map(rate))
+    }
+
+    /// The pose at arc length `s` from the poses at the pieces' starts (`all`, from
+    /// [`StripShape::poses`]), as [`StripShape::pose_at`] gives it.
+    fn pose_among(&self, all: &[Pose], s: f64) -> Pose {
+        let mut start = 0.0;
+        for (p, pose) in self.pieces.iter().zip(all) {
+            if s <= start + p.length {
+                return pose.advance((s - start).max(0.0), p.curvature);
+            }
+            start += p.length;
+        }
+        all[all.len() - 1]
     }
 }
 

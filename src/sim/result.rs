@@ -26,11 +26,21 @@ pub enum BeamFailure {
     InitialShape {
         /// Iterations taken.
         iterations: usize,
+        /// Root-mean-square change of the deflection in the last, m.
+        change: f64,
     },
     /// The dynamic beam's step budget ran out.
     StepBudget {
         /// Steps taken.
         steps: u64,
+    },
+    /// The dynamic beam's tip travel, interpolated between steps, passed the strip's length: its
+    /// rates no longer belong to its shape.
+    Diverged {
+        /// The interpolated travel, m.
+        travel: f64,
+        /// The strip's length, m.
+        length: f64,
     },
 }
 
@@ -101,7 +111,8 @@ impl Status {
 
     /// Machine name of the failure: "flow-pressure", "flow-front", "flow-non-finite",
     /// "flow-step-budget", "beam-singular", "beam-newton", "beam-initial-shape",
-    /// "beam-step-budget", "event-actuation", "event-maximum-travel", "buckling"; none for ok.
+    /// "beam-step-budget", "beam-diverged", "event-actuation", "event-maximum-travel", "buckling";
+    /// none for ok.
     pub fn kind(&self) -> Option<&'static str> {
         Some(match self {
             Status::Ok => return None,
@@ -113,6 +124,7 @@ impl Status {
             Status::Beam { failure: BeamFailure::Newton { .. }, .. } => "beam-newton",
             Status::Beam { failure: BeamFailure::InitialShape { .. }, .. } => "beam-initial-shape",
             Status::Beam { failure: BeamFailure::StepBudget { .. }, .. } => "beam-step-budget",
+            Status::Beam { failure: BeamFailure::Diverged { .. }, .. } => "beam-diverged",
             Status::Event { event: Event::Actuation, .. } => "event-actuation",
             Status::Event { event: Event::MaximumTravel, .. } => "event-maximum-travel",
             Status::Unstable { .. } => "buckling",
@@ -165,10 +177,16 @@ fn beam_detail(f: &BeamFailure) -> String {
             "quasi-static strip Newton did not converge ({}, {iterations} iterations, update {residual:.3e} rad)",
             termination.name()
         ),
-        BeamFailure::InitialShape { iterations } => {
-            format!("initial static shape of the dynamic beam did not converge in {iterations} iterations")
-        }
+        BeamFailure::InitialShape { iterations, change } => format!(
+            "the dynamic beam's lagged dead-load moment did not converge in {iterations} passes (its last moved the \
+             deflection by {change:.3e} m): the strip's weight outweighs its bending stiffness, beyond the linear \
+             beam's range (use beam_mode = \"quasi-static\")"
+        ),
         BeamFailure::StepBudget { steps } => format!("dynamic beam step budget ({steps} steps) ran out"),
+        BeamFailure::Diverged { travel, length } => format!(
+            "the dynamic beam's tip travel reached {travel:.3e} m between steps, past the strip's length {length:.3e} m: \
+             its rates no longer belong to its shape (use beam_mode = \"quasi-static\")"
+        ),
     }
 }
 
@@ -254,6 +272,9 @@ pub struct Counters {
     pub beam_solves: u64,
     /// Iterations of the event finders.
     pub event_iterations: u64,
+    /// Time steps taken (accepted) by a dynamic strip: the full model's dynamic beam or the
+    /// reduced dynamic strip (0 for a quasi-static one).
+    pub dynamic_steps: u64,
     /// Time steps rejected by the error control of a dynamic strip.
     pub rejected_steps: u64,
 }
@@ -289,6 +310,23 @@ pub struct RunResult {
     pub wall_time: f64,
     /// Whether the run stopped at actuation (maximum travel and wetting only up to then).
     pub stopped_at_actuation: bool,
+}
+
+impl RunResult {
+    /// The status detail of the output contract: the failure's, with its counters, and for a
+    /// dynamic strip the time steps it took and the ones its error control rejected.
+    pub fn status_detail(&self) -> Option<String> {
+        let steps = matches!(self.beam_model, BeamModel::FdmDynamic | BeamModel::ArcModal).then(|| {
+            format!(
+                "dynamic strip: {} time steps taken, {} rejected by the error control",
+                self.counters.dynamic_steps, self.counters.rejected_steps
+            )
+        });
+        match (self.status.detail(), steps) {
+            (Some(failure), Some(steps)) => Some(format!("{failure}; {steps}")),
+            (failure, steps) => failure.or(steps),
+        }
+    }
 }
 
 /// One sample of the time series.
