@@ -92,12 +92,27 @@ fn a_lognormal_wicking_spread_gives_lognormal_actuation_quantiles() {
     let sigma = (1.0f64 + cv * cv).ln().sqrt();
     let normal = Normal::standard();
     let q = |p: f64| t0 * (sigma * normal.inverse_cdf(p)).exp();
-    for (p, got) in [(0.05, s.actuation_p05_s), (0.50, s.actuation_p50_s), (0.95, s.actuation_p95_s)] {
+    // The samples are R = 8 independent replicates of n/R stratified points each: every
+    // interval [kR/n, (k+1)R/n) of probability holds exactly R of the n points, so the j-th
+    // smallest time (from 0) is the exact quantile at a probability in cell ⌊j/R⌋.
+    let r = s.replicates as usize;
+    assert_eq!(r, 8);
+    let cell = |j: f64| (j as usize / r) as f64 * r as f64 / n as f64;
+    let intervals = [
+        (0.05, s.actuation_p05_s, s.actuation_p05_s_ci95_lo, s.actuation_p05_s_ci95_hi),
+        (0.50, s.actuation_p50_s, s.actuation_p50_s_ci95_lo, s.actuation_p50_s_ci95_hi),
+        (0.95, s.actuation_p95_s, s.actuation_p95_s_ci95_lo, s.actuation_p95_s_ci95_hi),
+    ];
+    for (p, got, ci_lo, ci_hi) in intervals {
         let got = got.unwrap();
         let h = (n - 1) as f64 * p;
-        let (lo, hi) = (q(h.floor() / n as f64), q((h.ceil() + 1.0) / n as f64));
+        let (lo, hi) = (q(cell(h.floor())), q(cell(h.ceil()) + r as f64 / n as f64));
         assert!(lo <= got && got <= hi, "p{p}: {got} outside [{lo}, {hi}] (closed form {})", q(p));
-        assert!(((got - q(p)) / q(p)).abs() < 0.005, "p{p}: {got} vs {}", q(p));
+        // Within a cell's width of probability (3.1 % of it at p05: 3 % in time).
+        assert!(((got - q(p)) / q(p)).abs() < 0.03, "p{p}: {got} vs {}", q(p));
+        // The order-statistic interval holds the closed-form quantile.
+        let (ci_lo, ci_hi) = (ci_lo.unwrap(), ci_hi.unwrap());
+        assert!(ci_lo <= q(p) && q(p) <= ci_hi, "p{p}: {} outside [{ci_lo}, {ci_hi}]", q(p));
     }
     assert_eq!(s.p_closes, 1.0);
     // The travel of a tip-fed strip does not depend on psi.

@@ -62,7 +62,7 @@ fn a_closed_pipe_ends_the_command_with_exit_0_and_no_panic() {
     let mut reader = BufReader::new(child.stdout.take().unwrap());
     let mut first = String::new();
     reader.read_line(&mut first).unwrap();
-    assert!(first.starts_with("position,score,case_id"), "{first}");
+    assert!(first.starts_with("position,score,case_id") && first.trim_end().ends_with(",tied_with_best"), "{first}");
     drop(reader);
     let out = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);

@@ -182,7 +182,8 @@ fn jsonl_rows_hold_the_csv_fields() {
     // Ranking the JSON lines gives the same table as the CSV.
     let a = run(d, &["sweep", "rank", "r.csv", "--sweep", "sweep.toml", "--top", "0", "--format", "csv"], 0);
     let b = run(d, &["sweep", "rank", "r.jsonl", "--sweep", "sweep.toml", "--top", "0", "--format", "csv"], 0);
-    let cut = |s: &str| s.lines().map(|l| l.rsplit_once(',').unwrap().0.to_string()).collect::<Vec<_>>();
+    // Without the last two columns: the row's wall_time_s and the ranking's tied_with_best.
+    let cut = |s: &str| s.lines().map(|l| l.rsplitn(3, ',').nth(2).unwrap().to_string()).collect::<Vec<_>>();
     assert_eq!(cut(&a), cut(&b));
     assert_eq!(a.lines().count(), 187);
 }

@@ -387,14 +387,20 @@ sense = "max"
     let d = dir.path();
     run(d, &["sweep", "run", "sweep.toml", "--out", "r.csv"], 0);
     exported_cases_run_to_their_rows(d, "r.csv", 6, true);
-    // The samples are the case's: without its stream_id the design draws other ones.
+    // Under common random numbers (the default) the samples are the same for every design:
+    // without its stream_id the exported design draws the same ones; with independent streams
+    // it draws its own.
     let (csv, _) = run(d, &["sweep", "rank", "r.csv", "--format", "csv", "--top", "1"], 0);
     let best = &ranked_csv(&csv)[0];
     let file = format!("designs/rank-01-{}.toml", best["case_id"]);
     let text = std::fs::read_to_string(d.join(&file)).unwrap();
     assert!(text.contains(&format!("stream_id = \"{}\"", best["case_id"])), "{text}");
+    assert!(text.contains("streams = \"common\""), "{text}");
     let own: String = text.lines().filter(|l| !l.starts_with("stream_id")).map(|l| format!("{l}\n")).collect();
-    std::fs::write(d.join("own.toml"), own).unwrap();
+    std::fs::write(d.join("own.toml"), &own).unwrap();
+    let (json, _) = run(d, &["run", "own.toml", "--format", "json"], 0);
+    assert_eq!(json_text(&json, "actuation_p50_s", 4), best["actuation_p50_s"]);
+    std::fs::write(d.join("own.toml"), own.replace("streams = \"common\"", "streams = \"independent\"")).unwrap();
     let (json, _) = run(d, &["run", "own.toml", "--format", "json"], 0);
     assert_ne!(json_text(&json, "actuation_p50_s", 4), best["actuation_p50_s"]);
 }

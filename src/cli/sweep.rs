@@ -52,6 +52,9 @@ pub enum SweepCommand {
     /// Write one case of a results file as a complete design file (`bmac run` on it gives
     /// the row's metrics).
     Export(super::sweep_export::ExportArgs),
+    /// Rerun two cases of a results file on the same samples and print each robust metric
+    /// of both and their paired difference, with 95 % intervals.
+    Compare(super::sweep_compare::CompareArgs),
 }
 
 /// The format of a results file.
@@ -267,6 +270,7 @@ pub fn execute(cli: &Cli, args: &SweepArgs) -> Result<Outcome, CliError> {
         SweepCommand::Merge(a) => merge(cli, a),
         SweepCommand::Rank(a) => rank(cli, a).map(Outcome::from),
         SweepCommand::Export(a) => super::sweep_export::export(cli, a).map(Outcome::from),
+        SweepCommand::Compare(a) => super::sweep_compare::compare(cli, a).map(Outcome::from),
     }
 }
 
@@ -595,6 +599,7 @@ fn check_json(args: &CheckArgs, loaded: &Loaded, cases: &FirstCases, cost: &Swee
         "constraints": s.constraints.iter().map(constraint_text).collect::<Vec<_>>(),
         "rule": s.select.name(),
         "robustness": s.robustness.as_ref().map(super::check::RobustnessJson::new),
+        "warnings": resolution_warning(s).into_iter().collect::<Vec<_>>(),
         "cost": cost_json(cost),
         "first_cases": first,
     }))
@@ -633,6 +638,9 @@ fn check_text(args: &CheckArgs, loaded: &Loaded, cases: FirstCases, cost: &Sweep
     if let Some(r) = &s.robustness {
         out.push_str(&super::check::robustness_text(r));
     }
+    if let Some(w) = resolution_warning(s) {
+        out.push_str(&format!("warning: {w}\n"));
+    }
     out.push_str(&format!("estimated cost: {}\n", cost_text(cost)));
     out.push_str(&format!("\nfirst {} case(s):\n", cases.len()));
     let mut rows: Vec<Vec<String>> = vec![["case_index", "case_id"]
@@ -645,6 +653,23 @@ fn check_text(args: &CheckArgs, loaded: &Loaded, cases: FirstCases, cost: &Sweep
     }
     out.push_str(&aligned(&rows));
     out
+}
+
+/// The warning `samples-too-few` when a sweep ranks by its target window over too few
+/// samples to resolve it: the 95 % interval of `p_in_window` at 0.9 (Wilson's) wider than
+/// ±0.05.
+fn resolution_warning(s: &sweep::Sweep) -> Option<String> {
+    let r = s.robustness.as_ref()?;
+    s.target.filter(|t| t.window_s.is_some())?;
+    let half = crate::robust::stats::wilson_half_width(0.9, r.samples);
+    (half > 0.05).then(|| {
+        format!(
+            "samples-too-few: with {} samples the 95 % interval of p_in_window at 0.9 is +-{:.3} (over 0.05), too wide to resolve the target window; {} samples would bring it to 0.05",
+            r.samples,
+            half,
+            crate::robust::stats::samples_for_half_width(0.9, 0.05)
+        )
+    })
 }
 
 fn constraint_text(c: &Constraint) -> String {
@@ -1017,14 +1042,15 @@ fn rank_output(
                 out.push(',');
                 push_csv_text(&mut out, n);
             }
-            out.push('\n');
+            // Added after the row's columns, so that scripts reading by position keep working.
+            out.push_str(",tied_with_best\n");
             for r in &ranked.top {
                 out.push_str(&format!("{},{}", r.position, r.score.map(|s| s.to_string()).unwrap_or_default()));
                 for f in &r.fields {
                     out.push(',');
                     push_csv_text(&mut out, f);
                 }
-                out.push('\n');
+                out.push_str(&format!(",{}\n", r.tied_with_best));
             }
             out
         }
@@ -1039,6 +1065,8 @@ fn rank_output(
             "weights": match &rule { SelectRule::Weighted(w) => json!(w), _ => Value::Null },
             "selected": ranked.selected().map(|r| row_json(&ranked.columns, r)),
             "ranked": ranked.top.iter().map(|r| row_json(&ranked.columns, r)).collect::<Vec<_>>(),
+            "tied": ranked.tied,
+            "separating_factor": ranked.separating_factor,
         })),
     })
 }
@@ -1048,6 +1076,7 @@ fn row_json(columns: &Columns, r: &RankedRow) -> Value {
     let mut m = Map::new();
     m.insert("position".into(), json!(r.position));
     m.insert("score".into(), json!(r.score));
+    m.insert("tied_with_best".into(), json!(r.tied_with_best));
     let typed = |name: &str, text: &str| -> Value {
         if text.is_empty() {
             return Value::Null;
@@ -1098,10 +1127,36 @@ pub fn ranked_text(r: &Ranked, objectives: &[Objective], constraints: &[Constrai
     let rows = ranked_rows_text(r, &metrics, score_name);
     out.push_str(&aligned(&rows));
     out.push('\n');
+    out.push_str(&ties_text(r, objectives));
     match r.selected() {
         None => out.push_str("selected: none (no feasible case)\n"),
         Some(s) => out.push_str(&selected_text(r, s, objectives, rule)),
     }
+    out
+}
+
+/// How many cases the samples cannot tell from the best, and what would.
+fn ties_text(r: &Ranked, objectives: &[Objective]) -> String {
+    let Some(first) = objectives.first().filter(|_| r.tied > 0) else { return String::new() };
+    let next: Vec<String> = objectives[1..].iter().map(|o| format!("{} {}", o.metric, o.sense.name())).collect();
+    let by = if next.is_empty() { format!("its estimate of {}", first.metric) } else { next.join(", then ") };
+    let mut out = match r.tied {
+        1 => format!("tied: none; no other feasible case's 95 % interval on {} overlaps the best's\n", first.metric),
+        n => format!(
+            "tied: {n} feasible cases are statistically tied with the best on {} (95 % intervals overlap; `=` in the table), selected among them by {by}\n",
+            first.metric
+        ),
+    };
+    if r.tied > 1 {
+        match r.separating_factor {
+            Some(f) => out.push_str(&format!(
+                "      about {} times the [robustness] samples would separate the first two (intervals shrink as 1/sqrt(samples))\n",
+                g(f.max(1.0).ceil())
+            )),
+            None => out.push_str("      the first two have the same estimate: no sample count separates them\n"),
+        }
+    }
+    out.push('\n');
     out
 }
 
@@ -1117,11 +1172,9 @@ fn ranked_rows_text(r: &Ranked, metrics: &[Metric], score_name: Option<&str>) ->
     header.push("status".into());
     let mut rows = vec![header];
     for row in &r.top {
-        let mut cells = vec![
-            row.position.to_string(),
-            row.fields[0].clone(),
-            row.rank.map(|x| x.to_string()).unwrap_or_else(|| "-".into()),
-        ];
+        let position = if row.tied_with_best { format!("{}=", row.position) } else { row.position.to_string() };
+        let mut cells =
+            vec![position, row.fields[0].clone(), row.rank.map(|x| x.to_string()).unwrap_or_else(|| "-".into())];
         for i in 2..2 + c.keys().len() {
             cells.push(number_cell(&row.fields[i]));
         }
@@ -1209,7 +1262,7 @@ fn sig(x: f64, n: i32) -> String {
 }
 
 /// Rows of cells as left-aligned columns.
-fn aligned(rows: &[Vec<String>]) -> String {
+pub(super) fn aligned(rows: &[Vec<String>]) -> String {
     let n = rows.iter().map(Vec::len).max().unwrap_or(0);
     let widths: Vec<usize> =
         (0..n).map(|j| rows.iter().filter_map(|r| r.get(j)).map(|c| c.chars().count()).max().unwrap_or(0)).collect();

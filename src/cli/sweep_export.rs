@@ -63,7 +63,7 @@ pub fn export(cli: &Cli, args: &ExportArgs) -> Result<String, CliError> {
 
 /// The case index of the row of `results` whose case id is `case_id` (every row is checked
 /// against the plan on the way).
-fn find_case(loaded: &Loaded, results: &Path, case_id: &str) -> Result<u64, CliError> {
+pub(super) fn find_case(loaded: &Loaded, results: &Path, case_id: &str) -> Result<u64, CliError> {
     let ids = loaded.ids();
     let mut found = None;
     for_each_row(results, (&loaded.plan, &ids), &mut |_, info| {
@@ -226,6 +226,7 @@ fn set_robustness(doc: &mut DocumentMut, r: Option<&Robustness>, case_id: &str) 
     table.insert("distribution", toml_edit::value(r.distribution.name()));
     table.insert("seed", toml_edit::value(r.seed as i64));
     table.insert("stream_id", toml_edit::value(case_id));
+    table.insert("streams", toml_edit::value(r.streams.name()));
     let mut sd = Table::new();
     for s in &r.spreads {
         sd.insert(&s.key, toml_edit::value(s.relative_sd));

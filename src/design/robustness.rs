@@ -9,7 +9,7 @@
 //! located [`DesignError`] at the key's line and column.
 
 use super::error::{fmt_value, DesignError, SourceFile};
-use super::schema::{DistributionKey, RobustnessSection};
+use super::schema::{DistributionKey, RobustnessSection, StreamsKey};
 
 /// The most samples per design: `sobol_burley` draws points of index below 2¹⁶.
 pub const MAX_SAMPLES: u64 = 1 << 16;
@@ -29,6 +29,28 @@ impl Distribution {
         match self {
             Distribution::Lognormal => "lognormal",
             Distribution::Normal => "normal",
+        }
+    }
+}
+
+/// Whether the designs of a sweep share their samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Streams {
+    /// Common random numbers (the default): sample `i` of every design draws the same
+    /// uniforms for each key, from `(seed, key, i)`, so two designs are compared on the same
+    /// paper.
+    #[default]
+    Common,
+    /// Each design draws its own stream, from `(seed, case id or design hash, i)`.
+    Independent,
+}
+
+impl Streams {
+    /// The name as written in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Streams::Common => "common",
+            Streams::Independent => "independent",
         }
     }
 }
@@ -54,6 +76,8 @@ pub struct Robustness {
     /// The key of the sample stream, when the file gives one (`stream_id`): a design's run
     /// draws from the stream of (seed, stream_id), by default (seed, design hash).
     pub stream_id: Option<String>,
+    /// Whether designs share their samples.
+    pub streams: Streams,
 }
 
 /// The path of a spread's value in the file.
@@ -105,7 +129,11 @@ pub fn parse(raw: &RobustnessSection, file: &SourceFile) -> Result<Robustness, D
     }
     let samples = raw.samples as u32;
     let stream_id = raw.stream_id.clone();
-    Ok(Robustness { samples, distribution, seed: raw.seed.unwrap_or(0), spreads, stream_id })
+    let streams = match raw.streams {
+        StreamsKey::Common => Streams::Common,
+        StreamsKey::Independent => Streams::Independent,
+    };
+    Ok(Robustness { samples, distribution, seed: raw.seed.unwrap_or(0), spreads, stream_id, streams })
 }
 
 /// Check every key against a design: `nominal(key)` gives the key's resolved value in its

@@ -60,6 +60,21 @@ pub struct RobustnessSection {
     /// Relative standard deviation per dotted design key.
     #[serde(default)]
     pub relative_sd: std::collections::BTreeMap<String, f64>,
+    /// `common` (default): sample `i` of every design sees the same paper; `independent`:
+    /// each design draws its own stream.
+    #[serde(default)]
+    pub streams: StreamsKey,
+}
+
+/// Whether designs share their samples.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StreamsKey {
+    /// Common random numbers: the uniforms of each key depend on (seed, key, sample) only.
+    #[default]
+    Common,
+    /// A stream per design, keyed by its case id or hash.
+    Independent,
 }
 
 /// The distribution of a perturbed property.

@@ -72,10 +72,12 @@ pub struct RunReport {
 #[derive(Debug, Clone, Serialize)]
 pub struct RobustReport {
     pub distribution: &'static str,
+    /// `common` or `independent`.
+    pub streams: &'static str,
     pub seed: u64,
     pub relative_sd: std::collections::BTreeMap<String, f64>,
-    /// `samples`, the percentiles, `p_closes` and `p_in_window` (`None` without a `[target]`
-    /// window).
+    /// `samples`, `replicates`, the percentiles, `p_closes` and `p_in_window` (`None` without
+    /// a `[target]` window), each with its 95 % interval (`_ci95_lo`, `_ci95_hi`).
     #[serde(flatten)]
     pub summary: RobustSummary,
     /// Wall time of the samples, s.
@@ -87,6 +89,7 @@ impl RobustReport {
     pub fn new(r: &Robustness, summary: &RobustSummary, wall_time_s: f64) -> RobustReport {
         RobustReport {
             distribution: r.distribution.name(),
+            streams: r.streams.name(),
             seed: r.seed,
             relative_sd: r.spreads.iter().map(|s| (s.key.clone(), s.relative_sd)).collect(),
             summary: *summary,

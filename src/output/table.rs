@@ -81,30 +81,45 @@ fn target_line(t: &crate::design::target::Target, error: Option<f64>, in_window:
 /// never close reads `never`.
 fn robust_summary(r: &RobustReport) -> String {
     let p = |x: Option<f64>, unit: &str| x.map(|v| format!("{v:.4} {unit}")).unwrap_or_else(|| "never".into());
+    let bound = |x: Option<f64>| x.map(|v| format!("{v:.4}")).unwrap_or_else(|| "?".into());
+    // A statistic with its interval: `0.2508 s [0.2491, 0.2533]`.
+    let with = |x: Option<f64>, (lo, hi): (Option<f64>, Option<f64>), unit: &str| {
+        format!("{} [{}, {}]", p(x, unit), bound(lo), bound(hi))
+    };
     let m = &r.summary;
     let spreads: Vec<String> = r.relative_sd.iter().map(|(k, v)| format!("{k} {:.3}", v)).collect();
     let mut out = format!(
-        "robustness        {} {} samples, seed {}, relative sd: {}\n",
+        "robustness        {} {} samples ({} streams, {} replicates), seed {}, relative sd: {}\n",
         m.samples,
         r.distribution,
+        r.streams,
+        m.replicates,
         r.seed,
         if spreads.is_empty() { "none".into() } else { spreads.join(", ") }
     );
-    out.push_str(&format!("p_closes          {:.4}\n", m.p_closes));
+    out.push_str("                  (each statistic with its 95 % interval; ? where the samples do not bound it)\n");
+    out.push_str(&format!(
+        "p_closes          {:.4} [{:.4}, {:.4}]\n",
+        m.p_closes, m.p_closes_ci95_lo, m.p_closes_ci95_hi
+    ));
     if let Some(w) = m.p_in_window {
-        out.push_str(&format!("p_in_window       {w:.4}\n"));
+        out.push_str(&format!(
+            "p_in_window       {w:.4} [{}, {}]\n",
+            bound(m.p_in_window_ci95_lo),
+            bound(m.p_in_window_ci95_hi)
+        ));
     }
     out.push_str(&format!(
         "actuation         p05 {}, p50 {}, p95 {}\n",
-        p(m.actuation_p05_s, "s"),
-        p(m.actuation_p50_s, "s"),
-        p(m.actuation_p95_s, "s")
+        with(m.actuation_p05_s, (m.actuation_p05_s_ci95_lo, m.actuation_p05_s_ci95_hi), "s"),
+        with(m.actuation_p50_s, (m.actuation_p50_s_ci95_lo, m.actuation_p50_s_ci95_hi), "s"),
+        with(m.actuation_p95_s, (m.actuation_p95_s_ci95_lo, m.actuation_p95_s_ci95_hi), "s")
     ));
     out.push_str(&format!(
         "max tip travel    p05 {}, p50 {}, p95 {}\n",
-        p(m.tip_travel_max_p05_mm, "mm"),
-        p(m.tip_travel_max_p50_mm, "mm"),
-        p(m.tip_travel_max_p95_mm, "mm")
+        with(m.tip_travel_max_p05_mm, (m.tip_travel_max_p05_mm_ci95_lo, m.tip_travel_max_p05_mm_ci95_hi), "mm"),
+        with(m.tip_travel_max_p50_mm, (m.tip_travel_max_p50_mm_ci95_lo, m.tip_travel_max_p50_mm_ci95_hi), "mm"),
+        with(m.tip_travel_max_p95_mm, (m.tip_travel_max_p95_mm_ci95_lo, m.tip_travel_max_p95_mm_ci95_hi), "mm")
     ));
     out.push_str(&format!("robust wall time  {:.3} ms\n", r.wall_time_s * 1e3));
     out

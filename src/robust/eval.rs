@@ -6,7 +6,7 @@
 use rayon::prelude::*;
 
 use super::stats::{summarise, RobustSummary, SampleOutcome};
-use super::stream::{perturb, stream_seed, unit};
+use super::stream::{perturb, replicates, SampleStream};
 use crate::design::apply::{KeyValue, KeyedDesign};
 use crate::design::robustness::Robustness;
 use crate::design::rules::Rule;
@@ -40,7 +40,7 @@ fn sample_inputs(
     keyed: &KeyedDesign,
     (base, nominal): (&DesignInputs, &Nominals),
     r: &Robustness,
-    seed: u32,
+    stream: &SampleStream,
     i: u32,
 ) -> Result<DesignInputs, String> {
     let mut inputs = base.clone();
@@ -48,7 +48,7 @@ fn sample_inputs(
         if s.relative_sd == 0.0 {
             continue;
         }
-        let x = perturb(r.distribution, *x0, s.relative_sd, rule, unit(seed, i, d as u32));
+        let x = perturb(r.distribution, *x0, s.relative_sd, rule, stream.unit(i, d));
         keyed.apply(&mut inputs, &s.key, KeyValue::Number(x)).map_err(|m| format!("`{}` = {x}: {m}", s.key))?;
     }
     Ok(inputs)
@@ -60,10 +60,10 @@ fn run_sample(
     keyed: &KeyedDesign,
     base: (&DesignInputs, &Nominals),
     (r, options): (&Robustness, &RunOptions),
-    seed: u32,
+    stream: &SampleStream,
     i: u32,
 ) -> Result<SampleOutcome, String> {
-    let inputs = sample_inputs(keyed, base, r, seed, i)?;
+    let inputs = sample_inputs(keyed, base, r, stream, i)?;
     let spec = inputs.spec();
     let plan = sim::plan(&spec, options).map_err(|e| e.to_string())?;
     let (result, _) = plan.run(options);
@@ -89,30 +89,42 @@ impl std::fmt::Display for SampleFailure {
     }
 }
 
-/// The robust summary of the design `inputs` (whose nominal run is `nominal`, made with
-/// `options`, whose stop the samples share) with stream
-/// key `case_key`; `in_window` tells whether a closing time lies in the target window. Any
-/// failed sample fails the whole summary (the first failure, by index, is reported): the
-/// statistics are never taken over a silently smaller set.
-pub fn evaluate(
+/// The samples' outcomes of the design `inputs` (whose nominal run is `nominal`, made with
+/// `options`, whose stop the samples share) with stream key `case_key`, in sample order. Any
+/// failed sample fails the whole set (the first failure, by index, is reported): statistics
+/// are never taken over a silently smaller set.
+pub fn outcomes(
     keyed: &KeyedDesign,
     inputs: &DesignInputs,
     (nominal, options): (&RunResult, &RunOptions),
     r: &Robustness,
     case_key: &str,
-    in_window: Option<&(dyn Fn(f64) -> bool + Sync)>,
-) -> Result<RobustSummary, SampleFailure> {
+) -> Result<Vec<SampleOutcome>, SampleFailure> {
     let base = pinned(inputs, nominal);
     let values = nominals(keyed, &base, r).map_err(|message| SampleFailure { sample: 0, message })?;
-    let seed = stream_seed(r.seed, case_key);
+    let stream = SampleStream::new(r, case_key);
     // The samples stop where the nominal run stops, and record nothing.
     let options = &RunOptions { stop_at_actuation: options.stop_at_actuation, ..RunOptions::default() };
     let outcomes: Vec<Result<SampleOutcome, String>> =
-        (0..r.samples).into_par_iter().map(|i| run_sample(keyed, (&base, &values), (r, options), seed, i)).collect();
+        (0..r.samples).into_par_iter().map(|i| run_sample(keyed, (&base, &values), (r, options), &stream, i)).collect();
     let mut ok = Vec::with_capacity(outcomes.len());
     for (i, o) in outcomes.into_iter().enumerate() {
         ok.push(o.map_err(|message| SampleFailure { sample: i as u32, message })?);
     }
+    Ok(ok)
+}
+
+/// The robust summary of the design `inputs` over its samples ([`outcomes`]); `in_window`
+/// tells whether a closing time lies in the target window.
+pub fn evaluate(
+    keyed: &KeyedDesign,
+    inputs: &DesignInputs,
+    run: (&RunResult, &RunOptions),
+    r: &Robustness,
+    case_key: &str,
+    in_window: Option<&(dyn Fn(f64) -> bool + Sync)>,
+) -> Result<RobustSummary, SampleFailure> {
+    let ok = outcomes(keyed, inputs, run, r, case_key)?;
     let window = in_window.map(|w| w as &dyn Fn(f64) -> bool);
-    Ok(summarise(&ok, window))
+    Ok(summarise(&ok, replicates(r.samples), window))
 }

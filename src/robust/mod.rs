@@ -8,5 +8,5 @@ pub mod sensitivity;
 pub mod stats;
 pub mod stream;
 
-pub use eval::{evaluate, SampleFailure};
-pub use stats::{quantile, RobustSummary};
+pub use eval::{evaluate, outcomes, SampleFailure};
+pub use stats::{paired_difference, paired_quantile_difference, proportion, quantile, RobustSummary, SampleOutcome};

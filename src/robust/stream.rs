@@ -1,9 +1,21 @@
-//! The sample stream of a robust design: sample `i` of the design with key `case_key` (the
-//! case id in a sweep, the design hash for `bmac run`) under master seed `s` is the point `i`
-//! of the Owen-scrambled Sobol sequence of `sobol_burley`, seeded by a hash of `(s,
-//! case_key)`, one dimension per spread. A sample depends only on `(s, case_key, i)`, never on
-//! threads, shards or the order of cases, and the first `2^m` points stratify every dimension
-//! (one point in each interval `[j 2^-m, (j+1) 2^-m)`).
+//! The sample stream of a robust design. Sample `i` is sample `j = i / R` of replicate
+//! `r = i mod R` (`R` = [`replicates`]): point `j` of an Owen-scrambled Sobol sequence of
+//! `sobol_burley`, each replicate scrambled by its own seed, so the `R` replicates are
+//! independent randomised-QMC estimates and their spread gives each statistic an interval
+//! ([`super::stats`]).
+//!
+//! - Common random numbers ([`Streams::Common`], the default): the uniforms of spread key `k`
+//!   come from dimension 0 of the stream seeded by `(master seed, k, r)`: they depend on the
+//!   key and the sample only, never on the design, so sample `i` of every design sees the same
+//!   paper, and differences between designs are the designs'. (Each key's own scramble also
+//!   shuffles the point order, which pads the keys against each other: every key is stratified
+//!   on its own, and their pairing is random.)
+//! - Independent streams: the uniforms come from dimension `d` (the spread's place in key
+//!   order) of the stream seeded by `(master seed, case key, r)`, the case key being the case
+//!   id in a sweep, the design hash for `bmac run`.
+//!
+//! Either way a sample depends only on its seeds and `i`, never on threads, shards or the
+//! order of cases, and the first `2^m` points of a replicate stratify every dimension.
 //!
 //! Points are mapped through the inverse CDF of the spread's distribution truncated at the
 //! key's physical range ([`Rule`]); a Sobol coordinate `k 2^-23` is taken at the middle of its
@@ -11,9 +23,62 @@
 
 use statrs::distribution::{ContinuousCDF, Normal};
 
-use crate::design::robustness::Distribution;
+use crate::design::robustness::{Distribution, Robustness, Streams};
 use crate::design::rules::Rule;
 pub use crate::numerics::qmc::{stream_seed, unit};
+
+/// Independent replicates of a design's samples, where it has at least twice as many samples.
+pub const REPLICATES: u32 = 8;
+
+/// The replicates of `samples` samples: [`REPLICATES`], or 1 below `2 × REPLICATES` samples.
+pub fn replicates(samples: u32) -> u32 {
+    if samples >= 2 * REPLICATES {
+        REPLICATES
+    } else {
+        1
+    }
+}
+
+/// The scramble seeds and dimensions of a design's samples, per replicate and spread.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampleStream {
+    replicates: u32,
+    /// `seeds[r][d]`: the seed of spread `d` in replicate `r`.
+    seeds: Vec<Vec<u32>>,
+    common: bool,
+}
+
+impl SampleStream {
+    /// The stream of `r`'s spreads for the design keyed `case_key`.
+    pub fn new(r: &Robustness, case_key: &str) -> SampleStream {
+        let replicates = replicates(r.samples);
+        let common = r.streams == Streams::Common;
+        let seeds = (0..replicates)
+            .map(|rep| {
+                r.spreads
+                    .iter()
+                    .map(|s| match common {
+                        true => stream_seed(r.seed, &format!("key/{}/{rep}", s.key)),
+                        false => stream_seed(r.seed, &format!("{case_key}/{rep}")),
+                    })
+                    .collect()
+            })
+            .collect();
+        SampleStream { replicates, seeds, common }
+    }
+
+    /// The replicates.
+    pub fn replicates(&self) -> u32 {
+        self.replicates
+    }
+
+    /// Coordinate of spread `d` for sample `i`, in (0, 1).
+    pub fn unit(&self, i: u32, d: usize) -> f64 {
+        let (rep, j) = (i % self.replicates, i / self.replicates);
+        let dimension = if self.common { 0 } else { d as u32 };
+        unit(self.seeds[rep as usize][d], j, dimension)
+    }
+}
 
 fn standard() -> Normal {
     Normal::standard()

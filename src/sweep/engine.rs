@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use super::base::{apply_order, key_value};
 use super::case_id::CaseIds;
-use super::metrics::{evaluate, CaseMetrics, Constraint, Metric, Objective, Target};
+use super::metrics::{evaluate, first_interval, CaseMetrics, Constraint, Metric, Objective, Target};
 use super::parse::{ParamValue, Sweep};
 use super::results::{put_csv_text, put_json_text, Columns, FileFormat};
 use super::sample::Plan;
@@ -166,6 +166,8 @@ pub struct Block {
     pub feasible: Vec<u64>,
     /// Their objective values, objective by objective.
     pub values: Vec<f64>,
+    /// The 95 % interval of their first objective, where it has one.
+    pub bounds: Vec<Option<[f64; 2]>>,
     /// How the cases ended.
     pub counts: Counts,
 }
@@ -461,6 +463,7 @@ impl<'a> Engine<'a> {
             if r.feasible {
                 block.feasible.push(k);
                 block.values.extend(self.objectives.iter().map(|o| r.metrics.get(o.metric).expect("feasible")));
+                block.bounds.push(first_interval(&self.objectives, &r.metrics));
             }
         }
         block

@@ -62,11 +62,59 @@ pub enum Metric {
     /// 95th percentile of the maximum travel over the samples, mm.
     #[serde(rename = "tip_travel_max_p95_mm")]
     TipTravelMaxP95Mm,
+    /// Lower bound of the 95 % interval of `p_closes`.
+    #[serde(rename = "p_closes_ci95_lo")]
+    PClosesCi95Lo,
+    /// Upper bound of the 95 % interval of `p_closes`.
+    #[serde(rename = "p_closes_ci95_hi")]
+    PClosesCi95Hi,
+    /// Lower bound of the 95 % interval of `p_in_window`.
+    #[serde(rename = "p_in_window_ci95_lo")]
+    PInWindowCi95Lo,
+    /// Upper bound of the 95 % interval of `p_in_window`.
+    #[serde(rename = "p_in_window_ci95_hi")]
+    PInWindowCi95Hi,
+    /// Lower bound of the 95 % interval of `actuation_p05_s`.
+    #[serde(rename = "actuation_p05_s_ci95_lo")]
+    ActuationP05SCi95Lo,
+    /// Upper bound of the 95 % interval of `actuation_p05_s`.
+    #[serde(rename = "actuation_p05_s_ci95_hi")]
+    ActuationP05SCi95Hi,
+    /// Lower bound of the 95 % interval of `actuation_p50_s`.
+    #[serde(rename = "actuation_p50_s_ci95_lo")]
+    ActuationP50SCi95Lo,
+    /// Upper bound of the 95 % interval of `actuation_p50_s`.
+    #[serde(rename = "actuation_p50_s_ci95_hi")]
+    ActuationP50SCi95Hi,
+    /// Lower bound of the 95 % interval of `actuation_p95_s`.
+    #[serde(rename = "actuation_p95_s_ci95_lo")]
+    ActuationP95SCi95Lo,
+    /// Upper bound of the 95 % interval of `actuation_p95_s`.
+    #[serde(rename = "actuation_p95_s_ci95_hi")]
+    ActuationP95SCi95Hi,
+    /// Lower bound of the 95 % interval of `tip_travel_max_p05_mm`.
+    #[serde(rename = "tip_travel_max_p05_mm_ci95_lo")]
+    TipTravelMaxP05MmCi95Lo,
+    /// Upper bound of the 95 % interval of `tip_travel_max_p05_mm`.
+    #[serde(rename = "tip_travel_max_p05_mm_ci95_hi")]
+    TipTravelMaxP05MmCi95Hi,
+    /// Lower bound of the 95 % interval of `tip_travel_max_p50_mm`.
+    #[serde(rename = "tip_travel_max_p50_mm_ci95_lo")]
+    TipTravelMaxP50MmCi95Lo,
+    /// Upper bound of the 95 % interval of `tip_travel_max_p50_mm`.
+    #[serde(rename = "tip_travel_max_p50_mm_ci95_hi")]
+    TipTravelMaxP50MmCi95Hi,
+    /// Lower bound of the 95 % interval of `tip_travel_max_p95_mm`.
+    #[serde(rename = "tip_travel_max_p95_mm_ci95_lo")]
+    TipTravelMaxP95MmCi95Lo,
+    /// Upper bound of the 95 % interval of `tip_travel_max_p95_mm`.
+    #[serde(rename = "tip_travel_max_p95_mm_ci95_hi")]
+    TipTravelMaxP95MmCi95Hi,
 }
 
 impl Metric {
     /// Every metric, in CSV column order.
-    pub const ALL: [Metric; 16] = [
+    pub const ALL: [Metric; 32] = [
         Metric::ActuationTimeS,
         Metric::ActuationErrorS,
         Metric::TipTravelMaxMm,
@@ -83,10 +131,26 @@ impl Metric {
         Metric::TipTravelMaxP05Mm,
         Metric::TipTravelMaxP50Mm,
         Metric::TipTravelMaxP95Mm,
+        Metric::PClosesCi95Lo,
+        Metric::PClosesCi95Hi,
+        Metric::PInWindowCi95Lo,
+        Metric::PInWindowCi95Hi,
+        Metric::ActuationP05SCi95Lo,
+        Metric::ActuationP05SCi95Hi,
+        Metric::ActuationP50SCi95Lo,
+        Metric::ActuationP50SCi95Hi,
+        Metric::ActuationP95SCi95Lo,
+        Metric::ActuationP95SCi95Hi,
+        Metric::TipTravelMaxP05MmCi95Lo,
+        Metric::TipTravelMaxP05MmCi95Hi,
+        Metric::TipTravelMaxP50MmCi95Lo,
+        Metric::TipTravelMaxP50MmCi95Hi,
+        Metric::TipTravelMaxP95MmCi95Lo,
+        Metric::TipTravelMaxP95MmCi95Hi,
     ];
 
     /// The metrics over `[robustness]` samples.
-    pub const ROBUST: [Metric; 8] = [
+    pub const ROBUST: [Metric; 24] = [
         Metric::ActuationP05S,
         Metric::ActuationP50S,
         Metric::ActuationP95S,
@@ -95,6 +159,22 @@ impl Metric {
         Metric::TipTravelMaxP05Mm,
         Metric::TipTravelMaxP50Mm,
         Metric::TipTravelMaxP95Mm,
+        Metric::PClosesCi95Lo,
+        Metric::PClosesCi95Hi,
+        Metric::PInWindowCi95Lo,
+        Metric::PInWindowCi95Hi,
+        Metric::ActuationP05SCi95Lo,
+        Metric::ActuationP05SCi95Hi,
+        Metric::ActuationP50SCi95Lo,
+        Metric::ActuationP50SCi95Hi,
+        Metric::ActuationP95SCi95Lo,
+        Metric::ActuationP95SCi95Hi,
+        Metric::TipTravelMaxP05MmCi95Lo,
+        Metric::TipTravelMaxP05MmCi95Hi,
+        Metric::TipTravelMaxP50MmCi95Lo,
+        Metric::TipTravelMaxP50MmCi95Hi,
+        Metric::TipTravelMaxP95MmCi95Lo,
+        Metric::TipTravelMaxP95MmCi95Hi,
     ];
 
     /// The name as written in files and CSV headers.
@@ -116,6 +196,22 @@ impl Metric {
             Metric::TipTravelMaxP05Mm => "tip_travel_max_p05_mm",
             Metric::TipTravelMaxP50Mm => "tip_travel_max_p50_mm",
             Metric::TipTravelMaxP95Mm => "tip_travel_max_p95_mm",
+            Metric::PClosesCi95Lo => "p_closes_ci95_lo",
+            Metric::PClosesCi95Hi => "p_closes_ci95_hi",
+            Metric::PInWindowCi95Lo => "p_in_window_ci95_lo",
+            Metric::PInWindowCi95Hi => "p_in_window_ci95_hi",
+            Metric::ActuationP05SCi95Lo => "actuation_p05_s_ci95_lo",
+            Metric::ActuationP05SCi95Hi => "actuation_p05_s_ci95_hi",
+            Metric::ActuationP50SCi95Lo => "actuation_p50_s_ci95_lo",
+            Metric::ActuationP50SCi95Hi => "actuation_p50_s_ci95_hi",
+            Metric::ActuationP95SCi95Lo => "actuation_p95_s_ci95_lo",
+            Metric::ActuationP95SCi95Hi => "actuation_p95_s_ci95_hi",
+            Metric::TipTravelMaxP05MmCi95Lo => "tip_travel_max_p05_mm_ci95_lo",
+            Metric::TipTravelMaxP05MmCi95Hi => "tip_travel_max_p05_mm_ci95_hi",
+            Metric::TipTravelMaxP50MmCi95Lo => "tip_travel_max_p50_mm_ci95_lo",
+            Metric::TipTravelMaxP50MmCi95Hi => "tip_travel_max_p50_mm_ci95_hi",
+            Metric::TipTravelMaxP95MmCi95Lo => "tip_travel_max_p95_mm_ci95_lo",
+            Metric::TipTravelMaxP95MmCi95Hi => "tip_travel_max_p95_mm_ci95_hi",
         }
     }
 
@@ -127,6 +223,19 @@ impl Metric {
             Metric::TipTravelMaxMm | Metric::MarginMm | Metric::PathLengthMm => "mm",
             Metric::TipTravelMaxP05Mm | Metric::TipTravelMaxP50Mm | Metric::TipTravelMaxP95Mm => "mm",
             Metric::PCloses | Metric::PInWindow => "",
+            Metric::PClosesCi95Lo | Metric::PClosesCi95Hi | Metric::PInWindowCi95Lo | Metric::PInWindowCi95Hi => "",
+            Metric::ActuationP05SCi95Lo
+            | Metric::ActuationP05SCi95Hi
+            | Metric::ActuationP50SCi95Lo
+            | Metric::ActuationP50SCi95Hi
+            | Metric::ActuationP95SCi95Lo
+            | Metric::ActuationP95SCi95Hi => "s",
+            Metric::TipTravelMaxP05MmCi95Lo
+            | Metric::TipTravelMaxP05MmCi95Hi
+            | Metric::TipTravelMaxP50MmCi95Lo
+            | Metric::TipTravelMaxP50MmCi95Hi
+            | Metric::TipTravelMaxP95MmCi95Lo
+            | Metric::TipTravelMaxP95MmCi95Hi => "mm",
             Metric::UptakeUl => "µL",
             Metric::StripAreaMm2 => "mm²",
         }
@@ -141,6 +250,21 @@ impl Metric {
     /// Whether the metric exists only for a sweep with `[robustness]`.
     pub fn is_robust(self) -> bool {
         Metric::ROBUST.contains(&self)
+    }
+
+    /// The lower and upper bounds of the metric's 95 % interval, for a robust statistic.
+    pub fn interval(self) -> Option<(Metric, Metric)> {
+        Some(match self {
+            Metric::PCloses => (Metric::PClosesCi95Lo, Metric::PClosesCi95Hi),
+            Metric::PInWindow => (Metric::PInWindowCi95Lo, Metric::PInWindowCi95Hi),
+            Metric::ActuationP05S => (Metric::ActuationP05SCi95Lo, Metric::ActuationP05SCi95Hi),
+            Metric::ActuationP50S => (Metric::ActuationP50SCi95Lo, Metric::ActuationP50SCi95Hi),
+            Metric::ActuationP95S => (Metric::ActuationP95SCi95Lo, Metric::ActuationP95SCi95Hi),
+            Metric::TipTravelMaxP05Mm => (Metric::TipTravelMaxP05MmCi95Lo, Metric::TipTravelMaxP05MmCi95Hi),
+            Metric::TipTravelMaxP50Mm => (Metric::TipTravelMaxP50MmCi95Lo, Metric::TipTravelMaxP50MmCi95Hi),
+            Metric::TipTravelMaxP95Mm => (Metric::TipTravelMaxP95MmCi95Lo, Metric::TipTravelMaxP95MmCi95Hi),
+            _ => return None,
+        })
     }
 
     /// The metric named `name`, if any.
@@ -231,6 +355,22 @@ pub struct CaseMetrics {
     pub tip_travel_max_p05_mm: Option<f64>,
     pub tip_travel_max_p50_mm: Option<f64>,
     pub tip_travel_max_p95_mm: Option<f64>,
+    pub p_closes_ci95_lo: Option<f64>,
+    pub p_closes_ci95_hi: Option<f64>,
+    pub p_in_window_ci95_lo: Option<f64>,
+    pub p_in_window_ci95_hi: Option<f64>,
+    pub actuation_p05_s_ci95_lo: Option<f64>,
+    pub actuation_p05_s_ci95_hi: Option<f64>,
+    pub actuation_p50_s_ci95_lo: Option<f64>,
+    pub actuation_p50_s_ci95_hi: Option<f64>,
+    pub actuation_p95_s_ci95_lo: Option<f64>,
+    pub actuation_p95_s_ci95_hi: Option<f64>,
+    pub tip_travel_max_p05_mm_ci95_lo: Option<f64>,
+    pub tip_travel_max_p05_mm_ci95_hi: Option<f64>,
+    pub tip_travel_max_p50_mm_ci95_lo: Option<f64>,
+    pub tip_travel_max_p50_mm_ci95_hi: Option<f64>,
+    pub tip_travel_max_p95_mm_ci95_lo: Option<f64>,
+    pub tip_travel_max_p95_mm_ci95_hi: Option<f64>,
 }
 
 impl CaseMetrics {
@@ -244,6 +384,22 @@ impl CaseMetrics {
         self.tip_travel_max_p05_mm = summary.tip_travel_max_p05_mm;
         self.tip_travel_max_p50_mm = summary.tip_travel_max_p50_mm;
         self.tip_travel_max_p95_mm = summary.tip_travel_max_p95_mm;
+        self.p_closes_ci95_lo = Some(summary.p_closes_ci95_lo);
+        self.p_closes_ci95_hi = Some(summary.p_closes_ci95_hi);
+        self.p_in_window_ci95_lo = summary.p_in_window_ci95_lo;
+        self.p_in_window_ci95_hi = summary.p_in_window_ci95_hi;
+        self.actuation_p05_s_ci95_lo = summary.actuation_p05_s_ci95_lo;
+        self.actuation_p05_s_ci95_hi = summary.actuation_p05_s_ci95_hi;
+        self.actuation_p50_s_ci95_lo = summary.actuation_p50_s_ci95_lo;
+        self.actuation_p50_s_ci95_hi = summary.actuation_p50_s_ci95_hi;
+        self.actuation_p95_s_ci95_lo = summary.actuation_p95_s_ci95_lo;
+        self.actuation_p95_s_ci95_hi = summary.actuation_p95_s_ci95_hi;
+        self.tip_travel_max_p05_mm_ci95_lo = summary.tip_travel_max_p05_mm_ci95_lo;
+        self.tip_travel_max_p05_mm_ci95_hi = summary.tip_travel_max_p05_mm_ci95_hi;
+        self.tip_travel_max_p50_mm_ci95_lo = summary.tip_travel_max_p50_mm_ci95_lo;
+        self.tip_travel_max_p50_mm_ci95_hi = summary.tip_travel_max_p50_mm_ci95_hi;
+        self.tip_travel_max_p95_mm_ci95_lo = summary.tip_travel_max_p95_mm_ci95_lo;
+        self.tip_travel_max_p95_mm_ci95_hi = summary.tip_travel_max_p95_mm_ci95_hi;
     }
 
     /// The value of `metric`, if present and finite.
@@ -265,6 +421,22 @@ impl CaseMetrics {
             Metric::TipTravelMaxP05Mm => self.tip_travel_max_p05_mm,
             Metric::TipTravelMaxP50Mm => self.tip_travel_max_p50_mm,
             Metric::TipTravelMaxP95Mm => self.tip_travel_max_p95_mm,
+            Metric::PClosesCi95Lo => self.p_closes_ci95_lo,
+            Metric::PClosesCi95Hi => self.p_closes_ci95_hi,
+            Metric::PInWindowCi95Lo => self.p_in_window_ci95_lo,
+            Metric::PInWindowCi95Hi => self.p_in_window_ci95_hi,
+            Metric::ActuationP05SCi95Lo => self.actuation_p05_s_ci95_lo,
+            Metric::ActuationP05SCi95Hi => self.actuation_p05_s_ci95_hi,
+            Metric::ActuationP50SCi95Lo => self.actuation_p50_s_ci95_lo,
+            Metric::ActuationP50SCi95Hi => self.actuation_p50_s_ci95_hi,
+            Metric::ActuationP95SCi95Lo => self.actuation_p95_s_ci95_lo,
+            Metric::ActuationP95SCi95Hi => self.actuation_p95_s_ci95_hi,
+            Metric::TipTravelMaxP05MmCi95Lo => self.tip_travel_max_p05_mm_ci95_lo,
+            Metric::TipTravelMaxP05MmCi95Hi => self.tip_travel_max_p05_mm_ci95_hi,
+            Metric::TipTravelMaxP50MmCi95Lo => self.tip_travel_max_p50_mm_ci95_lo,
+            Metric::TipTravelMaxP50MmCi95Hi => self.tip_travel_max_p50_mm_ci95_hi,
+            Metric::TipTravelMaxP95MmCi95Lo => self.tip_travel_max_p95_mm_ci95_lo,
+            Metric::TipTravelMaxP95MmCi95Hi => self.tip_travel_max_p95_mm_ci95_hi,
         };
         v.filter(|x| x.is_finite())
     }
@@ -288,6 +460,22 @@ impl CaseMetrics {
             Metric::TipTravelMaxP05Mm => &mut self.tip_travel_max_p05_mm,
             Metric::TipTravelMaxP50Mm => &mut self.tip_travel_max_p50_mm,
             Metric::TipTravelMaxP95Mm => &mut self.tip_travel_max_p95_mm,
+            Metric::PClosesCi95Lo => &mut self.p_closes_ci95_lo,
+            Metric::PClosesCi95Hi => &mut self.p_closes_ci95_hi,
+            Metric::PInWindowCi95Lo => &mut self.p_in_window_ci95_lo,
+            Metric::PInWindowCi95Hi => &mut self.p_in_window_ci95_hi,
+            Metric::ActuationP05SCi95Lo => &mut self.actuation_p05_s_ci95_lo,
+            Metric::ActuationP05SCi95Hi => &mut self.actuation_p05_s_ci95_hi,
+            Metric::ActuationP50SCi95Lo => &mut self.actuation_p50_s_ci95_lo,
+            Metric::ActuationP50SCi95Hi => &mut self.actuation_p50_s_ci95_hi,
+            Metric::ActuationP95SCi95Lo => &mut self.actuation_p95_s_ci95_lo,
+            Metric::ActuationP95SCi95Hi => &mut self.actuation_p95_s_ci95_hi,
+            Metric::TipTravelMaxP05MmCi95Lo => &mut self.tip_travel_max_p05_mm_ci95_lo,
+            Metric::TipTravelMaxP05MmCi95Hi => &mut self.tip_travel_max_p05_mm_ci95_hi,
+            Metric::TipTravelMaxP50MmCi95Lo => &mut self.tip_travel_max_p50_mm_ci95_lo,
+            Metric::TipTravelMaxP50MmCi95Hi => &mut self.tip_travel_max_p50_mm_ci95_hi,
+            Metric::TipTravelMaxP95MmCi95Lo => &mut self.tip_travel_max_p95_mm_ci95_lo,
+            Metric::TipTravelMaxP95MmCi95Hi => &mut self.tip_travel_max_p95_mm_ci95_hi,
         };
         *slot = value;
     }
@@ -368,6 +556,13 @@ pub fn evaluate(constraints: &[Constraint], objectives: &[Objective], metrics: &
 
 /// The objective values of a feasible case in objective order, or `None` if it is
 /// infeasible (the row the Pareto sort and the selection rules take).
+/// The 95 % interval of the first objective's metric in `metrics`, where it is a robust
+/// statistic with one.
+pub fn first_interval(objectives: &[Objective], metrics: &CaseMetrics) -> Option<[f64; 2]> {
+    let (lo, hi) = objectives.first()?.metric.interval()?;
+    Some([metrics.get(lo)?, metrics.get(hi)?])
+}
+
 pub fn objective_row(constraints: &[Constraint], objectives: &[Objective], metrics: &CaseMetrics) -> Option<Vec<f64>> {
     if !evaluate(constraints, objectives, metrics).feasible {
         return None;

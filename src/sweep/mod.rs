@@ -21,6 +21,7 @@
 
 pub mod base;
 pub mod case_id;
+pub mod compare;
 pub mod cost;
 pub mod engine;
 pub mod ladder;

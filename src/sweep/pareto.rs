@@ -20,7 +20,7 @@
 
 use std::cmp::Ordering;
 
-use super::metrics::{objective_row, CaseMetrics, Constraint, Objective, Sense};
+use super::metrics::{first_interval, objective_row, CaseMetrics, Constraint, Objective, Sense};
 
 /// The objective values of a set of cases, flat (N × M), as the sort and the selection rules
 /// take them: only the metric columns, not whole rows.
@@ -33,6 +33,9 @@ pub struct ObjectiveTable {
     /// Case indices (a plan has at most [`MAX_CASES`](super::MAX_CASES) < 2³² cases, so
     /// four bytes each keep a million-case table small).
     cases: Vec<u32>,
+    /// The 95 % interval of the first objective in cost terms, where it is a robust
+    /// statistic with one (`[NaN, NaN]` elsewhere).
+    bounds: Vec<[f32; 2]>,
 }
 
 impl ObjectiveTable {
@@ -61,6 +64,7 @@ impl ObjectiveTable {
         }
         self.present.push(row.is_some());
         self.cases.push(u32::try_from(case).expect("a case index below 2^32"));
+        self.bounds.push([f32::NAN; 2]);
     }
 
     /// Reserve room for `additional` more rows.
@@ -68,6 +72,7 @@ impl ObjectiveTable {
         self.costs.reserve(additional * self.senses.len());
         self.present.reserve(additional);
         self.cases.reserve(additional);
+        self.bounds.reserve(additional);
     }
 
     /// Add a case from its metrics: feasible when every constraint holds and every
@@ -80,7 +85,26 @@ impl ObjectiveTable {
         metrics: &CaseMetrics,
     ) {
         let row = objective_row(constraints, objectives, metrics);
-        self.push(case, row.as_deref());
+        self.push_bounded(case, row.as_deref(), first_interval(objectives, metrics));
+    }
+
+    /// [`push`](Self::push), with the 95 % interval `bounds` of the first objective's value
+    /// (kept for a feasible row).
+    pub fn push_bounded(&mut self, case: u64, row: Option<&[f64]>, bounds: Option<[f64; 2]>) {
+        self.push(case, row);
+        let sense = self.senses.first().copied();
+        if let (true, Some(sense), Some([lo, hi])) = (self.present[self.len() - 1], sense, bounds) {
+            let (a, b) = (sense.to_min(lo), sense.to_min(hi));
+            // Rounded outward to f32 (four bytes a bound keep a million-row table small).
+            *self.bounds.last_mut().expect("just pushed") =
+                [(a.min(b) as f32).next_down(), (a.max(b) as f32).next_up()];
+        }
+    }
+
+    /// The 95 % interval of row `i`'s first objective in cost terms, if it has one.
+    pub fn bounds(&self, i: usize) -> Option<[f64; 2]> {
+        let [lo, hi] = self.bounds[i];
+        (lo.is_finite() && hi.is_finite()).then_some([f64::from(lo), f64::from(hi)])
     }
 
     /// The number of cases (rows).

@@ -26,7 +26,7 @@ use rayon::prelude::*;
 
 use super::case_id::CaseIds;
 use super::engine::{Block, Counts, Engine};
-use super::metrics::{Constraint, Objective};
+use super::metrics::{first_interval, Constraint, Objective};
 use super::pareto::ObjectiveTable;
 use super::parse::{ParamValue, SelectRule};
 use super::results::{
@@ -34,7 +34,7 @@ use super::results::{
     ResultsFile, RowInfo, Run, RunTracker, MAX_RUNS,
 };
 use super::sample::Plan;
-use super::select::{top, Top};
+use super::select::{break_ties, top, Ties, Top};
 use crate::output::atomic::{check_writable, WriteError};
 
 /// Why a pipeline stopped.
@@ -89,6 +89,8 @@ pub struct RankedRow {
     pub score: Option<f64>,
     /// The row's fields, as text, in the file's column order (`pareto_rank` as ranked here).
     pub fields: Vec<String>,
+    /// Whether its first objective's 95 % interval overlaps the best case's.
+    pub tied_with_best: bool,
 }
 
 /// The ranking of a set of results: how many were feasible, and the head of the order.
@@ -102,9 +104,21 @@ pub struct Ranked {
     pub feasible: u64,
     /// The first rows of the ranked order.
     pub top: Vec<RankedRow>,
+    /// Feasible cases statistically tied with the best on the first objective, the best
+    /// included (0 when it has no interval).
+    pub tied: u64,
+    /// How many times the samples would separate the first two cases (see
+    /// [`Ties::separating_factor`]).
+    pub separating_factor: Option<f64>,
 }
 
 impl Ranked {
+    /// The ranking of `rows` rows whose head and ties are `head` and `ties`.
+    pub fn new(columns: Columns, rows: u64, (head, ties): (&Top, &Ties), top: Vec<RankedRow>) -> Ranked {
+        let (tied, separating_factor) = (ties.count as u64, ties.separating_factor);
+        Ranked { columns, rows, feasible: head.feasible() as u64, top, tied, separating_factor }
+    }
+
     /// The selected design: the first row, if it is feasible.
     pub fn selected(&self) -> Option<&RankedRow> {
         self.top.first().filter(|r| r.rank.is_some())
@@ -215,7 +229,7 @@ fn scan(file: &mut ResultsFile, table: &mut ObjectiveTable, s: &mut Scan) -> Res
         out.rows += 1;
         row.clear();
         if objective_values(info.ok, &info.metrics, s.constraints, s.objectives, &mut row) {
-            table.push(k, Some(&row));
+            table.push_bounded(k, Some(&row), first_interval(s.objectives, &info.metrics));
         } else if s.every_row {
             table.push(k, None);
         }
@@ -402,7 +416,7 @@ fn write_ranked(
 
 /// The ranked head of `table` with the kept lines parsed into fields.
 fn ranked_rows(
-    head: &Top,
+    (head, ties): (&Top, &Ties),
     table: &ObjectiveTable,
     kept: &[(u64, String)],
     parser: &mut LineParser,
@@ -415,7 +429,7 @@ fn ranked_rows(
         let record = parser.parse(line).map_err(PipelineError::Usage)?;
         let fields = (0..n).map(|c| record.text(c).into_owned()).collect();
         let rank = (head.ranks[i] > 0).then_some(head.ranks[i]);
-        out.push(RankedRow { position: j + 1, rank, score: head.scores[j], fields });
+        out.push(RankedRow { position: j + 1, rank, score: head.scores[j], fields, tied_with_best: ties.tied[j] });
     }
     Ok(out)
 }
@@ -455,7 +469,7 @@ pub fn run_sweep(engine: &Engine, settings: &RunSettings) -> Result<RunSummary, 
 
     let t_cases = started.elapsed().as_secs_f64();
     let (rule, top_k) = (&settings.rule, settings.top);
-    let head = pool.install(|| top(&table, rule, top_k));
+    let (head, ties) = pool.install(|| break_ties(&table, top(&table, rule, top_k), top_k));
     let keep: Vec<u64> = head.rows.iter().map(|&i| table.case(i)).collect();
     let t_rank = started.elapsed().as_secs_f64();
     let mut parser = LineParser::new(engine.format(), engine.columns().clone());
@@ -463,7 +477,7 @@ pub fn run_sweep(engine: &Engine, settings: &RunSettings) -> Result<RunSummary, 
     let parallel = (fresh && runs.len() == 1).then_some(&pool);
     let (rows, kept) = write_ranked(out, true, &runs, &mut parser, &table, &head.ranks, &keep, parallel)?;
     let _ = std::fs::remove_file(&partial);
-    let top = ranked_rows(&head, &table, &kept, &mut parser)?;
+    let top = ranked_rows((&head, &ties), &table, &kept, &mut parser)?;
     let wall_time = started.elapsed().as_secs_f64();
     Ok(RunSummary {
         plan_cases: plan.len(),
@@ -478,7 +492,7 @@ pub fn run_sweep(engine: &Engine, settings: &RunSettings) -> Result<RunSummary, 
             ("ranking", t_rank - t_cases),
             ("rewrite", wall_time - t_rank),
         ],
-        ranked: Ranked { columns: engine.columns().clone(), rows, feasible: head.feasible() as u64, top },
+        ranked: Ranked::new(engine.columns().clone(), rows, (&head, &ties), top),
     })
 }
 
@@ -621,7 +635,7 @@ fn run_cases(
             for b in blocks {
                 counts.add(&b.counts);
                 for (j, &k) in b.feasible.iter().enumerate() {
-                    table.push(k, Some(&b.values[j * m..(j + 1) * m]));
+                    table.push_bounded(k, Some(&b.values[j * m..(j + 1) * m]), b.bounds[j]);
                 }
                 bytes.push(b.bytes);
             }
@@ -723,7 +737,7 @@ pub fn merge(s: &MergeSettings) -> Result<MergeSummary, PipelineError> {
         files += 1;
     }
     let format = format.unwrap_or(FileFormat::Csv);
-    let head = top(&table, s.rule, s.top);
+    let (head, ties) = break_ties(&table, top(&table, s.rule, s.top), s.top);
     let keep: Vec<u64> = head.rows.iter().map(|&i| table.case(i)).collect();
     let mut parser = LineParser::new(format, columns.clone());
     let (rows, kept) = write_ranked(s.out, s.force, &runs, &mut parser, &table, &head.ranks, &keep, None)?;
@@ -733,14 +747,14 @@ pub fn merge(s: &MergeSettings) -> Result<MergeSummary, PipelineError> {
         s.plan.fill(k, &mut values);
         missing.push((k, s.ids.id_string(&values)));
     }
-    let top = ranked_rows(&head, &table, &kept, &mut parser)?;
+    let top = ranked_rows((&head, &ties), &table, &kept, &mut parser)?;
     Ok(MergeSummary {
         files,
         rows,
         duplicates,
         plan_cases: s.plan.len(),
         missing,
-        ranked: Ranked { columns, rows, feasible: head.feasible() as u64, top },
+        ranked: Ranked::new(columns, rows, (&head, &ties), top),
     })
 }
 
@@ -798,7 +812,7 @@ pub fn rank_file(
     let mut s = Scan { plan: None, constraints, objectives, seen: None, every_row: true };
     let scanned = scan(&mut file, &mut table, &mut s)?;
     let k = if top_k == 0 { table.len() } else { top_k };
-    let head = top(&table, rule, k);
+    let (head, ties) = break_ties(&table, top(&table, rule, k), k);
     // Second pass: the lines of the head rows, by row number.
     let mut wanted: Vec<(usize, usize)> = head.rows.iter().enumerate().map(|(j, &i)| (i, j)).collect();
     wanted.sort_unstable();
@@ -820,15 +834,12 @@ pub fn rank_file(
             let rank = (head.ranks[i] > 0).then_some(head.ranks[i]);
             let mut fields: Vec<String> = (0..file.columns.len()).map(|c| record.text(c).into_owned()).collect();
             fields[rank_at] = rank.map(|r| r.to_string()).unwrap_or_default();
-            rows[j] = Some(RankedRow { position: j + 1, rank, score: head.scores[j], fields });
+            let tied_with_best = ties.tied[j];
+            rows[j] = Some(RankedRow { position: j + 1, rank, score: head.scores[j], fields, tied_with_best });
             w += 1;
         }
         row += 1;
     }
-    Ok(Ranked {
-        columns: file.columns.clone(),
-        rows: scanned.rows,
-        feasible: head.feasible() as u64,
-        top: rows.into_iter().flatten().collect(),
-    })
+    let top = rows.into_iter().flatten().collect();
+    Ok(Ranked::new(file.columns.clone(), scanned.rows, (&head, &ties), top))
 }

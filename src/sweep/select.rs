@@ -23,6 +23,13 @@
 //!   `(0, 1)` and `(1, 0)`, so `D = (1 − n_1 − n_2)/√2`, the distance from the line between
 //!   the front's two ends. When the extremes do not span a hyperplane (a front of one point,
 //!   or degenerate extremes) `w = (1, …, 1)`, i.e. `D = (1 − Σ_j n_j)/√M`.
+//!
+//! **Ties** ([`break_ties`]): where the first objective is a robust statistic with a 95 %
+//! interval (`p_in_window`, `p_closes`, the percentiles), every feasible case whose interval
+//! overlaps the best case's is `tied_with_best`: the samples cannot tell them apart. The
+//! selected design is then the tied case best by the next objectives (lexicographically, then
+//! by the first objective's estimate, then by case index), and the tied cases lead the ranked
+//! head in that order.
 
 use std::cmp::Ordering;
 
@@ -297,4 +304,53 @@ mod tests {
         assert_eq!(r.selected(), Some(0));
         assert_eq!(r.scores[0], Some(1.0 / 2f64.sqrt()));
     }
+}
+
+/// What [`break_ties`] found.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Ties {
+    /// Per row of the (reordered) head: whether it is tied with the best.
+    pub tied: Vec<bool>,
+    /// Feasible cases tied with the best, the best included (0 without intervals).
+    pub count: usize,
+    /// How many times the samples would separate the first two cases by their first
+    /// objective: intervals shrink as `1/√n`, so `((h₁ + h₂)/|Δ|)²`, `h` the half-widths and
+    /// `Δ` the estimates' difference (`None` when they are equal or have no intervals).
+    pub separating_factor: Option<f64>,
+}
+
+/// The tied cases of `head` (a [`top`] of `table`, `k` rows): the head reordered with the
+/// tied cases first, best by the next objectives, and the ties.
+pub fn break_ties(table: &ObjectiveTable, mut head: Top, k: usize) -> (Top, Ties) {
+    let none = Ties { tied: vec![false; head.rows.len()], ..Ties::default() };
+    let Some([blo, bhi]) = head.selected().and_then(|best| table.bounds(best)) else { return (head, none) };
+    let mut tied: Vec<usize> = (0..table.len())
+        .filter(|&i| head.ranks[i] > 0 && table.bounds(i).is_some_and(|[lo, hi]| lo <= bhi && hi >= blo))
+        .collect();
+    tied.sort_by(|&a, &b| {
+        let (ca, cb) = (table.cost(a), table.cost(b));
+        lex(&ca[1..], &cb[1..]).then(lex(&ca[..1], &cb[..1])).then(table.case(a).cmp(&table.case(b))).then(a.cmp(&b))
+    });
+    let count = tied.len();
+    let old: Vec<(usize, Option<f64>)> = head.rows.iter().copied().zip(head.scores.iter().copied()).collect();
+    let score_of = |i: usize| old.iter().find(|(r, _)| *r == i).and_then(|(_, s)| *s);
+    let mut rows: Vec<usize> = tied.iter().copied().take(k).collect();
+    rows.extend(old.iter().map(|(r, _)| *r).filter(|r| !tied.contains(r)));
+    rows.truncate(old.len());
+    head.scores = rows.iter().map(|&i| score_of(i)).collect();
+    let flags = rows.iter().map(|i| tied.contains(i)).collect();
+    let separating_factor = match (rows.first(), rows.get(1)) {
+        (Some(&a), Some(&b)) => separation(table, a, b),
+        _ => None,
+    };
+    head.rows = rows;
+    (head, Ties { tied: flags, count, separating_factor })
+}
+
+/// `((h_a + h_b)/|Δ|)²` for rows `a` and `b`'s first objective (see [`Ties`]).
+fn separation(table: &ObjectiveTable, a: usize, b: usize) -> Option<f64> {
+    let ([alo, ahi], [blo, bhi]) = (table.bounds(a)?, table.bounds(b)?);
+    let delta = (table.cost(a)[0] - table.cost(b)[0]).abs();
+    let halves = 0.5 * (ahi - alo) + 0.5 * (bhi - blo);
+    (delta > 0.0).then(|| (halves / delta).powi(2))
 }
