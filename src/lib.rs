@@ -8,7 +8,9 @@
 //!
 //! Layers: [`materials`], [`flow`], [`beam`] and [`sim`] are physics and numerics with plain
 //! typed inputs; [`design`] turns TOML files into those inputs; [`output`] turns results into
-//! tables, CSV and JSON; [`cli`] wires them together. [`analytic`] holds the closed forms that
+//! tables, CSV and JSON; [`files`] is the ground floor of file output (atomic writes that never
+//! replace a file unless asked, and output-folder checks), used by `sweep`, `output` and `cli`;
+//! [`cli`] wires them together. [`analytic`] holds the closed forms that
 //! tests and benchmarks compare against.
 
 pub mod analytic;
@@ -16,6 +18,7 @@ pub mod beam;
 pub mod calibrate;
 pub mod cli;
 pub mod design;
+pub mod files;
 pub mod flow;
 pub mod materials;
 pub mod numerics;

@@ -13,10 +13,10 @@ use crate::calibrate::deflection::{self, Abscissa, DeflectionModel, Parameter, P
 use crate::calibrate::entry::{self, Fitted};
 use crate::calibrate::{wetting, Fit, FitError};
 use crate::design::{Catalog, Design};
+use crate::files::atomic::check_writable;
+use crate::files::write_atomic;
 use crate::materials::{Fluid, Paper};
-use crate::output::atomic::check_writable;
 use crate::output::plot::{write_chart, LineChart, RefLine, Series};
-use crate::output::write_atomic;
 
 /// Arguments of `bmac fit`.
 #[derive(Debug, Args)]
@@ -154,7 +154,7 @@ fn check_outputs(common: &CommonArgs, stems: &[&str]) -> Result<(), CliError> {
             for ext in ["svg", "png"] {
                 let path = dir.join(format!("{stem}.{ext}"));
                 if path.exists() && !common.force {
-                    return Err(crate::output::atomic::WriteError::Exists(path).into());
+                    return Err(crate::files::atomic::WriteError::Exists(path).into());
                 }
             }
         }

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::CliError;
-use crate::output::write_atomic;
+use crate::files::write_atomic;
 
 /// Starter files, from `templates/`: (name, description, text).
 pub const TEMPLATES: [(&str, &str, &str); 3] = [

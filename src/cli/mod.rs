@@ -19,7 +19,7 @@ use std::path::PathBuf;
 use clap::{Parser, Subcommand, ValueEnum};
 
 use crate::design::{Catalog, DesignError};
-use crate::output::atomic::WriteError;
+use crate::files::atomic::WriteError;
 
 /// bmac: design paper-microfluidic B-MaC valves.
 #[derive(Debug, Parser)]

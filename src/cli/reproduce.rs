@@ -17,11 +17,11 @@ use crate::analytic::SEED_TABLE3;
 use crate::beam::statics::StaticSolver;
 use crate::calibrate::wetting;
 use crate::design::{Catalog, SourceFile};
+use crate::files::folder::check_folder;
+use crate::files::{occupied, write_atomic};
 use crate::materials::section::{seed_groups, BilayerSection, Layer};
 use crate::materials::GRAVITY;
-use crate::output::folder::check_folder;
 use crate::output::plot::{write_chart, Chart, LineChart, RefLine, Series};
-use crate::output::write_atomic;
 use crate::sim::{self, strip::StripModel, Fidelity, ReducedModel, Request, RunOptions, ValveSpec};
 
 /// Named curves of one figure: `(figure stem, [(legend, centreline points)])`.
@@ -656,7 +656,7 @@ fn table1_text(out: &mut String, r: &Report) {
 pub fn execute(args: &ReproduceArgs) -> Result<Outcome, CliError> {
     if let Some(dir) = &args.out {
         // Every file it will write, checked before solving.
-        check_folder(dir, args.force, |d| output_files(d).into_iter().filter(|p| p.exists()).collect())?;
+        check_folder(dir, args.force, |d| output_files(d).into_iter().filter(|p| occupied(p)).collect())?;
     }
     let design = seed()?;
     let mut spec = design.spec.clone();

@@ -11,17 +11,18 @@ use clap::Args;
 
 use super::{load_catalog, to_json, Cli, CliError, Format, Outcome};
 use crate::design::apply::KeyedDesign;
+use crate::files::atomic::check_writable;
+use crate::files::folder::check_folder;
+use crate::files::{occupied, write_atomic};
 use crate::flow::WashburnPath;
 use crate::materials::section::seed_groups;
 use crate::output::animation::{self, AnimationOptions, FrameSpacing};
-use crate::output::atomic::check_writable;
-use crate::output::folder::check_folder;
 use crate::output::json::{RobustReport, RunReport};
 use crate::output::plot::PlotError;
 use crate::output::run_plots::{self, RunPlotData, PLOT_STEMS};
 use crate::output::vtk::{Compression, VtkError};
 use crate::output::vtk_size;
-use crate::output::{csv, table::run_summary, write_atomic};
+use crate::output::{csv, table::run_summary};
 use crate::sim::{self, FlowModel, Recording, Request, RunOptions, RunResult, ValveSpec};
 
 /// Arguments of `bmac run`.
@@ -236,7 +237,7 @@ fn check_outputs(args: &RunArgs, stem: &str) -> Result<(), CliError> {
             PLOT_STEMS
                 .iter()
                 .flat_map(|s| [d.join(format!("{s}.svg")), d.join(format!("{s}.png"))])
-                .filter(|p| p.exists())
+                .filter(|p| occupied(p))
                 .collect()
         })?;
     }

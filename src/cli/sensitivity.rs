@@ -16,8 +16,9 @@ use super::sweep::{
 };
 use super::{to_json, Cli, CliError, Format, Outcome};
 use crate::design::apply::KeyedDesign;
-use crate::output::atomic::check_writable;
-use crate::output::{sensitivity as table, write_atomic};
+use crate::files::atomic::check_writable;
+use crate::files::write_atomic;
+use crate::output::sensitivity as table;
 use crate::robust::sensitivity::{from_results, run_with_progress, Sensitivity, DEFAULT_ROWS};
 use crate::sim::RunOptions;
 use crate::sweep::engine::Engine;

@@ -15,8 +15,8 @@ use super::{Cli, CliError};
 use crate::design::apply::KeyedDesign;
 use crate::design::robustness::Robustness;
 use crate::design::SourceFile;
-use crate::output::atomic::check_writable;
-use crate::output::write_atomic;
+use crate::files::atomic::check_writable;
+use crate::files::write_atomic;
 use crate::sweep::base::case_inputs;
 use crate::sweep::run::for_each_row;
 use crate::sweep::{ParamValue, Target};
@@ -94,7 +94,7 @@ pub fn export_top(
     let files: Vec<PathBuf> = cases.iter().map(|(pos, _, id)| dir.join(format!("rank-{pos:02}-{id}.toml"))).collect();
     for f in &files {
         check_writable(f, force).or_else(|e| match e {
-            crate::output::atomic::WriteError::Io { .. } => Ok(()),
+            crate::files::atomic::WriteError::Io { .. } => Ok(()),
             exists => Err(exists),
         })?;
     }

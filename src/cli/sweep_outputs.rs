@@ -146,9 +146,9 @@ pub fn write_pareto_plot(
         chart.lines.push(Series::line("Pareto front", front));
     }
     for name in ["pareto.svg", "pareto.png"] {
-        crate::output::atomic::check_writable(&dir.join(name), force).or_else(|e| match e {
-            crate::output::atomic::WriteError::Io { .. } => std::fs::create_dir_all(dir)
-                .map_err(|source| crate::output::atomic::WriteError::Io { path: dir.to_path_buf(), source }),
+        crate::files::atomic::check_writable(&dir.join(name), force).or_else(|e| match e {
+            crate::files::atomic::WriteError::Io { .. } => std::fs::create_dir_all(dir)
+                .map_err(|source| crate::files::atomic::WriteError::Io { path: dir.to_path_buf(), source }),
             exists => Err(exists),
         })?;
     }

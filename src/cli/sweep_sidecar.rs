@@ -138,7 +138,7 @@ pub fn record_sweep(results: &Path, loaded: &Loaded, saltelli: Option<u64>) -> R
         text.push_str(&format!("saltelli {n}\n"));
     }
     text.push_str(&Hashes::of(loaded).lines());
-    crate::output::write_atomic(&sidecar(results), text.as_bytes(), true)?;
+    crate::files::write_atomic(&sidecar(results), text.as_bytes(), true)?;
     Ok(())
 }
 

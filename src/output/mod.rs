@@ -1,10 +1,8 @@
-//! Results to the outside world: readable summaries, JSON, CSV, plots, VTK animations, and
-//! atomic file writes.
+//! Results to the outside world: readable summaries, JSON, CSV, plots and VTK animations. The
+//! atomic file writes they use live one floor down, in [`crate::files`].
 
 pub mod animation;
-pub mod atomic;
 pub mod csv;
-pub mod folder;
 pub mod json;
 pub mod plot;
 pub mod run_plots;
@@ -12,5 +10,3 @@ pub mod sensitivity;
 pub mod table;
 pub mod vtk;
 pub mod vtk_size;
-
-pub use atomic::write_atomic;

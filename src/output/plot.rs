@@ -21,7 +21,7 @@
 //! - [`HistogramChart`]: values in equal bins, with vertical marker lines (e.g. percentiles).
 //!
 //! [`render_svg`] and [`render_png`] return the file contents; [`write_chart`] writes
-//! `STEM.svg` and `STEM.png` through [`crate::output::write_atomic`]. Every chart has a title,
+//! `STEM.svg` and `STEM.png` through [`crate::files::write_atomic`]. Every chart has a title,
 //! axis labels (put the unit in them) and a legend in a panel to the right of the plot, so the
 //! legend never hides data. Axis ranges are the data's (plus the reference lines) with a 5 %
 //! margin, unless the caller fixes them; log axes are widened to whole decades.
@@ -46,7 +46,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::FontStyle;
 
-use crate::output::atomic::WriteError;
+use crate::files::atomic::WriteError;
 
 /// Default size of a rendered chart in pixels (width, height); [`write_chart`] uses it.
 pub const DEFAULT_SIZE: (u32, u32) = (960, 600);
@@ -466,13 +466,13 @@ pub fn write_chart(dir: &Path, stem: &str, chart: &Chart, overwrite: bool) -> Re
     let png_path = dir.join(format!("{stem}.png"));
     if !overwrite {
         for p in [&svg_path, &png_path] {
-            if p.exists() {
+            if crate::files::occupied(p) {
                 return Err(WriteError::Exists(p.clone()).into());
             }
         }
     }
-    crate::output::write_atomic(&svg_path, svg.as_bytes(), overwrite)?;
-    crate::output::write_atomic(&png_path, &png_bytes, overwrite)?;
+    crate::files::write_atomic(&svg_path, svg.as_bytes(), overwrite)?;
+    crate::files::write_atomic(&png_path, &png_bytes, overwrite)?;
     Ok(vec![svg_path, png_path])
 }
 

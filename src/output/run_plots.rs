@@ -265,9 +265,8 @@ pub fn saturation_chart(d: &RunPlotData) -> LineChart {
 /// replaces existing files only with `overwrite`. A chart with nothing to draw (a run that
 /// failed before its first sample) is skipped. Returns the files written.
 pub fn write_run_plots(dir: &Path, d: &RunPlotData, overwrite: bool) -> Result<Vec<PathBuf>, PlotError> {
-    std::fs::create_dir_all(dir).map_err(|source| {
-        PlotError::Write(crate::output::atomic::WriteError::Io { path: dir.to_path_buf(), source })
-    })?;
+    std::fs::create_dir_all(dir)
+        .map_err(|source| PlotError::Write(crate::files::atomic::WriteError::Io { path: dir.to_path_buf(), source }))?;
     let charts: [(&str, Chart); 4] = [
         (PLOT_STEMS[0], tip_travel_chart(d).into()),
         (PLOT_STEMS[1], front_chart(d).into()),

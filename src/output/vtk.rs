@@ -79,7 +79,7 @@
 //! uncompressed by default or zlib ([`Compression::Zlib`]). The `.pvd` lists every frame as
 //! `part="0"` and the pad as `part="1"` at every time, in time order, and is rewritten
 //! atomically after every frame, so an interrupted run still opens. Every file goes through
-//! [`crate::output::write_atomic`]: nothing is replaced unless [`VtkOptions::overwrite`].
+//! [`crate::files::write_atomic`]: nothing is replaced unless [`VtkOptions::overwrite`].
 //! Frames may be pushed in any time order but times must be distinct; only the list of
 //! (time, file name) is kept in memory, never the frames.
 //!
@@ -91,7 +91,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use crate::output::atomic::WriteError;
+use crate::files::atomic::WriteError;
 
 /// Why a VTK file was not written.
 #[derive(Debug, thiserror::Error)]
@@ -398,7 +398,7 @@ impl AnimationWriter {
             Some(p) => {
                 let name = format!("{}_pad.vtu", options.stem);
                 let bytes = pad_vtu(&section, &p, options.compression)?;
-                crate::output::write_atomic(&dir.join(&name), &bytes, options.overwrite)?;
+                crate::files::write_atomic(&dir.join(&name), &bytes, options.overwrite)?;
                 Some(name)
             }
             None => None,
@@ -423,7 +423,7 @@ impl AnimationWriter {
         let bytes = frame_vtu(&self.section, frame, self.options.compression)?;
         let name = format!("{}_{:06}.vtu", self.options.stem, self.next_index);
         let path = self.dir.join(&name);
-        crate::output::write_atomic(&path, &bytes, self.options.overwrite)?;
+        crate::files::write_atomic(&path, &bytes, self.options.overwrite)?;
         self.next_index += 1;
         let at = self.entries.partition_point(|(t, _)| *t < frame.time);
         self.entries.insert(at, (frame.time, name));
@@ -445,7 +445,7 @@ impl AnimationWriter {
         let xml = pvd_xml(&self.entries, self.pad_file.as_deref());
         // Our own file after the first write.
         let overwrite = self.options.overwrite || self.pvd_written;
-        crate::output::write_atomic(&self.pvd_path(), xml.as_bytes(), overwrite)?;
+        crate::files::write_atomic(&self.pvd_path(), xml.as_bytes(), overwrite)?;
         self.pvd_written = true;
         Ok(())
     }

@@ -10,7 +10,7 @@ use std::path::Path;
 use super::metrics::{Metric, Target};
 use super::results::{FileFormat, ResultsFile};
 use super::run::PipelineError;
-use crate::output::atomic::WriteError;
+use crate::files::atomic::WriteError;
 
 /// Write the rows of `input` to `output` with `actuation_error_s` and `in_window` measured
 /// against `target` (empty without one, or without a window for `in_window`). Returns the

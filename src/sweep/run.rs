@@ -35,7 +35,7 @@ use super::results::{
 };
 use super::sample::Plan;
 use super::select::{top, Top};
-use crate::output::atomic::{check_writable, WriteError};
+use crate::files::atomic::{check_writable, WriteError};
 
 /// Why a pipeline stopped.
 #[derive(Debug, thiserror::Error)]

@@ -1,9 +1,9 @@
 //! Output folders (an animation, a set of plots): checked before any work, like single files
-//! ([`crate::output::atomic::check_writable`]).
+//! ([`crate::files::atomic::check_writable`]).
 
 use std::path::{Path, PathBuf};
 
-use crate::output::atomic::WriteError;
+use crate::files::atomic::{probe, WriteError};
 
 /// Check, before any work, that files can be written into `dir`: `dir` is a folder (or will be
 /// created inside an existing, writable folder), and unless `overwrite`, none of `existing`
@@ -38,13 +38,6 @@ pub fn check_folder(
         }
         ancestor = a.parent();
     }
-    Ok(())
-}
-
-fn probe(dir: &Path) -> std::io::Result<()> {
-    let probe = dir.join(format!(".bmac-probe.{}.tmp", std::process::id()));
-    std::fs::File::create(&probe)?;
-    let _ = std::fs::remove_file(&probe);
     Ok(())
 }
 
