@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use bmac::design::apply::KeyedDesign;
 use bmac::design::{Catalog, SourceFile};
-use bmac::robust::sensitivity;
+use bmac::sweep::sensitivity;
 
 const SPREADS: &str = "\n[robustness]\nsamples = 256\n[robustness.relative_sd]\n\"paper.washburn_mm2_per_s\" = 0.10\n\"paper.hygro_strain_max\" = 0.08\n\"paper.modulus_wet_mpa\" = 0.10\n\"paper.thickness_um\" = 0.03\n\"tape.thickness_um\" = 0.02\n";
 

@@ -14,8 +14,8 @@ mod common;
 
 use bmac::design::apply::{KeyValue, KeyedDesign};
 use bmac::design::Catalog;
-use bmac::robust::sensitivity;
 use bmac::sweep::sample::map_range;
+use bmac::sweep::sensitivity;
 use bmac::sweep::{Domain, Scale, Sweep};
 
 fn bmac() -> assert_cmd::Command {

@@ -19,11 +19,11 @@ use crate::design::apply::KeyedDesign;
 use crate::files::atomic::check_writable;
 use crate::files::write_atomic;
 use crate::output::sensitivity as table;
-use crate::robust::sensitivity::{from_results, run_with_progress, Sensitivity, DEFAULT_ROWS};
 use crate::sim::RunOptions;
 use crate::sweep::engine::Engine;
 use crate::sweep::results::FileFormat;
 use crate::sweep::run::{partial_path, run_sweep, thread_pool, RunSettings};
+use crate::sweep::sensitivity::{from_results, run_with_progress, Sensitivity, DEFAULT_ROWS};
 
 /// Arguments of `bmac sensitivity`.
 #[derive(Debug, Args)]

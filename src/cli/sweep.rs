@@ -699,7 +699,7 @@ fn plan(cli: &Cli, args: &PlanArgs) -> Result<String, CliError> {
 /// base hash with it), with the notes on what it leaves out.
 pub fn into_saltelli(loaded: Loaded, n: u64) -> Result<(Loaded, Vec<String>), CliError> {
     let at = |m: String| CliError::Usage(format!("{}: sensitivity: {m}", loaded.path.display()));
-    let (sweep, notes) = crate::robust::sensitivity::saltelli(&loaded.sweep, n).map_err(at)?;
+    let (sweep, notes) = crate::sweep::sensitivity::saltelli(&loaded.sweep, n).map_err(at)?;
     let plan = Plan::new(&sweep).map_err(at)?;
     let base_hash = base_hash(&loaded.design, &loaded.catalog, &sweep.params);
     Ok((Loaded { sweep, plan, base_hash, ..loaded }, notes))

@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::robust::sensitivity::Sensitivity;
+use crate::sweep::sensitivity::Sensitivity;
 
 /// One row as JSON and CSV show it. Field names are a contract.
 #[derive(Debug, Clone, Serialize)]

@@ -1,10 +1,9 @@
-//! Robustness and sensitivity: how the paper's sheet-to-sheet variation spreads a design's
-//! actuation time and travel ([`eval`], [`stats`], over the seeded sample [`stream`]), and
-//! which varied parameter drives them ([`sensitivity`]: Sobol indices). Above the physics
-//! layers: it applies design keys through the design layer and runs [`crate::sim`].
+//! Robustness: how the paper's sheet-to-sheet variation spreads a design's actuation time and
+//! travel ([`eval`], [`stats`], over the seeded sample [`stream`]). Above the physics layers
+//! (it applies design keys through the design layer and runs [`crate::sim`]) and below
+//! `sweep`, which uses it; the Sobol sensitivity built on sweeps lives in `sweep/sensitivity.rs`.
 
 pub mod eval;
-pub mod sensitivity;
 pub mod stats;
 pub mod stream;
 

@@ -3,7 +3,8 @@
 //! base design only through [`KeyCatalog`]. Around it: [`base`] (the base design's keys and
 //! hash), [`engine`] (running a case on the resolved base and writing its row), [`results`]
 //! (the columns, reading and rewriting rows), [`run`] (the run, resume, merge and rank
-//! pipelines, with memory flat in the rows) and [`size`] (inverse sizing of one key).
+//! pipelines, with memory flat in the rows), [`size`] (inverse sizing of one key) and
+//! [`sensitivity`] (Sobol indices over a sweep's Saltelli sweep).
 //!
 //! The flow a `bmac sweep` command follows:
 //!
@@ -33,6 +34,7 @@ pub mod run;
 pub mod sample;
 pub mod schema;
 pub mod select;
+pub mod sensitivity;
 pub mod size;
 pub mod size_budget;
 

@@ -16,16 +16,16 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
+use super::base::{base_hash, case_inputs};
+use super::case_id::CaseIds;
+use super::engine::{CaseResult, Engine};
+use super::parse::{Domain, Sweep};
+use super::results::{Columns, FileFormat, Record, RowInfo};
+use super::run::{for_each_row, PipelineError};
+use super::{Metric, Plan, Sampler, SWEEP_SCHEMA_VERSION};
 use crate::design::apply::KeyedDesign;
 use crate::numerics::sobol::{estimate, IndexEstimate, SaltelliOutputs};
 use crate::sim::RunOptions;
-use crate::sweep::base::{base_hash, case_inputs};
-use crate::sweep::case_id::CaseIds;
-use crate::sweep::engine::{CaseResult, Engine};
-use crate::sweep::parse::{Domain, Sweep};
-use crate::sweep::results::{Columns, FileFormat, Record, RowInfo};
-use crate::sweep::run::{for_each_row, PipelineError};
-use crate::sweep::{Metric, Plan, Sampler, SWEEP_SCHEMA_VERSION};
 
 /// The outputs, in report order.
 pub const OUTPUTS: [&str; 3] = ["actuation_time_s", "tip_travel_max_mm", "p_closes"];
