@@ -83,6 +83,26 @@ fn reproduce_checks_every_file_before_solving() {
     }
 }
 
+/// Issue 21: a name `--out` would write, held by a dangling link (which the atomic move would
+/// refuse), is refused before solving with the exit code of every refused overwrite, 2, and
+/// the link is left as it was.
+#[cfg(unix)]
+#[test]
+fn reproduce_refuses_a_dangling_link_before_solving_with_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("links");
+    std::fs::create_dir(&out_dir).unwrap();
+    let link = out_dir.join("fig7.png");
+    std::os::unix::fs::symlink(dir.path().join("nowhere"), &link).unwrap();
+    let out = reproduce(&["--out", out_dir.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("fig7.png") && err.contains("--force"), "{err}");
+    assert!(out.stdout.is_empty(), "refused before solving: nothing printed");
+    assert_eq!(std::fs::read_dir(&out_dir).unwrap().count(), 1, "nothing else written");
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+}
+
 /// Issue 19, item 6: the texts said "tip travel grows linearly with the strain" (Figs. 10 and
 /// 12) where the travel is 8.110 mm at 1x against 8.611 mm in proportion to its 0.2x value.
 /// Reference: the circular arc's tip `(1 - cos kL)/k`, with the wet curvature `k = 1/R` of

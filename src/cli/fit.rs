@@ -545,8 +545,7 @@ fn plots(
         .with_hline(RefLine::new(0.0, "zero"));
     let mut out = Vec::new();
     for (s, c) in [(stem.to_string(), chart), (format!("{stem}-residuals"), residual_chart)] {
-        let paths = write_chart(dir, &s, &c.into(), force)
-            .map_err(|e| CliError::Failed(format!("cannot write the plot: {e}")))?;
+        let paths = write_chart(dir, &s, &c.into(), force)?;
         out.extend(paths.iter().map(|p| p.display().to_string()));
     }
     Ok(out)

@@ -20,6 +20,9 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 use crate::design::{Catalog, DesignError};
 use crate::files::atomic::WriteError;
+use crate::output::plot::PlotError;
+use crate::output::vtk::VtkError;
+use crate::sweep::run::PipelineError;
 
 /// bmac: design paper-microfluidic B-MaC valves.
 #[derive(Debug, Parser)]
@@ -100,6 +103,40 @@ impl CliError {
     }
 }
 
+/// A plot that could not be written: a refused overwrite or an I/O error is a
+/// [`CliError::Write`] (exit 2 or 1, as for any output file), anything else a failed run.
+impl From<PlotError> for CliError {
+    fn from(e: PlotError) -> Self {
+        match e {
+            PlotError::Write(w) => CliError::Write(w),
+            other => CliError::Failed(format!("cannot write the plots: {other}")),
+        }
+    }
+}
+
+/// A VTK animation that could not be written: a refused overwrite or an I/O error is a
+/// [`CliError::Write`], anything else a failed run.
+impl From<VtkError> for CliError {
+    fn from(e: VtkError) -> Self {
+        match e {
+            VtkError::Write(w) => CliError::Write(w),
+            other => CliError::Failed(format!("cannot write the VTK animation: {other}")),
+        }
+    }
+}
+
+/// A sweep pipeline that stopped: unreadable or mismatched inputs are usage errors (exit 2),
+/// an output that could not be written a [`CliError::Write`].
+impl From<PipelineError> for CliError {
+    fn from(e: PipelineError) -> Self {
+        match e {
+            PipelineError::Read(e) => CliError::Usage(e.to_string()),
+            PipelineError::Usage(m) => CliError::Usage(m),
+            PipelineError::Write(w) => CliError::Write(w),
+        }
+    }
+}
+
 /// What a command prints: its standard output, and the failure that ends it, if any (a failed
 /// run still prints its report).
 pub struct Outcome {
@@ -144,4 +181,44 @@ pub fn to_json<T: serde::Serialize>(value: &T) -> String {
     let mut s = serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
     s.push('\n');
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::PathBuf;
+
+    use super::*;
+
+    fn exists() -> WriteError {
+        WriteError::Exists(PathBuf::from("out/fig7.png"))
+    }
+
+    fn io() -> WriteError {
+        WriteError::Io { path: PathBuf::from("out/fig7.png"), source: std::io::ErrorKind::PermissionDenied.into() }
+    }
+
+    /// One error, one exit code: a refused overwrite is 2 and an I/O error 1 whichever writer
+    /// (a plain file, a plot, a VTK animation, a sweep pipeline) reports it.
+    #[test]
+    fn write_errors_give_one_exit_code_whichever_writer_reports_them() {
+        let codes = |w: fn() -> WriteError| {
+            [
+                CliError::from(w()).exit_code(),
+                CliError::from(PlotError::Write(w())).exit_code(),
+                CliError::from(VtkError::Write(w())).exit_code(),
+                CliError::from(PipelineError::Write(w())).exit_code(),
+            ]
+        };
+        assert_eq!(codes(exists), [2; 4]);
+        assert_eq!(codes(io), [1; 4]);
+    }
+
+    #[test]
+    fn other_plot_vtk_and_pipeline_errors_keep_their_exit_codes() {
+        assert_eq!(CliError::from(PlotError::NoData("t".into())).exit_code(), 1);
+        assert_eq!(CliError::from(PlotError::Font).exit_code(), 1);
+        assert_eq!(CliError::from(VtkError::NoFrames).exit_code(), 1);
+        assert_eq!(CliError::from(VtkError::Encode("e".into())).exit_code(), 1);
+        assert_eq!(CliError::from(PipelineError::Usage("u".into())).exit_code(), 2);
+    }
 }

@@ -490,8 +490,7 @@ fn write_plots(dir: &Path, report: &Report, shapes: &Shapes, force: bool) -> Res
     debug_assert!(charts.iter().map(|c| c.0.as_str()).eq(PLOT_STEMS), "PLOT_STEMS lists every chart");
     let mut files = Vec::new();
     for (stem, chart) in &charts {
-        let written =
-            write_chart(dir, stem, chart, force).map_err(|e| CliError::Failed(format!("plot {stem}: {e}")))?;
+        let written = write_chart(dir, stem, chart, force)?;
         files.extend(written.iter().map(|p| p.display().to_string()));
     }
     Ok(files)
@@ -652,17 +651,13 @@ fn table1_text(out: &mut String, r: &Report) {
     ));
 }
 
-/// Run `bmac reproduce`.
-pub fn execute(args: &ReproduceArgs) -> Result<Outcome, CliError> {
-    if let Some(dir) = &args.out {
-        // Every file it will write, checked before solving.
-        check_folder(dir, args.force, |d| output_files(d).into_iter().filter(|p| occupied(p)).collect())?;
-    }
+/// Every result of the report (no files yet), and the shapes of its figures.
+fn solve() -> Result<(Report, Shapes), CliError> {
     let design = seed()?;
     let mut spec = design.spec.clone();
     spec.fidelity = Fidelity::Reduced;
     let (trend_list, shapes) = trends(&spec);
-    let mut report = Report {
+    let report = Report {
         schema: "bmac.reproduce/1",
         table3: table3(&spec),
         fig7: fig7(&design.spec)?,
@@ -670,6 +665,16 @@ pub fn execute(args: &ReproduceArgs) -> Result<Outcome, CliError> {
         table1: table1(&spec),
         files: Vec::new(),
     };
+    Ok((report, shapes))
+}
+
+/// Run `bmac reproduce`.
+pub fn execute(args: &ReproduceArgs) -> Result<Outcome, CliError> {
+    if let Some(dir) = &args.out {
+        // Every file it will write, checked before solving.
+        check_folder(dir, args.force, |d| output_files(d).into_iter().filter(|p| occupied(p)).collect())?;
+    }
+    let (mut report, shapes) = solve()?;
     if let Some(dir) = &args.out {
         report.files = write_plots(dir, &report, &shapes, args.force)?;
         let path = dir.join("reproduce.json");
@@ -680,4 +685,24 @@ pub fn execute(args: &ReproduceArgs) -> Result<Outcome, CliError> {
         Format::Json => to_json(&report),
         Format::Text => text(&report),
     }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::files::WriteError;
+
+    /// Issue 21: a plot refused while writing (a file that appeared after the check before
+    /// solving) ended in exit 1; it is a refused overwrite, exit 2, and the file is left alone.
+    #[test]
+    fn a_plot_refused_while_writing_is_a_refused_overwrite() {
+        let (report, shapes) = solve().unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let mine = dir.path().join("fig7.png");
+        std::fs::write(&mine, "mine").unwrap();
+        let e = write_plots(dir.path(), &report, &shapes, false).unwrap_err();
+        assert!(matches!(&e, CliError::Write(WriteError::Exists(p)) if *p == mine), "{e}");
+        assert_eq!(e.exit_code(), 2);
+        assert_eq!(std::fs::read_to_string(&mine).unwrap(), "mine");
+    }
 }

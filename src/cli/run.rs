@@ -18,9 +18,8 @@ use crate::flow::WashburnPath;
 use crate::materials::section::seed_groups;
 use crate::output::animation::{self, AnimationOptions, FrameSpacing};
 use crate::output::json::{RobustReport, RunReport};
-use crate::output::plot::PlotError;
 use crate::output::run_plots::{self, RunPlotData, PLOT_STEMS};
-use crate::output::vtk::{Compression, VtkError};
+use crate::output::vtk::Compression;
 use crate::output::vtk_size;
 use crate::output::{csv, table::run_summary};
 use crate::sim::{self, FlowModel, Recording, Request, RunOptions, RunResult, ValveSpec};
@@ -210,20 +209,6 @@ fn options(args: &RunArgs, times: &Times) -> RunOptions {
     }
 }
 
-fn vtk_error(e: VtkError) -> CliError {
-    match e {
-        VtkError::Write(w) => CliError::Write(w),
-        other => CliError::Failed(format!("cannot write the VTK animation: {other}")),
-    }
-}
-
-fn plot_error(e: PlotError) -> CliError {
-    match e {
-        PlotError::Write(w) => CliError::Write(w),
-        other => CliError::Failed(format!("cannot write the plots: {other}")),
-    }
-}
-
 /// Check every output can be written, before solving.
 fn check_outputs(args: &RunArgs, stem: &str) -> Result<(), CliError> {
     for path in args.series.iter().chain(args.fields.iter()) {
@@ -276,7 +261,7 @@ fn write_vtk(
     if frames.is_empty() {
         return Ok(vec!["vtk animation     none: the run stopped before its first frame".to_string()]);
     }
-    let summary = animation::write_run_animation(dir, spec, actuation, &frames, options).map_err(vtk_error)?;
+    let summary = animation::write_run_animation(dir, spec, actuation, &frames, options).map_err(CliError::from)?;
     if args.force {
         animation::remove_stale_frames(&summary, &options.vtk.stem)
             .map_err(|e| CliError::Failed(format!("cannot remove old frames in {}: {e}", dir.display())))?;
@@ -332,7 +317,7 @@ fn write_plots(
         path_length: spec.path.length(),
         time_range: Some(pt.range),
     };
-    let files = run_plots::write_run_plots(dir, &data, args.force).map_err(plot_error)?;
+    let files = run_plots::write_run_plots(dir, &data, args.force).map_err(CliError::from)?;
     Ok(vec![format!("plots             {} files in {}", files.len(), dir.display())])
 }
 

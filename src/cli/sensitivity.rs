@@ -12,7 +12,7 @@ use serde_json::json;
 
 use super::progress::Progress;
 use super::sweep::{
-    into_saltelli, load, pipeline, record_at_start, record_sweep, recorded, threads, Loaded, Recorded, ShardArgs,
+    into_saltelli, load, record_at_start, record_sweep, recorded, threads, Loaded, Recorded, ShardArgs,
 };
 use super::{to_json, Cli, CliError, Format, Outcome};
 use crate::design::apply::KeyedDesign;
@@ -66,17 +66,23 @@ pub struct SensitivityArgs {
     pub quiet: bool,
 }
 
+/// Refuse flags that do not go together (`has_runs`: a runs file is named or implied by --out).
+fn check_flags(args: &SensitivityArgs, has_runs: bool) -> Result<(), CliError> {
+    if args.from.is_some() && args.shard.given() {
+        return Err(CliError::Usage("--from reads finished runs; it takes no --shard".into()));
+    }
+    if !has_runs && (args.shard.given() || args.resume) {
+        return Err(CliError::Usage("--shard and --resume need a runs file: pass --runs FILE or --out DIR".into()));
+    }
+    Ok(())
+}
+
 /// Run the command.
 pub fn execute(cli: &Cli, args: &SensitivityArgs) -> Result<Outcome, CliError> {
     let threads = threads(args.threads)?;
     let shard = args.shard.get()?;
     let runs = args.runs.clone().or_else(|| args.out.as_ref().map(|d| d.join("runs.csv")));
-    if args.from.is_some() && args.shard.given() {
-        return Err(CliError::Usage("--from reads finished runs; it takes no --shard".into()));
-    }
-    if runs.is_none() && (args.shard.given() || args.resume) {
-        return Err(CliError::Usage("--shard and --resume need a runs file: pass --runs FILE or --out DIR".into()));
-    }
+    check_flags(args, runs.is_some())?;
     let rows = rows(args, runs.as_deref())?;
     let (loaded, notes) = into_saltelli(load(cli, &args.sweep)?, rows)?;
     let files = args.out.as_ref().map(|d| (d.join("sensitivity.csv"), d.join("sensitivity.json")));
@@ -94,20 +100,20 @@ pub fn execute(cli: &Cli, args: &SensitivityArgs) -> Result<Outcome, CliError> {
             check_writable(j, args.force)?;
         }
     }
-    let pool = thread_pool(threads).map_err(pipeline)?;
+    let pool = thread_pool(threads).map_err(CliError::from)?;
     let keyed = KeyedDesign { design: &loaded.design, catalog: &loaded.catalog };
     let started = std::time::Instant::now();
     let result = match (&args.from, &runs) {
         (Some(from), _) => {
             super::sweep::check_fresh(from, &loaded, "rerun the sensitivity runs with this sweep file")?;
-            pool.install(|| from_results(&keyed, &loaded.sweep, from)).map_err(pipeline)?
+            pool.install(|| from_results(&keyed, &loaded.sweep, from)).map_err(CliError::from)?
         }
         (None, Some(file)) => {
             let shard_text = run_into(args, &loaded, file, (threads, shard, rows))?;
             if shard.1 > 1 {
                 return Ok(Outcome::from(shard_text));
             }
-            pool.install(|| from_results(&keyed, &loaded.sweep, file)).map_err(pipeline)?
+            pool.install(|| from_results(&keyed, &loaded.sweep, file)).map_err(CliError::from)?
         }
         (None, None) => {
             let bar = Progress::new("runs", args.quiet);
@@ -195,7 +201,7 @@ fn run_into(
         start: &start,
     };
     record_at_start(file, loaded, Some(rows), (args.resume, args.force))?;
-    let summary = run_sweep(&engine, &settings).map_err(pipeline)?;
+    let summary = run_sweep(&engine, &settings).map_err(CliError::from)?;
     record_sweep(file, loaded, Some(rows))?;
     bar.finish();
     let finish = format!(

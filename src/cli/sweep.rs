@@ -319,14 +319,6 @@ fn base_unreadable(e: DesignError, sweep_file: &SourceFile) -> DesignError {
     }
 }
 
-pub fn pipeline(e: PipelineError) -> CliError {
-    match e {
-        PipelineError::Read(e) => CliError::Usage(e.to_string()),
-        PipelineError::Usage(m) => CliError::Usage(m),
-        PipelineError::Write(w) => CliError::Write(w),
-    }
-}
-
 fn parse_shard(text: &str) -> Result<(u64, u64), CliError> {
     let bad = || CliError::Usage(format!("--shard takes I/N with 0 <= I < N (e.g. 0/4), but is `{text}`"));
     let (i, n) = text.split_once('/').ok_or_else(bad)?;
@@ -384,7 +376,7 @@ fn run(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
         start: &start,
     };
     record_at_start(&args.out, &loaded, None, (args.resume, args.force))?;
-    let summary = run::run_sweep(&engine, &settings).map_err(pipeline)?;
+    let summary = run::run_sweep(&engine, &settings).map_err(CliError::from)?;
     record_sweep(&args.out, &loaded, None)?;
     bar.finish();
     Ok(run_text(args, &loaded, &summary, (threads, format, shard)))
@@ -728,7 +720,7 @@ fn merge(cli: &Cli, args: &MergeArgs) -> Result<Outcome, CliError> {
         rule: &s.select,
         top: args.top,
     })
-    .map_err(pipeline)?;
+    .map_err(CliError::from)?;
     record_sweep(&args.out, &loaded, saltelli)?;
     let missing = summary.missing.len();
     let stdout = match args.format {
@@ -805,7 +797,7 @@ fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {
             run::rank_file(rows, &objectives, &constraints, &rule, wanted)
         }),
     }
-    .map_err(pipeline)?;
+    .map_err(CliError::from)?;
     let mut notes = Vec::new();
     if let (Some((k, dir)), Some(l)) = (&vtk_top, &loaded) {
         let frames = super::sweep_outputs::TopFrames {

@@ -72,7 +72,7 @@ fn find_case(loaded: &Loaded, results: &Path, case_id: &str) -> Result<u64, CliE
         }
         Ok(())
     })
-    .map_err(super::sweep::pipeline)?;
+    .map_err(CliError::from)?;
     found.ok_or_else(|| {
         CliError::Usage(format!(
             "{} has no row with case_id `{case_id}` (a case id is the 16 hex digits of the first column)",

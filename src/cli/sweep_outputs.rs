@@ -91,8 +91,7 @@ pub fn write_top_animations(
         let folder = dir.join(name);
         let frames: Vec<_> = recording.frames.iter().collect();
         let anim = AnimationOptions::new(compression, force);
-        animation::write_run_animation(&folder, &spec, result.actuation_time, &frames, &anim)
-            .map_err(|e| CliError::Failed(format!("cannot write {}: {e}", folder.display())))?;
+        animation::write_run_animation(&folder, &spec, result.actuation_time, &frames, &anim)?;
         folders.push(folder.display().to_string());
     }
     Ok(folders)
@@ -152,7 +151,6 @@ pub fn write_pareto_plot(
             exists => Err(exists),
         })?;
     }
-    let files = plot::write_chart(dir, "pareto", &chart.into(), force)
-        .map_err(|e| CliError::Failed(format!("cannot write the plot: {e}")))?;
+    let files = plot::write_chart(dir, "pareto", &chart.into(), force)?;
     Ok(files.iter().map(|p| p.display().to_string()).collect())
 }
