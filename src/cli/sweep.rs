@@ -11,8 +11,8 @@ use serde_json::{json, Map, Value};
 use super::progress::{approx_seconds, grouped, Progress};
 use super::{load_catalog, to_json, Cli, CliError, Format, Outcome};
 use crate::design::{Catalog, Design, DesignError, SourceFile};
-use crate::output::atomic::check_writable;
-use crate::output::write_atomic;
+use crate::files::atomic::check_writable;
+use crate::files::write_atomic;
 use crate::sim::RunOptions;
 use crate::sweep::base::{base_hash, BaseKeys};
 use crate::sweep::case_id::CaseIds;
@@ -323,14 +323,6 @@ fn base_unreadable(e: DesignError, sweep_file: &SourceFile) -> DesignError {
     }
 }
 
-pub fn pipeline(e: PipelineError) -> CliError {
-    match e {
-        PipelineError::Read(e) => CliError::Usage(e.to_string()),
-        PipelineError::Usage(m) => CliError::Usage(m),
-        PipelineError::Write(w) => CliError::Write(w),
-    }
-}
-
 fn parse_shard(text: &str) -> Result<(u64, u64), CliError> {
     let bad = || CliError::Usage(format!("--shard takes I/N with 0 <= I < N (e.g. 0/4), but is `{text}`"));
     let (i, n) = text.split_once('/').ok_or_else(bad)?;
@@ -388,7 +380,7 @@ fn run(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
         start: &start,
     };
     record_at_start(&args.out, &loaded, None, (args.resume, args.force))?;
-    let summary = run::run_sweep(&engine, &settings).map_err(pipeline)?;
+    let summary = run::run_sweep(&engine, &settings).map_err(CliError::from)?;
     record_sweep(&args.out, &loaded, None)?;
     bar.finish();
     Ok(run_text(args, &loaded, &summary, (threads, format, shard)))
@@ -724,7 +716,7 @@ fn plan(cli: &Cli, args: &PlanArgs) -> Result<String, CliError> {
 /// base hash with it), with the notes on what it leaves out.
 pub fn into_saltelli(loaded: Loaded, n: u64) -> Result<(Loaded, Vec<String>), CliError> {
     let at = |m: String| CliError::Usage(format!("{}: sensitivity: {m}", loaded.path.display()));
-    let (sweep, notes) = crate::robust::sensitivity::saltelli(&loaded.sweep, n).map_err(at)?;
+    let (sweep, notes) = crate::sweep::sensitivity::saltelli(&loaded.sweep, n).map_err(at)?;
     let plan = Plan::new(&sweep).map_err(at)?;
     let base_hash = base_hash(&loaded.design, &loaded.catalog, &sweep.params);
     Ok((Loaded { sweep, plan, base_hash, ..loaded }, notes))
@@ -753,7 +745,7 @@ fn merge(cli: &Cli, args: &MergeArgs) -> Result<Outcome, CliError> {
         rule: &s.select,
         top: args.top,
     })
-    .map_err(pipeline)?;
+    .map_err(CliError::from)?;
     record_sweep(&args.out, &loaded, saltelli)?;
     let missing = summary.missing.len();
     let stdout = match args.format {
@@ -830,7 +822,7 @@ fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {
             run::rank_file(rows, &objectives, &constraints, &rule, wanted)
         }),
     }
-    .map_err(pipeline)?;
+    .map_err(CliError::from)?;
     let mut notes = Vec::new();
     if let (Some((k, dir)), Some(l)) = (&vtk_top, &loaded) {
         let frames = super::sweep_outputs::TopFrames {

@@ -91,8 +91,7 @@ pub fn write_top_animations(
         let folder = dir.join(name);
         let frames: Vec<_> = recording.frames.iter().collect();
         let anim = AnimationOptions::new(compression, force);
-        animation::write_run_animation(&folder, &spec, result.actuation_time, &frames, &anim)
-            .map_err(|e| CliError::Failed(format!("cannot write {}: {e}", folder.display())))?;
+        animation::write_run_animation(&folder, &spec, result.actuation_time, &frames, &anim)?;
         folders.push(folder.display().to_string());
     }
     Ok(folders)
@@ -146,13 +145,12 @@ pub fn write_pareto_plot(
         chart.lines.push(Series::line("Pareto front", front));
     }
     for name in ["pareto.svg", "pareto.png"] {
-        crate::output::atomic::check_writable(&dir.join(name), force).or_else(|e| match e {
-            crate::output::atomic::WriteError::Io { .. } => std::fs::create_dir_all(dir)
-                .map_err(|source| crate::output::atomic::WriteError::Io { path: dir.to_path_buf(), source }),
+        crate::files::atomic::check_writable(&dir.join(name), force).or_else(|e| match e {
+            crate::files::atomic::WriteError::Io { .. } => std::fs::create_dir_all(dir)
+                .map_err(|source| crate::files::atomic::WriteError::Io { path: dir.to_path_buf(), source }),
             exists => Err(exists),
         })?;
     }
-    let files = plot::write_chart(dir, "pareto", &chart.into(), force)
-        .map_err(|e| CliError::Failed(format!("cannot write the plot: {e}")))?;
+    let files = plot::write_chart(dir, "pareto", &chart.into(), force)?;
     Ok(files.iter().map(|p| p.display().to_string()).collect())
 }

@@ -35,7 +35,7 @@ use super::results::{
 };
 use super::sample::Plan;
 use super::select::{break_ties, top, Ties, Top};
-use crate::output::atomic::{check_writable, WriteError};
+use crate::files::atomic::{check_writable, WriteError};
 
 /// Why a pipeline stopped.
 #[derive(Debug, thiserror::Error)]
