@@ -2,7 +2,7 @@
 # Python clients for the VTK output tests (meshio, pyvista, imageio), in a cached virtual
 # environment under target/ (ignored by git). Idempotent: an existing, working venv is reused.
 # Usage: bash .ci/py-clients.sh [VENV_DIR]   (default: $BMAC_PY_CLIENTS, else target/py-clients)
-# tests/vtk_clients.rs and tests/run_animation.rs run tests/clients/check_vtk.py with this venv
+# tests/it/vtk_clients.rs and tests/cli/run_animation.rs run tests/clients/check_vtk.py with this venv
 # when it exists (they look in the same place: $BMAC_PY_CLIENTS, else target/py-clients).
 set -euo pipefail
 cd "$(dirname "$0")/.."

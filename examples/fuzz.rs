@@ -1,5 +1,5 @@
 //! The bounded-time fuzz driver: `cargo run --release --example fuzz -- SECONDS [SEED]`.
-//! Mutates the shipped designs, templates and sweep file, checks each input as `tests/fuzz.rs`
+//! Mutates the shipped designs, templates and sweep file, checks each input as `tests/it/fuzz.rs`
 //! does, and keeps in `tests/fuzz_corpus/` the first input of every new outcome (error kind or
 //! result) and every input that panicked (`crash-*.toml`, which the test then replays).
 

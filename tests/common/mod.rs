@@ -1,4 +1,4 @@
-//! Helpers shared by the integration tests.
+//! Helpers shared by the two test binaries (`tests/it/`, `tests/cli/`), included by both.
 #![allow(dead_code)]
 
 use std::path::PathBuf;
@@ -30,4 +30,9 @@ pub fn seed_with(from: &str, to: &str) -> String {
 /// Relative difference.
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
+}
+
+/// The `bmac` binary of this build, for the command-line tests (`tests/cli/`).
+pub fn bmac() -> assert_cmd::Command {
+    assert_cmd::Command::cargo_bin("bmac").unwrap()
 }

@@ -1,4 +1,4 @@
-//! Mutations of valid design and sweep files for the fuzz harness (`tests/fuzz.rs`,
+//! Mutations of valid design and sweep files for the fuzz harness (`tests/it/fuzz.rs`,
 //! `examples/fuzz.rs`), and the check every mutated file must pass: parsing and validation
 //! either succeed or fail with an error located in the file; nothing panics; a design that
 //! parses plans (or is refused by its budget) and, when small, runs to a result.

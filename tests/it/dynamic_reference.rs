@@ -1,0 +1,146 @@
+//! The reduced dynamic strip (`beam_model = "arc-modal"`) against the independent dynamic
+//! reference table of `tools/reference/dynamic_strip.py`: a geometrically exact dynamic beam of
+//! the seed strip, written in Python/scipy from docs/model.md alone, over ψ = 30 … 1000 mm²/s,
+//! damping ratios 0.05 and 0.2, gaps 0.3 … 6 mm, clamp and tip feed, with and without weight.
+//!
+//! The test holds it to the budget (1e-3) on the largest travel, overshoot included, on every
+//! unloaded case, and on the actuation time wherever it does not warn `dynamics-unvalidated`
+//! (early actuations: docs/model.md, "The reduced dynamic strip"). The stop's ringing (the
+//! strip fed at its tip overshoots when the front reaches the clamp) failed by up to 1.7e-2
+//! before the front's momentum was carried over at the stop.
+
+use crate::common;
+
+use common::{parse, rel, seed_with};
+use rayon::prelude::*;
+use serde_json::Value;
+
+/// One case of the table.
+struct Case {
+    psi: f64,
+    zeta: f64,
+    feed: String,
+    gravity: String,
+    gap_mm: f64,
+    actuation: Option<f64>,
+    travel_max_mm: f64,
+    time_uncertainty: f64,
+    travel_uncertainty: f64,
+}
+
+fn cases() -> Vec<Case> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tools/reference/dynamic_strip.json");
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(path).expect("reference table")).unwrap();
+    json["cases"]
+        .as_array()
+        .expect("cases")
+        .iter()
+        .map(|c| Case {
+            psi: c["psi_mm2_s"].as_f64().unwrap(),
+            zeta: c["zeta"].as_f64().unwrap(),
+            feed: c["feed"].as_str().unwrap().to_string(),
+            gravity: c["gravity"].as_str().unwrap().to_string(),
+            gap_mm: c["gap_mm"].as_f64().unwrap(),
+            actuation: c["actuation_time_s"].as_f64(),
+            travel_max_mm: c["tip_travel_max_mm"].as_f64().unwrap(),
+            time_uncertainty: c["actuation_time_uncertainty_rel"].as_f64().unwrap_or(0.0),
+            travel_uncertainty: c["tip_travel_max_uncertainty_rel"].as_f64().unwrap_or(0.0),
+        })
+        .collect()
+}
+
+/// The seed design of one case, run to 30 wet periods past full wetting (as the reference).
+fn design(c: &Case) -> String {
+    let t_end = 400.0 / c.psi + 1.3;
+    seed_with("grade = \"whatman-41\"", &format!("grade = \"whatman-41\"\nwashburn_mm2_per_s = {}", c.psi))
+        .replace("side = \"clamp\"", &format!("side = \"{}\"", c.feed))
+        .replace("gravity = \"none\"", &format!("gravity = \"{}\"", c.gravity))
+        .replace("gap_mm = 3.0", &format!("gap_mm = {}", c.gap_mm))
+        .replace(
+            "fidelity = \"auto\"",
+            &format!("fidelity = \"reduced\"\nbeam_mode = \"dynamic\"\ndamping_ratio = {}", c.zeta),
+        )
+        .replace("t_end_s = 300.0", &format!("t_end_s = {t_end}"))
+}
+
+/// One case run: its name, whether bmac warned `dynamics-unvalidated`, and the errors of the
+/// actuation time and of the largest travel against the table (its uncertainty added).
+fn compare(c: &Case) -> (String, bool, f64, f64) {
+    let r = bmac::sim::run(&parse(&design(c)).unwrap().spec).unwrap();
+    assert_eq!(r.beam_model.name(), "arc-modal");
+    let name = format!("psi {} zeta {} {} {} gap {}", c.psi, c.zeta, c.feed, c.gravity, c.gap_mm);
+    let time = match (c.actuation, r.actuation_time) {
+        (Some(a), Some(b)) => rel(b, a),
+        (None, None) => 0.0,
+        _ => f64::INFINITY,
+    };
+    let travel = rel(r.tip_travel_max * 1e3, c.travel_max_mm);
+    let warned = r.warnings.iter().any(|w| w.code == "dynamics-unvalidated");
+    (name, warned, time + c.time_uncertainty, travel + c.travel_uncertainty)
+}
+
+#[test]
+fn the_reduced_dynamic_strip_meets_the_budget_where_it_does_not_warn() {
+    let all = cases();
+    assert!(all.len() >= 48, "the table holds {} cases", all.len());
+    // Every unloaded case: the strip without weight (the reduced dynamic strip takes no dead
+    // loads; under them it warns beam-mode-ignored and runs quasi-static).
+    let cases: Vec<&Case> = all.iter().filter(|c| c.gravity == "none").collect();
+    assert_eq!(cases.len(), 64, "unloaded cases");
+    let errors: Vec<(String, bool, f64, f64)> = cases.par_iter().map(|&c| compare(c)).collect();
+    for (name, warned, time, travel) in &errors {
+        println!("{name}: actuation {time:.2e}, maximum travel {travel:.2e}{}", if *warned { " (warned)" } else { "" });
+    }
+    // The largest travel, overshoot included, on every case (measured worst 1.4e-4, the
+    // reference's uncertainty included).
+    let worst_travel = errors.iter().map(|e| e.3).fold(0.0, f64::max);
+    assert!(worst_travel <= 1e-3, "largest travel off by {worst_travel:.2e}");
+    // The actuation time where it does not warn (measured: 39 of 64 cases, worst 9.8e-4 with
+    // the reference's uncertainty).
+    let unwarned: Vec<_> = errors.iter().filter(|e| !e.1).collect();
+    assert!(unwarned.len() >= 36, "only {} of 64 cases unwarned", unwarned.len());
+    let over: Vec<_> = unwarned.iter().filter(|e| e.2 > 1e-3).collect();
+    assert!(over.is_empty(), "{} unwarned cases over the 1e-3 budget: {over:?}", over.len());
+    // The warning is not idle: most warned cases are over the budget (measured 19 of 25).
+    let warned_over = errors.iter().filter(|e| e.1 && e.2 > 1e-3).count();
+    assert!(warned_over >= errors.iter().filter(|e| e.1).count() / 2, "the warning fires where the budget holds");
+}
+
+#[test]
+fn the_reduced_dynamic_strips_frames_are_its_own_shape() {
+    // The seed valve at 0.5 mm closes at 0.036094 s under the reduced dynamic strip, 13 % before
+    // the quasi-static arcs (0.041424 s): its frame at actuation must have the tip at the gap
+    // (within the step's interpolation), not the arcs' shape at that time, and a frame after
+    // the dynamics (t = 30 s) is the arcs' own.
+    let text = seed_with("gap_mm = 3.0", "gap_mm = 0.5");
+    let design = parse(&text).unwrap();
+    let options = bmac::sim::RunOptions {
+        request: bmac::sim::record::Request {
+            frame_times: vec![0.02, 30.0],
+            frame_at_actuation: true,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let (r, recording) = bmac::sim::plan(&design.spec, &options).unwrap().run(&options);
+    assert_eq!(r.beam_model.name(), "arc-modal");
+    let t = r.actuation_time.unwrap();
+    assert!(rel(t, 0.036094) < 1e-4, "{t}");
+    let at = recording.frames.iter().find(|f| (f.time - t).abs() < 1e-12).expect("frame at actuation");
+    let tip = at.tip().z;
+    assert!(rel(tip, 0.5e-3) < 2e-3, "tip at actuation {tip}");
+    // The arcs alone would put the tip well short of the gap then (0.036/0.041 of the way in √t).
+    let quasi =
+        bmac::sim::run(&parse(&text.replace("fidelity = \"auto\"", "fidelity = \"reduced\"")).unwrap().spec).unwrap();
+    assert!(quasi.actuation_time.unwrap() > 1.1 * t);
+    let late = recording.frames.iter().find(|f| f.time == 30.0).unwrap();
+    let plain = {
+        let o = bmac::sim::RunOptions {
+            request: bmac::sim::record::Request { frame_times: vec![30.0], ..Default::default() },
+            ..Default::default()
+        };
+        let spec = &parse(&text.replace("fidelity = \"auto\"", "fidelity = \"reduced\"")).unwrap().spec;
+        bmac::sim::plan(spec, &o).unwrap().run(&o).1.frames[0].tip().z
+    };
+    assert!((late.tip().z - plain).abs() < 1e-12, "{} against {plain}", late.tip().z);
+}
