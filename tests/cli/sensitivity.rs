@@ -248,14 +248,16 @@ fn a_killed_run_resumes_from_the_sidecar_it_wrote_at_the_start() {
     }
     child.kill().unwrap();
     child.wait().unwrap();
-    let killed = partial.exists() && !runs.exists();
+    // The claim needs a run killed mid-way: a partial runs file holding rows, no finished one.
+    assert!(partial.exists() && !runs.exists(), "the run was not killed mid-run");
+    let cut = std::fs::read_to_string(&partial).unwrap().lines().count();
+    assert!(cut > 2, "the killed run left {cut} lines: no whole row to resume from");
     assert!(d.join("r.csv.sweep").exists(), "the sidecar is written before the runs");
     let (code, resumed, err) = sens(&["--runs", "r.csv", "--resume", "--format", "json"], d);
     assert_eq!(code, 0, "{err}");
     let (code, memory, err) = sens(&["--samples", "8192", "--format", "json"], d);
     assert_eq!(code, 0, "{err}");
     assert_eq!(report(&resumed), report(&memory));
-    eprintln!("killed mid-run: {killed}");
 }
 
 #[test]

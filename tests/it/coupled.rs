@@ -31,10 +31,10 @@ fn coupled_matches_reduced_on_the_seed() {
         reduced.tip_travel_max * 1e3,
         full.counters.beam_solves
     );
-    // Measured 1.0e-4 (the HSMAC front at 200 cells); the travel differs by the fluid-conveying
-    // compression that only the full model has (measured 1.1e-8; the model choice estimates
-    // 1.3e-8 for it), both strips being exact arcs otherwise.
-    assert!(rel(ta, tr) < 3e-4, "{}", rel(ta, tr));
+    // Measured 4.56e-6 (the HSMAC front at 200 cells; 1.0e-4 with the older front, BENCHMARKS.md), bound at 10x; the
+    // travel differs by the fluid-conveying compression that only the full model has (measured
+    // 1.1e-8; the model choice estimates 1.3e-8 for it), both strips being exact arcs otherwise.
+    assert!(rel(ta, tr) < 4.5e-5, "{}", rel(ta, tr));
     let dz = rel(full.tip_travel_max, reduced.tip_travel_max);
     assert!(full.tip_travel_max >= reduced.tip_travel_max && dz < 3e-8, "{dz:e}");
     // Tip feed too.
@@ -72,8 +72,8 @@ fn coupled_with_gravity_matches_the_reduced_model() {
     let reduced = sim::run(&parse(&text).unwrap().spec).unwrap();
     let full = sim::run(&parse(&text.replace("fidelity = \"auto\"", "fidelity = \"full\"")).unwrap().spec).unwrap();
     println!("gravity: coupled {:?} s, reduced {:?} s", full.actuation_time, reduced.actuation_time);
-    // The same quasi-static strip; only the HSMAC front differs (measured 1e-4).
-    assert!(rel(full.actuation_time.unwrap(), reduced.actuation_time.unwrap()) < 3e-4);
+    // The same quasi-static strip; only the HSMAC front differs (measured 4.88e-6), bound at 10x.
+    assert!(rel(full.actuation_time.unwrap(), reduced.actuation_time.unwrap()) < 4.5e-5);
     assert!(rel(full.tip_travel_max, reduced.tip_travel_max) < 1e-6);
 }
 

@@ -182,9 +182,8 @@ proptest! {
         let more = Case { strain: base.strain * factor, ..base.clone() };
         let (a, b) = (sim::run(&base.spec("reduced", 60)).unwrap(), sim::run(&more.spec("reduced", 60)).unwrap());
         let quarter = b.curvature_wet * base.length_mm * 1e-3 <= std::f64::consts::FRAC_PI_2;
-        if quarter && a.full_wet_time.is_some() && b.full_wet_time.is_some() && base.strain > 1e-6 {
-            prop_assert!(b.tip_travel_max > a.tip_travel_max, "{} vs {}", b.tip_travel_max, a.tip_travel_max);
-        }
+        prop_assume!(quarter && a.full_wet_time.is_some() && b.full_wet_time.is_some() && base.strain > 1e-6);
+        prop_assert!(b.tip_travel_max > a.tip_travel_max, "{} vs {}", b.tip_travel_max, a.tip_travel_max);
     }
 
     /// A longer delay channel, a later actuation.
@@ -193,9 +192,9 @@ proptest! {
         let base = Case { gravity: 0, incline_deg: 0.0, inlet_pa: 0.0, ..case.clone() };
         let longer = Case { channel_mm: base.channel_mm + extra, ..base.clone() };
         let (a, b) = (sim::run(&base.spec("reduced", 60)).unwrap(), sim::run(&longer.spec("reduced", 60)).unwrap());
-        if let (Some(ta), Some(tb)) = (a.actuation_time, b.actuation_time) {
-            prop_assert!(tb > ta, "{tb} vs {ta}");
-        }
+        prop_assume!(a.actuation_time.is_some() && b.actuation_time.is_some());
+        let (ta, tb) = (a.actuation_time.unwrap(), b.actuation_time.unwrap());
+        prop_assert!(tb > ta, "{tb} vs {ta}");
     }
 }
 
@@ -204,7 +203,10 @@ proptest! {
 
     /// Where both apply (the full model's inertia and dynamics within the budget, a front that
     /// does not stall), the full and reduced models agree on all four reported numbers within the full model's stated
-    /// accuracy at 200 cells (the HSMAC front's error, 1e-3 with a margin).
+    /// accuracy at 200 cells (the HSMAC front's error, 1e-3 with a margin). Measured over 240
+    /// accepted cases (of 543 drawn; none refused): at most 6.1e-5 on the full-wet time, 3.7e-5
+    /// on the actuation time and 8.3e-8 on the travel; the cases are drawn afresh each run and
+    /// the largest differences are its tail, so the bound is the stated 1e-3, not 10x a sample.
     #[test]
     fn full_and_reduced_agree_where_both_apply(case in cases()) {
         let base = Case { inlet_pa: case.inlet_pa.abs(), gravity: 0, ..case.clone() };
@@ -215,9 +217,11 @@ proptest! {
         // (`upward_incline_stops_at_capillary_rise_height`), not within the front's error.
         prop_assume!(!reduced.warnings.iter().any(|w| w.code == "front-stalls"));
         let full = sim::run(&{ let mut s = base.spec("full", 200); s.beam_mode = sim::BeamMode::QuasiStatic; s });
-        let Ok(full) = full else { return Ok(()) };
+        // A full run refused by its work budget compares nothing: it is rejected, not passed.
+        prop_assume!(full.is_ok());
+        let full = full.unwrap();
         prop_assume!(full.status.is_ok() && reduced.status.is_ok());
-        let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 3e-3 * scale.abs().max(1e-12);
+        let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-3 * scale.abs().max(1e-12);
         prop_assert_eq!(full.curvature_wet.to_bits(), reduced.curvature_wet.to_bits());
         prop_assert!(close(full.tip_travel_max, reduced.tip_travel_max, reduced.tip_travel_max.abs().max(base.spec("reduced", 200).gap)));
         match (full.full_wet_time, reduced.full_wet_time) {

@@ -37,12 +37,14 @@ fn uniform_strip_matches_washburn_and_converges() {
     for w in errors.windows(2) {
         println!("cells {:>4}: max front error {:.3e}; order {:.2}", w[1].0, w[1].1, (w[0].1 / w[1].1).log2());
     }
-    // Measured: 7.1e-5 at 200 cells, order 1.7 (BENCHMARKS.md); bounds with a 3x margin.
+    // Measured: 2.70e-6 at 200 cells (1.46e-5 at 100, 3.16e-7 at 400), the error bound at
+    // below 10x that; order 2.77 from 100 to 400 cells (2.07, 2.44, 3.09 between neighbours),
+    // bound 10 % under it (7.1e-5 and 1.7 with the older front, BENCHMARKS.md).
     let at_200 = errors[2].1;
-    assert!(at_200 < 2e-4, "HSMAC front error at 200 cells {at_200}");
+    assert!(at_200 < 2.5e-5, "HSMAC front error at 200 cells {at_200}");
     let order = (errors[1].1 / errors[3].1).log2() / 2.0;
     println!("measured convergence order (100 -> 400 cells): {order:.2}");
-    assert!(order >= 1.5, "order {order}");
+    assert!(order >= 2.5, "order {order}");
 }
 
 fn compare_with_reduced(text: &str, tolerance: f64) {
