@@ -46,6 +46,7 @@ fn against_fixed(spec: &ValveSpec, per_period: f64) -> (f64, f64, u64) {
 }
 
 #[test]
+#[ignore = "slow tier (over 10 s, BENCHMARKS.md \"Test suite\"): cargo test --release -- --ignored"]
 fn controlled_steps_keep_the_fixed_steps_answers() {
     // Where the fixed steps' own time error is small (the strip closes many periods after the
     // wetting starts), the controlled steps stay within 1e-3 of them at the same cells: measured
@@ -69,6 +70,7 @@ fn controlled_steps_keep_the_fixed_steps_answers() {
 }
 
 #[test]
+#[ignore = "slow tier (over 10 s, BENCHMARKS.md \"Test suite\"): cargo test --release -- --ignored"]
 fn controlled_steps_converge_where_the_fixed_steps_do_not() {
     // The seed strip at gap 0.5 mm closes within its first bending period, where 80 fixed steps a
     // period are 2-3e-3 late against their own limit (at 200 cells: 0.036210 s at 80 a period,

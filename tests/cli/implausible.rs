@@ -168,6 +168,7 @@ fn the_seed_valve_warns_neither_and_a_short_t_end_is_not_unreachable() {
 }
 
 #[test]
+#[ignore = "slow tier (over 10 s, BENCHMARKS.md \"Test suite\"): cargo test --release -- --ignored"]
 fn each_shipped_design_is_plausible() {
     let designs = Path::new(env!("CARGO_MANIFEST_DIR")).join("designs");
     let dir = tempfile::tempdir().unwrap();

@@ -227,6 +227,7 @@ fn sharding_needs_a_runs_file_and_fixed_parameters_are_named() {
 }
 
 #[test]
+#[ignore = "slow tier (over 10 s, BENCHMARKS.md \"Test suite\"): cargo test --release -- --ignored"]
 fn a_killed_run_resumes_from_the_sidecar_it_wrote_at_the_start() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();

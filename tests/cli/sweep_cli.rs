@@ -114,6 +114,7 @@ fn column(path: &Path, name: &str) -> Vec<String> {
 }
 
 #[test]
+#[ignore = "slow tier (over 10 s, BENCHMARKS.md \"Test suite\"): cargo test --release -- --ignored"]
 fn threads_give_the_same_bytes() {
     // A bigger grid, so that the chunks and blocks of two threads differ from one thread's.
     let (dir, _) = setup(&SWEEP.replace("[0.0, 30.0, 31]", "[0.0, 30.0, 3001]"));
@@ -330,6 +331,7 @@ fn a_merge_with_a_shard_missing_lists_exactly_its_cases() {
 }
 
 #[test]
+#[ignore = "slow tier (over 10 s, BENCHMARKS.md \"Test suite\"): cargo test --release -- --ignored"]
 fn resume_after_a_killed_run_completes_it_without_duplicates() {
     // Full-model cases at a coarse grid: slow enough (a few ms each) to kill mid-way.
     let base = BASE.replace("t_end_s = 300.0", "t_end_s = 300.0\nfidelity = \"full\"\ncells = 40");

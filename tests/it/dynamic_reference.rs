@@ -80,6 +80,7 @@ fn compare(c: &Case) -> (String, bool, f64, f64) {
 }
 
 #[test]
+#[ignore = "slow tier (over 10 s, BENCHMARKS.md \"Test suite\"): cargo test --release -- --ignored"]
 fn the_reduced_dynamic_strip_meets_the_budget_where_it_does_not_warn() {
     let all = cases();
     assert!(all.len() >= 48, "the table holds {} cases", all.len());

@@ -130,6 +130,7 @@ proptest! {
     #![proptest_config(config(160))]
 
     #[test]
+    #[ignore = "slow tier (over 10 s, BENCHMARKS.md \"Test suite\"): cargo test --release -- --ignored"]
     fn every_design_gives_finite_numbers_or_a_typed_status(case in cases()) {
         run_bounded(case.spec("auto", 40), 2e6);
     }

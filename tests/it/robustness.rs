@@ -139,6 +139,7 @@ fn extreme_values_are_rejected_or_run_cleanly() {
 }
 
 #[test]
+#[ignore = "slow tier (over 10 s, BENCHMARKS.md \"Test suite\"): cargo test --release -- --ignored"]
 fn extreme_values_in_the_full_model() {
     let t = sweep(&explicit_seed().replace("gravity = \"none\"", "gravity = \"toward-tape\""), "full");
     report("full", &t);
