@@ -7,6 +7,7 @@ use bmac::sweep::pareto::{dominates, dominates_costs};
 use bmac::sweep::select::knee_distances;
 use bmac::sweep::{rank, ranks, ObjectiveTable, SelectRule, Sense};
 use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
 
 /// Ranks by definition: peel off the non-dominated set, O(N²) dominance checks per front.
 fn brute_force(rows: &[Option<Vec<f64>>], senses: &[Sense]) -> Vec<Option<u32>> {
@@ -48,7 +49,13 @@ fn sets(max_m: usize, max_n: usize, levels: i32) -> impl Strategy<Value = (Vec<S
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+    // The seeds proptest found, next to this file: in a module of tests/it/ proptest's default
+    // source-parallel lookup goes to tests/proptest-regressions/sweep_rank.txt instead.
+    #![proptest_config(ProptestConfig {
+        cases: 400,
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct("tests/it/sweep_rank.proptest-regressions"))),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn ranks_match_brute_force((senses, rows) in sets(4, 60, 5)) {
