@@ -21,7 +21,7 @@
 //!   A bound past the samples (too few of them: the 5th percentile's lower bound needs 72) or
 //!   on a sample that never closes is `None`.
 
-use statrs::distribution::{Binomial, ContinuousCDF, DiscreteCDF, StudentsT};
+use statrs::distribution::{ContinuousCDF, StudentsT};
 
 /// Actuation and travel percentiles and probabilities over a design's samples, each with
 /// its 95 % interval.
@@ -166,15 +166,35 @@ pub fn paired_quantile_difference(a: &[f64], b: &[f64], p: f64, replicates: u32)
     Some((d, lo, hi))
 }
 
+/// `P(B ≤ k)` for `k = 0..n`, `B ~ Bin(n, p)`: the probabilities by their ratio in log space
+/// (`ln P(k+1) = ln P(k) + ln((n − k)/(k + 1)) + ln(p/(1 − p))`), one pass for every rank.
+fn binomial_cdf(n: usize, p: f64) -> Vec<f64> {
+    let mut out = Vec::with_capacity(n + 1);
+    if p <= 0.0 || p >= 1.0 {
+        out.resize(n + 1, if p <= 0.0 { 1.0 } else { 0.0 });
+        if p >= 1.0 {
+            out[n] = 1.0;
+        }
+        return out;
+    }
+    let (odds, mut ln_pmf, mut sum) = ((p / (1.0 - p)).ln(), n as f64 * (1.0 - p).ln(), 0.0);
+    for k in 0..=n {
+        sum += ln_pmf.exp();
+        out.push(sum.min(1.0));
+        ln_pmf += ((n - k) as f64 / (k + 1) as f64).ln() + odds;
+    }
+    out
+}
+
 /// The distribution-free 95 % interval of the `p`-quantile of `sorted` (ascending, `+∞`
 /// allowed): its order-statistic bounds, `None` on a side the samples do not reach.
 pub fn quantile_interval(sorted: &[f64], p: f64) -> (Option<f64>, Option<f64>) {
     let n = sorted.len();
-    let Ok(b) = Binomial::new(p, n as u64) else { return (None, None) };
+    let cdf = binomial_cdf(n, p);
     // 1-based ranks: the largest a with P(B ≤ a − 1) ≤ 2.5 %, the smallest b with
     // P(B ≤ b − 1) ≥ 97.5 %.
-    let lower = (1..=n).rev().find(|&a| b.cdf(a as u64 - 1) <= 0.025);
-    let upper = (1..=n).find(|&k| b.cdf(k as u64 - 1) >= 0.975);
+    let lower = (1..=n).rev().find(|&a| cdf[a - 1] <= 0.025);
+    let upper = (1..=n).find(|&k| cdf[k - 1] >= 0.975);
     let at = |rank: Option<usize>| rank.map(|r| sorted[r - 1]).filter(|x| x.is_finite());
     (at(lower), at(upper))
 }
@@ -298,6 +318,18 @@ mod tests {
         let mut y = x.clone();
         y[40] = f64::INFINITY;
         assert_eq!(quantile_interval(&y, 0.5), (Some(24.0), None));
+    }
+
+    #[test]
+    fn binomial_cdf_matches_statrs() {
+        use statrs::distribution::{Binomial, DiscreteCDF};
+        for (n, p) in [(64usize, 0.05), (256, 0.5), (1000, 0.95), (7, 0.3)] {
+            let table = binomial_cdf(n, p);
+            let b = Binomial::new(p, n as u64).unwrap();
+            for (k, value) in table.iter().enumerate() {
+                assert!((value - b.cdf(k as u64)).abs() < 1e-12, "n {n} p {p} k {k}");
+            }
+        }
     }
 
     #[test]
