@@ -90,6 +90,12 @@ impl Columns {
     /// the keys, the metrics and [`TAIL`], in that order.
     pub fn from_names(names: Vec<String>) -> Result<Columns, String> {
         let fixed = Metric::ALL.len() + TAIL.len();
+        let has = |c: &str| names.iter().any(|n| n == c);
+        if has("tip_travel_max_p95_mm") && !has("p_closes_ci95_lo") {
+            return Err("a results file of an older bmac: it has no interval columns (`p_closes_ci95_lo`, …, \
+                        added with common random numbers); rerun the sweep with this version"
+                .into());
+        }
         if names.len() < 2 + fixed || names[0] != "case_id" || names[1] != "case_index" {
             return Err(format!(
                 "not a bmac sweep results file: the columns must start with case_id, case_index (found {})",
