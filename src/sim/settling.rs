@@ -77,7 +77,32 @@ const BETA_L: [f64; 5] = [
 /// lagged state `y = −(c/ωₙ²) pₙ rate`, `ẏ = pₙ rate` as `e^{−ct/2}(A cos ω_d t + B sin
 /// ω_d t)`. Returns the first peak of the sum above the final travel (m, not negative) and
 /// its time after the stop, s.
+///
+/// The ringing is `(rate/ω) Y(ωt; c/ω)`: the peak scales with `rate/ω` and its time with
+/// `1/ω`, so the shape is found once for each ratio `c/ω` (the last one is kept per thread:
+/// a design's samples, and the model choice of a sweep's cases, share `c/ω = 2ζ`).
 pub fn stop_overshoot(rate: f64, omega: f64, c: f64) -> (f64, f64) {
+    if rate <= 0.0 || omega <= 0.5 * c || !(rate.is_finite() && omega.is_finite()) {
+        return (0.0, 0.0);
+    }
+    thread_local! {
+        static LAST: std::cell::Cell<Option<(u64, (f64, f64))>> = const { std::cell::Cell::new(None) };
+    }
+    let ratio = c / omega;
+    let (peak, at) = LAST.with(|last| match last.get() {
+        Some((bits, unit)) if bits == ratio.to_bits() => unit,
+        _ => {
+            let unit = unit_overshoot(ratio);
+            last.set(Some((ratio.to_bits(), unit)));
+            unit
+        }
+    });
+    (rate / omega * peak, at / omega)
+}
+
+/// [`stop_overshoot`] at unit rate and frequency, damping per mass `c`.
+fn unit_overshoot(c: f64) -> (f64, f64) {
+    let (rate, omega) = (1.0, 1.0);
     let decay = 0.5 * c;
     if rate <= 0.0 || omega <= decay {
         return (0.0, 0.0);
