@@ -14,7 +14,6 @@ use crate::design::apply::KeyedDesign;
 use crate::files::atomic::check_writable;
 use crate::files::folder::check_folder;
 use crate::files::{occupied, write_atomic};
-use crate::flow::WashburnPath;
 use crate::materials::section::seed_groups;
 use crate::output::animation::{self, AnimationOptions, FrameSpacing};
 use crate::output::json::{RobustReport, RunReport};
@@ -128,7 +127,8 @@ fn spaced(a: f64, b: f64, n: usize) -> Vec<f64> {
 /// (not at a `t_end` that may be minutes later). The same front is the reference curve.
 fn plot_times(spec: &ValveSpec) -> PlotTimes {
     let t_end = spec.t_end;
-    let front = WashburnPath::new(&spec.path, spec.inlet_pressure);
+    let model = sim::ReducedModel::new(spec);
+    let front = model.front();
     let wet = front.full_wet_time();
     let t_wet = if wet.is_finite() && wet > 0.0 { wet.min(t_end) } else { t_end };
     let start = front.time_at(spec.path.strip_start());
@@ -297,8 +297,10 @@ fn write_plots(
     let frames: Vec<_> =
         recording.frames.iter().filter(|f| contains(&pt.shapes, f.time) || actuation == Some(f.time)).collect();
     let fields: Vec<_> = recording.fields.iter().filter(|f| contains(&pt.fields, f.time)).cloned().collect();
-    // The reference curve is the exact front of the design's path, drawn beside the model's.
-    let front = WashburnPath::new(&spec.path, spec.inlet_pressure);
+    // The reference curve is the exact front of the design's path (with the curled strip's
+    // head), drawn beside the model's.
+    let model = sim::ReducedModel::new(spec);
+    let front = model.front();
     let reference: Vec<(f64, f64)> = pt.series.iter().map(|&t| (t, front.position_at(t))).collect();
     let data = RunPlotData {
         design: &design.name,

@@ -47,6 +47,7 @@
 #![allow(clippy::needless_range_loop)] // index loops mirror the stencils of seed eqs. 17–20
 
 use super::grid::{Cell, Grid};
+use super::strip_head::HeadProfile;
 use crate::numerics::root::{bracketed_root, RootSettings};
 use crate::numerics::Termination;
 
@@ -250,6 +251,9 @@ pub struct HsmacSolver {
     last_dt: f64,
     full: bool,
     counters: FlowCounters,
+    /// The extra head of the strip's deformation ([`super::strip_head`]) and where the strip
+    /// starts along the path, m.
+    strip_head: Option<(HeadProfile, f64)>,
 }
 
 impl HsmacSolver {
@@ -278,6 +282,7 @@ impl HsmacSolver {
             // A first step that refines with the grid (a tenth of the inertia time at 100 cells).
             last_dt: tau * 10.0 / n as f64,
             full: false,
+            strip_head: None,
             counters: FlowCounters::default(),
             grid,
             cond,
@@ -350,11 +355,33 @@ impl HsmacSolver {
         self.grid.position_at_volume(self.volume)
     }
 
+    /// The same solver with the strip (the path's last segment, from `strip_start`) losing
+    /// `extra(u)` of drive at a wetted length `u`: the head of its deformation. It is taken at
+    /// the front, which is exact for the flux of the liquid column; the interior pressures keep
+    /// the straight strip's head.
+    pub fn with_strip_head(mut self, extra: HeadProfile, strip_start: f64) -> Self {
+        self.strip_head = Some((extra, strip_start));
+        self
+    }
+
+    /// The deformation's head for a front at (f, a), Pa (negative: it adds to the drive).
+    fn extra_head(&self, f: usize, a: f64) -> f64 {
+        let Some((extra, start)) = &self.strip_head else { return 0.0 };
+        let cell = &self.grid.cells[f];
+        let u = cell.start + a * cell.length - start;
+        if u > 0.0 {
+            -extra.eval(u)
+        } else {
+            0.0
+        }
+    }
+
     /// The flux-consistent line solution for a front at (f, a) over a step `dt`, O(1).
     fn solve_line(&mut self, f: usize, a: f64, dt: f64) -> Result<Solved, FlowFailure> {
+        let extra = self.extra_head(f, a);
         let cell = &self.grid.cells[f];
         let (r, l, head) = self.sums.wet(cell, f, a, &self.cond);
-        let drive = self.cond.inlet_pressure + cell.capillary_pressure + head + l * self.flux / dt;
+        let drive = self.cond.inlet_pressure + cell.capillary_pressure + head + extra + l * self.flux / dt;
         let q = drive / (l / dt + r + self.joining(cell));
         if !q.is_finite() {
             return Err(FlowFailure::NonFinite { time: self.time });
@@ -514,6 +541,7 @@ impl HsmacSolver {
     fn coefficients(&mut self, f: usize, a: f64, dt: f64) {
         let (mu, rho) = (self.cond.viscosity, self.cond.density);
         let joining = self.joining(&self.grid.cells[f]);
+        let extra = self.extra_head(f, a);
         let old_front = self.front_cell();
         let cells = &self.grid.cells;
         let lit = self.literal.as_mut().expect("literal state");
@@ -525,6 +553,9 @@ impl HsmacSolver {
                 r += c.resistance(len, mu);
                 l += c.inertance(len, rho);
                 head += rho * c.gravity_along * len;
+            }
+            if i == f {
+                head += extra;
             }
             let q_old = lit.flux[i.min(old_front)];
             lit.denom[i] = l / dt + r + if i == f { joining } else { 0.0 };

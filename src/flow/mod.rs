@@ -6,6 +6,7 @@ pub mod grid;
 pub mod hsmac;
 pub mod path;
 pub mod run;
+pub mod strip_head;
 pub mod washburn;
 
 pub use path::{FeedPath, PathSegment};

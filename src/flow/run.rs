@@ -4,6 +4,7 @@
 
 use super::grid::Grid;
 use super::hsmac::{FlowConditions, FlowCounters, FlowFailure, FlowSnapshot, HsmacSettings, HsmacSolver};
+use super::strip_head::HeadProfile;
 
 /// One accepted step of the front: time, liquid volume and front flux.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,7 +55,7 @@ pub enum FlowEnd<E> {
 }
 
 /// The inputs of a flow run.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct FlowInputs<'a> {
     /// The grid.
     pub grid: &'a Grid,
@@ -66,6 +67,9 @@ pub struct FlowInputs<'a> {
     pub t_end: f64,
     /// Times at which to keep the fields, s.
     pub field_times: &'a [f64],
+    /// The extra head of the strip's deformation and where the strip starts along the path, m
+    /// ([`HsmacSolver::with_strip_head`]).
+    pub strip_head: Option<(HeadProfile, f64)>,
 }
 
 /// Run the flow to `t_end` (or full wetting), calling `observer` at the start and after every
@@ -75,6 +79,9 @@ pub fn run_flow<E>(
     observer: &mut dyn FnMut(&HsmacSolver) -> Result<Proceed, E>,
 ) -> (FlowRun, FlowEnd<E>) {
     let mut solver = HsmacSolver::new(inputs.grid.clone(), inputs.conditions, inputs.settings);
+    if let Some((extra, strip_start)) = inputs.strip_head {
+        solver = solver.with_strip_head(extra, strip_start);
+    }
     let mut history = vec![FrontSample { time: 0.0, volume: solver.liquid_volume(), front_flux: 0.0 }];
     let mut snapshots = Vec::new();
     let mut pending: Vec<f64> =

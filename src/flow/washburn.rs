@@ -18,6 +18,7 @@
 //! front in. Times past a stall are infinite.
 
 use super::path::FeedPath;
+use super::strip_head::{HeadProfile, HeadedSegment};
 use crate::numerics::root::{bracketed_root, RootSettings};
 
 /// Precomputed closed-form front motion on a path.
@@ -26,6 +27,8 @@ pub struct WashburnPath {
     pieces: Vec<Piece>,
     /// Where the front stops for good (the path end, or a stall), m.
     reach: f64,
+    /// The last piece (the strip) with the head of its deformation, if it has one.
+    strip: Option<HeadedSegment>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -168,7 +171,34 @@ impl WashburnPath {
             start += seg.length;
             pieces.push(piece);
         }
-        WashburnPath { pieces, reach: if reach.is_nan() { start } else { reach } }
+        WashburnPath { pieces, reach: if reach.is_nan() { start } else { reach }, strip: None }
+    }
+
+    /// The same path with the strip (its last segment) losing `extra(u)` of drive, Pa, at a
+    /// distance `u` into it: the hydrostatic head of the strip's deformation
+    /// ([`super::strip_head`]).
+    pub fn with_strip_head(mut self, extra: HeadProfile) -> Self {
+        let Some(p) = self.pieces.last().copied() else { return self };
+        let coefficients =
+            (p.upstream_resistance, p.resistance_per_length, p.storage, p.drive, p.head_gradient, p.length);
+        let strip = HeadedSegment::new(coefficients, extra);
+        let closed_form_stall = p.stall().map(|u| p.start + u);
+        if self.reach >= self.length() || closed_form_stall == Some(self.reach) {
+            self.reach = strip.stall().map_or(p.start + p.length, |u| p.start + u);
+        }
+        self.strip = Some(strip);
+        self
+    }
+
+    /// The headed strip, if `piece` is the last one and has a head.
+    fn headed(&self, piece: &Piece) -> Option<&HeadedSegment> {
+        let last = self.pieces.last()?;
+        (piece.start == last.start && piece.length == last.length).then_some(self.strip.as_ref()).flatten()
+    }
+
+    /// The extra head of the strip's deformation, if the path has one.
+    pub fn strip_head(&self) -> Option<&HeadProfile> {
+        self.strip.as_ref().map(HeadedSegment::extra)
     }
 
     /// Path length, m.
@@ -191,7 +221,8 @@ impl WashburnPath {
     pub fn time_at(&self, s: f64) -> f64 {
         let s = s.clamp(0.0, self.length());
         let piece = self.piece_at_position(s);
-        piece.start_time + piece.time_for(s - piece.start)
+        let u = s - piece.start;
+        piece.start_time + self.headed(&piece).map_or_else(|| piece.time_for(u), |h| h.time_for(u))
     }
 
     /// Front position at time `t`, m.
@@ -201,7 +232,9 @@ impl WashburnPath {
         }
         let i = self.pieces.partition_point(|p| p.start_time <= t).saturating_sub(1);
         let piece = self.pieces[i];
-        (piece.start + piece.distance_after(t - piece.start_time).min(piece.length)).min(self.reach)
+        let tau = t - piece.start_time;
+        let u = self.headed(&piece).map_or_else(|| piece.distance_after(tau), |h| h.distance_after(tau));
+        (piece.start + u.min(piece.length)).min(self.reach)
     }
 
     /// Time to wet the whole path, s (infinite if the front stalls).
@@ -216,7 +249,7 @@ impl WashburnPath {
         let piece = self.piece_at_position(front);
         let u = front - piece.start;
         let resistance = piece.upstream_resistance + piece.resistance_per_length * u;
-        let drive = (piece.drive - piece.head_gradient * u).max(0.0);
+        let drive = self.headed(&piece).map_or(piece.drive - piece.head_gradient * u, |h| h.drive_at(u)).max(0.0);
         if resistance > 0.0 {
             drive / resistance
         } else if drive > 0.0 {

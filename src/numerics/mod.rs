@@ -4,6 +4,7 @@
 //! `TerminationStatus`), never a bare number.
 
 pub mod banded;
+pub mod chebyshev;
 pub mod gauss;
 pub mod maximum;
 pub mod qmc;

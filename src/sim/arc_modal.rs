@@ -24,6 +24,7 @@
 //! stops once the first overshoot after the stop is past (the later, damped ones are lower).
 
 use crate::beam::ritz::{Coordinates, DofMatrix, Evaluation, FrontMotion, RitzSection, RitzStrip, DOF};
+use crate::beam::statics::StaticSolver;
 use crate::beam::{dynamics, modal};
 use crate::flow::WashburnPath;
 
@@ -60,7 +61,7 @@ impl Front {
     fn new(spec: &ValveSpec) -> Front {
         let lam = &spec.laminate;
         Front {
-            path: WashburnPath::new(&spec.path, spec.inlet_pressure),
+            path: super::head::front(spec, &StripModel::new(spec), &StaticSolver::new(spec.beam_nodes)),
             strip_start: spec.path.strip_start(),
             length: spec.strip_length,
             pore_area: lam.paper.porosity * lam.width * lam.paper.thickness,

@@ -88,7 +88,16 @@ pub fn flow_conditions(spec: &ValveSpec) -> FlowConditions {
 
 /// The flow inputs of `spec` on `grid`.
 pub fn flow_inputs<'a>(spec: &ValveSpec, grid: &'a Grid, field_times: &'a [f64]) -> FlowInputs<'a> {
-    FlowInputs { grid, conditions: flow_conditions(spec), settings: spec.hsmac, t_end: spec.t_end, field_times }
+    let strip = super::strip::StripModel::new(spec);
+    let extra = super::head::profile(spec, &strip, &crate::beam::statics::StaticSolver::new(spec.beam_nodes));
+    FlowInputs {
+        grid,
+        conditions: flow_conditions(spec),
+        settings: spec.hsmac,
+        t_end: spec.t_end,
+        field_times,
+        strip_head: extra.map(|e| (e, spec.path.strip_start())),
+    }
 }
 
 /// The status of a flow run's end (an observer's own failure passes through).

@@ -15,6 +15,7 @@ pub mod dynamic;
 pub mod events;
 mod forcing;
 pub mod frames;
+pub mod head;
 mod modal_step;
 pub mod permeability;
 pub mod quasi_static;
@@ -76,7 +77,7 @@ pub fn plan<'a>(spec: &'a ValveSpec, options: &RunOptions) -> Result<Plan<'a>, B
     if let Some(w) = events.self_contact.as_ref().map(contact_warning) {
         choice.warnings.push(w);
     }
-    if let Some(w) = permeability::warning(spec, &events) {
+    if let Some(w) = permeability::warning(spec, &events, model.front()) {
         choice.warnings.push(w);
     }
     let output = budget::OutputSize {

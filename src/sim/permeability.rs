@@ -66,13 +66,25 @@ fn papers(spec: &ValveSpec) -> Vec<Vec<usize>> {
 
 /// The sensitivities of the actuation and full-wetting times of `events` (those that happen)
 /// to each estimated paper's permeability in `spec`; empty when none is estimated.
-pub fn dependences(spec: &ValveSpec, events: &ReducedEvents) -> Vec<Dependence> {
-    papers(spec).iter().flat_map(|group| paper_dependences(spec, events, group)).collect()
+pub fn dependences(spec: &ValveSpec, events: &ReducedEvents, front: &WashburnPath) -> Vec<Dependence> {
+    papers(spec).iter().flat_map(|group| paper_dependences(spec, events, front, group)).collect()
 }
 
 /// The sensitivities of the times of `events` to the `k` of the segments `group`.
-fn paper_dependences(spec: &ValveSpec, events: &ReducedEvents, group: &[usize]) -> Vec<Dependence> {
-    let front = |f: f64| WashburnPath::new(&scaled(&spec.path, group, f), spec.inlet_pressure);
+fn paper_dependences(
+    spec: &ValveSpec,
+    events: &ReducedEvents,
+    nominal: &WashburnPath,
+    group: &[usize],
+) -> Vec<Dependence> {
+    // The strip's deformation head does not depend on k: each scaled front keeps it.
+    let front = |f: f64| {
+        let path = WashburnPath::new(&scaled(&spec.path, group, f), spec.inlet_pressure);
+        match nominal.strip_head() {
+            Some(extra) => path.with_strip_head(extra.clone()),
+            None => path,
+        }
+    };
     let (up, down) = (front(LOG_STEP.exp()), front((-LOG_STEP).exp()));
     let (half, double) = (front(0.5), front(2.0));
     let paper = segment_names(spec, group);
@@ -104,10 +116,10 @@ fn segment_names(spec: &ValveSpec, group: &[usize]) -> String {
 
 /// A `permeability-estimated` warning when a reported time of `events` depends on the
 /// estimated permeabilities of `spec` by more than its error budget (`|S| > budget`).
-pub fn warning(spec: &ValveSpec, events: &ReducedEvents) -> Option<Warning> {
+pub fn warning(spec: &ValveSpec, events: &ReducedEvents, front: &WashburnPath) -> Option<Warning> {
     let over: Vec<Dependence> =
         // A NaN sensitivity (a front that stalls within the step) counts as over the budget.
-        dependences(spec, events).into_iter().filter(|d| d.sensitivity.abs() > spec.error_budget || d.sensitivity.is_nan()).collect();
+        dependences(spec, events, front).into_iter().filter(|d| d.sensitivity.abs() > spec.error_budget || d.sensitivity.is_nan()).collect();
     if over.is_empty() {
         return None;
     }

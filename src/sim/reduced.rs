@@ -20,11 +20,11 @@
 //! `|κ| l = 2π` ([`crate::beam::contact`]); a loaded one is checked at the samples and the
 //! first contact bisected between them.
 
-use std::cell::Cell;
+use std::cell::{Cell, OnceCell};
 
 use crate::beam::contact::{self, Contact};
 use crate::beam::statics::{StaticFailure, StaticShape, StaticSolver};
-use crate::flow::WashburnPath;
+use crate::flow::{FeedPath, WashburnPath};
 use crate::numerics::root::{bracketed_root, RootSettings};
 
 use super::events;
@@ -44,7 +44,12 @@ pub struct Travel {
 /// The reduced model of one valve.
 #[derive(Debug, Clone)]
 pub struct ReducedModel {
-    front: WashburnPath,
+    /// The front, built when first needed: under weight it takes the elastica at a few wetted
+    /// lengths ([`super::head`]), which a fit of shapes against wetted lengths never needs.
+    front: OnceCell<WashburnPath>,
+    path: FeedPath,
+    inlet_pressure: f64,
+    beam_nodes: usize,
     strip: StripModel,
     statics: StaticSolver,
     strip_start: f64,
@@ -66,7 +71,10 @@ impl ReducedModel {
     /// Build the model of `spec`.
     pub fn new(spec: &ValveSpec) -> Self {
         ReducedModel {
-            front: WashburnPath::new(&spec.path, spec.inlet_pressure),
+            front: OnceCell::new(),
+            path: spec.path.clone(),
+            inlet_pressure: spec.inlet_pressure,
+            beam_nodes: spec.beam_nodes,
             strip: StripModel::new(spec),
             statics: StaticSolver::new(spec.beam_nodes),
             strip_start: spec.path.strip_start(),
@@ -76,7 +84,10 @@ impl ReducedModel {
 
     /// The closed-form front model.
     pub fn front(&self) -> &WashburnPath {
-        &self.front
+        // A solver of its own, so that the shapes' warm starts do not depend on when it is built.
+        self.front.get_or_init(|| {
+            super::head::front_on(&self.path, self.inlet_pressure, &self.strip, &StaticSolver::new(self.beam_nodes))
+        })
     }
 
     /// The strip.
@@ -86,20 +97,20 @@ impl ReducedModel {
 
     /// Wetted strip length at time `t`, m.
     pub fn wetted_length(&self, t: f64) -> f64 {
-        (self.front.position_at(t) - self.strip_start).clamp(0.0, self.strip.length)
+        (self.front().position_at(t) - self.strip_start).clamp(0.0, self.strip.length)
     }
 
     /// Time at which the strip's wetted length reaches `l`, s (infinite if it never does).
     pub fn time_at_wetted_length(&self, l: f64) -> f64 {
-        self.front.time_at(self.strip_start + l.clamp(0.0, self.strip.length))
+        self.front().time_at(self.strip_start + l.clamp(0.0, self.strip.length))
     }
 
     /// Time at which liquid reaches the strip, s (infinite if it never does).
     pub fn strip_start_time(&self) -> f64 {
-        if self.front.reach() <= self.strip_start && self.strip_start > 0.0 {
+        if self.front().reach() <= self.strip_start && self.strip_start > 0.0 {
             return f64::INFINITY;
         }
-        self.front.time_at(self.strip_start)
+        self.front().time_at(self.strip_start)
     }
 
     /// Whether the shape needs the elastica (dead loads, or a curved dry part).
@@ -150,7 +161,7 @@ impl ReducedModel {
         let travel = self.travel(l).map_err(|e| static_status(e, t))?;
         Ok(SeriesRow {
             time: t,
-            front_position: self.front.position_at(t),
+            front_position: self.front().position_at(t),
             wetted_length: l,
             tip_travel: travel.tip,
             front_point_travel: travel.front_point,
@@ -196,7 +207,7 @@ pub const EVENT_SAMPLES: usize = 128;
 /// Actuation time, maximum travel and full-wetting time of `model` up to `t_end`.
 pub fn events(model: &ReducedModel, gap: f64, t_end: f64) -> ReducedEvents {
     let l_end = model.wetted_length(t_end);
-    let full = model.front.full_wet_time();
+    let full = model.front().full_wet_time();
     let full_wet_time = (full <= t_end).then_some(full);
     let found = if model.is_loaded() { sampled_events(model, gap, l_end) } else { Ok(arc_events(model, gap, l_end)) };
     let time = |l: f64| if l <= 0.0 { 0.0 } else { model.time_at_wetted_length(l).min(t_end) };

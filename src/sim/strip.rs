@@ -75,6 +75,12 @@ impl StripModel {
         }
     }
 
+    /// The weight per mass in the strip's frame, `[along, across]` (along the clamp's tangent
+    /// toward the tip, across toward the tape side), m/s².
+    pub fn gravity(&self) -> [f64; 2] {
+        [self.weight[1], self.weight[0]]
+    }
+
     /// Whether any dead load acts (weight or an axial force).
     pub fn has_dead_loads(&self) -> bool {
         self.weight != [0.0, 0.0] || self.axial_tension != 0.0

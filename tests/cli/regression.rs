@@ -317,12 +317,14 @@ fn axial_load_moment_on_the_deformed_centreline() {
 #[test]
 fn orientation_counts_the_weight_once() {
     // statics.py case 5: tape face down, clamp-fed, liquid climbing at the incline; the
-    // weight bends the strip by g cos α and loads it axially by g sin α.
+    // weight bends the strip by g cos α and loads it axially by g sin α. The travels are
+    // statics.py's; the times are curled_head.py's, whose front takes its head on the curled
+    // strip (statics.py's straight-strip times were 1.7687222, 1.6223008, 1.5290501, 1.8098473 s).
     let cases = [
-        (90.0, 1.7687222, 8.3500312e-3),
-        (60.0, 1.6223008, 8.5939996e-3),
-        (30.0, 1.5290501, 8.7003708e-3),
-        (-90.0, 1.8098473, 7.8875215e-3),
+        (90.0, 1.7686430, 8.3500312e-3),
+        (60.0, 1.6214648, 8.5939996e-3),
+        (30.0, 1.5277989, 8.7003708e-3),
+        (-90.0, 1.8099280, 7.8875215e-3),
     ];
     for (incline, t_ref, z_ref) in cases {
         let text = seed_with("gravity = \"none\"", &format!("gravity = \"toward-tape\"\npath_incline_deg = {incline}"));

@@ -12,6 +12,7 @@ mod vtk_support;
 mod architecture;
 mod beam;
 mod coupled;
+mod curled_head;
 mod dynamic_reference;
 mod envelope;
 mod fuzz;

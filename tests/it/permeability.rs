@@ -1,11 +1,7 @@
 //! Issue 19, item 2: every incline depends on the catalog's estimated permeability through
 //! `P_c = ψ φ μ / (2k)`. The run says how much (`permeability-estimated`), `[robustness]` can
-//! spread `k`, against the closed form of the climbing front.
-//!
-//! A uniform strip climbing at `α` from a reservoir: `φ dl/dt = (k/μ)(P_c − ρ g sin α l)/l`,
-//! so with `a = ψ/2` and `b = kρg sin α/(μφ)`, `t(l) = (l²/a) f(x)`, `x = b l/a`,
-//! `f(x) = (−x − ln(1 − x))/x²` (tools/reference/statics.py). At fixed `ψ`, `x ∝ k`, so
-//! `d ln t/d ln k = x f'(x)/f(x)` and halving `k` gives `t f(x/2)/f(x)`.
+//! spread `k`. The references: tools/reference/curled_head.py (the front with the head on the
+//! curled strip, issue 19 item 1), and Darcy's closed form for an inlet head.
 
 use crate::common;
 
@@ -14,24 +10,6 @@ use bmac::design::Catalog;
 use bmac::sim::{self, permeability, reduced, ReducedModel, RunOptions};
 use common::{parse, rel, seed_with};
 use statrs::distribution::{ContinuousCDF, Normal};
-
-/// `f(x) = (−x − ln(1 − x))/x²`.
-fn f(x: f64) -> f64 {
-    (-x - (-x).ln_1p()) / (x * x)
-}
-
-/// `f'(x) = (x/(1 − x) + 2 + 2 ln(1 − x)/x)/x²`.
-fn f_prime(x: f64) -> f64 {
-    (x / (1.0 - x) + 2.0 + 2.0 * (-x).ln_1p() / x) / (x * x)
-}
-
-/// `x = b l/a` of the seed's paper and water at `alpha_deg` for a front at `l` (m), with the
-/// permeability scaled by `scale`.
-fn x_of(l: f64, alpha_deg: f64, scale: f64) -> f64 {
-    let (psi, k, rho, mu, phi, g) = (8.344e-6, 2e-12 * scale, 998.2, 1.002e-3, 0.75, 9.80665);
-    let b = k * rho * g * alpha_deg.to_radians().sin() / (mu * phi);
-    b * l / (psi / 2.0)
-}
 
 /// The seed strip, tape face down, climbing at `alpha` (statics.py case 5).
 fn inclined(alpha: f64) -> String {
@@ -45,37 +23,57 @@ fn warning_of(text: &str) -> Option<sim::Warning> {
 }
 
 fn dependences(spec: &sim::ValveSpec) -> Vec<permeability::Dependence> {
-    permeability::dependences(spec, &reduced::events(&ReducedModel::new(spec), spec.gap, spec.t_end))
+    let model = ReducedModel::new(spec);
+    permeability::dependences(spec, &reduced::events(&model, spec.gap, spec.t_end), model.front())
+}
+
+/// The k-sensitivities of tools/reference/curled_head.json (the head on the curled strip, an
+/// elastica under its weight at each wetted length): for `case`, per event, `(time, S, halved,
+/// doubled)`.
+fn curled_reference(case: &str) -> Vec<(f64, f64, f64, f64)> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tools/reference/curled_head.json");
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    ["actuation_3mm", "full_wetting"]
+        .iter()
+        .map(|e| {
+            let v = &json["_k_sensitivity"][case][e];
+            let f = |k: &str| v[k].as_f64().unwrap();
+            (f("time_s"), f("dlnt_dlnk"), f("halved_k_rel_change"), f("doubled_k_rel_change"))
+        })
+        .collect()
+}
+
+/// The dependences of `text`'s times on k against `reference` (time, S, halved, doubled).
+fn assert_dependences(text: &str, reference: &[(f64, f64, f64, f64)]) -> Vec<permeability::Dependence> {
+    let d = dependences(&parse(text).unwrap().spec);
+    assert_eq!(d.iter().map(|d| d.what).collect::<Vec<_>>(), ["actuation", "full wetting"]);
+    for (dep, &(time, s, half, double)) in d.iter().zip(reference) {
+        println!(
+            "{}: t = {:.9} s ({time:.9}); S = {:.6e} ({s:.6e}); halved {:+.5} % ({:+.5} %), doubled {:+.5} % ({:+.5} %)",
+            dep.what,
+            dep.time,
+            dep.sensitivity,
+            dep.halved_doubled.0 * 100.0,
+            half * 100.0,
+            dep.halved_doubled.1 * 100.0,
+            double * 100.0
+        );
+        // The reference's elastica and quadrature are exact to 1e-13; bmac's finite-difference
+        // elastica moves the actuation's wetted length by about 1e-6 (measured 7e-7 on the time,
+        // 5e-7 on S).
+        assert!(rel(dep.time, time) < 3e-6, "{}: {} vs {time}", dep.what, dep.time);
+        assert!(rel(dep.sensitivity, s) < 1e-4, "{}: {} vs {s}", dep.what, dep.sensitivity);
+        assert!((dep.halved_doubled.0 - half).abs() < 1e-6 && (dep.halved_doubled.1 - double).abs() < 1e-6);
+    }
+    d
 }
 
 #[test]
 fn a_30_degree_incline_warns_that_the_estimated_permeability_moves_the_times() {
-    let spec = parse(&inclined(30.0)).unwrap().spec;
-    let d = dependences(&spec);
-    assert_eq!(d.iter().map(|d| d.what).collect::<Vec<_>>(), ["actuation", "full wetting"]);
-    // statics.json, case 5 at +30°: actuation at a wetted length of 3.558623528860779 mm;
-    // full wetting at 20 mm, 50.0327016 s.
-    for (dep, l) in d.iter().zip([3.558623528860779e-3, 20e-3]) {
-        let x = x_of(l, 30.0, 1.0);
-        let s = x * f_prime(x) / f(x);
-        let (half, double) = (f(x / 2.0) / f(x) - 1.0, f(2.0 * x) / f(x) - 1.0);
-        println!(
-            "{}: S = {:.6e} (closed form {s:.6e}); halved {:+.4} %, doubled {:+.4} % (closed form {:+.4} %, {:+.4} %)",
-            dep.what,
-            dep.sensitivity,
-            dep.halved_doubled.0 * 100.0,
-            dep.halved_doubled.1 * 100.0,
-            half * 100.0,
-            double * 100.0
-        );
-        // The central difference's O(h²) and the wetted length's 1e-7: measured 2e-7.
-        assert!(rel(dep.sensitivity, s) < 1e-5, "{}: {} vs {s}", dep.what, dep.sensitivity);
-        assert!((dep.halved_doubled.0 - half).abs() < 1e-7 && (dep.halved_doubled.1 - double).abs() < 1e-7);
-    }
-    assert!(rel(d[1].time, 50.032701636907134) < 1e-9);
-    // The issue's numbers: halving or doubling k moves full wetting by −2.1 % and +4.6 %.
-    assert!((d[1].halved_doubled.0 + 0.0214).abs() < 5e-4 && (d[1].halved_doubled.1 - 0.0462).abs() < 5e-4);
-    // Before, no warning; now one, with the larger |S| (full wetting's) as its estimate.
+    // The head on the curled strip: before it the times were the straight incline's closed form
+    // (full wetting 50.0327 s, halving or doubling k moving it by −2.1 % and +4.6 %, as the
+    // issue says); the curl lowers the front, so now 48.6324 s, −0.72 % and +1.47 %.
+    let d = assert_dependences(&inclined(30.0), &curled_reference("incline+30_toward-tape_clamp"));
     let w = warning_of(&inclined(30.0)).expect("a permeability-estimated warning");
     println!("{}", w.message);
     assert!(rel(w.estimated_error.unwrap(), d[1].sensitivity) < 1e-12);
@@ -83,15 +81,23 @@ fn a_30_degree_incline_warns_that_the_estimated_permeability_moves_the_times() {
 }
 
 #[test]
+fn a_level_strip_under_its_weight_depends_on_k_through_its_curl() {
+    // Level and tape face down, the strip curls downward and the front falls 8.6 mm below the
+    // clamp at full wetting: ρ g H against P_c, so full wetting depends on k (S = −2.6e-2).
+    let text = seed_with("gravity = \"none\"", "gravity = \"toward-tape\"");
+    let d = assert_dependences(&text, &curled_reference("level_toward-tape_clamp"));
+    let w = warning_of(&text).expect("a permeability-estimated warning");
+    assert!(rel(w.estimated_error.unwrap(), d[1].sensitivity.abs()) < 1e-12, "{}", w.message);
+}
+
+#[test]
 fn level_strips_and_given_permeabilities_do_not_warn() {
-    // Level, one paper, no inlet head: only k P_c = ψφμ/2 enters, so S is zero to round-off.
-    for text in
-        [seed_with("t_end_s = 300.0", "t_end_s = 300.0"), seed_with("gravity = \"none\"", "gravity = \"toward-tape\"")]
-    {
-        assert_eq!(warning_of(&text).map(|w| w.message), None);
-        let spec = parse(&text).unwrap().spec;
-        assert!(dependences(&spec).iter().all(|d| d.sensitivity.abs() < 1e-12), "{:?}", dependences(&spec));
-    }
+    // Level, one paper, no weight, no inlet head: only k P_c = ψφμ/2 enters, so S is zero to
+    // round-off.
+    let text = seed_with("t_end_s = 300.0", "t_end_s = 300.0");
+    assert_eq!(warning_of(&text).map(|w| w.message), None);
+    let spec = parse(&text).unwrap().spec;
+    assert!(dependences(&spec).iter().all(|d| d.sensitivity.abs() < 1e-12), "{:?}", dependences(&spec));
     // A permeability the design gives is not the catalog's estimate: no warning, and the same
     // hash as the design that takes it from the catalog (the hash is of the inputs alone).
     let given = inclined(30.0).replace("grade = \"whatman-41\"", "grade = \"whatman-41\"\npermeability_m2 = 2e-12");
@@ -132,15 +138,18 @@ fn a_sweep_or_a_sample_that_sets_the_permeability_clears_the_estimate() {
 
 #[test]
 fn robustness_spreads_the_permeability_into_the_actuation_quantiles() {
-    // A lognormal k of median 2e-12 m² and cv 1 (an order-of-magnitude estimate): the
-    // actuation's wetted length does not depend on k, and t grows with k, so the actuation's
-    // p-quantile is t₀ f(x₀ e^{σ z_p})/f(x₀), σ = √ln 2. The type-7 percentile of N Owen-
-    // scrambled Sobol points lies between the exact quantiles at ⌊h⌋/N and (⌈h⌉+1)/N,
-    // h = (N − 1) p (tests/cli/robust_percentiles.rs), here N = 64.
+    // A lognormal k of median 2e-12 m² and cv 1 (an order-of-magnitude estimate) on the level
+    // seed strip with an inlet head P_in and no weight: Darcy gives `l² = (ψ + 2k P_in/(φμ)) t`
+    // (the drive is P_c + P_in and k P_c = ψφμ/2), the actuation's wetted length does not depend
+    // on k, and t falls as k grows, so the actuation's p-quantile is
+    // `t₀ (ψ + 2k₀P_in/(φμ)) / (ψ + 2k₀ e^{σ z_{1−p}} P_in/(φμ))`, σ = √ln 2. The type-7
+    // percentile of N Owen-scrambled Sobol points lies between the exact quantiles at ⌊h⌋/N
+    // and (⌈h⌉+1)/N, h = (N − 1) p (tests/cli/robust_percentiles.rs), here N = 64.
     let n = 64usize;
+    let p_in = 400.0;
     let text = format!(
         "{}\n[robustness]\nsamples = {n}\ndistribution = \"lognormal\"\n[robustness.relative_sd]\n\"paper.permeability_m2\" = 1.0\n",
-        inclined(30.0)
+        seed_with("side = \"clamp\"", &format!("side = \"clamp\"\ninlet_pressure_pa = {p_in}"))
     );
     let design = parse(&text).unwrap();
     let catalog = Catalog::builtin();
@@ -150,9 +159,10 @@ fn robustness_spreads_the_permeability_into_the_actuation_quantiles() {
     let s =
         bmac::robust::evaluate(&keyed, &design.inputs, (&nominal, &RunOptions::default()), r, "test", None).unwrap();
     let t0 = nominal.actuation_time.unwrap();
-    let x0 = x_of(3.558623528860779e-3, 30.0, 1.0);
+    let (psi, k0, mu, phi) = (8.344e-6, 2e-12, 1.002e-3, 0.75);
+    let rate = |k: f64| psi + 2.0 * k * p_in / (phi * mu);
     let sigma = 2f64.ln().sqrt();
-    let q = |p: f64| t0 * f(x0 * (sigma * Normal::standard().inverse_cdf(p)).exp()) / f(x0);
+    let q = |p: f64| t0 * rate(k0) / rate(k0 * (sigma * Normal::standard().inverse_cdf(1.0 - p)).exp());
     for (p, got) in [(0.05, s.actuation_p05_s), (0.50, s.actuation_p50_s), (0.95, s.actuation_p95_s)] {
         let got = got.unwrap();
         let h = (n - 1) as f64 * p;
@@ -160,6 +170,6 @@ fn robustness_spreads_the_permeability_into_the_actuation_quantiles() {
         println!("p{p}: {got:.6} s in [{lo:.6}, {hi:.6}] (closed form {:.6} s; nominal {t0:.6} s)", q(p));
         assert!(lo * (1.0 - 1e-9) <= got && got <= hi * (1.0 + 1e-9), "p{p}: {got} outside [{lo}, {hi}]");
     }
-    // The spread is real: p05 −0.55 %, p95 +2.2 % of the nominal at N = 256.
+    // The spread is real.
     assert!(s.actuation_p95_s.unwrap() / s.actuation_p05_s.unwrap() > 1.01);
 }
