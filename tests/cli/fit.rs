@@ -325,3 +325,44 @@ fn the_joint_wet_modulus_fit_never_returns_a_meaningless_interval() {
     // choice of wetted lengths separates them (measured: 0 of 200 replicates over 1-20 mm);
     // under the strip's weight the rigidity enters too (docs/model.md, "Calibration").
 }
+
+#[test]
+#[ignore = "slow tier: 200 joint fits of a loaded strip, about 30 s; .ci/run runs it"]
+fn under_its_weight_the_joint_wet_modulus_fit_covers_both_parameters() {
+    // Tape face down, the strip's weight bends it by q/EI, so the deflections tell the wet
+    // rigidity apart from the stress-free curvature (docs/model.md, "Calibration"). A 40 mm
+    // seed strip (the sag grows as L⁴; on the 20 mm one only 145 of 200 replicates identify
+    // both at this error); synthetic front-point deflections at 20 wetted lengths over 2-40 mm
+    // with a 0.01 mm reading error, from ε_max = 0.008 and E_wet = 20 MPa: over 200 noise draws
+    // both must be identifiable, and each 95 % interval must cover its truth between 90 % and
+    // 99 % of the time (a binomial 95 % range about 0.95 is 0.92-0.98). Measured: 200 of 200,
+    // 96.0 % and 95.5 %, correlation 0.993.
+    let text = common::seed_with("gravity = \"none\"", "gravity = \"toward-tape\"")
+        .replace("length_mm = 20.0", "length_mm = 40.0");
+    let design = common::parse(&text).unwrap();
+    let catalog = Catalog::builtin();
+    let parameters = vec![Parameter::HygroStrainMax, Parameter::ModulusWet];
+    let model = DeflectionModel { design: &design, catalog: &catalog, point: Point::Front, parameters };
+    let lengths: Vec<f64> = (1..=20).map(|k| k as f64 * 2e-3).collect();
+    let truth = [0.008, 20.0];
+    let (mut covered, mut identified, mut correlation) = ([0usize; 2], 0usize, 0.0f64);
+    let replicates = 200u64;
+    for seed in 0..replicates {
+        let d = deflection_replicate(&model, &lengths, 1000 + seed, 0.01);
+        let f = fit_deflection(&model, &Abscissa::WettedLength(lengths.clone()), &d).unwrap().fit;
+        if f.identifiable == [true, true] {
+            identified += 1;
+        }
+        for (i, c) in covered.iter_mut().enumerate() {
+            let (lo, hi) = f.ci95[i];
+            *c += usize::from(lo <= truth[i] && truth[i] <= hi);
+        }
+        correlation += f.correlation[0][1] / replicates as f64;
+    }
+    let rate = covered.map(|c| c as f64 / replicates as f64);
+    println!("identifiable in {identified} of {replicates}; coverage {rate:?}; mean correlation {correlation:.3}");
+    assert_eq!(identified as u64, replicates, "both parameters are identifiable under the weight");
+    for r in rate {
+        assert!((0.90..=0.99).contains(&r), "coverage {r}");
+    }
+}
