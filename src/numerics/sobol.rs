@@ -9,10 +9,15 @@
 //! with `V` the variance of the `2N` outputs `f(A) ∪ f(B)`. The first-order sum takes
 //! `f(B) − f̄` (`f̄` the mean of those outputs) in place of `f(B)`: the expectation is the same
 //! (`f(A_B^i) − f(A)` has mean zero), but the estimator's variance no longer grows with `f̄²`,
-//! which for an actuation time of 1.8 ± 0.2 s is what would otherwise dominate its interval. An output that does not vary
-//! (`V = 0`) has no indices (NaN). The 95 % intervals are bootstrap percentile intervals:
-//! `reps` resamples of the `N` rows with replacement, drawn by a seeded SplitMix64, so that
-//! they are reproducible.
+//! which for an actuation time of 1.8 ± 0.2 s is what would otherwise dominate its error. An
+//! output that does not vary (`V = 0`) has no indices (NaN).
+//!
+//! These are the estimators Saltelli et al. (2010) recommend (their Table 2: (b) for the
+//! first order, (f), Jansen's, for the total), and those of SALib's `sobol.analyze`. The
+//! intervals come from independent replicates of the design
+//! (`sweep::sensitivity::estimate`), not from here: the rows of a scrambled Sobol
+//! design are not independent, so resampling them (a bootstrap) measures the error of a
+//! Monte Carlo design, many times the design's own.
 
 /// The outputs of one Saltelli design: `a[j]`, `b[j]`, and `ab[i][j]` for parameter `i`.
 #[derive(Debug, Clone, Copy)]
@@ -29,7 +34,7 @@ pub struct Indices {
     pub st: Vec<f64>,
 }
 
-/// One parameter's indices with their bootstrap 95 % intervals `[lo, hi]`.
+/// One parameter's indices with their 95 % intervals `[lo, hi]` (NaN where there is none).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IndexEstimate {
     pub s1: f64,
@@ -38,8 +43,7 @@ pub struct IndexEstimate {
     pub st_ci95: [f64; 2],
 }
 
-/// The indices over the rows `rows` (each row index once or, for a bootstrap resample,
-/// repeated).
+/// The indices over the rows `rows` of `f` (all of them, or one replicate's).
 pub fn indices(f: SaltelliOutputs, rows: &[usize]) -> Indices {
     let n = rows.len() as f64;
     let mean = rows.iter().map(|&j| f.a[j] + f.b[j]).sum::<f64>() / (2.0 * n);
@@ -59,15 +63,6 @@ pub fn indices(f: SaltelliOutputs, rows: &[usize]) -> Indices {
     Indices { s1, st }
 }
 
-/// SplitMix64 (Steele et al. 2014): the bootstrap's seeded stream.
-fn splitmix(state: &mut u64) -> u64 {
-    *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
-
 /// The type-7 `p`-quantile of ascending `sorted` (non-empty, finite).
 pub fn quantile_sorted(sorted: &[f64], p: f64) -> f64 {
     let h = (sorted.len() - 1) as f64 * p;
@@ -78,45 +73,6 @@ pub fn quantile_sorted(sorted: &[f64], p: f64) -> f64 {
     } else {
         a + (h - lo as f64) * (b - a)
     }
-}
-
-/// The 2.5 % and 97.5 % quantiles of `values`, NaN ignored (`[NaN, NaN]` if all are).
-fn interval(mut values: Vec<f64>) -> [f64; 2] {
-    values.retain(|x| !x.is_nan());
-    if values.is_empty() {
-        return [f64::NAN; 2];
-    }
-    values.sort_by(f64::total_cmp);
-    [quantile_sorted(&values, 0.025), quantile_sorted(&values, 0.975)]
-}
-
-/// The indices of every parameter with bootstrap 95 % intervals over `reps` resamples.
-pub fn estimate(f: SaltelliOutputs, reps: usize, seed: u64) -> Vec<IndexEstimate> {
-    let n = f.a.len();
-    let all: Vec<usize> = (0..n).collect();
-    let point = indices(f, &all);
-    let k = f.ab.len();
-    let (mut s1s, mut sts) = (vec![Vec::with_capacity(reps); k], vec![Vec::with_capacity(reps); k]);
-    let mut state = seed;
-    let mut rows = vec![0usize; n];
-    for _ in 0..reps {
-        for r in rows.iter_mut() {
-            *r = (splitmix(&mut state) % n as u64) as usize;
-        }
-        let b = indices(f, &rows);
-        for i in 0..k {
-            s1s[i].push(b.s1[i]);
-            sts[i].push(b.st[i]);
-        }
-    }
-    (0..k)
-        .map(|i| IndexEstimate {
-            s1: point.s1[i],
-            s1_ci95: interval(std::mem::take(&mut s1s[i])),
-            st: point.st[i],
-            st_ci95: interval(std::mem::take(&mut sts[i])),
-        })
-        .collect()
 }
 
 #[cfg(test)]
@@ -151,16 +107,15 @@ mod tests {
         (a, b, ab)
     }
 
-    fn assert_within(name: &str, got: &[IndexEstimate], s1: &[f64], st: &[f64]) {
-        for (i, g) in got.iter().enumerate() {
-            assert!(g.s1_ci95[0] <= s1[i] && s1[i] <= g.s1_ci95[1], "{name} S1[{i}] = {s1:?}[{i}] not in {g:?}");
-            assert!(g.st_ci95[0] <= st[i] && st[i] <= g.st_ci95[1], "{name} ST[{i}] = {st:?}[{i}] not in {g:?}");
-            assert!(g.s1_ci95[1] - g.s1_ci95[0] < 0.1 && g.st_ci95[1] - g.st_ci95[0] < 0.1, "{name}: {g:?}");
+    /// `got` against `exact` within `tol`.
+    fn assert_near(name: &str, got: &[f64], exact: &[f64], tol: f64) {
+        for (i, (g, e)) in got.iter().zip(exact).enumerate() {
+            assert!((g - e).abs() < tol, "{name}[{i}]: {g} against {e} (tolerance {tol})");
         }
     }
 
     #[test]
-    fn ishigami_indices_lie_in_their_intervals() {
+    fn ishigami_indices_match_the_closed_form() {
         // Ishigami & Homma (1990), a = 7, b = 0.1, x ~ U(-π, π)³; exact indices from
         // V = a²/8 + b π⁴/5 + b² π⁸/18 + 1/2 (Saltelli et al. 2008, §3.6).
         let (a7, b) = (7.0, 0.1);
@@ -174,8 +129,12 @@ mod tests {
         let st = [(v1 + v13) / v, v2 / v, v13 / v];
         assert!((s1[0] - 0.3139).abs() < 1e-4 && (s1[1] - 0.4424).abs() < 1e-4 && (st[2] - 0.2437).abs() < 1e-4);
         let (fa, fb, fab) = design(3, 8192, -pi, pi, model);
-        let got = estimate(SaltelliOutputs { a: &fa, b: &fb, ab: &fab }, 500, 1);
-        assert_within("ishigami", &got, &s1, &st);
+        let all: Vec<usize> = (0..8192).collect();
+        let got = indices(SaltelliOutputs { a: &fa, b: &fb, ab: &fab }, &all);
+        // One scrambled sequence of N = 8192 rows: largest errors measured 1.65e-3 (S1) and
+        // 1.4e-4 (ST).
+        assert_near("ishigami S1", &got.s1, &s1, 4e-3);
+        assert_near("ishigami ST", &got.st, &st, 5e-4);
     }
 
     #[test]
@@ -185,8 +144,11 @@ mod tests {
         let total: f64 = c.iter().map(|x| x * x).sum();
         let exact: Vec<f64> = c.iter().map(|x| x * x / total).collect();
         let (fa, fb, fab) = design(4, 4096, 0.0, 1.0, |x| x.iter().zip(c).map(|(x, c)| c * x).sum());
-        let got = estimate(SaltelliOutputs { a: &fa, b: &fb, ab: &fab }, 500, 1);
-        assert_within("linear", &got, &exact, &exact);
+        let all: Vec<usize> = (0..4096).collect();
+        let got = indices(SaltelliOutputs { a: &fa, b: &fb, ab: &fab }, &all);
+        // N = 4096: largest errors measured 9.6e-5 (S1) and 7.1e-5 (ST).
+        assert_near("linear S1", &got.s1, &exact, 3e-4);
+        assert_near("linear ST", &got.st, &exact, 3e-4);
         let constant = vec![1.0; 8];
         let nan =
             indices(SaltelliOutputs { a: &constant, b: &constant, ab: std::slice::from_ref(&constant) }, &[0, 1, 2]);

@@ -22,6 +22,8 @@ pub struct SensitivityJson {
     pub indices: Vec<IndexJson>,
     pub samples: u32,
     pub runs: u64,
+    /// Independent randomised-QMC replicates the intervals come from (1: no intervals).
+    pub replicates: u32,
     pub warnings: Vec<String>,
     pub wall_time_s: f64,
 }
@@ -47,7 +49,14 @@ pub fn json(s: &Sensitivity, wall_time_s: f64) -> SensitivityJson {
             }
         })
         .collect();
-    SensitivityJson { indices, samples: s.samples, runs: s.runs, warnings: s.warnings.clone(), wall_time_s }
+    SensitivityJson {
+        indices,
+        samples: s.samples,
+        runs: s.runs,
+        replicates: s.replicates,
+        warnings: s.warnings.clone(),
+        wall_time_s,
+    }
 }
 
 /// The CSV file: `output,parameter,s1,s1_lo,s1_hi,st,st_lo,st_hi`, numbers in shortest
@@ -66,8 +75,8 @@ pub fn csv(s: &Sensitivity) -> Vec<u8> {
 /// The table `bmac sensitivity` prints: per output, the parameters by total index.
 pub fn text(s: &Sensitivity, wall_time_s: f64) -> String {
     let mut out = format!(
-        "Sobol indices over N = {} rows ({} model runs, {:.3} s); 95 % bootstrap intervals\n",
-        s.samples, s.runs, wall_time_s
+        "Sobol indices over N = {} rows ({} model runs, {:.3} s); 95 % intervals from {} independent replicates\n",
+        s.samples, s.runs, wall_time_s, s.replicates
     );
     let f = |x: f64| finite(x).map(|v| format!("{v:.3}")).unwrap_or_else(|| "-".into());
     let width = s.rows.iter().map(|r| r.parameter.len()).max().unwrap_or(9).max(9);

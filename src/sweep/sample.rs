@@ -19,10 +19,12 @@
 //! - **saltelli** (derived by `bmac sensitivity`, never written in a file): the Saltelli
 //!   design of `samples = N` rows over `k` ranges, `N (k + 2)` cases. Case `r` is run `m = r
 //!   mod (k + 2)` of row `j = ⌊r / (k + 2)⌋`: `m = 0` is the row of matrix `A`, `m = 1` of `B`,
-//!   `m = 2 + i` of `A_B^i` (`A` with column `i` from `B`). `A` is dimensions `0 … k − 1` and
-//!   `B` dimensions `k … 2k − 1` of point `j` of the scrambled Sobol stream
-//!   [`crate::numerics::qmc`] with the seed of `(seed, "sensitivity")`. At most 2¹⁶ rows and
-//!   128 parameters.
+//!   `m = 2 + i` of `A_B^i` (`A` with column `i` from `B`). The rows are `R`
+//!   ([`saltelli_replicates`]) independent randomised-QMC replicates, as the samples of
+//!   [`crate::robust::stream`] are: row `j` is point `⌊j / R⌋` of replicate `j mod R`, a
+//!   scrambled Sobol stream [`crate::numerics::qmc`] with the seed of `(seed,
+//!   "sensitivity/r")`; `A` is its dimensions `0 … k − 1` and `B` its dimensions `k … 2k − 1`.
+//!   At most 2¹⁶ rows and 128 parameters.
 //!
 //! A sampler maps its unit coordinate `u ∈ [0, 1)` to a value: `range = [lo, hi]` to `lo +
 //! (hi − lo)·u`, or with `scale = "log"` to `lo·(hi/lo)^u` (log-uniform; `u = 0` gives `lo`
@@ -59,6 +61,8 @@ pub struct Plan {
     counts: Vec<u64>,
     /// Lhs: the permutation key of each dimension.
     keys: Vec<u64>,
+    /// Saltelli: the scramble seed of each replicate.
+    replicate_seeds: Vec<u32>,
     len: u64,
 }
 
@@ -113,11 +117,13 @@ impl Plan {
             }
         };
         let keys = (0..params.len() as u64).map(|d| dimension_key(sweep.seed, d)).collect();
-        let seed = match sweep.sampler {
-            Sampler::Saltelli => qmc::stream_seed(u64::from(sweep.seed), "sensitivity"),
-            _ => sweep.seed,
+        let replicate_seeds = match sweep.sampler {
+            Sampler::Saltelli => (0..saltelli_replicates(len / (params.len() as u64 + 2)))
+                .map(|r| qmc::stream_seed(u64::from(sweep.seed), &format!("sensitivity/{r}")))
+                .collect(),
+            _ => Vec::new(),
         };
-        Ok(Plan { sampler: sweep.sampler, seed, params, counts, keys, len })
+        Ok(Plan { sampler: sweep.sampler, seed: sweep.seed, params, counts, keys, replicate_seeds, len })
     }
 
     /// The number of cases.
@@ -221,7 +227,8 @@ impl Plan {
                 let (j, m) = self.saltelli_run(k);
                 let from_b = m == 1 || m == 2 + d;
                 let dimension = if from_b { self.params.len() + d } else { d };
-                qmc::unit(self.seed, j as u32, dimension as u32)
+                let r = self.replicate_seeds.len() as u64;
+                qmc::unit(self.replicate_seeds[(j % r) as usize], (j / r) as u32, dimension as u32)
             }
             _ => lhs_unit(self.keys[d], k, self.len),
         }
@@ -237,6 +244,12 @@ impl Plan {
             }
             _ => (k, 0),
         }
+    }
+
+    /// For a Saltelli plan, its independent replicates `R` (row `j` is in replicate
+    /// `j mod R`); 1 for the other samplers.
+    pub fn replicates(&self) -> u32 {
+        self.replicate_seeds.len().max(1) as u32
     }
 
     /// The parameters of `case` with their keys, in parameter order.
@@ -292,6 +305,12 @@ impl Domain {
             }
         }
     }
+}
+
+/// The independent replicates of a Saltelli design of `rows` rows: those of a robust design
+/// of as many samples ([`crate::robust::stream::replicates`]: 8, or 1 below 16 rows).
+pub fn saltelli_replicates(rows: u64) -> u32 {
+    crate::robust::stream::replicates(u32::try_from(rows).unwrap_or(u32::MAX))
 }
 
 /// The number of cases of a Saltelli plan: `samples (k + 2)` for `k` ranges.

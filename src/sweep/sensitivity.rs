@@ -2,8 +2,9 @@
 //! its Saltelli sweep ([`saltelli`]: the `saltelli` sampler of [`crate::sweep::sample`],
 //! `N (k + 2)` cases), whose cases run through the sweep engine like any sweep's, in memory
 //! ([`run`]) or into a results file that shards, resumes and merges ([`from_results`] reads
-//! it back). The indices are those of [`crate::numerics::sobol`] with bootstrap intervals,
-//! and the warnings say when they cannot be trusted.
+//! it back). The indices are those of [`crate::numerics::sobol`] over all `N` rows; their
+//! 95 % intervals come from the design's `R` independent randomised-QMC replicates
+//! ([`estimate`]), and the warnings say when they cannot be trusted.
 //!
 //! Outputs: `actuation_time_s`, `tip_travel_max_mm` and `p_closes`. A run that never closes
 //! has no actuation time: it enters the actuation indices censored at `t_end_s` (the time the
@@ -24,13 +25,12 @@ use super::results::{Columns, FileFormat, Record, RowInfo};
 use super::run::{for_each_row, PipelineError};
 use super::{Metric, Plan, Sampler, SWEEP_SCHEMA_VERSION};
 use crate::design::apply::KeyedDesign;
-use crate::numerics::sobol::{estimate, IndexEstimate, SaltelliOutputs};
+use crate::numerics::sobol::{self, IndexEstimate, SaltelliOutputs};
+use crate::robust::stats::replicate_interval;
 use crate::sim::RunOptions;
 
 /// The outputs, in report order.
 pub const OUTPUTS: [&str; 3] = ["actuation_time_s", "tip_travel_max_mm", "p_closes"];
-/// Bootstrap resamples of the intervals.
-pub const BOOTSTRAP_REPS: usize = 500;
 /// The default number of rows `N`.
 pub const DEFAULT_ROWS: u64 = 1024;
 
@@ -66,6 +66,8 @@ pub struct Sensitivity {
     /// Base rows `N`; `runs = N (k + 2)`.
     pub samples: u32,
     pub runs: u64,
+    /// Independent replicates `R` the intervals come from (1: no intervals).
+    pub replicates: u32,
     /// Per output, sorted by total index (largest first, NaN last).
     pub rows: Vec<IndexRow>,
     pub warnings: Vec<String>,
@@ -164,7 +166,7 @@ pub fn run_with_progress(
             },
         )
         .collect::<Result<_, _>>()?;
-    Ok(indices(&plan, &values, u64::from(sweep.seed)))
+    Ok(indices(&plan, &values))
 }
 
 /// Read the runs of the Saltelli sweep `sweep` from the results file `path` (of `bmac
@@ -204,30 +206,65 @@ pub fn from_results(keyed: &KeyedDesign, sweep: &Sweep, path: &Path) -> Result<S
             if missing > 5 { ", ..." } else { "" }
         )));
     }
-    Ok(indices(&plan, &values, u64::from(sweep.seed)))
+    Ok(indices(&plan, &values))
+}
+
+/// The indices of every parameter over the outputs `f` of a Saltelli design whose rows are
+/// `replicates` independent randomised-QMC replicates (row `j` in replicate `j mod R`), with
+/// their 95 % intervals: the indices over all rows, `± t₀.₉₇₅,R−1 s_R / √R` with `s_R` the
+/// standard deviation of the replicates' own indices
+/// ([`crate::robust::stats::replicate_interval`], as for a robust design's statistics). An
+/// index every replicate gives exactly has a zero-width interval; with fewer than two
+/// replicates, or a replicate whose output does not vary, there is none (NaN).
+pub fn estimate(f: SaltelliOutputs, replicates: u32) -> Vec<IndexEstimate> {
+    let (n, r) = (f.a.len(), replicates.max(1) as usize);
+    let point = sobol::indices(f, &(0..n).collect::<Vec<_>>());
+    let own: Vec<sobol::Indices> = (0..r).map(|q| sobol::indices(f, &(q..n).step_by(r).collect::<Vec<_>>())).collect();
+    let interval = |values: Vec<f64>, at: f64| -> [f64; 2] {
+        if r < 2 || values.iter().any(|v| v.is_nan()) {
+            return [f64::NAN; 2];
+        }
+        replicate_interval(&values, at).map_or([at, at], |(lo, hi)| [lo, hi])
+    };
+    (0..f.ab.len())
+        .map(|i| IndexEstimate {
+            s1: point.s1[i],
+            s1_ci95: interval(own.iter().map(|x| x.s1[i]).collect(), point.s1[i]),
+            st: point.st[i],
+            st_ci95: interval(own.iter().map(|x| x.st[i]).collect(), point.st[i]),
+        })
+        .collect()
+}
+
+/// The indices of one output over its values `y` in the case order of a Saltelli `plan`.
+pub fn output_estimates(plan: &Plan, y: &[f64]) -> Vec<IndexEstimate> {
+    let k = plan.params().len();
+    let n = y.len() / (k + 2);
+    let col = |m: usize| -> Vec<f64> { (0..n).map(|j| y[j * (k + 2) + m]).collect() };
+    let (a, b) = (col(0), col(1));
+    let ab: Vec<Vec<f64>> = (0..k).map(|i| col(2 + i)).collect();
+    estimate(SaltelliOutputs { a: &a, b: &b, ab: &ab }, plan.replicates())
 }
 
 /// The indices of each output over the runs `values` of a Saltelli `plan` (case order).
-pub fn indices(plan: &Plan, values: &[[f64; 3]], master_seed: u64) -> Sensitivity {
+pub fn indices(plan: &Plan, values: &[[f64; 3]]) -> Sensitivity {
     let k = plan.params().len();
     let n = plan.len() as usize / (k + 2);
     let mut rows = Vec::new();
     for (o, name) in OUTPUTS.iter().enumerate() {
-        let col = |m: usize| -> Vec<f64> { (0..n).map(|j| values[j * (k + 2) + m][o]).collect() };
-        let (a, b) = (col(0), col(1));
-        let ab: Vec<Vec<f64>> = (0..k).map(|i| col(2 + i)).collect();
-        let est = estimate(SaltelliOutputs { a: &a, b: &b, ab: &ab }, BOOTSTRAP_REPS, master_seed);
+        let y: Vec<f64> = values.iter().map(|v| v[o]).collect();
         let mut part: Vec<IndexRow> = plan
             .params()
             .iter()
-            .zip(est)
+            .zip(output_estimates(plan, &y))
             .map(|(p, e)| IndexRow { output: name, parameter: p.key.clone(), estimate: e })
             .collect();
         part.sort_by(|x, y| y.estimate.st.total_cmp(&x.estimate.st).then(x.parameter.cmp(&y.parameter)));
         part.sort_by_key(|x| x.estimate.st.is_nan());
         rows.extend(part);
     }
-    let mut warnings = warnings(&rows);
+    let replicates = plan.replicates();
+    let mut warnings = warnings(&rows, n, replicates);
     let open = values.iter().filter(|v| v[2] == 0.0).count();
     if open > 0 {
         warnings.push(format!(
@@ -235,12 +272,16 @@ pub fn indices(plan: &Plan, values: &[[f64; 3]], master_seed: u64) -> Sensitivit
             values.len()
         ));
     }
-    Sensitivity { samples: n as u32, runs: plan.len(), rows, warnings }
+    Sensitivity { samples: n as u32, runs: plan.len(), replicates, rows, warnings }
 }
+
 /// Rows whose intervals cannot be told apart, and first-order indices negative beyond their
 /// interval.
-fn warnings(rows: &[IndexRow]) -> Vec<String> {
+fn warnings(rows: &[IndexRow], n: usize, replicates: u32) -> Vec<String> {
     let mut out = Vec::new();
+    if replicates < 2 {
+        out.push(format!("N = {n} rows make one replicate: the indices have no intervals; pass --samples 16 or more"));
+    }
     for pair in rows.windows(2).filter(|p| p[0].output == p[1].output) {
         let (a, b) = (&pair[0].estimate, &pair[1].estimate);
         if a.st >= 0.05 && a.st_ci95[0] <= b.st_ci95[1] {
@@ -257,8 +298,14 @@ fn warnings(rows: &[IndexRow]) -> Vec<String> {
         ));
     }
     for output in OUTPUTS {
-        if rows.iter().any(|r| r.output == output && r.estimate.st.is_nan()) {
+        let mut own = rows.iter().filter(|r| r.output == output).map(|r| r.estimate);
+        if own.clone().any(|e| e.st.is_nan()) {
             out.push(format!("{output}: the output does not vary over the ranges: it has no indices"));
+        } else if replicates >= 2 && own.any(|e| e.st_ci95[0].is_nan() || e.s1_ci95[0].is_nan()) {
+            out.push(format!(
+                "{output}: the output does not vary within some of the {replicates} replicates of {} rows: its indices have no intervals; raise --samples",
+                n / replicates as usize
+            ));
         }
     }
     out

@@ -9,11 +9,16 @@
 //! `E[ψ^-k] = (a^-k − b^-k) / (k ln(b/a))`; `E[Y]`, `E[Y²]` are means over 4096 runs at the
 //! nominal `ψ` with the other four properties on a Sobol design (no Saltelli estimator
 //! involved).
+//!
+//! The intervals (issue 19, item 4) are checked for coverage on the Ishigami function, whose
+//! indices are closed forms, through the library's Saltelli design and index code, and on the
+//! seed valve against the spread of its indices over master seeds.
 
 use crate::common::{self, bmac};
 
 use bmac::design::apply::{KeyValue, KeyedDesign};
 use bmac::design::Catalog;
+use bmac::numerics::sobol::IndexEstimate;
 use bmac::sweep::sample::map_range;
 use bmac::sweep::sensitivity;
 use bmac::sweep::{Domain, Scale, Sweep};
@@ -75,6 +80,112 @@ fn wicking_indices_of_the_clamp_fed_seed_match_the_product_form() {
     eprintln!("psi: S1 {s1:.4} ST {st:.4} (reference), estimated {got:?}; strain {strain:?}");
 }
 
+/// The Ishigami function (Ishigami & Homma 1990, a = 7, b = 0.1) of unit coordinates mapped
+/// to `(-π, π)³`, and its exact indices `[S1_1, S1_2, S1_3, ST_1, ST_2, ST_3]` from
+/// `V_1 = ½ (1 + b π⁴/5)²`, `V_2 = a²/8`, `V_13 = b² π⁸ (1/18 − 1/50)` (Saltelli et al. 2008,
+/// §3.6): 0.3139, 0.4424, 0, 0.5576, 0.4424, 0.2437.
+fn ishigami(u: &[f64]) -> f64 {
+    let x: Vec<f64> = u.iter().map(|u| std::f64::consts::PI * (2.0 * u - 1.0)).collect();
+    x[0].sin() + 7.0 * x[1].sin().powi(2) + 0.1 * x[2].powi(4) * x[0].sin()
+}
+
+fn ishigami_exact() -> [f64; 6] {
+    let (a, b, pi) = (7.0f64, 0.1f64, std::f64::consts::PI);
+    let v1 = 0.5 * (1.0 + b * pi.powi(4) / 5.0).powi(2);
+    let v2 = a * a / 8.0;
+    let v13 = b * b * pi.powi(8) * (1.0 / 18.0 - 1.0 / 50.0);
+    let v = v1 + v2 + v13;
+    [v1 / v, v2 / v, 0.0, (v1 + v13) / v, v2 / v, v13 / v]
+}
+
+/// `[S1_1 … S1_k, ST_1 … ST_k]` and their half-widths, of one estimate.
+fn flat(est: &[IndexEstimate]) -> (Vec<f64>, Vec<f64>) {
+    let half = |ci: [f64; 2]| 0.5 * (ci[1] - ci[0]);
+    let values = est.iter().map(|e| e.s1).chain(est.iter().map(|e| e.st)).collect();
+    let halves = est.iter().map(|e| half(e.s1_ci95)).chain(est.iter().map(|e| half(e.st_ci95))).collect();
+    (values, halves)
+}
+
+#[test]
+fn replicate_intervals_cover_the_ishigami_indices_over_200_seeds() {
+    // The Saltelli design of three ranges (N = 256 rows, 8 replicates of 32) of the shipped
+    // sweep, evaluated on the Ishigami function of the plan's unit coordinates, for master
+    // seeds 0 to 199. Measured: coverage 0.920 to 0.960, half-width / RMS error 2.24 to 2.53.
+    // The bootstrap over the rows this replaces gave half-widths 12 to 57 times the error of
+    // the seed valve's indices (issue 19), and it cannot be run on the replicated design.
+    let (mut base, _) = bmac::sweep::load(&common::design_path("sensitivity-seed.toml")).unwrap();
+    base.params.truncate(3);
+    let exact = ishigami_exact();
+    assert!((exact[0] - 0.3139).abs() < 1e-4 && (exact[1] - 0.4424).abs() < 1e-4 && (exact[5] - 0.2437).abs() < 1e-4);
+    let seeds = 200;
+    let (mut covered, mut squared, mut half) = ([0usize; 6], [0.0f64; 6], [0.0f64; 6]);
+    for seed in 0..seeds {
+        let sweep = sensitivity::saltelli(&Sweep { seed, ..base.clone() }, 256).unwrap().0;
+        let plan = bmac::sweep::Plan::new(&sweep).unwrap();
+        assert_eq!(plan.replicates(), 8);
+        let y: Vec<f64> =
+            (0..plan.len()).map(|k| ishigami(&(0..3).map(|d| plan.unit(k, d).unwrap()).collect::<Vec<_>>())).collect();
+        let est = sensitivity::output_estimates(&plan, &y);
+        let (values, halves) = flat(&est);
+        for q in 0..6 {
+            covered[q] += usize::from((values[q] - exact[q]).abs() <= halves[q]);
+            squared[q] += (values[q] - exact[q]).powi(2);
+            half[q] += halves[q];
+        }
+    }
+    for q in 0..6 {
+        let coverage = covered[q] as f64 / f64::from(seeds);
+        let ratio = (half[q] / f64::from(seeds)) / (squared[q] / f64::from(seeds)).sqrt();
+        eprintln!("index {q} (exact {:.4}): coverage {coverage:.3}, half-width / RMS error {ratio:.2}", exact[q]);
+        assert!((0.90..=0.99).contains(&coverage), "index {q}: coverage {coverage}");
+        assert!((1.5..=3.0).contains(&ratio), "index {q}: half-width / RMS error {ratio}");
+    }
+}
+
+#[test]
+fn valve_half_widths_are_within_three_times_the_spread_over_seeds() {
+    // The seed valve's actuation indices at N = 256 for master seeds 0 to 39: the mean
+    // half-width of each index of a parameter with ST ≥ 0.01 (the strain, psi, the paper
+    // thickness: S1 and ST) against the RMS spread of the 40 estimates about their mean.
+    // Measured: 1.66 to 2.87 each, 2.43 on average. Before (the bootstrap over the rows, N =
+    // 1024, 20 seeds): 35 to 70 for the first-order indices, 9 to 40 for the totals; S1 of the
+    // strain ±0.067 against an RMS spread of 0.0012.
+    let design = common::shipped("seed-bmac.toml");
+    let catalog = Catalog::builtin();
+    let keyed = KeyedDesign { design: &design, catalog: &catalog };
+    let (base, _) = bmac::sweep::load(&common::design_path("sensitivity-seed.toml")).unwrap();
+    let keys = ["paper.hygro_strain_max", "paper.washburn_mm2_per_s", "paper.thickness_um"];
+    let seeds = 40u32;
+    let runs: Vec<(Vec<f64>, Vec<f64>)> = (0..seeds)
+        .map(|seed| {
+            let sweep = sensitivity::saltelli(&Sweep { seed, ..base.clone() }, 256).unwrap().0;
+            let s = sensitivity::run(&keyed, &sweep).unwrap();
+            let est: Vec<_> = keys
+                .iter()
+                .map(|k| s.rows.iter().find(|r| r.output == "actuation_time_s" && r.parameter == *k).unwrap().estimate)
+                .collect();
+            flat(&est)
+        })
+        .collect();
+    let mut ratios = Vec::new();
+    for q in 0..2 * keys.len() {
+        let values: Vec<f64> = runs.iter().map(|r| r.0[q]).collect();
+        let mean = values.iter().sum::<f64>() / f64::from(seeds);
+        let spread = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / f64::from(seeds - 1)).sqrt();
+        let half = runs.iter().map(|r| r.1[q]).sum::<f64>() / f64::from(seeds);
+        let ratio = half / spread;
+        eprintln!(
+            "{} of {}: {mean:.4}, spread {spread:.5}, half-width {half:.5}: {ratio:.2}",
+            ["S1", "ST"][q / 3],
+            keys[q % 3]
+        );
+        assert!(ratio > 1.0, "{q}: the intervals are narrower than the spread: {ratio}");
+        ratios.push(ratio);
+    }
+    let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
+    assert!((1.5..=3.0).contains(&mean), "half-width / spread {mean} on average ({ratios:?})");
+}
+
 #[test]
 fn psi_dominates_when_it_varies_more_than_twice_the_strain() {
     let design = common::shipped("seed-bmac.toml");
@@ -115,6 +226,7 @@ fn sensitivity_is_the_same_on_one_and_two_threads_and_writes_its_files() {
         assert!(rows[0].get(k).is_some(), "{k}");
     }
     assert_eq!(rows[0]["s1_ci95"].as_array().unwrap().len(), 2);
+    assert_eq!(one["replicates"], 8, "the intervals' independent replicates");
     let out = dir.path().join("sens");
     let args = |force: bool| {
         let mut c = bmac();
@@ -224,6 +336,14 @@ fn sharding_needs_a_runs_file_and_fixed_parameters_are_named() {
     assert_eq!(v["runs"], 16 * 3, "N (k + 2) with k = 1");
     let warnings = v["warnings"].to_string();
     assert!(warnings.contains("`paper.thickness_um` has no `range`: it is held at the base value"), "{warnings}");
+    // Under 16 rows there is one replicate: no interval, and a warning that says so.
+    let o = bmac().arg("sensitivity").arg(&file).args(["--samples", "8", "--format", "json"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["replicates"], 1);
+    let row = &v["indices"][0];
+    assert!(row["s1"].is_number() && row["s1_ci95"] == serde_json::json!([null, null]), "{row}");
+    assert!(v["warnings"].to_string().contains("N = 8 rows make one replicate: the indices have no intervals"), "{v}");
 }
 
 #[test]
