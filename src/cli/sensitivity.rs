@@ -23,7 +23,7 @@ use crate::sim::RunOptions;
 use crate::sweep::engine::Engine;
 use crate::sweep::results::FileFormat;
 use crate::sweep::run::{partial_path, run_sweep, thread_pool, RunSettings};
-use crate::sweep::sensitivity::{from_results, run_with_progress, Sensitivity, DEFAULT_ROWS};
+use crate::sweep::sensitivity::{from_results, run_with_progress, Sensitivity, SensitivityError, DEFAULT_ROWS};
 
 /// Arguments of `bmac sensitivity`.
 #[derive(Debug, Args)]
@@ -120,7 +120,7 @@ pub fn execute(cli: &Cli, args: &SensitivityArgs) -> Result<Outcome, CliError> {
             bar.set_total(loaded.plan.len());
             let done = pool.install(|| run_with_progress(&keyed, &loaded.sweep, &|n| bar.inc(n)));
             bar.finish();
-            done.map_err(CliError::Failed)?
+            done.map_err(cli_error)?
         }
     };
     let result = Sensitivity { warnings: notes.into_iter().chain(result.warnings).collect(), ..result };
@@ -134,6 +134,14 @@ pub fn execute(cli: &Cli, args: &SensitivityArgs) -> Result<Outcome, CliError> {
         Format::Text => table::text(&result, wall),
         Format::Json => to_json(&doc),
     }))
+}
+
+/// A design that cannot be planned is misuse (exit 2); a failed run fails the command.
+fn cli_error(e: SensitivityError) -> CliError {
+    match e {
+        SensitivityError::Design(m) => CliError::Usage(m),
+        e => CliError::Failed(e.to_string()),
+    }
 }
 
 /// The rows `N`: `--samples`, else the N recorded beside the runs file that `--from` or

@@ -73,6 +73,46 @@ pub struct Sensitivity {
     pub warnings: Vec<String>,
 }
 
+/// Why `bmac sensitivity` has no indices.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SensitivityError {
+    /// The Saltelli design cannot be planned from the sweep.
+    #[error("{0}")]
+    Design(String),
+    /// A run failed: its status is not `ok`, or its case cannot be built on the base design.
+    #[error("sensitivity run {at} failed: {why}")]
+    Failed { at: RunAt, why: String },
+    /// A run's actuation time is not one of its case (a file read back may have been edited).
+    #[error(
+        "sensitivity run {at}: closes = {closes} with actuation_time_s = {}: a closing run has a time in (0, t_end_s = {t_end}], one that never closes has none",
+        shown(*.actuation)
+    )]
+    Actuation { at: RunAt, closes: bool, actuation: Option<f64>, t_end: f64 },
+    /// A run's maximum travel is not one of its strip.
+    #[error("sensitivity run {at}: tip_travel_max_mm = {} is not a travel of a {length_mm} mm strip", shown(*.travel))]
+    Travel { at: RunAt, travel: Option<f64>, length_mm: f64 },
+}
+
+/// A value of a run, or `(empty)`.
+fn shown(x: Option<f64>) -> String {
+    x.map_or("(empty)".to_string(), |x| x.to_string())
+}
+
+/// Which run of a Saltelli design: case `case`, run `matrix` (`0`: `A`, `1`: `B`, `2 + i`:
+/// `A_B^i`) of row `row`. Shown as `case (row row, matrix matrix)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunAt {
+    pub case: u64,
+    pub row: u64,
+    pub matrix: usize,
+}
+
+impl std::fmt::Display for RunAt {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} (row {}, matrix {})", self.case, self.row, self.matrix)
+    }
+}
+
 /// What the indices need of one finished case.
 struct Finished<'a> {
     ok: bool,
@@ -90,33 +130,26 @@ impl Finished<'_> {
     /// twice the strip's length.
     /// Without `verify` (values straight from the engine) only a run that never closes looks
     /// up its `t_end`.
-    fn outputs(&self, keyed: &KeyedDesign, plan: &Plan, k: u64, verify: bool) -> Result<[f64; 3], String> {
-        let (j, m) = plan.saltelli_run(k);
-        let failed = |why: &str| format!("sensitivity run {k} (row {j}, matrix {m}) failed: {why}");
+    fn outputs(&self, keyed: &KeyedDesign, plan: &Plan, k: u64, verify: bool) -> Result<[f64; 3], SensitivityError> {
+        let (row, matrix) = plan.saltelli_run(k);
+        let at = RunAt { case: k, row, matrix };
         if !self.ok {
-            return Err(failed(&format!("{}: {}", self.status, self.message)));
+            return Err(SensitivityError::Failed { at, why: format!("{}: {}", self.status, self.message) });
         }
         let (t_end, length_mm) = if verify || !self.closes {
-            bounds(keyed, plan, k).map_err(|m| failed(&m))?
+            bounds(keyed, plan, k).map_err(|why| SensitivityError::Failed { at, why })?
         } else {
             (f64::INFINITY, f64::INFINITY)
         };
-        let bad = |what: String| format!("sensitivity run {k} (row {j}, matrix {m}): {what}");
         let t = match (self.closes, self.actuation) {
             (true, Some(t)) if t > 0.0 && t <= t_end => t,
             (false, None) => t_end,
-            (closes, t) => {
-                return Err(bad(format!(
-                    "closes = {closes} with actuation_time_s = {}: a closing run has a time in (0, t_end_s = {t_end}], one that never closes has none",
-                    t.map_or("(empty)".to_string(), |t| t.to_string())
-                )))
-            }
+            (closes, actuation) => return Err(SensitivityError::Actuation { at, closes, actuation, t_end }),
         };
-        let travel = self.travel.filter(|x| x.abs() <= 2.0 * length_mm).ok_or_else(|| {
-            bad(format!(
-                "tip_travel_max_mm = {} is not a travel of a {length_mm} mm strip",
-                self.travel.map_or("(empty)".to_string(), |x| x.to_string())
-            ))
+        let travel = self.travel.filter(|x| x.abs() <= 2.0 * length_mm).ok_or(SensitivityError::Travel {
+            at,
+            travel: self.travel,
+            length_mm,
         })?;
         Ok([t, travel, f64::from(u8::from(self.closes))])
     }
@@ -142,7 +175,7 @@ fn from_case(r: &CaseResult) -> Finished<'_> {
 
 /// Run every case of the Saltelli sweep `sweep` (from [`saltelli`]) on the base of `keyed`
 /// in memory (in parallel; each case as a sweep runs it) and estimate the indices.
-pub fn run(keyed: &KeyedDesign, sweep: &Sweep) -> Result<Sensitivity, String> {
+pub fn run(keyed: &KeyedDesign, sweep: &Sweep) -> Result<Sensitivity, SensitivityError> {
     run_with_progress(keyed, sweep, &|_| {})
 }
 
@@ -151,8 +184,8 @@ pub fn run_with_progress(
     keyed: &KeyedDesign,
     sweep: &Sweep,
     progress: &(dyn Fn(u64) + Sync),
-) -> Result<Sensitivity, String> {
-    let plan = Plan::new(sweep)?;
+) -> Result<Sensitivity, SensitivityError> {
+    let plan = Plan::new(sweep).map_err(SensitivityError::Design)?;
     let hash = base_hash(keyed.design, keyed.catalog, &sweep.params);
     let engine = Engine::new(sweep, &plan, *keyed, &hash, RunOptions::default(), FileFormat::Csv);
     let values: Vec<[f64; 3]> = (0..plan.len())
@@ -190,7 +223,8 @@ pub fn from_results(keyed: &KeyedDesign, sweep: &Sweep, path: &Path) -> Result<S
             actuation: info.metrics.get(Metric::ActuationTimeS),
             travel: info.metrics.get(Metric::TipTravelMaxMm),
         };
-        values[info.case_index as usize] = finished.outputs(keyed, &plan, info.case_index, true)?;
+        values[info.case_index as usize] =
+            finished.outputs(keyed, &plan, info.case_index, true).map_err(|e| e.to_string())?;
         Ok(())
     };
     let present = for_each_row(path, (&plan, &ids), &mut each)?;

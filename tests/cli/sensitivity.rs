@@ -20,7 +20,7 @@ use bmac::design::apply::{KeyValue, KeyedDesign};
 use bmac::design::Catalog;
 use bmac::numerics::sobol::IndexEstimate;
 use bmac::sweep::sample::map_range;
-use bmac::sweep::sensitivity;
+use bmac::sweep::sensitivity::{self, SensitivityError};
 use bmac::sweep::{Domain, Scale, Sweep};
 
 /// The Saltelli sweep of `n` rows of the shipped sensitivity file.
@@ -184,6 +184,32 @@ fn valve_half_widths_are_within_three_times_the_spread_over_seeds() {
     }
     let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
     assert!((1.5..=3.0).contains(&mean), "half-width / spread {mean} on average ({ratios:?})");
+}
+
+#[test]
+fn a_failed_run_is_a_typed_error_that_names_its_case() {
+    let design = common::shipped("seed-bmac.toml");
+    let catalog = Catalog::builtin();
+    let keyed = KeyedDesign { design: &design, catalog: &catalog };
+    let mut sweep = seed_sweep(16);
+    sweep.params.truncate(1);
+    // A negative wicking coefficient is no paper's: every run's values are invalid.
+    sweep.params[0].domain = Domain::Range { lo: -2.0, hi: -1.0, scale: Scale::Linear };
+    match sensitivity::run(&keyed, &sweep) {
+        Err(SensitivityError::Failed { at, why }) => {
+            assert_eq!(at.case, 3 * at.row + at.matrix as u64, "{at}: k = 1, three runs a row");
+            assert!(why.starts_with("invalid: ") && why.contains("washburn"), "{why}");
+            let text = SensitivityError::Failed { at, why }.to_string();
+            assert!(
+                text.starts_with(&format!(
+                    "sensitivity run {} (row {}, matrix {}) failed: invalid",
+                    at.case, at.row, at.matrix
+                )),
+                "{text}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
 }
 
 #[test]
