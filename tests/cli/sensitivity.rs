@@ -112,7 +112,8 @@ fn replicate_intervals_cover_the_ishigami_indices_over_200_seeds() {
     // sweep, evaluated on the Ishigami function of the plan's unit coordinates, for master
     // seeds 0 to 199. Measured: coverage 0.920 to 0.960, half-width / RMS error 2.24 to 2.53.
     // The bootstrap over the rows this replaces gave half-widths 12 to 57 times the error of
-    // the seed valve's indices (issue 19), and it cannot be run on the replicated design.
+    // the seed valve's indices (issue 19; 5 to 70 over its ten actuation indices measured at
+    // N = 1024 over 20 seeds), and it has no place on the replicated design.
     let (mut base, _) = bmac::sweep::load(&common::design_path("sensitivity-seed.toml")).unwrap();
     base.params.truncate(3);
     let exact = ishigami_exact();
