@@ -2,8 +2,9 @@
 //! its Saltelli sweep ([`saltelli`]: the `saltelli` sampler of [`crate::sweep::sample`],
 //! `N (k + 2)` cases), whose cases run through the sweep engine like any sweep's, in memory
 //! ([`run`]) or into a results file that shards, resumes and merges ([`from_results`] reads
-//! it back). The indices are those of [`crate::numerics::sobol`] with bootstrap intervals,
-//! and the warnings say when they cannot be trusted.
+//! it back). The indices are those of [`crate::numerics::sobol`] over all `N` rows; their
+//! 95 % intervals come from the design's `R` independent randomised-QMC replicates
+//! ([`estimate`]), and the warnings say when they cannot be trusted.
 //!
 //! Outputs: `actuation_time_s`, `tip_travel_max_mm` and `p_closes`. A run that never closes
 //! has no actuation time: it enters the actuation indices censored at `t_end_s` (the time the
@@ -24,13 +25,12 @@ use super::results::{Columns, FileFormat, Record, RowInfo};
 use super::run::{for_each_row, PipelineError};
 use super::{Metric, Plan, Sampler, SWEEP_SCHEMA_VERSION};
 use crate::design::apply::KeyedDesign;
-use crate::numerics::sobol::{estimate, IndexEstimate, SaltelliOutputs};
+use crate::numerics::sobol::{self, IndexEstimate, SaltelliOutputs};
+use crate::robust::stats::replicate_interval;
 use crate::sim::RunOptions;
 
 /// The outputs, in report order.
 pub const OUTPUTS: [&str; 3] = ["actuation_time_s", "tip_travel_max_mm", "p_closes"];
-/// Bootstrap resamples of the intervals.
-pub const BOOTSTRAP_REPS: usize = 500;
 /// The default number of rows `N`.
 pub const DEFAULT_ROWS: u64 = 1024;
 
@@ -66,9 +66,51 @@ pub struct Sensitivity {
     /// Base rows `N`; `runs = N (k + 2)`.
     pub samples: u32,
     pub runs: u64,
+    /// Independent replicates `R` the intervals come from (1: no intervals).
+    pub replicates: u32,
     /// Per output, sorted by total index (largest first, NaN last).
     pub rows: Vec<IndexRow>,
     pub warnings: Vec<String>,
+}
+
+/// Why `bmac sensitivity` has no indices.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SensitivityError {
+    /// The Saltelli design cannot be planned from the sweep.
+    #[error("{0}")]
+    Design(String),
+    /// A run failed: its status is not `ok`, or its case cannot be built on the base design.
+    #[error("sensitivity run {at} failed: {why}")]
+    Failed { at: RunAt, why: String },
+    /// A run's actuation time is not one of its case (a file read back may have been edited).
+    #[error(
+        "sensitivity run {at}: closes = {closes} with actuation_time_s = {}: a closing run has a time in (0, t_end_s = {t_end}], one that never closes has none",
+        shown(*.actuation)
+    )]
+    Actuation { at: RunAt, closes: bool, actuation: Option<f64>, t_end: f64 },
+    /// A run's maximum travel is not one of its strip.
+    #[error("sensitivity run {at}: tip_travel_max_mm = {} is not a travel of a {length_mm} mm strip", shown(*.travel))]
+    Travel { at: RunAt, travel: Option<f64>, length_mm: f64 },
+}
+
+/// A value of a run, or `(empty)`.
+fn shown(x: Option<f64>) -> String {
+    x.map_or("(empty)".to_string(), |x| x.to_string())
+}
+
+/// Which run of a Saltelli design: case `case`, run `matrix` (`0`: `A`, `1`: `B`, `2 + i`:
+/// `A_B^i`) of row `row`. Shown as `case (row row, matrix matrix)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunAt {
+    pub case: u64,
+    pub row: u64,
+    pub matrix: usize,
+}
+
+impl std::fmt::Display for RunAt {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} (row {}, matrix {})", self.case, self.row, self.matrix)
+    }
 }
 
 /// What the indices need of one finished case.
@@ -88,33 +130,26 @@ impl Finished<'_> {
     /// twice the strip's length.
     /// Without `verify` (values straight from the engine) only a run that never closes looks
     /// up its `t_end`.
-    fn outputs(&self, keyed: &KeyedDesign, plan: &Plan, k: u64, verify: bool) -> Result<[f64; 3], String> {
-        let (j, m) = plan.saltelli_run(k);
-        let failed = |why: &str| format!("sensitivity run {k} (row {j}, matrix {m}) failed: {why}");
+    fn outputs(&self, keyed: &KeyedDesign, plan: &Plan, k: u64, verify: bool) -> Result<[f64; 3], SensitivityError> {
+        let (row, matrix) = plan.saltelli_run(k);
+        let at = RunAt { case: k, row, matrix };
         if !self.ok {
-            return Err(failed(&format!("{}: {}", self.status, self.message)));
+            return Err(SensitivityError::Failed { at, why: format!("{}: {}", self.status, self.message) });
         }
         let (t_end, length_mm) = if verify || !self.closes {
-            bounds(keyed, plan, k).map_err(|m| failed(&m))?
+            bounds(keyed, plan, k).map_err(|why| SensitivityError::Failed { at, why })?
         } else {
             (f64::INFINITY, f64::INFINITY)
         };
-        let bad = |what: String| format!("sensitivity run {k} (row {j}, matrix {m}): {what}");
         let t = match (self.closes, self.actuation) {
             (true, Some(t)) if t > 0.0 && t <= t_end => t,
             (false, None) => t_end,
-            (closes, t) => {
-                return Err(bad(format!(
-                    "closes = {closes} with actuation_time_s = {}: a closing run has a time in (0, t_end_s = {t_end}], one that never closes has none",
-                    t.map_or("(empty)".to_string(), |t| t.to_string())
-                )))
-            }
+            (closes, actuation) => return Err(SensitivityError::Actuation { at, closes, actuation, t_end }),
         };
-        let travel = self.travel.filter(|x| x.abs() <= 2.0 * length_mm).ok_or_else(|| {
-            bad(format!(
-                "tip_travel_max_mm = {} is not a travel of a {length_mm} mm strip",
-                self.travel.map_or("(empty)".to_string(), |x| x.to_string())
-            ))
+        let travel = self.travel.filter(|x| x.abs() <= 2.0 * length_mm).ok_or(SensitivityError::Travel {
+            at,
+            travel: self.travel,
+            length_mm,
         })?;
         Ok([t, travel, f64::from(u8::from(self.closes))])
     }
@@ -140,7 +175,7 @@ fn from_case(r: &CaseResult) -> Finished<'_> {
 
 /// Run every case of the Saltelli sweep `sweep` (from [`saltelli`]) on the base of `keyed`
 /// in memory (in parallel; each case as a sweep runs it) and estimate the indices.
-pub fn run(keyed: &KeyedDesign, sweep: &Sweep) -> Result<Sensitivity, String> {
+pub fn run(keyed: &KeyedDesign, sweep: &Sweep) -> Result<Sensitivity, SensitivityError> {
     run_with_progress(keyed, sweep, &|_| {})
 }
 
@@ -149,8 +184,8 @@ pub fn run_with_progress(
     keyed: &KeyedDesign,
     sweep: &Sweep,
     progress: &(dyn Fn(u64) + Sync),
-) -> Result<Sensitivity, String> {
-    let plan = Plan::new(sweep)?;
+) -> Result<Sensitivity, SensitivityError> {
+    let plan = Plan::new(sweep).map_err(SensitivityError::Design)?;
     let hash = base_hash(keyed.design, keyed.catalog, &sweep.params);
     let engine = Engine::new(sweep, &plan, *keyed, &hash, RunOptions::default(), FileFormat::Csv);
     let values: Vec<[f64; 3]> = (0..plan.len())
@@ -164,7 +199,7 @@ pub fn run_with_progress(
             },
         )
         .collect::<Result<_, _>>()?;
-    Ok(indices(&plan, &values, u64::from(sweep.seed)))
+    Ok(indices(&plan, &values))
 }
 
 /// Read the runs of the Saltelli sweep `sweep` from the results file `path` (of `bmac
@@ -188,7 +223,8 @@ pub fn from_results(keyed: &KeyedDesign, sweep: &Sweep, path: &Path) -> Result<S
             actuation: info.metrics.get(Metric::ActuationTimeS),
             travel: info.metrics.get(Metric::TipTravelMaxMm),
         };
-        values[info.case_index as usize] = finished.outputs(keyed, &plan, info.case_index, true)?;
+        values[info.case_index as usize] =
+            finished.outputs(keyed, &plan, info.case_index, true).map_err(|e| e.to_string())?;
         Ok(())
     };
     let present = for_each_row(path, (&plan, &ids), &mut each)?;
@@ -204,30 +240,65 @@ pub fn from_results(keyed: &KeyedDesign, sweep: &Sweep, path: &Path) -> Result<S
             if missing > 5 { ", ..." } else { "" }
         )));
     }
-    Ok(indices(&plan, &values, u64::from(sweep.seed)))
+    Ok(indices(&plan, &values))
+}
+
+/// The indices of every parameter over the outputs `f` of a Saltelli design whose rows are
+/// `replicates` independent randomised-QMC replicates (row `j` in replicate `j mod R`), with
+/// their 95 % intervals: the indices over all rows, `± t₀.₉₇₅,R−1 s_R / √R` with `s_R` the
+/// standard deviation of the replicates' own indices
+/// ([`crate::robust::stats::replicate_interval`], as for a robust design's statistics). An
+/// index every replicate gives exactly has a zero-width interval; with fewer than two
+/// replicates, or a replicate whose output does not vary, there is none (NaN).
+pub fn estimate(f: SaltelliOutputs, replicates: u32) -> Vec<IndexEstimate> {
+    let (n, r) = (f.a.len(), replicates.max(1) as usize);
+    let point = sobol::indices(f, &(0..n).collect::<Vec<_>>());
+    let own: Vec<sobol::Indices> = (0..r).map(|q| sobol::indices(f, &(q..n).step_by(r).collect::<Vec<_>>())).collect();
+    let interval = |values: Vec<f64>, at: f64| -> [f64; 2] {
+        if r < 2 || values.iter().any(|v| v.is_nan()) {
+            return [f64::NAN; 2];
+        }
+        replicate_interval(&values, at).map_or([at, at], |(lo, hi)| [lo, hi])
+    };
+    (0..f.ab.len())
+        .map(|i| IndexEstimate {
+            s1: point.s1[i],
+            s1_ci95: interval(own.iter().map(|x| x.s1[i]).collect(), point.s1[i]),
+            st: point.st[i],
+            st_ci95: interval(own.iter().map(|x| x.st[i]).collect(), point.st[i]),
+        })
+        .collect()
+}
+
+/// The indices of one output over its values `y` in the case order of a Saltelli `plan`.
+pub fn output_estimates(plan: &Plan, y: &[f64]) -> Vec<IndexEstimate> {
+    let k = plan.params().len();
+    let n = y.len() / (k + 2);
+    let col = |m: usize| -> Vec<f64> { (0..n).map(|j| y[j * (k + 2) + m]).collect() };
+    let (a, b) = (col(0), col(1));
+    let ab: Vec<Vec<f64>> = (0..k).map(|i| col(2 + i)).collect();
+    estimate(SaltelliOutputs { a: &a, b: &b, ab: &ab }, plan.replicates())
 }
 
 /// The indices of each output over the runs `values` of a Saltelli `plan` (case order).
-pub fn indices(plan: &Plan, values: &[[f64; 3]], master_seed: u64) -> Sensitivity {
+pub fn indices(plan: &Plan, values: &[[f64; 3]]) -> Sensitivity {
     let k = plan.params().len();
     let n = plan.len() as usize / (k + 2);
     let mut rows = Vec::new();
     for (o, name) in OUTPUTS.iter().enumerate() {
-        let col = |m: usize| -> Vec<f64> { (0..n).map(|j| values[j * (k + 2) + m][o]).collect() };
-        let (a, b) = (col(0), col(1));
-        let ab: Vec<Vec<f64>> = (0..k).map(|i| col(2 + i)).collect();
-        let est = estimate(SaltelliOutputs { a: &a, b: &b, ab: &ab }, BOOTSTRAP_REPS, master_seed);
+        let y: Vec<f64> = values.iter().map(|v| v[o]).collect();
         let mut part: Vec<IndexRow> = plan
             .params()
             .iter()
-            .zip(est)
+            .zip(output_estimates(plan, &y))
             .map(|(p, e)| IndexRow { output: name, parameter: p.key.clone(), estimate: e })
             .collect();
         part.sort_by(|x, y| y.estimate.st.total_cmp(&x.estimate.st).then(x.parameter.cmp(&y.parameter)));
         part.sort_by_key(|x| x.estimate.st.is_nan());
         rows.extend(part);
     }
-    let mut warnings = warnings(&rows);
+    let replicates = plan.replicates();
+    let mut warnings = warnings(&rows, n, replicates);
     let open = values.iter().filter(|v| v[2] == 0.0).count();
     if open > 0 {
         warnings.push(format!(
@@ -235,12 +306,16 @@ pub fn indices(plan: &Plan, values: &[[f64; 3]], master_seed: u64) -> Sensitivit
             values.len()
         ));
     }
-    Sensitivity { samples: n as u32, runs: plan.len(), rows, warnings }
+    Sensitivity { samples: n as u32, runs: plan.len(), replicates, rows, warnings }
 }
+
 /// Rows whose intervals cannot be told apart, and first-order indices negative beyond their
 /// interval.
-fn warnings(rows: &[IndexRow]) -> Vec<String> {
+fn warnings(rows: &[IndexRow], n: usize, replicates: u32) -> Vec<String> {
     let mut out = Vec::new();
+    if replicates < 2 {
+        out.push(format!("N = {n} rows make one replicate: the indices have no intervals; pass --samples 16 or more"));
+    }
     for pair in rows.windows(2).filter(|p| p[0].output == p[1].output) {
         let (a, b) = (&pair[0].estimate, &pair[1].estimate);
         if a.st >= 0.05 && a.st_ci95[0] <= b.st_ci95[1] {
@@ -257,8 +332,14 @@ fn warnings(rows: &[IndexRow]) -> Vec<String> {
         ));
     }
     for output in OUTPUTS {
-        if rows.iter().any(|r| r.output == output && r.estimate.st.is_nan()) {
+        let mut own = rows.iter().filter(|r| r.output == output).map(|r| r.estimate);
+        if own.clone().any(|e| e.st.is_nan()) {
             out.push(format!("{output}: the output does not vary over the ranges: it has no indices"));
+        } else if replicates >= 2 && own.any(|e| e.st_ci95[0].is_nan() || e.s1_ci95[0].is_nan()) {
+            out.push(format!(
+                "{output}: the output does not vary within some of the {replicates} replicates of {} rows: its indices have no intervals; raise --samples",
+                n / replicates as usize
+            ));
         }
     }
     out
