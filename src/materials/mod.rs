@@ -80,6 +80,18 @@ impl Fluid {
     pub fn to_si(&self) -> [f64; 5] {
         [self.density, self.viscosity, self.surface_tension, self.contact_angle, self.swelling_factor]
     }
+
+    /// The capillary pressure of a paper filled with this fluid over water's at 20 °C:
+    /// `P_c ∝ σ cos θ` (brief, section 2).
+    pub fn wetting_factor(&self) -> f64 {
+        self.surface_tension * self.contact_angle.cos() / WATER_20C.surface_tension
+    }
+
+    /// The wicking rate `ψ = 2 k P_c/(φ μ)` of this fluid over water's at 20 °C in the same
+    /// paper: `ψ ∝ σ cos θ / μ`.
+    pub fn washburn_factor(&self) -> f64 {
+        self.wetting_factor() * WATER_20C.viscosity / self.viscosity
+    }
 }
 
 /// Water at 20 °C, the reference fluid of every catalog wicking value.
@@ -112,7 +124,7 @@ impl WickingMedium {
     pub fn new(paper: &Paper, fluid: &Fluid) -> Self {
         let water = WATER_20C;
         let pc_water = paper.washburn_water * paper.porosity * water.viscosity / (2.0 * paper.permeability);
-        let wetting = (fluid.surface_tension * fluid.contact_angle.cos()) / water.surface_tension;
+        let wetting = fluid.wetting_factor();
         WickingMedium {
             permeability: paper.permeability,
             capillary_pressure: pc_water * wetting,

@@ -3,6 +3,7 @@
 
 pub mod animation;
 pub mod csv;
+pub mod fit;
 pub mod json;
 pub mod plot;
 pub mod run_plots;
