@@ -402,8 +402,11 @@ impl HsmacSolver {
     }
 
     fn solve(&mut self, f: usize, a: f64, dt: f64) -> Result<Solved, FlowFailure> {
-        if self.literal.is_some() && f > 0 {
-            self.solve_sweeps(f, a, dt)
+        let sweeps = if f > 0 { self.literal.take() } else { None };
+        if let Some(mut lit) = sweeps {
+            let solved = self.solve_sweeps(&mut lit, f, a, dt);
+            self.literal = Some(lit);
+            solved
         } else {
             let solved = self.solve_line(f, a, dt)?;
             if let Some(lit) = self.literal.as_mut() {
@@ -538,13 +541,12 @@ impl HsmacSolver {
 /// The seed's literal HSMAC iteration (`predictor = false`).
 impl HsmacSolver {
     /// Face coefficients for a front at (f, a): `denom = L/Δt + r`, `rhs = L Q⁰/Δt + ρ g_x d`.
-    fn coefficients(&mut self, f: usize, a: f64, dt: f64) {
+    fn coefficients(&self, lit: &mut Literal, f: usize, a: f64, dt: f64) {
         let (mu, rho) = (self.cond.viscosity, self.cond.density);
         let joining = self.joining(&self.grid.cells[f]);
         let extra = self.extra_head(f, a);
         let old_front = self.front_cell();
         let cells = &self.grid.cells;
-        let lit = self.literal.as_mut().expect("literal state");
         for i in 0..=f {
             let left = (i > 0).then(|| (&cells[i - 1], cells[i - 1].length / 2.0));
             let right = if i < f { (&cells[i], cells[i].length / 2.0) } else { (&cells[f], a * cells[f].length) };
@@ -565,10 +567,9 @@ impl HsmacSolver {
     }
 
     /// Warm start from the previous pressures; new cells interpolate to the front.
-    fn warm_start(&mut self, f: usize) {
+    fn warm_start(&self, lit: &mut Literal, f: usize) {
         let old_f = self.front_cell();
         let (p_in, p_front) = (self.cond.inlet_pressure, -self.grid.cells[f].capillary_pressure);
-        let lit = self.literal.as_mut().expect("literal state");
         let last = if old_f > 0 { lit.pressure[old_f - 1] } else { p_in };
         for i in 0..f {
             lit.trial_pressure[i] = if i < old_f {
@@ -585,13 +586,12 @@ impl HsmacSolver {
     }
 
     /// HSMAC sweeps over the full cells (seed eqs. 17–20) until the divergence tolerance.
-    fn solve_sweeps(&mut self, f: usize, a: f64, dt: f64) -> Result<Solved, FlowFailure> {
-        self.coefficients(f, a, dt);
-        self.warm_start(f);
+    fn solve_sweeps(&mut self, lit: &mut Literal, f: usize, a: f64, dt: f64) -> Result<Solved, FlowFailure> {
+        self.coefficients(lit, f, a, dt);
+        self.warm_start(lit, f);
         let (omega, tol, max_sweeps, time) =
             (self.settings.omega, self.settings.divergence_tolerance, self.settings.max_sweeps, self.time);
         let p_in = self.cond.inlet_pressure;
-        let lit = self.literal.as_mut().expect("literal state");
         let (q, p, denom) = (&mut lit.trial_flux, &mut lit.trial_pressure, &lit.denom);
         let residual = |q: &[f64]| {
             let scale = q[..=f].iter().fold(0.0f64, |m, x| m.max(x.abs()));
