@@ -214,6 +214,7 @@ fn main() {
         frames: &frames[..8.min(frames.len())],
         fields: &recording.fields,
         gap: seed.gap,
+        pad_height: seed.pad_height(),
         actuation_time: result.actuation_time,
         strip_start: seed.path.strip_start(),
         path_length: seed.path.length(),

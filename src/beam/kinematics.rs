@@ -25,6 +25,23 @@ pub struct Pose {
     pub theta: f64,
 }
 
+/// How far the facing corner of a section lags its mid-plane point in travel, m: the corner
+/// of the face toward `+z` (the pad's side) of a laminate of thickness `thickness` whose
+/// mid-plane point has turned by `theta` sits at `z + (h/2) cos θ`, so measured from its place
+/// on the flat strip (`h/2`) it has travelled `(h/2)(1 − cos θ) = h sin²(θ/2)` less.
+pub fn facing_offset(theta: f64, thickness: f64) -> f64 {
+    let half = (0.5 * theta).sin();
+    thickness * half * half
+}
+
+/// The travel of the facing corner of a section whose mid-plane point has travelled
+/// `midplane` (m) and turned by `theta` (rad), for a laminate of thickness `thickness` (m):
+/// `midplane − (h/2)(1 − cos θ)`. The one copy of this formula: every model observes the
+/// valve's closing point through it.
+pub fn facing_travel(midplane: f64, theta: f64, thickness: f64) -> f64 {
+    midplane - facing_offset(theta, thickness)
+}
+
 /// `sin φ / φ`, accurate near zero.
 fn sinc(phi: f64) -> f64 {
     if phi.abs() < 1e-4 {
@@ -45,6 +62,11 @@ fn versc(phi: f64) -> f64 {
 }
 
 impl Pose {
+    /// The travel of the facing corner of this section, for a laminate of `thickness`.
+    pub fn facing_travel(&self, thickness: f64) -> f64 {
+        facing_travel(self.z, self.theta, thickness)
+    }
+
     /// The pose after an arc of `length` at `curvature` from this one.
     pub fn advance(self, length: f64, curvature: f64) -> Pose {
         let phi = curvature * length;

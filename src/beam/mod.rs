@@ -22,5 +22,5 @@ pub mod ritz;
 pub mod stability;
 pub mod statics;
 
-pub use kinematics::{ArcPiece, Pose};
+pub use kinematics::{facing_travel, ArcPiece, Pose};
 pub use profile::{ProfilePiece, StripProfile};

@@ -312,6 +312,7 @@ fn write_plots(
         frames: &frames,
         fields: &fields,
         gap: spec.gap,
+        pad_height: spec.pad_height(),
         actuation_time: actuation,
         strip_start: spec.path.strip_start(),
         path_length: spec.path.length(),

@@ -227,6 +227,7 @@ impl DesignInputs {
             strip_length: self.strip_length,
             feed_side: self.feed_side,
             gap: self.gap,
+            closing_point: Default::default(),
             gravity: self.gravity,
             fidelity: s.fidelity,
             t_end: s.t_end,

@@ -202,6 +202,13 @@ pub struct Laminate {
 }
 
 impl Laminate {
+    /// Thickness of the laminate, paper and tape, m. The model swells the paper in its plane
+    /// only (the hygro strain bends the strip; no law for its thickness): wet or dry, the
+    /// section has the dry paper's thickness, and so does the laminate.
+    pub fn thickness(&self) -> f64 {
+        self.paper.thickness + self.tape.thickness
+    }
+
     /// Bonded section at liquid fraction `a` (modulus and strain from seed eqs. 9–10).
     pub fn section_at(&self, saturation: f64) -> BilayerSection {
         let tape = Layer { modulus: self.tape.modulus, thickness: self.tape.thickness, eigenstrain: 0.0 };

@@ -134,8 +134,8 @@ pub fn actuation_frame<'a>(frames: &[&'a StripFrame], actuation_time: Option<f64
     frames.iter().copied().find(|f| f.time == t).or_else(|| frames.iter().copied().find(|f| same_time(f.time, t)))
 }
 
-/// The counterpart the tip closes on: its near face at `z = gap` (on the reference line, as the
-/// solver measures travel), centred in `x` on the tip of the actuation frame (or, if the valve
+/// The counterpart the tip closes on: its near face at the gap above the flat strip's facing
+/// surface ([`ValveSpec::pad_height`] above the reference line, the mid-plane), centred in `x` on the tip of the actuation frame (or, if the valve
 /// does not close, of the frame whose tip travels farthest), 0.2 strip lengths long and 0.025
 /// strip lengths thick. (The model has no contact: a strip that keeps curling after actuation
 /// passes through the pad in the animation.)
@@ -144,7 +144,12 @@ pub fn run_pad(spec: &ValveSpec, frames: &[&StripFrame], actuation_time: Option<
     let tip_x = actuation_frame(frames, actuation_time)
         .or_else(|| frames.iter().copied().max_by(|a, b| a.tip().z.total_cmp(&b.tip().z)))
         .map_or(length, |f| f.tip().x);
-    Pad { gap: spec.gap, x_min: tip_x - 0.1 * length, x_max: tip_x + 0.1 * length, thickness: 0.025 * length }
+    Pad {
+        near_face: spec.pad_height(),
+        x_min: tip_x - 0.1 * length,
+        x_max: tip_x + 0.1 * length,
+        thickness: 0.025 * length,
+    }
 }
 
 /// Fill `out` with `frame`, reusing `out`'s allocations: the same stations, and per interval

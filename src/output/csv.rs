@@ -4,7 +4,7 @@ use crate::flow::hsmac::FlowSnapshot;
 use crate::sim::SeriesRow;
 
 /// Column headers of the series CSV.
-pub const SERIES_HEADERS: [&str; 7] = [
+pub const SERIES_HEADERS: [&str; 8] = [
     "time_s",
     "front_position_mm",
     "wetted_length_mm",
@@ -12,6 +12,7 @@ pub const SERIES_HEADERS: [&str; 7] = [
     "front_point_travel_mm",
     "design_hash",
     "bmac_version",
+    "midplane_travel_mm",
 ];
 
 /// Where a table comes from: the design's hash and the bmac version, repeated on every row so
@@ -35,6 +36,7 @@ pub fn series_csv(rows: &[SeriesRow], from: Provenance) -> Result<Vec<u8>, csv::
             format!("{:.9e}", r.front_point_travel * 1e3),
             from.design_hash.to_string(),
             env!("CARGO_PKG_VERSION").to_string(),
+            format!("{:.9e}", r.midplane_travel * 1e3),
         ])?;
     }
     w.into_inner().map_err(|e| csv::Error::from(e.into_error()))

@@ -62,6 +62,12 @@ pub struct RunReport {
     pub bending_rigidity_wet_n_m2: f64,
     pub wall_time_s: f64,
     pub stopped_at_actuation: bool,
+    /// The largest travel of the tip's mid-plane; `tip_travel_max_mm` is its facing corner's,
+    /// `(h/2)(1 − cos θ)` less (docs/model.md, "The gap").
+    pub midplane_travel_max_mm: Option<f64>,
+    /// The laminate's thickness `h` (paper and tape) between the mid-plane and the facing
+    /// surface, the gap measured from the latter.
+    pub laminate_thickness_mm: f64,
     /// The statistics over `[robustness]` samples, when the design has that table.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub robustness: Option<RobustReport>,
@@ -145,6 +151,8 @@ impl RunReport {
             bending_rigidity_wet_n_m2: groups.bending_rigidity,
             wall_time_s: result.wall_time,
             stopped_at_actuation: result.stopped_at_actuation,
+            midplane_travel_max_mm: finite(result.midplane_travel_max * 1e3),
+            laminate_thickness_mm: spec.laminate.thickness() * 1e3,
             robustness: None,
         }
     }

@@ -47,8 +47,11 @@ pub struct RunPlotData<'a> {
     pub frames: &'a [&'a StripFrame],
     /// Flow fields for the saturation chart, in time order.
     pub fields: &'a [FlowSnapshot],
-    /// The valve's gap (tip travel that closes it), m.
+    /// The valve's gap (the travel of the tip's facing corner that closes it), m.
     pub gap: f64,
+    /// Height of the pad's near face above the flat strip's mid-plane, m (the gap above the
+    /// facing surface).
+    pub pad_height: f64,
     /// Actuation time, s, if the valve closes.
     pub actuation_time: Option<f64>,
     /// Where the strip starts along the path (the delay channel's length), m.
@@ -133,7 +136,7 @@ pub fn tip_travel_chart(d: &RunPlotData) -> LineChart {
         None => format!("{}: tip travel (does not close)", d.design),
     };
     let mut chart = LineChart::new(title, "time (s)", "tip travel toward the tape side (mm)")
-        .with_series(Series::line("tip travel", travel))
+        .with_series(Series::line("tip travel (facing corner)", travel))
         .with_hline(RefLine::new(d.gap * 1e3, format!("gap {}", fmt_mm(d.gap))));
     if let Some(t) = d.actuation_time {
         chart = chart
@@ -191,15 +194,16 @@ fn same_curve(a: &[(f64, f64)], b: &[(f64, f64)]) -> bool {
     shared >= 2
 }
 
-/// The centreline at each frame's time (x along the undeformed strip, z toward the tape), with
-/// equal scales on both axes and the gap line.
+/// The centreline (the mid-plane) at each frame's time (x along the undeformed strip, z toward
+/// the tape), with equal scales on both axes and the pad's near face (the gap above the flat
+/// strip's facing surface, half the laminate above the mid-plane).
 pub fn shapes_chart(d: &RunPlotData) -> LineChart {
     let mut chart = LineChart::new(
         format!("{}: centreline shapes", d.design),
         "x along the undeformed strip (mm)",
         "z toward the tape side (mm)",
     );
-    let (mut x0, mut x1, mut z0, mut z1) = (0.0f64, 0.0f64, 0.0f64, d.gap * 1e3);
+    let (mut x0, mut x1, mut z0, mut z1) = (0.0f64, 0.0f64, 0.0f64, d.pad_height * 1e3);
     for f in d.frames {
         let points: Vec<(f64, f64)> = f.stations.iter().map(|s| (s.x * 1e3, s.z * 1e3)).collect();
         for &(x, z) in &points {
@@ -217,7 +221,8 @@ pub fn shapes_chart(d: &RunPlotData) -> LineChart {
         }
         chart = chart.with_series(series);
     }
-    let mut gap = RefLine::new(d.gap * 1e3, format!("gap {}", fmt_mm(d.gap)));
+    let label = format!("pad, gap {}", fmt_mm(d.gap));
+    let mut gap = RefLine::new(d.pad_height * 1e3, label);
     gap.colour = Some(Rgb(127, 127, 127));
     chart = chart.with_hline(gap);
     // Equal scales: widen the narrower span around its centre to the plot area's aspect.
@@ -289,7 +294,14 @@ mod tests {
     use super::*;
 
     fn row(time: f64, tip_travel: f64) -> SeriesRow {
-        SeriesRow { time, front_position: 0.0, wetted_length: 0.0, tip_travel, front_point_travel: 0.0 }
+        SeriesRow {
+            time,
+            front_position: 0.0,
+            wetted_length: 0.0,
+            tip_travel,
+            front_point_travel: 0.0,
+            midplane_travel: tip_travel,
+        }
     }
 
     fn data<'a>(series: &'a [SeriesRow], actuation: f64, front: &'a [(f64, f64)]) -> RunPlotData<'a> {
@@ -302,6 +314,7 @@ mod tests {
             frames: &[],
             fields: &[],
             gap: 1e-3,
+            pad_height: 1.1e-3,
             actuation_time: Some(actuation),
             strip_start: 0.0,
             path_length: 0.02,

@@ -41,7 +41,7 @@ pub fn animation_bytes(stations: usize, frames: usize, zlib: bool) -> f64 {
         let (fa, fb) = (frame_bytes(&section, a, compression), frame_bytes(&section, b, compression));
         fb + (fb - fa) * (stations - b) as f64 / (b - a) as f64
     };
-    let pad = Pad { gap: 3e-3, x_min: 18e-3, x_max: 22e-3, thickness: 0.5e-3 };
+    let pad = Pad { near_face: 3e-3, x_min: 18e-3, x_max: 22e-3, thickness: 0.5e-3 };
     let pad_bytes = vtk::pad_vtu(&section, &pad, compression).map_or(0, |b| b.len()) as f64;
     frames as f64 * (frame + pvd_bytes_per_frame()) + pad_bytes + pvd_bytes(0)
 }

@@ -38,10 +38,12 @@ pub struct CoupledRun {
     pub status: Status,
     /// Beam model used.
     pub beam_model: BeamModel,
-    /// First time the tip travel reached the gap, s.
+    /// First time the tip's facing corner reached the gap, s.
     pub actuation_time: Option<f64>,
-    /// Largest tip travel, m.
+    /// Largest travel of the tip's facing corner, m.
     pub tip_travel_max: f64,
+    /// Largest travel of the tip's mid-plane, m.
+    pub midplane_travel_max: f64,
     /// Whether the run stopped at actuation.
     pub stopped_at_actuation: bool,
     /// Beam solves (or dynamic steps).
@@ -63,6 +65,7 @@ impl CoupledRun {
             beam_model,
             actuation_time: None,
             tip_travel_max: f64::NAN,
+            midplane_travel_max: f64::NAN,
             stopped_at_actuation: false,
             beam_solves: 0,
             event_iterations: 0,
@@ -114,6 +117,7 @@ pub fn series_row(spec: &ValveSpec, flow: &FlowRun, time: f64, travel: Travel) -
         wetted_length: wetted(spec, front),
         tip_travel: travel.tip,
         front_point_travel: travel.front_point,
+        midplane_travel: travel.midplane,
     }
 }
 

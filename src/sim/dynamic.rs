@@ -18,6 +18,7 @@
 
 use crate::beam::dynamics::{damping_per_mass, Newmark};
 use crate::beam::fdm::{self, BeamSolution, NodalBeam, SolveTerms, StripShape};
+use crate::beam::kinematics::facing_offset;
 use crate::beam::profile::StripProfile;
 use crate::beam::statics::{StaticShape, StaticSolver};
 use crate::beam::{modal, stability};
@@ -152,10 +153,16 @@ struct Tracker<'a> {
     following: Vec<(f64, Vec<f64>)>,
     forcing: Forcing,
     actuation_time: Option<f64>,
+    /// The largest travel of the tip's facing corner, m.
     tip_travel_max: f64,
-    /// The largest travel up to the actuation, m.
-    travel_max_at_actuation: f64,
+    /// The largest travel of the tip's mid-plane, m.
+    midplane_travel_max: f64,
+    /// The largest travel up to the actuation, m: the facing corner's and the mid-plane's.
+    travel_max_at_actuation: (f64, f64),
+    /// The mid-plane tip's last sample, and its facing corner's lag behind it
+    /// ([`crate::beam::kinematics::facing_offset`]).
     last: Sample,
+    last_offset: f64,
     pending: std::iter::Peekable<std::vec::IntoIter<f64>>,
     recorded: Vec<(f64, Travel)>,
     laminate: &'a crate::materials::Laminate,
@@ -235,9 +242,11 @@ impl Tracker<'_> {
         let ([tip, at_front], [z_rate, z_acceleration]) =
             shape.tip_rates(beam.spacing, front, [&newmark.velocity, acceleration]);
         let next = Sample { t, z: tip.z, z_rate, front_point: at_front.z, q: Default::default() };
-        let crossed = if self.actuation_time.is_none() { crossing(&self.last, &next, self.gap) } else { None };
+        let offset = facing_offset(tip.theta, self.strip.facing_thickness);
+        let (pc, nc) = corners((&self.last, self.last_offset), (&next, offset));
+        let crossed = if self.actuation_time.is_none() { crossing(&pc, &nc, self.gap) } else { None };
         self.record_frames(&next, l, &profile, &shape, crossed);
-        self.observe(next, crossed)?;
+        self.observe(next, offset, crossed)?;
         self.shape = shape;
         self.newmark = newmark;
         self.last_wetted = l;
@@ -451,11 +460,13 @@ impl Tracker<'_> {
         }
     }
 
-    /// Events and records between the last step and `next` (the tip's travel on the step's
-    /// Hermite interpolant, the front point's linear in time); `crossed` is the step's first
-    /// crossing of the gap, if it has one and none came before.
-    fn observe(&mut self, next: Sample, crossed: Option<f64>) -> Result<(), Status> {
+    /// Events and records between the last step and `next` (the mid-plane tip's travel on the
+    /// step's Hermite interpolant, its facing corner's that less its lag `offset` interpolated
+    /// linearly, the front point's linear in time); `crossed` is the step's first crossing of
+    /// the gap by the facing corner, if it has one and none came before.
+    fn observe(&mut self, next: Sample, offset: f64, crossed: Option<f64>) -> Result<(), Status> {
         let p = self.last;
+        let (pc, nc) = corners((&p, self.last_offset), (&next, offset));
         let peak = interior_peak(&p, &next).map(|x| hermite(&p, &next, x));
         let length = self.strip.length;
         if let Some(travel) = peak.filter(|z| z.is_nan() || z.abs() > length) {
@@ -463,29 +474,39 @@ impl Tracker<'_> {
             // clamp: the tip's rate no longer belongs to its travel.
             return Err(Status::Beam { failure: BeamFailure::Diverged { travel, length }, time: next.t });
         }
-        if self.actuation_time.is_none() && crossed.is_some() {
-            self.actuation_time = crossed;
-            // Before its first crossing the tip is below the gap: up to it, the gap is the largest.
-            self.travel_max_at_actuation = self.tip_travel_max.max(self.gap);
-        }
-        self.tip_travel_max = self.tip_travel_max.max(next.z).max(peak.unwrap_or(f64::NEG_INFINITY));
         let h = next.t - p.t;
+        let at = |tau: f64| if h > 0.0 { ((tau - p.t) / h).clamp(0.0, 1.0) } else { 1.0 };
+        if let (None, Some(t_act)) = (self.actuation_time, crossed) {
+            self.actuation_time = crossed;
+            // Before its first crossing the corner is below the gap: up to it, the gap is the
+            // largest; the mid-plane's largest is its own up to then.
+            let midplane = hermite(&p, &next, at(t_act));
+            self.travel_max_at_actuation =
+                (self.tip_travel_max.max(self.gap), self.midplane_travel_max.max(midplane).max(p.z));
+        }
+        let corner_peak = interior_peak(&pc, &nc).map(|x| hermite(&pc, &nc, x));
+        self.tip_travel_max = self.tip_travel_max.max(nc.z).max(corner_peak.unwrap_or(f64::NEG_INFINITY));
+        self.midplane_travel_max = self.midplane_travel_max.max(next.z).max(peak.unwrap_or(f64::NEG_INFINITY));
         while let Some(tau) = self.pending.next_if(|&tau| tau <= next.t) {
-            let x = if h > 0.0 { ((tau - p.t) / h).clamp(0.0, 1.0) } else { 1.0 };
+            let x = at(tau);
             let row = Travel {
-                tip: hermite(&p, &next, x),
+                tip: hermite(&pc, &nc, x),
                 front_point: p.front_point + x * (next.front_point - p.front_point),
+                midplane: hermite(&p, &next, x),
             };
             self.recorded.push((tau, row));
         }
         self.last = next;
+        self.last_offset = offset;
         Ok(())
     }
 
     /// After the ring-down the strip is at rest in its last shape: the records asked for up to
     /// `t_end` take it.
     fn hold(&mut self, t_end: f64) {
-        let (t, travel) = (self.last.t, Travel { tip: self.last.z, front_point: self.last.front_point });
+        let last = self.last;
+        let travel = Travel { tip: last.z - self.last_offset, front_point: last.front_point, midplane: last.z };
+        let t = last.t;
         while let Some(tau) = self.pending.next_if(|&tau| tau <= t_end) {
             self.recorded.push((tau, travel));
         }
@@ -522,9 +543,11 @@ fn start<'a>(
     let (w0, shape) = initial_state(&initial, spec.beam_nodes, &exact, spec.error_budget)?;
     let omega = modal::first_frequency(&strip.profile(strip.length, 0.0));
     let dry_period = modal::first_period(&initial);
+    let tip = shape.pose_at(strip.length);
+    let last_offset = facing_offset(tip.theta, strip.facing_thickness);
     let last = Sample {
         t: 0.0,
-        z: shape.pose_at(strip.length).z,
+        z: tip.z,
         z_rate: 0.0,
         front_point: shape.pose_at(strip.front_arc(0.0)).z,
         q: Default::default(),
@@ -549,9 +572,11 @@ fn start<'a>(
         dt: dry_period / STEPS_PER_PERIOD,
         forcing: Forcing::default(),
         actuation_time: None,
-        tip_travel_max: last.z,
-        travel_max_at_actuation: f64::NAN,
+        tip_travel_max: last.z - last_offset,
+        midplane_travel_max: last.z,
+        travel_max_at_actuation: (f64::NAN, f64::NAN),
         last,
+        last_offset,
         pending: pending.into_iter().peekable(),
         recorded: Vec::new(),
         laminate: &spec.laminate,
@@ -560,7 +585,7 @@ fn start<'a>(
         frames: Vec::new(),
         last_wetted: 0.0,
     };
-    tracker.observe(last, (last.z >= spec.gap).then_some(0.0))?;
+    tracker.observe(last, last_offset, (last.z - last_offset >= spec.gap).then_some(0.0))?;
     Ok(tracker)
 }
 
@@ -616,7 +641,8 @@ pub fn run_with(
         status,
         beam_model: BeamModel::FdmDynamic,
         actuation_time: tracker.actuation_time,
-        tip_travel_max: if stopped { tracker.travel_max_at_actuation } else { tracker.tip_travel_max },
+        tip_travel_max: if stopped { tracker.travel_max_at_actuation.0 } else { tracker.tip_travel_max },
+        midplane_travel_max: if stopped { tracker.travel_max_at_actuation.1 } else { tracker.midplane_travel_max },
         stopped_at_actuation: stopped,
         beam_solves: counts.accepted + counts.rejected,
         event_iterations: 0,
@@ -644,6 +670,17 @@ fn finish(spec: &ValveSpec, options: &CoupledOptions, tracker: &mut Tracker) -> 
     }
     tracker.hold(spec.t_end);
     Ok(false)
+}
+
+/// The facing corner's samples over the step from `p` to `n`, given each end's lag behind the
+/// mid-plane: the values less their lags, the rates less the lag's mean rate over the step, so
+/// that the corner's cubic Hermite interpolant is the mid-plane's less the lag interpolated
+/// linearly (its error, `Δt²/8` of the lag's second derivative, is far below the travel's).
+fn corners((p, p_offset): (&Sample, f64), (n, n_offset): (&Sample, f64)) -> (Sample, Sample) {
+    let h = n.t - p.t;
+    let slope = if h > 0.0 { (n_offset - p_offset) / h } else { 0.0 };
+    let corner = |s: &Sample, offset: f64| Sample { z: s.z - offset, z_rate: s.z_rate - slope, ..*s };
+    (corner(p, p_offset), corner(n, n_offset))
 }
 
 /// The root-mean-square difference of two nodal fields.

@@ -36,7 +36,7 @@ pub use choice::ModelChoice;
 pub use record::{Recording, Request};
 pub use reduced::ReducedModel;
 pub use result::{BeamModel, Counters, FlowModel, RunResult, SeriesRow, Status, Warning};
-pub use spec::{BeamMode, FeedSide, Fidelity, Gravity, ValveSpec};
+pub use spec::{BeamMode, ClosingPoint, FeedSide, Fidelity, Gravity, ValveSpec};
 
 /// Options of a run.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -185,6 +185,7 @@ impl Plan<'_> {
             closes: false,
             actuation_time: None,
             tip_travel_max: f64::NAN,
+            midplane_travel_max: f64::NAN,
             full_wet_time: None,
             uptake_at_actuation: None,
             curvature_wet: self.model.strip().wet.section.eigencurvature,
@@ -206,6 +207,7 @@ impl Plan<'_> {
             closes: ev.actuation_time.is_some(),
             actuation_time: ev.actuation_time,
             tip_travel_max: ev.tip_travel_max,
+            midplane_travel_max: ev.midplane_travel_max,
             full_wet_time: ev.full_wet_time,
             uptake_at_actuation: uptake,
             ..self.base()
@@ -281,13 +283,23 @@ impl Plan<'_> {
             damping_ratio: spec.damping_ratio,
             stop_at_actuation: options.stop_at_actuation,
         };
+        // The Ritz strip observes the facing corner through its quasi-static part, which is
+        // the reduced model's corner (docs/model.md, "The reduced dynamic strip").
         let mut qs = |l: f64| self.model.travel(l).ok().map(|t| (t.tip, t.front_point));
         let run = arc_modal::run(spec, settings, &mut qs);
         let wetted = |t: f64| self.model.wetted_length(t);
+        // The corner's lag behind the mid-plane, quasi-static, where the wetted length is `l`.
+        let offset = |l: f64| self.model.travel(l).map_or(0.0, |t| t.midplane - t.tip);
         result.status = if run.status.is_ok() { result.status } else { run.status.clone() };
         result.closes = run.actuation_time.is_some();
         result.actuation_time = run.actuation_time;
         result.tip_travel_max = run.tip_travel_max;
+        result.midplane_travel_max = if options.stop_at_actuation && run.actuation_time.is_some() {
+            run.tip_travel_max + offset(wetted(run.max_time))
+        } else {
+            // The quasi-static mid-plane's largest travel, with the corner's dynamic overshoot.
+            self.events.midplane_travel_max + (run.tip_travel_max - self.events.tip_travel_max)
+        };
         result.uptake_at_actuation =
             run.actuation_time.map(|t| spec.path.pore_volume_to(spec.path.strip_start() + wetted(t)));
         result.stopped_at_actuation = options.stop_at_actuation && run.actuation_time.is_some();
@@ -297,7 +309,8 @@ impl Plan<'_> {
         result.counters.beam_solves += run.evaluations;
         for row in &mut recording.series {
             if let Some((z, front_point)) = run.travel_at(row.time) {
-                (row.tip_travel, row.front_point_travel) = (z, front_point);
+                let midplane = z + (row.midplane_travel - row.tip_travel);
+                (row.tip_travel, row.front_point_travel, row.midplane_travel) = (z, front_point, midplane);
             }
         }
         if !recording.frames.is_empty() || options.request.frame_at_actuation {
@@ -367,6 +380,7 @@ impl Plan<'_> {
             closes: run.actuation_time.is_some(),
             actuation_time: run.actuation_time,
             tip_travel_max: run.tip_travel_max,
+            midplane_travel_max: run.midplane_travel_max,
             full_wet_time: run.flow.full_wet_time,
             uptake_at_actuation: run.actuation_time.map(|t| run.flow.volume_at(t)),
             beam_model: run.beam_model,

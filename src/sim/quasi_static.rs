@@ -42,7 +42,7 @@ impl Beam<'_> {
 
     fn travel(&self, l: f64, flux: f64, time: f64) -> Result<Travel, Status> {
         let (_, shape) = self.shape(l, flux, time)?;
-        Ok(Travel { tip: shape.pose_at(self.strip.length).z, front_point: shape.pose_at(self.strip.front_arc(l)).z })
+        Ok(self.strip.travel_of(shape.pose_at(self.strip.length), shape.pose_at(self.strip.front_arc(l)).z))
     }
 
     fn at(&self, spec: &ValveSpec, flow: &FlowRun, t: f64) -> Result<Travel, Status> {
@@ -53,7 +53,7 @@ impl Beam<'_> {
 /// Run the full model of `spec` with a quasi-static strip.
 pub fn run(spec: &ValveSpec, strip: &StripModel, options: &CoupledOptions) -> CoupledRun {
     let beam = Beam { strip, statics: StaticSolver::new(spec.beam_nodes), solves: Cell::new(0) };
-    let mut samples: Vec<(f64, f64)> = Vec::new();
+    let mut samples: Vec<(f64, Travel)> = Vec::new();
     let mut last_l = f64::NEG_INFINITY;
     let resolve = RESOLVE_FRACTION * spec.strip_length;
     let mut observer = |solver: &HsmacSolver| -> Result<Proceed, Status> {
@@ -62,7 +62,7 @@ pub fn run(spec: &ValveSpec, strip: &StripModel, options: &CoupledOptions) -> Co
             return Ok(Proceed::Continue);
         }
         let travel = beam.travel(l, solver.front_flux(), solver.time())?;
-        samples.push((solver.time(), travel.tip));
+        samples.push((solver.time(), travel));
         last_l = l;
         let stop = options.stop_at_actuation && travel.tip >= spec.gap;
         Ok(if stop { Proceed::Stop } else { Proceed::Continue })
@@ -85,32 +85,40 @@ pub fn run(spec: &ValveSpec, strip: &StripModel, options: &CoupledOptions) -> Co
     result
 }
 
-/// The actuation and the maximum travel from the samples, the run's end included.
+/// The actuation and the maximum travel (the facing corner's, and the mid-plane's) from the
+/// samples, the run's end included.
 fn events_of(
     spec: &ValveSpec,
     beam: &Beam,
-    samples: &mut Vec<(f64, f64)>,
+    samples: &mut Vec<(f64, Travel)>,
     options: &CoupledOptions,
     result: &mut CoupledRun,
 ) -> Result<(), Status> {
     let flow = &result.flow;
     let end = flow.end_time();
     if samples.last().is_some_and(|s| s.0 < end) {
-        samples.push((end, beam.at(spec, flow, end)?.tip));
+        samples.push((end, beam.at(spec, flow, end)?));
     }
     let tip = |t: f64| beam.at(spec, flow, t).map(|tr| tr.tip);
-    let (crossing, mut maximum) = events::crossing_and_maximum(tip, samples, spec.gap, |t| t)?;
+    let midplane = |t: f64| beam.at(spec, flow, t).map(|tr| tr.midplane);
+    let corners: Vec<(f64, f64)> = samples.iter().map(|(t, tr)| (*t, tr.tip)).collect();
+    let (crossing, mut maximum) = events::crossing_and_maximum(tip, &corners, spec.gap, |t| t)?;
     result.actuation_time = crossing.map(|c| c.x);
     result.stopped_at_actuation = options.stop_at_actuation && crossing.is_some();
     if result.stopped_at_actuation {
         // The maximum up to actuation: the samples end where the tip first reached the gap.
         let t_act = crossing.map_or(end, |c| c.x);
         samples.retain(|s| s.0 < t_act);
-        samples.push((t_act, spec.gap));
-        maximum = events::maximum(tip, samples, |t| t)?;
+        samples.push((t_act, Travel { tip: spec.gap, ..beam.at(spec, flow, t_act)? }));
+        let corners: Vec<(f64, f64)> = samples.iter().map(|(t, tr)| (*t, tr.tip)).collect();
+        maximum = events::maximum(tip, &corners, |t| t)?;
     }
+    let mids: Vec<(f64, f64)> = samples.iter().map(|(t, tr)| (*t, tr.midplane)).collect();
+    let midplane_max = events::maximum(midplane, &mids, |t| t)?;
     result.tip_travel_max = maximum.value;
-    result.event_iterations = (crossing.map_or(0, |c| c.iterations) + maximum.iterations) as u64;
+    result.midplane_travel_max = midplane_max.value;
+    result.event_iterations =
+        (crossing.map_or(0, |c| c.iterations) + maximum.iterations + midplane_max.iterations) as u64;
     Ok(())
 }
 

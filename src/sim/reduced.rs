@@ -5,13 +5,24 @@
 //! axial force) it is the large-rotation elastica of [`crate::beam::statics`].
 //!
 //! **Events without loads** are closed forms of the wetted length `l`, with `κ` the wet
-//! curvature and `L` the strip length (the dry part is straight):
-//! - fed at the clamp, `z_tip(l) = (1 − cos κl)/κ + (L − l) sin κl`, with
-//!   `dz/dl = κ (L − l) cos κl`: it rises until `κl = π/2` (or full wetting), and every later
-//!   local maximum, `1/κ + L − l`, is lower, so the first crossing lies on that first rise and
-//!   the maximum over `[0, l_end]` is the larger of `z(min(l_end, π/2κ))` and `z(l_end)`;
-//! - fed at the tip, `z_tip(l) = (1 − cos κl)/κ`: it rises until a half turn `κl = π`, where it
-//!   is `2/κ`, its largest value; the crossing is `l = acos(1 − κ g)/κ`.
+//! curvature, `L` the strip length (the dry part is straight) and `h` the laminate's thickness.
+//! The tip turns by `θ = κl` either way; the valve closes when the facing corner of the tip,
+//! `z_c = z_tip − (h/2)(1 − cos κl)`, reaches the gap (`h = 0` gives the mid-plane):
+//! - fed at the clamp, `z_tip(l) = (1 − cos κl)/κ + (L − l) sin κl`, so with `a = 1/κ − h/2`,
+//!   `z_c = a (1 − cos κl) + (L − l) sin κl` and `dz_c/dl = κ ((L − l) cos κl − (h/2) sin κl)`:
+//!   it rises until `κl = atan(2(L − l)/h)` (`π/2` for the mid-plane; or full wetting). Its
+//!   later local maxima are where `tan κl = 2b/h`, `b = L − l`, with value
+//!   `a + (b² − ah/2)/√(b² + h²/4)`, which grows with `b`: each is lower than the first. A
+//!   rise that runs to full wetting (`κL > π`, so `b₁ > π/2κ`) ends below `2a`, and the first
+//!   peak is above `2a` when `b₁² ≥ a(a + h)`, true for `κh < 2.9`. So the first crossing lies
+//!   on that first rise and the maximum over `[0, l_end]` is the larger of `z_c` at the rise's
+//!   end (or `l_end`) and `z_c(l_end)`;
+//! - fed at the tip, `z_tip(l) = (1 − cos κl)/κ`, so `z_c = a (1 − cos κl)`: it rises until a
+//!   half turn `κl = π`, where it is `2a`, its largest value; the crossing is
+//!   `l = acos(1 − g/a)/κ`.
+//!
+//! (A laminate thicker than its wet diameter of curvature, `κh ≥ 2`, is outside these forms
+//! and far outside any real valve: `a ≤ 0`, the corner never rises.)
 //!
 //! With loads, or with a curved dry part, the travel is sampled and refined by the event
 //! finders. Either way the wetted length maps to time by the exact front formula.
@@ -31,15 +42,7 @@ use super::events;
 use super::result::{BeamFailure, SeriesRow, Status};
 use super::spec::{FeedSide, ValveSpec};
 use super::strip::StripModel;
-
-/// Travel of the two reported points, m, toward the tape side.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Travel {
-    /// The tip.
-    pub tip: f64,
-    /// The strip point at the wetting front.
-    pub front_point: f64,
-}
+pub use super::strip::Travel;
 
 /// The reduced model of one valve.
 #[derive(Debug, Clone)]
@@ -113,13 +116,14 @@ impl ReducedModel {
         self.statics.solve(&self.strip.profile(l, 0.0))
     }
 
-    /// Travel of the tip and of the front point at wetted length `l`.
+    /// Travel of the tip (its facing corner and its mid-plane) and of the front point at
+    /// wetted length `l`.
     pub fn travel(&self, l: f64) -> Result<Travel, StaticFailure> {
         if !self.is_loaded() {
             return Ok(self.arc_travel(l));
         }
         let shape = self.shape(l)?;
-        Ok(Travel { tip: shape.pose_at(self.strip.length).z, front_point: shape.pose_at(self.strip.front_arc(l)).z })
+        Ok(self.strip.travel_of(shape.pose_at(self.strip.length), shape.pose_at(self.strip.front_arc(l)).z))
     }
 
     /// How the strip touches itself at wetted length `l`, if it does: for an unloaded strip
@@ -138,9 +142,10 @@ impl ReducedModel {
         let (k, length) = (self.strip.wet.section.eigencurvature, self.strip.length);
         let l = l.clamp(0.0, length);
         let arc = if k == 0.0 { 0.0 } else { 2.0 * (0.5 * k * l).sin().powi(2) / k };
+        let tip = |z: f64| crate::beam::Pose { x: 0.0, z, theta: k * l };
         match self.strip.feed_side {
-            FeedSide::Clamp => Travel { tip: arc + (length - l) * (k * l).sin(), front_point: arc },
-            FeedSide::Tip => Travel { tip: arc, front_point: 0.0 },
+            FeedSide::Clamp => self.strip.travel_of(tip(arc + (length - l) * (k * l).sin()), arc),
+            FeedSide::Tip => self.strip.travel_of(tip(arc), 0.0),
         }
     }
 
@@ -154,6 +159,7 @@ impl ReducedModel {
             wetted_length: l,
             tip_travel: travel.tip,
             front_point_travel: travel.front_point,
+            midplane_travel: travel.midplane,
         })
     }
 }
@@ -163,12 +169,14 @@ impl ReducedModel {
 pub struct ReducedEvents {
     /// Status: ok, or the failure of a shape or an event finder.
     pub status: Status,
-    /// First time the tip travel reaches the gap, s.
+    /// First time the tip's facing corner reaches the gap, s.
     pub actuation_time: Option<f64>,
     /// Wetted strip length at actuation, m.
     pub actuation_wetted: Option<f64>,
-    /// Largest tip travel up to `t_end`, m.
+    /// Largest travel of the tip's facing corner up to `t_end`, m.
     pub tip_travel_max: f64,
+    /// Largest travel of the tip's mid-plane up to `t_end`, m.
+    pub midplane_travel_max: f64,
     /// Time of the largest tip travel, s.
     pub max_time: f64,
     /// Time the whole path is wet, if by `t_end`, s.
@@ -201,11 +209,12 @@ pub fn events(model: &ReducedModel, gap: f64, t_end: f64) -> ReducedEvents {
     let found = if model.is_loaded() { sampled_events(model, gap, l_end) } else { Ok(arc_events(model, gap, l_end)) };
     let time = |l: f64| if l <= 0.0 { 0.0 } else { model.time_at_wetted_length(l).min(t_end) };
     match found {
-        Ok((crossing, (l_max, travel_max), iterations, touch)) => ReducedEvents {
+        Ok(Located { crossing, maximum: (l_max, travel_max), iterations, touch, midplane_max }) => ReducedEvents {
             status: Status::Ok,
             actuation_time: crossing.map(time),
             actuation_wetted: crossing,
             tip_travel_max: travel_max,
+            midplane_travel_max: midplane_max,
             max_time: time(l_max).min(if l_max >= l_end { t_end } else { f64::INFINITY }),
             full_wet_time,
             iterations,
@@ -216,6 +225,7 @@ pub fn events(model: &ReducedModel, gap: f64, t_end: f64) -> ReducedEvents {
             actuation_time: None,
             actuation_wetted: None,
             tip_travel_max: f64::NAN,
+            midplane_travel_max: f64::NAN,
             max_time: f64::NAN,
             full_wet_time,
             iterations: 0,
@@ -224,65 +234,109 @@ pub fn events(model: &ReducedModel, gap: f64, t_end: f64) -> ReducedEvents {
     }
 }
 
-/// The largest tip travel of the quasi-static strip as it wets, from dry to fully wet, m:
-/// the largest gap it can close (at any time, if the front gets that far), whatever `t_end`.
+/// The largest travel of the tip's facing corner of the quasi-static strip as it wets, from
+/// dry to fully wet, m: the largest gap it can close (at any time, if the front gets that
+/// far), whatever `t_end`.
 pub fn full_wetting_travel_max(model: &ReducedModel) -> Result<f64, Status> {
     let length = model.strip.length;
-    let (_, (_, travel), _, _) = if model.is_loaded() {
+    let located = if model.is_loaded() {
         sampled_events(model, f64::INFINITY, length)?
     } else {
         arc_events(model, f64::INFINITY, length)
     };
-    Ok(travel)
+    Ok(located.maximum.1)
 }
 
-/// The crossing, the maximum (wetted length, travel), the refinements' iterations, and the
-/// wetted length and kind of the first self-contact.
-type Located = (Option<f64>, (f64, f64), u64, Option<(f64, Contact)>);
+/// What the event finders located, in wetted length.
+struct Located {
+    /// The facing corner's first crossing of the gap.
+    crossing: Option<f64>,
+    /// The facing corner's maximum: (wetted length, travel).
+    maximum: (f64, f64),
+    /// The refinements' iterations.
+    iterations: u64,
+    /// The wetted length and kind of the first self-contact.
+    touch: Option<(f64, Contact)>,
+    /// The mid-plane's largest travel.
+    midplane_max: f64,
+}
 
 /// Events of an unloaded strip, from the closed forms of the module doc.
 fn arc_events(model: &ReducedModel, gap: f64, l_end: f64) -> Located {
     let k = model.strip.wet.section.eigencurvature;
-    let tip = |l: f64| model.arc_travel(l).tip;
+    let h = model.strip.facing_thickness;
+    let full_turn = 2.0 * std::f64::consts::PI;
+    let closes = full_turn / k.abs();
+    let touch = (closes <= l_end).then_some((closes, Contact::FullTurn(full_turn.copysign(k))));
+    let midplane_max = arc_maximum(model, 0.0, l_end).1 .1;
+    let located = |crossing, maximum| Located { crossing, maximum, iterations: 0, touch, midplane_max };
+    let (rise_end, maximum) = arc_maximum(model, h, l_end);
+    let peak = model.arc_travel(rise_end).tip;
+    if gap <= 0.0 {
+        return located(Some(0.0), maximum);
+    }
+    if peak < gap {
+        return located(None, maximum);
+    }
+    let crossing = match model.strip.feed_side {
+        FeedSide::Tip => (1.0 - gap / (1.0 / k - 0.5 * h)).acos() / k,
+        FeedSide::Clamp => {
+            let settings =
+                RootSettings { x_tolerance: 1e-15 * rise_end, f_tolerance: 1e-16 * gap, max_iterations: 200 };
+            let tip = |l: f64| Ok::<f64, ()>(model.arc_travel(l).tip);
+            let root = bracketed_root(tip, (0.0, 0.0), (rise_end, peak), gap, settings);
+            root.map(|o| o.x).unwrap_or(rise_end)
+        }
+    };
+    located(Some(crossing.min(rise_end)), maximum)
+}
+
+/// The end of the first rise of the closed-form travel of the point at thickness `h` (the
+/// facing corner; `h = 0` the mid-plane) within `[0, l_end]`, and the maximum (wetted length,
+/// travel) over `[0, l_end]`, from the module doc.
+fn arc_maximum(model: &ReducedModel, h: f64, l_end: f64) -> (f64, (f64, f64)) {
+    let (k, length) = (model.strip.wet.section.eigencurvature, model.strip.length);
+    let travel = |l: f64| {
+        let t = model.arc_travel(l);
+        if h == 0.0 {
+            t.midplane
+        } else {
+            t.tip
+        }
+    };
     let rise_end = match model.strip.feed_side {
+        FeedSide::Clamp if k > 0.0 && h > 0.0 => {
+            // The facing corner's peak: κl = atan(2(L − l)/h), bracketed below π/2κ and L.
+            let top = (0.5 * std::f64::consts::PI / k).min(length);
+            let slope = |l: f64| Ok::<f64, ()>(k * l - (2.0 * (length - l)).atan2(h));
+            let settings = RootSettings { x_tolerance: 1e-15 * top, f_tolerance: 1e-16, max_iterations: 200 };
+            let root =
+                bracketed_root(slope, (0.0, -(2.0 * length).atan2(h)), (top, slope(top).unwrap_or(0.0)), 0.0, settings);
+            root.map(|o| o.x).unwrap_or(top).min(l_end)
+        }
         FeedSide::Clamp if k > 0.0 => (0.5 * std::f64::consts::PI / k).min(l_end),
         FeedSide::Tip if k > 0.0 => (std::f64::consts::PI / k).min(l_end),
         _ => l_end,
     };
-    let (peak, end) = (tip(rise_end), tip(l_end));
-    let maximum = if end > peak { (l_end, end) } else { (rise_end, peak) };
-    let full_turn = 2.0 * std::f64::consts::PI;
-    let closes = full_turn / k.abs();
-    let touch = (closes <= l_end).then_some((closes, Contact::FullTurn(full_turn.copysign(k))));
-    if gap <= 0.0 {
-        return (Some(0.0), maximum, 0, touch);
-    }
-    if peak < gap {
-        return (None, maximum, 0, touch);
-    }
-    let crossing = match model.strip.feed_side {
-        FeedSide::Tip => (1.0 - k * gap).acos() / k,
-        FeedSide::Clamp => {
-            let settings =
-                RootSettings { x_tolerance: 1e-15 * rise_end, f_tolerance: 1e-16 * gap, max_iterations: 200 };
-            let root = bracketed_root(|l| Ok::<f64, ()>(tip(l)), (0.0, 0.0), (rise_end, peak), gap, settings);
-            root.map(|o| o.x).unwrap_or(rise_end)
-        }
-    };
-    (Some(crossing.min(rise_end)), maximum, 0, touch)
+    let (peak, end) = (travel(rise_end), travel(l_end));
+    (rise_end, if end > peak { (l_end, end) } else { (rise_end, peak) })
 }
 
-/// Events of a loaded strip: sampled in wetted length, refined by the event finders.
+/// Events of a loaded strip: sampled in wetted length, refined by the event finders (the
+/// facing corner's crossing and maximum, and the mid-plane's maximum).
 fn sampled_events(model: &ReducedModel, gap: f64, l_end: f64) -> Result<Located, Status> {
     let time = |l: f64| model.time_at_wetted_length(l);
-    let tip = |l: f64| model.travel(l).map(|t| t.tip).map_err(|e| static_status(e, time(l)));
+    let travel = |l: f64| model.travel(l).map_err(|e| static_status(e, time(l)));
     let mut samples = Vec::with_capacity(EVENT_SAMPLES + 1);
+    let mut midplane = Vec::with_capacity(EVENT_SAMPLES + 1);
     let mut touch = None;
     for i in 0..=EVENT_SAMPLES {
         let l = l_end * i as f64 / EVENT_SAMPLES as f64;
         // One shape gives the tip and the contact.
         let shape = model.shape(l).map_err(|e| static_status(e, time(l)))?;
-        samples.push((l, shape.pose_at(model.strip.length).z));
+        let tip = model.strip.travel_of(shape.pose_at(model.strip.length), 0.0);
+        samples.push((l, tip.tip));
+        midplane.push((l, tip.midplane));
         if let (None, Some(found)) = (touch, contact::self_contact(&shape.pieces)) {
             touch = Some(first_contact(model, samples.iter().rev().nth(1).map_or(0.0, |s| s.0), (l, found)));
         }
@@ -290,9 +344,16 @@ fn sampled_events(model: &ReducedModel, gap: f64, l_end: f64) -> Result<Located,
             break;
         }
     }
-    let (crossing, maximum) = events::crossing_and_maximum(tip, &samples, gap, time)?;
-    let iterations = (crossing.map_or(0, |c| c.iterations) + maximum.iterations) as u64;
-    Ok((crossing.map(|c| c.x), (maximum.x, maximum.value), iterations, touch))
+    let (crossing, maximum) = events::crossing_and_maximum(|l| travel(l).map(|t| t.tip), &samples, gap, time)?;
+    let midplane_max = events::maximum(|l| travel(l).map(|t| t.midplane), &midplane, time)?;
+    let iterations = (crossing.map_or(0, |c| c.iterations) + maximum.iterations + midplane_max.iterations) as u64;
+    Ok(Located {
+        crossing: crossing.map(|c| c.x),
+        maximum: (maximum.x, maximum.value),
+        iterations,
+        touch,
+        midplane_max: midplane_max.value,
+    })
 }
 
 /// Bisections of the first contact between two samples of the wetted length.

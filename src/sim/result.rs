@@ -284,12 +284,15 @@ pub struct Counters {
 pub struct RunResult {
     /// How the run ended.
     pub status: Status,
-    /// Whether the tip travel reached the gap by `t_end`.
+    /// Whether the tip's facing corner reached the gap by `t_end`.
     pub closes: bool,
-    /// First time the tip travel reaches the gap, s.
+    /// First time the tip's facing corner reaches the gap, s.
     pub actuation_time: Option<f64>,
-    /// Largest tip travel up to `t_end` (or up to actuation when stopped there), m.
+    /// Largest travel of the tip's facing corner up to `t_end` (or up to actuation when
+    /// stopped there), m.
     pub tip_travel_max: f64,
+    /// Largest travel of the tip's mid-plane, over the same span, m.
+    pub midplane_travel_max: f64,
     /// Time at which the whole path is wet, s, if by `t_end`.
     pub full_wet_time: Option<f64>,
     /// Liquid held by the wetted paper (channels included) at actuation, m³.
@@ -338,8 +341,10 @@ pub struct SeriesRow {
     pub front_position: f64,
     /// Wetted length of the strip, m.
     pub wetted_length: f64,
-    /// Tip travel toward the tape side, m.
+    /// Travel of the tip's facing corner toward the tape side, m.
     pub tip_travel: f64,
     /// Travel of the strip point at the wetting front, m.
     pub front_point_travel: f64,
+    /// Travel of the tip's mid-plane, m.
+    pub midplane_travel: f64,
 }

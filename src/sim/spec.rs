@@ -46,6 +46,19 @@ pub struct Orientation {
     pub along: f64,
 }
 
+/// Which point of the tip closes the valve on the pad.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ClosingPoint {
+    /// The corner of the tip's face toward the pad (the tape face, when the strip curls toward
+    /// the tape): the pad stands `gap` above that face of the flat strip (docs/model.md).
+    #[default]
+    FacingCorner,
+    /// The tip of the laminate's mid-plane, as if the strip had no thickness: the reading of
+    /// the references computed before the gap was the clearance (a library setting, not a
+    /// design key).
+    MidPlane,
+}
+
 /// Which model to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Fidelity {
@@ -91,8 +104,11 @@ pub struct ValveSpec {
     pub strip_length: f64,
     /// Which end the liquid enters.
     pub feed_side: FeedSide,
-    /// Tip travel that closes the valve, m.
+    /// Clearance between the pad and the strip's facing surface at rest (the flat strip),
+    /// m: the facing corner of the tip closes the valve when it has travelled this far.
     pub gap: f64,
+    /// Which point of the tip is observed against the gap.
+    pub closing_point: ClosingPoint,
     /// Which way the weight bends the strip.
     pub gravity: Gravity,
     /// Requested fidelity.
@@ -125,6 +141,21 @@ pub struct ValveSpec {
 }
 
 impl ValveSpec {
+    /// Height of the pad's near face above the flat strip's mid-plane, m: the gap above the
+    /// facing surface, which lies half the laminate above the mid-plane.
+    pub fn pad_height(&self) -> f64 {
+        self.gap + 0.5 * self.facing_thickness()
+    }
+
+    /// The thickness whose facing corner the gap is measured to, m: the laminate's, or 0 for
+    /// the mid-plane.
+    pub fn facing_thickness(&self) -> f64 {
+        match self.closing_point {
+            ClosingPoint::FacingCorner => self.laminate.thickness(),
+            ClosingPoint::MidPlane => 0.0,
+        }
+    }
+
     /// Rise of the strip's tip above its clamp, rad: the strip's flow incline, reversed when
     /// the liquid enters at the tip.
     pub fn strip_axis_incline(&self) -> f64 {

@@ -3,6 +3,7 @@
 //! sharp front), so there are two section states, dry and fully wet. Both models use it.
 
 use crate::beam::profile::{ProfilePiece, StripProfile};
+use crate::beam::Pose;
 use crate::materials::section::BilayerSection;
 
 use super::spec::{FeedSide, ValveSpec};
@@ -35,6 +36,19 @@ pub struct StripModel {
     fluid_scale: f64,
     /// Pore area `φ w h` of the strip's paper, m².
     pore_area: f64,
+    /// The thickness whose facing corner closes the valve, m ([`ValveSpec::facing_thickness`]).
+    pub facing_thickness: f64,
+}
+
+/// Travel of the reported points, m, toward the tape side, from the flat unloaded strip.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Travel {
+    /// The facing corner of the tip: the point that closes the valve on the pad.
+    pub tip: f64,
+    /// The strip point at the wetting front (on the mid-plane).
+    pub front_point: f64,
+    /// The tip of the mid-plane.
+    pub midplane: f64,
 }
 
 impl StripModel {
@@ -56,7 +70,14 @@ impl StripModel {
             axial_tension: spec.axial_tension,
             fluid_scale: spec.dynamic_pressure_scale,
             pore_area: lam.paper.porosity * lam.width * lam.paper.thickness,
+            facing_thickness: spec.facing_thickness(),
         }
+    }
+
+    /// The travel of the tip at pose `tip` (its facing corner and its mid-plane) and of the
+    /// front point, whose mid-plane travel is `front_point`.
+    pub fn travel_of(&self, tip: Pose, front_point: f64) -> Travel {
+        Travel { tip: tip.facing_travel(self.facing_thickness), front_point, midplane: tip.z }
     }
 
     /// Arc length from the clamp of the wetting front, for wetted length `l`.

@@ -409,6 +409,7 @@ impl<'a> Engine<'a> {
                 m.tip_travel_max_mm = Some(travel);
                 m.margin_mm = Some(travel - spec.gap * 1e3);
             }
+            m.midplane_travel_max_mm = Some(result.midplane_travel_max * 1e3).filter(|x| x.is_finite());
             m.uptake_ul = result.uptake_at_actuation.map(|v| v * 1e9);
             m.full_wet_time_s = result.full_wet_time;
             r.in_window = self.target.filter(|t| t.window_s.is_some()).map(|t| t.in_window(m.actuation_time_s));

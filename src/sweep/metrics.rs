@@ -20,7 +20,8 @@ pub enum Metric {
     /// `|actuation_time_s − target.actuation_time_s|`, s.
     #[serde(rename = "actuation_error_s")]
     ActuationErrorS,
-    /// Largest tip travel toward the tape side, mm.
+    /// Largest travel of the tip's facing corner toward the tape side (the point that closes
+    /// on the pad), mm.
     #[serde(rename = "tip_travel_max_mm")]
     TipTravelMaxMm,
     /// `tip_travel_max_mm − valve.gap_mm`, mm.
@@ -110,11 +111,14 @@ pub enum Metric {
     /// Upper bound of the 95 % interval of `tip_travel_max_p95_mm`.
     #[serde(rename = "tip_travel_max_p95_mm_ci95_hi")]
     TipTravelMaxP95MmCi95Hi,
+    /// Largest travel of the tip's mid-plane, mm.
+    #[serde(rename = "midplane_travel_max_mm")]
+    MidplaneTravelMaxMm,
 }
 
 impl Metric {
     /// Every metric, in CSV column order.
-    pub const ALL: [Metric; 32] = [
+    pub const ALL: [Metric; 33] = [
         Metric::ActuationTimeS,
         Metric::ActuationErrorS,
         Metric::TipTravelMaxMm,
@@ -147,6 +151,7 @@ impl Metric {
         Metric::TipTravelMaxP50MmCi95Hi,
         Metric::TipTravelMaxP95MmCi95Lo,
         Metric::TipTravelMaxP95MmCi95Hi,
+        Metric::MidplaneTravelMaxMm,
     ];
 
     /// The metrics over `[robustness]` samples.
@@ -212,6 +217,7 @@ impl Metric {
             Metric::TipTravelMaxP50MmCi95Hi => "tip_travel_max_p50_mm_ci95_hi",
             Metric::TipTravelMaxP95MmCi95Lo => "tip_travel_max_p95_mm_ci95_lo",
             Metric::TipTravelMaxP95MmCi95Hi => "tip_travel_max_p95_mm_ci95_hi",
+            Metric::MidplaneTravelMaxMm => "midplane_travel_max_mm",
         }
     }
 
@@ -221,6 +227,7 @@ impl Metric {
             Metric::ActuationTimeS | Metric::ActuationErrorS | Metric::FullWetTimeS => "s",
             Metric::ActuationP05S | Metric::ActuationP50S | Metric::ActuationP95S => "s",
             Metric::TipTravelMaxMm | Metric::MarginMm | Metric::PathLengthMm => "mm",
+            Metric::MidplaneTravelMaxMm => "mm",
             Metric::TipTravelMaxP05Mm | Metric::TipTravelMaxP50Mm | Metric::TipTravelMaxP95Mm => "mm",
             Metric::PCloses | Metric::PInWindow => "",
             Metric::PClosesCi95Lo | Metric::PClosesCi95Hi | Metric::PInWindowCi95Lo | Metric::PInWindowCi95Hi => "",
@@ -371,6 +378,7 @@ pub struct CaseMetrics {
     pub tip_travel_max_p50_mm_ci95_hi: Option<f64>,
     pub tip_travel_max_p95_mm_ci95_lo: Option<f64>,
     pub tip_travel_max_p95_mm_ci95_hi: Option<f64>,
+    pub midplane_travel_max_mm: Option<f64>,
 }
 
 impl CaseMetrics {
@@ -437,6 +445,7 @@ impl CaseMetrics {
             Metric::TipTravelMaxP50MmCi95Hi => self.tip_travel_max_p50_mm_ci95_hi,
             Metric::TipTravelMaxP95MmCi95Lo => self.tip_travel_max_p95_mm_ci95_lo,
             Metric::TipTravelMaxP95MmCi95Hi => self.tip_travel_max_p95_mm_ci95_hi,
+            Metric::MidplaneTravelMaxMm => self.midplane_travel_max_mm,
         };
         v.filter(|x| x.is_finite())
     }
@@ -476,6 +485,7 @@ impl CaseMetrics {
             Metric::TipTravelMaxP50MmCi95Hi => &mut self.tip_travel_max_p50_mm_ci95_hi,
             Metric::TipTravelMaxP95MmCi95Lo => &mut self.tip_travel_max_p95_mm_ci95_lo,
             Metric::TipTravelMaxP95MmCi95Hi => &mut self.tip_travel_max_p95_mm_ci95_hi,
+            Metric::MidplaneTravelMaxMm => &mut self.midplane_travel_max_mm,
         };
         *slot = value;
     }

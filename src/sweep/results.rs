@@ -6,7 +6,8 @@
 //! field is replaced in place. The columns, in order:
 //!
 //! `case_id`, `case_index`, each varied key by its dotted name, the metrics of
-//! [`Metric::ALL`] (units in the names), then [`TAIL`]: `closes`, `in_window`, `feasible`,
+//! [`Metric::ALL`] (units in the names; `midplane_travel_max_mm`, the last, was added after the
+//! others), then [`TAIL`]: `closes`, `in_window`, `feasible`,
 //! `violated`, `pareto_rank`, `fidelity`, `beam_model`, `status`, `message`, `warnings`,
 //! `bmac_version`, `design_hash`, `wall_time_s`.
 //!
@@ -94,6 +95,12 @@ impl Columns {
         if has("tip_travel_max_p95_mm") && !has("p_closes_ci95_lo") {
             return Err("a results file of an older bmac: it has no interval columns (`p_closes_ci95_lo`, …, \
                         added with common random numbers); rerun the sweep with this version"
+                .into());
+        }
+        if has("tip_travel_max_p95_mm_ci95_hi") && !has("midplane_travel_max_mm") {
+            return Err("a results file of an older bmac: it has no `midplane_travel_max_mm` column (added when the \
+                        gap became the clearance to the strip's facing surface, which moved `tip_travel_max_mm` to \
+                        the tip's facing corner); rerun the sweep with this version"
                 .into());
         }
         if names.len() < 2 + fixed || names[0] != "case_id" || names[1] != "case_index" {

@@ -143,7 +143,7 @@ fn never_closing_run_exits_zero_with_null_time() {
         .arg(&design)
         .assert()
         .code(0)
-        .stdout(predicate::str::contains("never closes (max travel 8.110 mm < gap 12.000 mm)"));
+        .stdout(predicate::str::contains("never closes (max travel 8.061 mm < gap 12.000 mm)"));
 }
 
 #[test]
@@ -156,7 +156,7 @@ fn series_csv_has_units_and_is_not_overwritten() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "time_s,front_position_mm,wetted_length_mm,tip_travel_mm,front_point_travel_mm,design_hash,bmac_version"
+        "time_s,front_position_mm,wetted_length_mm,tip_travel_mm,front_point_travel_mm,design_hash,bmac_version,midplane_travel_mm"
     );
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').take(5).map(|x| x.parse().unwrap()).collect()).collect();
     // 301 evenly spaced rows, and 40 packed around the actuation at 1.789 s (one on a whole

@@ -71,6 +71,9 @@ fn reports_and_tables_carry_the_version_and_the_hash() {
     assert_eq!(v["bmac_version"], env!("CARGO_PKG_VERSION"));
     let text = std::fs::read_to_string(&series).unwrap();
     for row in text.lines().skip(1) {
-        assert!(row.ends_with(&format!(",{hash},{}", env!("CARGO_PKG_VERSION"))), "{row}");
+        // The provenance columns, then `midplane_travel_mm` (appended after them).
+        let fields: Vec<&str> = row.split(',').collect();
+        assert_eq!(fields[5..7], [hash.as_str(), env!("CARGO_PKG_VERSION")], "{row}");
+        assert_eq!(fields.len(), 8, "{row}");
     }
 }

@@ -92,7 +92,10 @@ const OLD_TRAVEL_MAX: f64 = 3.581453373344778e-3;
 #[test]
 fn the_20mm_strip_takes_a_few_thousand_steps() {
     let design = shipped("full-dynamic-20mm.toml");
-    let r = sim::run(&design.spec).unwrap();
+    // The old run observed the mid-plane (before the gap was the clearance to the facing
+    // surface): so does this one.
+    let spec = ValveSpec { closing_point: sim::ClosingPoint::MidPlane, ..design.spec };
+    let r = sim::run(&spec).unwrap();
     assert!(r.status.is_ok(), "{:?}", r.status);
     assert_eq!(r.beam_model, BeamModel::FdmDynamic);
     let (steps, rejected) = (r.counters.dynamic_steps, r.counters.rejected_steps);

@@ -54,8 +54,22 @@ fn a_gap_equal_to_the_largest_travel_closes_within_1e_12() {
     let with_gap = |g: f64| sim::run(&sim::ValveSpec { gap: g, ..seed.clone() }).unwrap();
     let below = with_gap(max * (1.0 - 1e-12));
     assert!(below.closes && below.status.is_ok());
-    // It closes as the strip finishes wetting (the maximum of a clamp-fed strip is at full wetting).
-    assert!(rel(below.actuation_time.unwrap(), below.full_wet_time.unwrap()) < 1e-5);
+    // It closes where the facing corner peaks, just before full wetting: as the dry tail
+    // shortens the tip keeps turning and its corner dips, so the peak is where
+    // κl = atan(2(L − l)/h) (docs/model.md, "The gap"), at t = l²/ψ.
+    let (kappa, h, length, psi) = (43.162372001738504, 0.278e-3, 0.02, 8.344e-6);
+    let (mut lo, mut hi) = (0.0f64, length);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if kappa * mid < (2.0 * (length - mid)).atan2(h) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let peak = lo * lo / psi;
+    assert!(peak < 0.99 * below.full_wet_time.unwrap());
+    assert!(rel(below.actuation_time.unwrap(), peak) < 1e-5, "{:?} vs {peak}", below.actuation_time);
     let above = with_gap(max * (1.0 + 1e-12));
     assert!(!above.closes && above.actuation_time.is_none());
 }

@@ -68,7 +68,7 @@ fn a_strip_length_in_metres_warns_with_the_slip() {
 /// The largest tip travel of a clamp-fed strip of length `l_strip` and wet curvature `k` as it
 /// wets, by quadrature of the centreline's rise (`z = ∫ sin θ ds`, `θ = k min(s, l)`, Simpson's
 /// rule on the wet part) over a fine grid of wetted lengths `l`, refined by golden section.
-fn quadrature_travel_max(k: f64, l_strip: f64) -> f64 {
+fn quadrature_travel_max(k: f64, l_strip: f64, thickness: f64) -> f64 {
     let tip = |l: f64| {
         let n = 400;
         let h = l / n as f64;
@@ -86,7 +86,8 @@ fn quadrature_travel_max(k: f64, l_strip: f64) -> f64 {
             .sum::<f64>()
             * h
             / 3.0;
-        wet + (l_strip - l) * (k * l).sin()
+        // The tip's facing corner of the laminate, turned by kl: (h/2)(1 − cos kl) behind.
+        wet + (l_strip - l) * (k * l).sin() - 0.5 * thickness * (1.0 - (k * l).cos())
     };
     let m = 2000;
     let best = (0..=m).map(|i| l_strip * i as f64 / m as f64).max_by(|a, b| tip(*a).total_cmp(&tip(*b))).unwrap();
@@ -119,7 +120,8 @@ fn a_gap_beyond_reach_warns_implausible_and_unreachable_with_the_travel() {
     // The travel is the reduced model's up to full wetting: against the quadrature, within the
     // message's five significant digits.
     let k = report["curvature_wet_per_m"].as_f64().unwrap();
-    let reference = quadrature_travel_max(k, 15e-3) * 1e3;
+    let h = report["laminate_thickness_mm"].as_f64().unwrap() * 1e-3;
+    let reference = quadrature_travel_max(k, 15e-3, h) * 1e3;
     let travel = unreachable_travel(&report);
     assert!((travel - reference).abs() <= 1e-4 * reference, "{travel} mm against the quadrature's {reference} mm");
     // Stopped long before full wetting, the run names the same full-wetting travel, not its own

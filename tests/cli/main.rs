@@ -10,6 +10,7 @@ mod cli;
 mod determinism;
 mod dynamic_stepping;
 mod extremes;
+mod facing_gap;
 mod fit;
 mod fit_incline;
 mod implausible;

@@ -11,6 +11,13 @@ use bmac::beam::dynamics::{sdof_step, Coefficients};
 use bmac::sim::{self, Status};
 use common::{parse, rel, seed_with};
 
+/// The spec of design `text`, observed on the mid-plane (`ClosingPoint::MidPlane`): the
+/// statics.py references give the mid-plane's travel, computed before the gap became the
+/// clearance to the strip's facing surface.
+fn midplane(text: &str) -> sim::ValveSpec {
+    sim::ValveSpec { closing_point: sim::ClosingPoint::MidPlane, ..parse(text).unwrap().spec }
+}
+
 /// The seed design with `[load] axial_tension_n = n` and the given solver lines.
 fn seed_with_axial(n: f64, solver: &str) -> String {
     seed_with("[solver]", &format!("[load]\naxial_tension_n = {n:e}\n\n[solver]\n{solver}"))
@@ -58,12 +65,12 @@ fn maximum_travel_includes_the_run_end() {
     // Reference (statics.py case 6): the front is still in the strip at t_end, where the tip
     // travel is largest: 3.8516472 mm; actuation at 301.47886 s.
     let (z_ref, t_ref) = (3.8516472e-3, 301.47886);
-    let reduced = sim::run(&parse(&two_channel_design("")).unwrap().spec).unwrap();
+    let reduced = sim::run(&midplane(&two_channel_design(""))).unwrap();
     assert!(rel(reduced.tip_travel_max, z_ref) < 1e-7, "{}", reduced.tip_travel_max);
     assert!(rel(reduced.actuation_time.unwrap(), t_ref) < 1e-7);
     for (cells, bound) in [(200, 1e-4), (800, 1e-5)] {
         let text = two_channel_design(&format!("fidelity = \"full\"\ncells = {cells}"));
-        let full = sim::run(&parse(&text).unwrap().spec).unwrap();
+        let full = sim::run(&midplane(&text)).unwrap();
         let e = rel(full.tip_travel_max, z_ref);
         println!("full model, {cells} cells: max travel {:.6} mm, error {e:.2e}", full.tip_travel_max * 1e3);
         // Measured 3.1e-5 and 2.2e-6: the HSMAC front's error, falling with the cells.
@@ -71,7 +78,7 @@ fn maximum_travel_includes_the_run_end() {
     }
     // The dynamic mode too (its quasi-static error here is far below the budget).
     let text = two_channel_design("fidelity = \"full\"\nbeam_mode = \"dynamic\"\ncells = 60");
-    let dynamic = sim::run(&parse(&text).unwrap().spec).unwrap();
+    let dynamic = sim::run(&midplane(&text)).unwrap();
     let e = rel(dynamic.tip_travel_max, z_ref);
     println!("dynamic, 60 cells: max travel {:.6} mm, error {e:.2e}", dynamic.tip_travel_max * 1e3);
     assert!(dynamic.status.is_ok() && e < 1e-3, "{e}");
@@ -273,7 +280,7 @@ fn axial_load_moment_on_the_deformed_centreline() {
     // quasi-static strip is the reduced model's.)
     for (n, z_max) in [(1e-3, 5.76843e-3), (-1e-3, 12.01316e-3), (-2e-3, 15.29996e-3)] {
         let text = seed_with_axial(n, "").replace("fidelity = \"auto\"", "fidelity = \"reduced\"");
-        let r = sim::run(&parse(&text).unwrap().spec).unwrap();
+        let r = sim::run(&midplane(&text)).unwrap();
         println!("N = {n:e} N: max travel {:.6} mm (reference {:.5})", r.tip_travel_max * 1e3, z_max * 1e3);
         assert!(r.status.is_ok(), "{:?}", r.status);
         assert!(rel(r.tip_travel_max, z_max) < 2e-5, "{n}: {}", r.tip_travel_max);
@@ -281,12 +288,12 @@ fn axial_load_moment_on_the_deformed_centreline() {
     // Past the wet strip's Euler load the pre-curved strip is still stable (1.01 P_e: 15.77733).
     let wet_euler = 2.2324651e-3;
     let text = seed_with_axial(-1.01 * wet_euler, "").replace("fidelity = \"auto\"", "fidelity = \"reduced\"");
-    let r = sim::run(&parse(&text).unwrap().spec).unwrap();
+    let r = sim::run(&midplane(&text)).unwrap();
     assert!(r.status.is_ok() && rel(r.tip_travel_max, 15.77733e-3) < 2e-5, "{:?} {}", r.status, r.tip_travel_max);
     // The small-load limit: dz/dN at N = 0 is -3088.2249 mm/N (the linear response).
     let z = |n: f64| {
         let text = seed_with_axial(n, "").replace("t_end_s = 300.0", "t_end_s = 300.0\ncells = 400");
-        sim::run(&parse(&text).unwrap().spec).unwrap().tip_travel_max
+        sim::run(&midplane(&text)).unwrap().tip_travel_max
     };
     let slope = (z(1e-7) - z(-1e-7)) / 2e-7 * 1e3;
     assert!(rel(slope, -3088.2249) < 1e-4, "{slope}");
@@ -297,20 +304,20 @@ fn axial_load_moment_on_the_deformed_centreline() {
         let text = seed_with_axial(n, "")
             .replace("t_end_s = 300.0", "t_end_s = 1.0")
             .replace("side = \"clamp\"", "side = \"clamp\"\n[[feed.channel]]\nlength_mm = 10.0\nwidth_mm = 4.0");
-        sim::run(&parse(&text).unwrap().spec).unwrap()
+        sim::run(&midplane(&text)).unwrap()
     };
     assert!(dry(-0.99 * dry_euler).status.is_ok());
     assert_eq!(dry(-1.01 * dry_euler).status.kind(), Some("buckling"));
     // Wetting softens the strip by the clamp, which lowers its critical load: at 0.99 of the
     // dry one it buckles as soon as the liquid arrives.
-    match sim::run(&parse(&seed_with_axial(-0.99 * dry_euler, "")).unwrap().spec).unwrap().status {
+    match sim::run(&midplane(&seed_with_axial(-0.99 * dry_euler, ""))).unwrap().status {
         Status::Unstable { time, .. } => assert!(time < 0.05, "{time}"),
         other => panic!("{other:?}"),
     }
     // The full model gives the same elastica.
     let text =
         seed_with_axial(-1e-3, "").replace("fidelity = \"auto\"", "fidelity = \"full\"\nbeam_mode = \"quasi-static\"");
-    let full = sim::run(&parse(&text).unwrap().spec).unwrap();
+    let full = sim::run(&midplane(&text)).unwrap();
     assert!(rel(full.tip_travel_max, 12.01316e-3) < 2e-4, "{}", full.tip_travel_max);
 }
 
@@ -326,13 +333,13 @@ fn orientation_counts_the_weight_once() {
     ];
     for (incline, t_ref, z_ref) in cases {
         let text = seed_with("gravity = \"none\"", &format!("gravity = \"toward-tape\"\npath_incline_deg = {incline}"));
-        let r = sim::run(&parse(&text).unwrap().spec).unwrap();
+        let r = sim::run(&midplane(&text)).unwrap();
         let (t, z) = (r.actuation_time.unwrap(), r.tip_travel_max);
         println!("incline {incline}: actuation {t:.6} s (ref {t_ref}), max travel {:.6} mm", z * 1e3);
         assert!(rel(t, t_ref) < 1e-5 && rel(z, z_ref) < 1e-5, "{incline}: {t} {z}");
     }
     // Level, weight toward the tape: 8.6489972 mm at full wetting.
-    let level = sim::run(&parse(&seed_with("gravity = \"none\"", "gravity = \"toward-tape\"")).unwrap().spec).unwrap();
+    let level = sim::run(&midplane(&seed_with("gravity = \"none\"", "gravity = \"toward-tape\""))).unwrap();
     assert!(rel(level.tip_travel_max, 8.6489972e-3) < 1e-5, "{}", level.tip_travel_max);
 }
 
@@ -344,15 +351,17 @@ fn dynamic_step_follows_the_fastest_mode_and_settings_without_effect_warn() {
         / bmac::beam::modal::first_frequency(&strip.profile(strip.length, 0.0));
     assert!((ratio - 3.4).abs() < 0.05, "{ratio}");
     // `reduced` with `beam_mode = "dynamic"` is the reduced dynamic strip; slowly driven, it
-    // closes where the quasi-static arcs do (1.789146 s; the lag 2ζ/ω₁ is 2e-4 s at most).
+    // closes where the quasi-static arcs do (1.791751 s, the facing corner's of
+    // tools/reference/facing_corner.json; the lag 2ζ/ω₁ is 2e-4 s at most).
     let text = seed_with("fidelity = \"auto\"", "fidelity = \"reduced\"\nbeam_mode = \"dynamic\"");
     let r = sim::run(&parse(&text).unwrap().spec).unwrap();
     assert_eq!(r.beam_model.name(), "arc-modal");
     // Its one warning: across damping ratios 0.02-0.3 the lag alone moves 1.79 s by 1.1e-3.
     let codes: Vec<&str> = r.warnings.iter().map(|w| w.code).collect();
     assert_eq!(codes, ["damping-sensitive"], "{:?}", r.warnings);
-    assert!(rel(r.actuation_time.unwrap(), 1.7891459) < 2e-4, "{:?}", r.actuation_time);
-    assert!(rel(r.tip_travel_max, 8.1095408e-3) < 1e-6, "{}", r.tip_travel_max);
+    assert!(rel(r.actuation_time.unwrap(), 1.7917512) < 2e-4, "{:?}", r.actuation_time);
+    assert!(rel(r.tip_travel_max, 8.0612534e-3) < 1e-6, "{}", r.tip_travel_max);
+    assert!(rel(r.midplane_travel_max, 8.1095408e-3) < 1e-6, "{}", r.midplane_travel_max);
     // Under its own weight the reduced dynamic strip is not available: quasi-static, with a
     // warning that says so.
     let loaded = text.replace("gravity = \"none\"", "gravity = \"toward-tape\"");
@@ -443,14 +452,17 @@ fn the_damping_spread_bounds_the_reduced_dynamic_strips_own_spread() {
     // `damping-sensitive` estimates how far the times move across damping ratios 0.02-0.3; the
     // reduced dynamic strip (within 1e-3 of the independent chain on this regime,
     // tests/it/dynamic_reference.rs) run at both ends measures it. Measured: the seed valve at 3 mm
-    // moves 1.19e-3 (estimate 1.78e-3), at ψ = 200 it moves 0.44 (estimate 0.49).
+    // moves 1.19e-3 (estimate 1.78e-3), at ψ = 200 it moves 0.44 (estimate 0.49). Observed on
+    // the mid-plane, as the chain's table is: on the facing corner the seed moves 6.96e-4 (the
+    // corner crosses 2.6 ms later, a fifth of a dry period, so the undamped start ringing at
+    // ζ = 0.02 meets the gap in another phase), still below the estimate.
     for (psi, low_bound) in [("8.344", 1.1e-3), ("200.0", 0.4)] {
         let text = seed_with("grade = \"whatman-41\"", &format!("grade = \"whatman-41\"\nwashburn_mm2_per_s = {psi}"))
             .replace("fidelity = \"auto\"", "fidelity = \"reduced\"\nbeam_mode = \"dynamic\"");
         let at = |zeta: f64| {
             let t =
                 text.replace("beam_mode = \"dynamic\"", &format!("beam_mode = \"dynamic\"\ndamping_ratio = {zeta}"));
-            sim::run(&parse(&t).unwrap().spec).unwrap()
+            sim::run(&midplane(&t)).unwrap()
         };
         let (low, nominal, high) = (at(0.02), at(0.05), at(0.3));
         let t = |r: &sim::RunResult| r.actuation_time.unwrap();

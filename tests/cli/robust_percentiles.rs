@@ -219,14 +219,17 @@ fn bmac_run_reports_the_target_error_and_p_in_window() {
     };
     let t0 = run(TIP_FED)["actuation_time_s"].as_f64().unwrap();
     let (n, cv) = (256usize, 0.1);
-    let target = format!("[target]\nactuation_time_s = {}\nwindow_s = {}\n", 1.05 * t0, 0.05 * t0);
+    // The nominal time on the window's lower edge, inside it by a hair (1e-9 of the window:
+    // on the edge itself, rounding decides).
+    let window = 0.05 * t0 * (1.0 + 1e-9);
+    let target = format!("[target]\nactuation_time_s = {}\nwindow_s = {}\n", 1.05 * t0, window);
     let robust =
         format!("[robustness]\nsamples = {n}\n[robustness.relative_sd]\n\"paper.washburn_mm2_per_s\" = {cv}\n");
     let v = run(&format!("{TIP_FED}{target}{robust}"));
     assert_eq!(v["actuation_time_s"].as_f64(), Some(t0));
     assert_eq!(v["actuation_error_s"].as_f64(), Some((t0 - 1.05 * t0).abs()));
     assert_eq!(v["in_window"].as_bool(), Some(true));
-    assert_eq!(v["target"]["window_s"].as_f64(), Some(0.05 * t0));
+    assert_eq!(v["target"]["window_s"].as_f64(), Some(window));
     let sigma = (1.0f64 + cv * cv).ln().sqrt();
     let exact = Normal::standard().cdf(1.1f64.ln() / sigma) - 0.5;
     let p = v["robustness"]["p_in_window"].as_f64().expect("p_in_window with a window");

@@ -7,8 +7,11 @@
 //! Checked on every frame: array names, hexahedra with positive corner Jacobians, the time in
 //! the file equal to the `.pvd`'s, and the tip (`TipPosition`) equal to the `--series` row of
 //! the same time (every frame has a series row: `--vtk-frames N+1` with `--series-samples N`,
-//! and the actuation row); the actuation frame's tip on the gap to 1e-9 m; the `.pvd` in time
-//! order; `--force` and the checks before solving; a run stopped midway leaves a `.pvd` that
+//! and the actuation row; `TipPosition` is the mid-plane's tip, the series' `midplane_travel_mm`);
+//! the actuation frame's highest point, the tip's facing corner, on the pad's near face to 1e-9
+//! m, and the pad's near face at the gap above the flat strip's facing surface (issue 20: it
+//! stood at the gap above the mid-plane, so at actuation the tape face was 0.139 mm inside the
+//! pad); the `.pvd` in time order; `--force` and the checks before solving; a run stopped midway leaves a `.pvd` that
 //! opens.
 
 use crate::common::{self, bmac};
@@ -123,7 +126,7 @@ fn series_rows(path: &Path) -> Vec<(f64, f64)> {
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("{name} column"));
-    let (t, tip) = (col("time_s"), col("tip_travel_mm"));
+    let (t, tip) = (col("time_s"), col("midplane_travel_mm"));
     lines
         .map(|l| {
             let f: Vec<&str> = l.split(',').collect();
@@ -196,6 +199,9 @@ fn run_and_check(root: &Path, name: &str, design: &str, frames: usize) -> usize 
     assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let gap = report["gap_mm"].as_f64().unwrap() * 1e-3;
+    // The pad's near face: the gap above the flat strip's facing surface, half the laminate
+    // above the mid-plane (the frames' reference line).
+    let pad_face = gap + 0.5 * report["laminate_thickness_mm"].as_f64().unwrap() * 1e-3;
     let actuation = report["actuation_time_s"].as_f64().expect("the seed valve closes");
     let rows = series_rows(&series);
 
@@ -244,27 +250,27 @@ fn run_and_check(root: &Path, name: &str, design: &str, frames: usize) -> usize 
         assert_eq!(tip.len(), 3);
         assert_eq!(tip[1], 0.0);
         if is_act(*t) {
-            act_tip = tip[2];
-            expected_tips.push(serde_json::json!({ "time": t, "z": gap }));
-            continue;
+            // At actuation the strip touches the pad: its highest point (the tip's facing
+            // corner) is on the pad's near face.
+            act_tip = vtu.points.chunks(3).map(|p| p[2]).fold(f64::NEG_INFINITY, f64::max);
         }
         // The series CSV has ten significant digits (of mm); the frame's tip is exact.
         let row = rows.iter().find(|r| (r.0 - t).abs() <= 1e-9 * t.max(1.0)).unwrap_or_else(|| panic!("row at {t}"));
         assert!((tip[2] - row.1).abs() < 1e-12, "{name} t = {t}: frame tip z {} vs series {}", tip[2], row.1);
         expected_tips.push(serde_json::json!({ "time": t, "z": row.1 }));
     }
-    assert!((act_tip - gap).abs() < 1e-9, "{name}: actuation tip z {act_tip} vs gap {gap}");
+    assert!((act_tip - pad_face).abs() < 1e-9, "{name}: actuation frame's highest z {act_tip} vs the pad {pad_face}");
 
-    // The pad: its near face at the gap.
+    // The pad: its near face at the gap above the flat strip's facing surface.
     let pad = Vtu::read(&dir.join("strip_pad.vtu"));
     assert_eq!(pad.cell("layer"), &[2.0]);
     let z_min = pad.points.chunks(3).map(|p| p[2]).fold(f64::INFINITY, f64::min);
-    assert_eq!(z_min, gap);
+    assert!((z_min - pad_face).abs() < 1e-15, "{name}: pad's near face {z_min} vs {pad_face}");
 
     let times: Vec<f64> = strip.iter().map(|s| s.0).collect();
     check_with_clients(
         &dir,
-        &serde_json::json!({ "times": times, "tips": expected_tips, "gap_m": gap, "tolerance_m": 1e-9 }),
+        &serde_json::json!({ "times": times, "tips": expected_tips, "gap_m": pad_face, "tolerance_m": 1e-9 }),
     );
     strip.len()
 }

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-use crate::common::bmac;
+use crate::common::{bmac, rel};
 
 const BASE: &str = r#"schema_version = 1
 name = "sweep-test"
@@ -564,7 +564,9 @@ values = ["whatman-41", "whatman-1"]
     let report: serde_json::Value =
         serde_json::from_str(&run(d, &["run", "equivalent.toml", "--format", "json"], 0)).unwrap();
     let expected = report["actuation_time_s"].as_f64().unwrap();
-    assert_eq!(times[1].parse::<f64>().unwrap(), expected, "{times:?}");
+    // (serde_json's default float parsing may be off by an ulp: 104.01214264450695 read back
+    // as …697.)
+    assert!(rel(times[1].parse::<f64>().unwrap(), expected) <= 2.0 * f64::EPSILON, "{times:?} {expected}");
     assert_ne!(times[0], times[1], "the grade matters");
     assert_ne!(times[1], times[3], "the strain matters");
 }

@@ -9,14 +9,15 @@
 //! liquid enters the strip at its tip, so at time `t` the last `l = x − ℓ` of the strip is wet.
 //! The dry part, from the clamp, stays straight; the wet part bends at the wet bilayer's
 //! eigencurvature `κ` (Timoshenko 1925) into a circular arc tangent to it, whose end moves
-//! `(1 − cos κl)/κ` across the strip. The tip closes the gap `g` when
-//! `(1 − cos κ l_a)/κ = g`, i.e. at the wetted length `l_a = arccos(1 − κ g)/κ` (the first
-//! crossing, `κ g < 1`), which does not depend on `ℓ`. So the valve closes at
+//! `(1 − cos κl)/κ` across the strip and turns by `κl`. The valve closes when the tip's facing
+//! corner, `h/2` off the mid-plane (`h` the laminate), has moved the gap `g`: its travel is
+//! `a (1 − cos κl)` with `a = 1/κ − h/2`, so at the wetted length `l_a = arccos(1 − g/a)/κ`
+//! (the first crossing, `g < a`), which does not depend on `ℓ`. So the valve closes at
 //! `t_a(ℓ) = (ℓ + l_a)²/ψ`, and the channel length for a target time `T` is
 //! `ℓ* = √(ψ T) − l_a`.
 //!
-//! The same strip, fully wet, is one arc of length `L`: its maximum travel is
-//! `(1 − cos κL)/κ`, so the strip length for a target travel `D` is `arccos(1 − κ D)/κ`
+//! The same strip, fully wet, is one arc of length `L`: its corner's maximum travel is
+//! `a (1 − cos κL)`, so the strip length for a target travel `D` is `arccos(1 − D/a)/κ`
 //! (below a half turn, where the travel grows with `L`).
 
 use crate::common::bmac;
@@ -48,8 +49,9 @@ t_end_s = 600.0
 
 const TARGET: f64 = 120.0;
 
-/// ψ (mm²/s), κ (1/mm) and the gap (mm) of the base design, from its materials.
-fn groups() -> (f64, f64, f64) {
+/// ψ (mm²/s), κ (1/mm), the gap (mm) and `a = 1/κ − h/2` (mm) of the base design, from its
+/// materials.
+fn groups() -> (f64, f64, f64, f64) {
     let design = bmac::design::parse(
         &bmac::design::SourceFile::new("base.toml", BASE.into()),
         &bmac::design::Catalog::builtin(),
@@ -61,14 +63,15 @@ fn groups() -> (f64, f64, f64) {
     assert_eq!(spec.path.segments[0].medium, spec.path.strip().medium, "the channel is the strip's paper");
     assert_eq!(spec.path.segments[0].width, spec.path.strip().width, "and its width");
     let kappa = bmac::sim::run(spec).unwrap().curvature_wet * 1e-3;
-    (psi, kappa, spec.gap * 1e3)
+    let h = (spec.laminate.paper.thickness + spec.laminate.tape.thickness) * 1e3;
+    (psi, kappa, spec.gap * 1e3, 1.0 / kappa - 0.5 * h)
 }
 
 /// The closed-form channel length for a target time, mm, and the wetted length at
 /// actuation, mm.
 fn closed_form(target: f64) -> (f64, f64) {
-    let (psi, kappa, gap) = groups();
-    let wetted = (1.0 - kappa * gap).acos() / kappa;
+    let (psi, kappa, gap, a) = groups();
+    let wetted = (1.0 - gap / a).acos() / kappa;
     ((psi * target).sqrt() - wetted, wetted)
 }
 
@@ -131,7 +134,7 @@ sense = "min"
     let results = dir.path().join("results.csv");
     let out = bmac().args(["sweep", "run"]).arg(&sweep).arg("--out").arg(&results).output().unwrap();
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
-    let (psi, _, _) = groups();
+    let (psi, _, _, _) = groups();
     let (expected, wetted) = closed_form(TARGET);
 
     // Every row is the closed form; the best row is next to the sized length.
@@ -190,8 +193,8 @@ sense = "min"
 fn size_for_a_travel_and_for_an_unreachable_time() {
     let dir = tempfile::tempdir().unwrap();
     let base = write_base(dir.path());
-    let (_, kappa, _) = groups();
-    let expected = (1.0 - kappa * 5.0).acos() / kappa;
+    let (_, kappa, _, a) = groups();
+    let expected = (1.0 - 5.0 / a).acos() / kappa;
     let out = bmac()
         .arg("size")
         .arg(&base)
@@ -213,7 +216,7 @@ fn size_for_a_travel_and_for_an_unreachable_time() {
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&out.stderr);
-    let (psi, _, _) = groups();
+    let (psi, _, _, _) = groups();
     let (_, wetted) = closed_form(TARGET);
     let fastest = wetted * wetted / psi;
     assert!(stderr.contains("outside what `feed.channel[0].length_mm` in [0, 40] reaches"), "{stderr}");
@@ -251,9 +254,10 @@ fn valve_a_strip(dir: &Path) -> std::path::PathBuf {
 /// Issue 19, item 5: `--vary tape.thickness_um --target-travel 3.416051788467889 --within
 /// 30,120` on the 15 mm seed strip reported "not-converged … a jump?". The travel is smooth
 /// there; the Illinois root finder tested a halved end weight (2.85e-9) instead of the end's
-/// value (5.7e-9) against the 3.4e-9 tolerance and stopped early. The reference root,
-/// 118.482077 µm, is the issue's (an independent Python computation, to 6 decimals); bmac's
-/// root is 4.6e-7 µm from it, within its rounding and the 1e-9 tolerance on the travel
+/// value (5.7e-9) against the 3.4e-9 tolerance and stopped early. The reference root was
+/// the issue's 118.482077 µm, on the mid-plane; on the tip's facing corner it is
+/// 117.674019185 µm (`tools/reference/facing_corner.py`, which gives back the issue's
+/// 118.4820765 on the mid-plane). bmac's root was 4.6e-7 µm from the issue's, within its rounding and the 1e-9 tolerance on the travel
 /// (dq/dx = -0.022 mm/µm, so 3.4e-9 mm is 1.5e-7 µm). The 64-interval scan of the old search
 /// solved the bracket [117.1875, 118.59375]; the ladder of `--within 30,120` now brackets in
 /// [116, 120], where the old root finder happened to converge, so the old bracket is also
@@ -276,7 +280,10 @@ fn sizing_the_tape_for_a_travel_converges_where_the_jump_test_fired() {
         let v = json(&out.stdout);
         assert_eq!(v["status"], "ok");
         let value = v["value"].as_f64().unwrap();
-        assert!((value - 118.482077).abs() < 1e-6, "{within}: tape thickness {value} vs the reference 118.482077 µm");
+        assert!(
+            (value - 117.674019185).abs() < 1e-6,
+            "{within}: tape thickness {value} vs the reference 117.674019185 µm"
+        );
         let travel = v["tip_travel_max_mm"].as_f64().unwrap();
         assert!((travel - target).abs() <= 1e-9 * target, "{within}: travel {travel}");
     }

@@ -3,7 +3,8 @@
 //! the seed strip, written in Python/scipy from docs/model.md alone, over ψ = 30 … 1000 mm²/s,
 //! damping ratios 0.05 and 0.2, gaps 0.3 … 6 mm, clamp and tip feed, with and without weight.
 //!
-//! The test holds it to the budget (1e-3) on the largest travel, overshoot included, on every
+//! The table is on the mid-plane (the tip of the rod's line), so the runs observe the mid-plane
+//! (`ClosingPoint::MidPlane`). The test holds it to the budget (1e-3) on the largest travel, overshoot included, on every
 //! unloaded case, and on the actuation time wherever it does not warn `dynamics-unvalidated`
 //! (early actuations: docs/model.md, "The reduced dynamic strip"). The stop's ringing (the
 //! strip fed at its tip overshoots when the front reaches the clamp) failed by up to 1.7e-2
@@ -11,6 +12,7 @@
 
 use crate::common;
 
+use bmac::sim::{ClosingPoint, ValveSpec};
 use common::{parse, rel, seed_with};
 use rayon::prelude::*;
 use serde_json::Value;
@@ -66,7 +68,11 @@ fn design(c: &Case) -> String {
 /// One case run: its name, whether bmac warned `dynamics-unvalidated`, and the errors of the
 /// actuation time and of the largest travel against the table (its uncertainty added).
 fn compare(c: &Case) -> (String, bool, f64, f64) {
-    let r = bmac::sim::run(&parse(&design(c)).unwrap().spec).unwrap();
+    // The table was computed on the mid-plane (its `travel` reading: z of the rod's line at
+    // s = L), before the gap became the clearance to the facing surface: compare the
+    // mid-plane's actuation and largest travel (h = 0).
+    let spec = ValveSpec { closing_point: ClosingPoint::MidPlane, ..parse(&design(c)).unwrap().spec };
+    let r = bmac::sim::run(&spec).unwrap();
     assert_eq!(r.beam_model.name(), "arc-modal");
     let name = format!("psi {} zeta {} {} {} gap {}", c.psi, c.zeta, c.feed, c.gravity, c.gap_mm);
     let time = match (c.actuation, r.actuation_time) {

@@ -153,9 +153,10 @@ fn level(case: &Case) -> Case {
 proptest! {
     #![proptest_config(config(200))]
 
-    /// Fed at the clamp, the tip travel `(1 − cos κl)/κ + (L − l) sin κl` never falls while the
-    /// strip wets below a quarter turn (`dz/dl = κ (L − l) cos κl`), and the travel of the point
-    /// at the front, `(1 − cos κl)/κ`, never falls below a half turn.
+    /// Fed at the clamp, the mid-plane's tip travel `(1 − cos κl)/κ + (L − l) sin κl` never
+    /// falls while the strip wets below a quarter turn (`dz/dl = κ (L − l) cos κl`), and the
+    /// travel of the point at the front, `(1 − cos κl)/κ`, never falls below a half turn. (The
+    /// tip's facing corner peaks earlier, where `κl = atan(2(L − l)/h)`: docs/model.md.)
     #[test]
     fn travel_never_falls_while_the_strip_curls_below_a_turn(case in cases()) {
         let spec = Case { tip_fed: false, ..level(&case) }.spec("reduced", 60);
@@ -166,7 +167,8 @@ proptest! {
             let l = spec.strip_length * k as f64 / 200.0;
             let now = model.travel(l).unwrap();
             if kappa * l <= std::f64::consts::FRAC_PI_2 {
-                prop_assert!(now.tip >= last.tip - 1e-15 * spec.strip_length);
+                prop_assert!(now.midplane >= last.midplane - 1e-15 * spec.strip_length);
+                prop_assert!(now.tip <= now.midplane);
             }
             if kappa * l <= std::f64::consts::PI {
                 prop_assert!(now.front_point >= last.front_point - 1e-15 * spec.strip_length);

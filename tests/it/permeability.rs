@@ -50,11 +50,12 @@ fn dependences(spec: &sim::ValveSpec) -> Vec<permeability::Dependence> {
 
 #[test]
 fn a_30_degree_incline_warns_that_the_estimated_permeability_moves_the_times() {
-    let spec = parse(&inclined(30.0)).unwrap().spec;
+    // statics.json, case 5 at +30°, on the mid-plane (as computed before the gap was the
+    // clearance to the facing surface): actuation at a wetted length of 3.558623528860779 mm;
+    // full wetting at 20 mm, 50.0327016 s.
+    let spec = sim::ValveSpec { closing_point: sim::ClosingPoint::MidPlane, ..parse(&inclined(30.0)).unwrap().spec };
     let d = dependences(&spec);
     assert_eq!(d.iter().map(|d| d.what).collect::<Vec<_>>(), ["actuation", "full wetting"]);
-    // statics.json, case 5 at +30°: actuation at a wetted length of 3.558623528860779 mm;
-    // full wetting at 20 mm, 50.0327016 s.
     for (dep, l) in d.iter().zip([3.558623528860779e-3, 20e-3]) {
         let x = x_of(l, 30.0, 1.0);
         let s = x * f_prime(x) / f(x);

@@ -70,11 +70,11 @@ fn seed_table3_reproduced_without_fitting() {
     // The same reading with the tip fed: the tip travel is the same arc.
     let tip = parse(&seed_with("side = \"clamp\"", "side = \"tip\"")).unwrap();
     let model_tip = ReducedModel::new(&tip.spec);
-    let rms_tip = analytic::table3_rms(|l_mm| model_tip.travel(l_mm * 1e-3).unwrap().tip * 1e3);
+    let rms_tip = analytic::table3_rms(|l_mm| model_tip.travel(l_mm * 1e-3).unwrap().midplane * 1e3);
     println!("seed Table 3 RMS (tip, tip feed): {rms_tip:.4} mm");
     assert!((rms_tip - rms).abs() < 1e-9);
     // The clamp-fed tip does not fit (brief: RMS > 1 mm).
-    let rms_wrong = analytic::table3_rms(|l_mm| model.travel(l_mm * 1e-3).unwrap().tip * 1e3);
+    let rms_wrong = analytic::table3_rms(|l_mm| model.travel(l_mm * 1e-3).unwrap().midplane * 1e3);
     assert!(rms_wrong > 1.0, "{rms_wrong}");
 }
 
@@ -123,12 +123,14 @@ fn other_fluids_scale_psi_by_sigma_cos_theta_over_mu() {
 
 #[test]
 fn seed_closing_times_and_travel() {
-    // Brief, section 4: 1.79 s fed at the clamp, 17.03 s fed at the tip (± 0.5 %); 8.11 mm.
-    let clamp = sim::run(&shipped("seed-bmac.toml").spec).unwrap();
+    // Brief, section 4: 1.79 s fed at the clamp, 17.03 s fed at the tip (± 0.5 %); 8.11 mm: on
+    // the mid-plane (the facing corner's are in tests/cli/facing_gap.rs).
+    let mid = |spec: sim::ValveSpec| sim::ValveSpec { closing_point: sim::ClosingPoint::MidPlane, ..spec };
+    let clamp = sim::run(&mid(shipped("seed-bmac.toml").spec)).unwrap();
     let t_clamp = clamp.actuation_time.unwrap();
     assert!(rel(t_clamp, 1.79) < 0.005, "{t_clamp}");
     assert!((clamp.tip_travel_max * 1e3 - 8.11).abs() < 0.005, "{}", clamp.tip_travel_max);
-    let tip = sim::run(&parse(&seed_with("side = \"clamp\"", "side = \"tip\"")).unwrap().spec).unwrap();
+    let tip = sim::run(&mid(parse(&seed_with("side = \"clamp\"", "side = \"tip\"")).unwrap().spec)).unwrap();
     let t_tip = tip.actuation_time.unwrap();
     assert!(rel(t_tip, 17.03) < 0.005, "{t_tip}");
     assert!((tip.tip_travel_max * 1e3 - 8.11).abs() < 0.005);
@@ -137,13 +139,17 @@ fn seed_closing_times_and_travel() {
 
 #[test]
 fn actuation_time_is_a_root_to_1e6() {
-    // The travel at the actuation time equals the gap, and the closed form agrees.
+    // The facing corner's travel at the actuation time equals the gap, and the closed form
+    // agrees: the mid-plane's arc less h sin²(κl/2), h = 0.278 mm the laminate.
     let d = shipped("seed-bmac.toml");
     let model = ReducedModel::new(&d.spec);
     let r = sim::run(&d.spec).unwrap();
     let t = r.actuation_time.unwrap();
     let radius = 1.0 / r.curvature_wet;
-    let travel = |t: f64| analytic::clamp_fed_tip_travel(radius, 0.02, analytic::washburn_front(8.344e-6, t));
+    let travel = |t: f64| {
+        let l = analytic::washburn_front(8.344e-6, t);
+        analytic::clamp_fed_tip_travel(radius, 0.02, l) - 0.278e-3 * (0.5 * l / radius).sin().powi(2)
+    };
     assert!(rel(travel(t), 3e-3) < 1e-9);
     assert!(travel(t * (1.0 - 1e-6)) < 3e-3 && travel(t * (1.0 + 1e-6)) > 3e-3);
     assert!(rel(model.sample(t).unwrap().tip_travel, 3e-3) < 1e-9);
@@ -154,7 +160,8 @@ fn never_closes_when_gap_exceeds_travel() {
     let d = parse(&seed_with("gap_mm = 3.0", "gap_mm = 9.0")).unwrap();
     let r = sim::run(&d.spec).unwrap();
     assert!(!r.closes && r.actuation_time.is_none());
-    assert!((r.tip_travel_max * 1e3 - 8.11).abs() < 0.005);
+    assert!((r.midplane_travel_max * 1e3 - 8.11).abs() < 0.005);
+    assert!((r.tip_travel_max * 1e3 - 8.061).abs() < 0.0005, "{}", r.tip_travel_max);
 }
 
 #[test]
@@ -165,7 +172,10 @@ fn t_end_bounds_the_events() {
     assert!(!r.closes && r.full_wet_time.is_none());
     let l = analytic::washburn_front(8.344e-6, 1.0);
     let expected = analytic::clamp_fed_tip_travel(1.0 / r.curvature_wet, 0.02, l);
-    assert!(rel(r.tip_travel_max, expected) < 1e-9);
+    assert!(rel(r.midplane_travel_max, expected) < 1e-9);
+    // The facing corner, h = 0.278 mm, the tip turned by κl.
+    let corner = expected - 0.278e-3 * (0.5 * r.curvature_wet * l).sin().powi(2);
+    assert!(rel(r.tip_travel_max, corner) < 1e-9);
 }
 
 #[test]

@@ -91,7 +91,7 @@ fn write_run(
     frames: usize,
     stop_after: Option<usize>,
 ) -> serde_json::Value {
-    let gap = pad().gap;
+    let gap = pad().near_face;
     let kappa_act = kappa_reaching(gap);
     let opts = VtkOptions { compression, ..VtkOptions::default() };
     let mut w = AnimationWriter::create(dir, section(), Some(pad()), opts).unwrap();

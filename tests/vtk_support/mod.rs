@@ -25,7 +25,7 @@ pub const LENGTH: f64 = 30e-3;
 
 /// The pad: 3 mm gap, under the last 10 mm of the strip.
 pub fn pad() -> Pad {
-    Pad { gap: 3e-3, x_min: 20e-3, x_max: 32e-3, thickness: 0.5e-3 }
+    Pad { near_face: 3e-3, x_min: 20e-3, x_max: 32e-3, thickness: 0.5e-3 }
 }
 
 /// Reference-line station at arc length `s` for curvature `kappa` behind the front `s_front`.

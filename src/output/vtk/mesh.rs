@@ -140,7 +140,7 @@ pub fn pad_vtu(section: &Section, pad: &Pad, compression: Compression) -> Result
     section.validate()?;
     pad.validate()?;
     let half = 0.6 * section.width;
-    let (z_near, z_far) = (pad.gap, pad.gap + pad.thickness);
+    let (z_near, z_far) = (pad.near_face, pad.near_face + pad.thickness);
     // Same numbering as the strip: level 0 is the larger z.
     let mut points = Raw::with_capacity(8 * 24);
     for x in [pad.x_min, pad.x_max] {

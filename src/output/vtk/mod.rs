@@ -69,9 +69,11 @@
 //! inside a layer), but it lies on the straight tip face of the mesh, which the client can check.
 //!
 //! The pad (`STEM_pad.vtu`, static, written once by [`AnimationWriter::create`]) is one box
-//! whose face nearest the strip lies at `z = gap`, `x ∈ [x_min, x_max]`, spanning 1.2 times the
-//! strip's width; it has `layer` = 2 and zero `displacement_m`, and no other arrays. Note that
-//! the gap is measured on the reference line, as the solver measures tip travel.
+//! whose face nearest the strip lies at `z = near_face`, `x ∈ [x_min, x_max]`, spanning 1.2
+//! times the strip's width; it has `layer` = 2 and zero `displacement_m`, and no other arrays.
+//! A run puts the near face at its gap above the flat strip's facing surface (the tape's free
+//! face, `h_ref` above the reference line): the valve closes when the tip's corner on that face
+//! reaches the pad, so at actuation that corner touches the pad's near face.
 //!
 //! # Files
 //!
@@ -284,11 +286,12 @@ impl Frame {
 }
 
 /// The counterpart the tip must reach: a thin box whose face nearest the strip lies at
-/// `z = gap`, over `x ∈ [x_min, x_max]`, `thickness` thick (toward `+z`). SI units.
+/// `z = near_face`, over `x ∈ [x_min, x_max]`, `thickness` thick (toward `+z`). SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pad {
-    /// Distance of the pad's near face from the undeformed reference line, m.
-    pub gap: f64,
+    /// Height of the pad's near face above the undeformed reference line, m (for a valve, its
+    /// gap above the strip's facing surface: the gap plus half the laminate).
+    pub near_face: f64,
     /// Start of the pad along x, m.
     pub x_min: f64,
     /// End of the pad along x, m.
@@ -299,7 +302,7 @@ pub struct Pad {
 
 impl Pad {
     fn validate(&self) -> Result<(), VtkError> {
-        let ok = self.gap.is_finite()
+        let ok = self.near_face.is_finite()
             && self.x_min.is_finite()
             && self.x_max.is_finite()
             && self.x_min < self.x_max
@@ -309,7 +312,7 @@ impl Pad {
             Ok(())
         } else {
             Err(VtkError::Invalid(format!(
-                "pad needs finite gap, x_min < x_max and a positive thickness, not {self:?}"
+                "pad needs a finite near face, x_min < x_max and a positive thickness, not {self:?}"
             )))
         }
     }

@@ -249,7 +249,7 @@ fn compressed_files_are_smaller_and_equal_after_decoding() {
 #[test]
 fn every_cell_has_positive_volume_even_curled_to_a_full_circle() {
     let sec = section();
-    let pad = Pad { gap: 3e-3, x_min: 10e-3, x_max: 20e-3, thickness: 1e-3 };
+    let pad = Pad { near_face: 3e-3, x_min: 10e-3, x_max: 20e-3, thickness: 1e-3 };
     let rb = read_back(&pad_vtu(&sec, &pad, Compression::None).unwrap());
     assert!(min_corner_jacobians(&rb.points, &rb.connectivity)[0] > 0.0, "pad");
     // The check itself: swapping the bottom and top faces turns every cell inside out.
@@ -271,7 +271,7 @@ fn every_cell_has_positive_volume_even_curled_to_a_full_circle() {
 #[test]
 fn pad_box_sits_at_the_gap() {
     let sec = section();
-    let pad = Pad { gap: 3e-3, x_min: 10e-3, x_max: 20e-3, thickness: 1e-3 };
+    let pad = Pad { near_face: 3e-3, x_min: 10e-3, x_max: 20e-3, thickness: 1e-3 };
     let bytes = pad_vtu(&sec, &pad, Compression::None).unwrap();
     let rb = read_back(&bytes);
     let z: Vec<f64> = rb.points.chunks(3).map(|p| p[2]).collect();
@@ -314,7 +314,7 @@ fn bad_input_is_refused() {
     ] {
         assert!(matches!(frame_vtu(&bad, &good, Compression::None), Err(VtkError::Invalid(_))), "{bad:?}");
     }
-    let pad = Pad { gap: 1e-3, x_min: 2.0, x_max: 1.0, thickness: 1e-3 };
+    let pad = Pad { near_face: 1e-3, x_min: 2.0, x_max: 1.0, thickness: 1e-3 };
     assert!(matches!(pad_vtu(&sec, &pad, Compression::None), Err(VtkError::Invalid(_))));
 }
 
