@@ -171,7 +171,7 @@ impl Plan<'_> {
         (self.spec.gap > reach).then(|| Warning {
             code: "gap-unreachable",
             message: format!(
-                "the gap, {} mm, is larger than the largest tip travel the strip reaches as it wets fully, {} mm (the reduced model's quasi-static strip): it does not close at any t_end",
+                "the gap, {} mm, is larger than the largest tip travel the strip reaches as it wets fully, {} mm (its tip's facing corner; the reduced model's quasi-static strip): it does not close at any t_end",
                 significant(self.spec.gap * 1e3),
                 significant(reach * 1e3)
             ),

@@ -970,6 +970,13 @@ mod tests {
         let mut bad = c.names.clone();
         bad.swap(4, 5);
         assert!(Columns::from_names(bad).is_err());
+        // A file written before `midplane_travel_max_mm` (its `tip_travel_max_mm` is the
+        // mid-plane's) is refused with the reason, not misread by one column.
+        let mut old = c.names.clone();
+        old.retain(|n| n != "midplane_travel_max_mm");
+        let e = Columns::from_names(old).unwrap_err();
+        assert!(e.contains("older bmac") && e.contains("midplane_travel_max_mm"), "{e}");
+        assert_eq!(c.names[c.metric(Metric::MidplaneTravelMaxMm) + 1], "closes");
     }
 
     #[test]

@@ -11,7 +11,7 @@
 //!     width: 5e-3, paper_thickness: 180e-6, tape_thickness: 60e-6, ref_height: 90e-6,
 //!     paper_cells: 2, tape_cells: 2, width_cells: 4,
 //! };
-//! let pad = Pad { gap: 3e-3, x_min: 20e-3, x_max: 32e-3, thickness: 0.5e-3 };
+//! let pad = Pad { near_face: 3e-3, x_min: 20e-3, x_max: 32e-3, thickness: 0.5e-3 };
 //! let mut writer = AnimationWriter::create("run/vtk".as_ref(), section, Some(pad), VtkOptions::default())?;
 //! let mut frame = Frame::default();
 //! for step in 0..3 {
