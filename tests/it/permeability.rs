@@ -45,7 +45,9 @@ fn curled_reference(case: &str) -> Vec<(f64, f64, f64, f64)> {
 
 /// The dependences of `text`'s times on k against `reference` (time, S, halved, doubled).
 fn assert_dependences(text: &str, reference: &[(f64, f64, f64, f64)]) -> Vec<permeability::Dependence> {
-    let d = dependences(&parse(text).unwrap().spec);
+    // The reference's actuation is the mid-plane's crossing of the 3 mm gap.
+    let spec = sim::ValveSpec { closing_point: sim::ClosingPoint::MidPlane, ..parse(text).unwrap().spec };
+    let d = dependences(&spec);
     assert_eq!(d.iter().map(|d| d.what).collect::<Vec<_>>(), ["actuation", "full wetting"]);
     for (dep, &(time, s, half, double)) in d.iter().zip(reference) {
         println!(

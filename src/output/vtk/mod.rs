@@ -11,7 +11,7 @@
 //!     width: 5e-3, paper_thickness: 180e-6, tape_thickness: 60e-6, ref_height: 90e-6,
 //!     paper_cells: 2, tape_cells: 2, width_cells: 4,
 //! };
-//! let pad = Pad { gap: 3e-3, x_min: 20e-3, x_max: 32e-3, thickness: 0.5e-3 };
+//! let pad = Pad { near_face: 3e-3, x_min: 20e-3, x_max: 32e-3, thickness: 0.5e-3 };
 //! let mut writer = AnimationWriter::create("run/vtk".as_ref(), section, Some(pad), VtkOptions::default())?;
 //! let mut frame = Frame::default();
 //! for step in 0..3 {
@@ -69,9 +69,11 @@
 //! inside a layer), but it lies on the straight tip face of the mesh, which the client can check.
 //!
 //! The pad (`STEM_pad.vtu`, static, written once by [`AnimationWriter::create`]) is one box
-//! whose face nearest the strip lies at `z = gap`, `x ∈ [x_min, x_max]`, spanning 1.2 times the
-//! strip's width; it has `layer` = 2 and zero `displacement_m`, and no other arrays. Note that
-//! the gap is measured on the reference line, as the solver measures tip travel.
+//! whose face nearest the strip lies at `z = near_face`, `x ∈ [x_min, x_max]`, spanning 1.2
+//! times the strip's width; it has `layer` = 2 and zero `displacement_m`, and no other arrays.
+//! A run puts the near face at its gap above the flat strip's facing surface (the tape's free
+//! face, `h_ref` above the reference line): the valve closes when the tip's corner on that face
+//! reaches the pad, so at actuation that corner touches the pad's near face.
 //!
 //! # Files
 //!
@@ -284,11 +286,12 @@ impl Frame {
 }
 
 /// The counterpart the tip must reach: a thin box whose face nearest the strip lies at
-/// `z = gap`, over `x ∈ [x_min, x_max]`, `thickness` thick (toward `+z`). SI units.
+/// `z = near_face`, over `x ∈ [x_min, x_max]`, `thickness` thick (toward `+z`). SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pad {
-    /// Distance of the pad's near face from the undeformed reference line, m.
-    pub gap: f64,
+    /// Height of the pad's near face above the undeformed reference line, m (for a valve, its
+    /// gap above the strip's facing surface: the gap plus half the laminate).
+    pub near_face: f64,
     /// Start of the pad along x, m.
     pub x_min: f64,
     /// End of the pad along x, m.
@@ -299,7 +302,7 @@ pub struct Pad {
 
 impl Pad {
     fn validate(&self) -> Result<(), VtkError> {
-        let ok = self.gap.is_finite()
+        let ok = self.near_face.is_finite()
             && self.x_min.is_finite()
             && self.x_max.is_finite()
             && self.x_min < self.x_max
@@ -309,7 +312,7 @@ impl Pad {
             Ok(())
         } else {
             Err(VtkError::Invalid(format!(
-                "pad needs finite gap, x_min < x_max and a positive thickness, not {self:?}"
+                "pad needs a finite near face, x_min < x_max and a positive thickness, not {self:?}"
             )))
         }
     }
