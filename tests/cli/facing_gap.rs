@@ -25,8 +25,7 @@ struct Case {
 }
 
 fn reference() -> Vec<Case> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tools/reference/facing_corner.json");
-    let json: Value = serde_json::from_str(&std::fs::read_to_string(path).expect("reference")).unwrap();
+    let json = crate::common::reference_json("facing_corner.json");
     json["cases"]
         .as_array()
         .unwrap()

@@ -27,6 +27,13 @@ pub fn seed_with(from: &str, to: &str) -> String {
     text.replacen(from, to, 1)
 }
 
+/// The JSON of an independent reference, `tools/reference/NAME`.
+pub fn reference_json(name: &str) -> serde_json::Value {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tools/reference").join(name);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
 /// Relative difference.
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()

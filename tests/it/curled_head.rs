@@ -14,8 +14,7 @@ use bmac::sim::ReducedModel;
 use serde_json::Value;
 
 fn reference() -> Value {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tools/reference/curled_head.json");
-    serde_json::from_str(&std::fs::read_to_string(path).expect("tools/reference/curled_head.json")).unwrap()
+    crate::common::reference_json("curled_head.json")
 }
 
 /// The seed design with `gravity`, the strip's incline `alpha` (degrees) and the feed side.

@@ -15,7 +15,6 @@ use crate::common;
 use bmac::sim::{ClosingPoint, ValveSpec};
 use common::{parse, rel, seed_with};
 use rayon::prelude::*;
-use serde_json::Value;
 
 /// One case of the table.
 struct Case {
@@ -31,8 +30,7 @@ struct Case {
 }
 
 fn cases() -> Vec<Case> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tools/reference/dynamic_strip.json");
-    let json: Value = serde_json::from_str(&std::fs::read_to_string(path).expect("reference table")).unwrap();
+    let json = crate::common::reference_json("dynamic_strip.json");
     json["cases"]
         .as_array()
         .expect("cases")

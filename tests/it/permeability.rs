@@ -31,8 +31,7 @@ fn dependences(spec: &sim::ValveSpec) -> Vec<permeability::Dependence> {
 /// elastica under its weight at each wetted length): for `case`, per event, `(time, S, halved,
 /// doubled)`.
 fn curled_reference(case: &str) -> Vec<(f64, f64, f64, f64)> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tools/reference/curled_head.json");
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let json = common::reference_json("curled_head.json");
     ["actuation_3mm", "full_wetting"]
         .iter()
         .map(|e| {
