@@ -32,6 +32,11 @@ impl Chebyshev {
         Ok(Chebyshev { a, b, points, values })
     }
 
+    /// The interpolant of `values` at the points of [`lobatto_points`]`(a, b, values.len() − 1)`.
+    pub fn from_values(a: f64, b: f64, values: Vec<f64>) -> Self {
+        Chebyshev { a, b, points: lobatto_points(a, b, values.len().saturating_sub(1)), values }
+    }
+
     /// The interval's ends.
     pub fn interval(&self) -> (f64, f64) {
         (self.a, self.b)

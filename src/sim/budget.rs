@@ -142,8 +142,10 @@ pub fn estimate(spec: &ValveSpec, choice: &ModelChoice, reduced_loaded: bool) ->
         );
     }
     if choice.flow == FlowModel::WashburnExact {
-        // Unloaded, the closed forms: the time of about 25 node-steps (1.3 µs measured).
-        let work = if reduced_loaded { 1000.0 * nodes * 3.0 } else { 25.0 };
+        // Unloaded, the closed forms: the time of about 25 node-steps (1.3 µs measured). Loaded,
+        // about 55 elastica solves (the travel's interpolant, the events' refinement and the
+        // head) of a few Newton steps over the nodes: 6-10 ms measured on the seed.
+        let work = if reduced_loaded { 250.0 * nodes * 3.0 } else { 25.0 };
         return (work, "reduced model".into(), "lower [solver] beam_nodes".into());
     }
     let grid_cells = crate::flow::grid::Grid::new(&spec.path, spec.cells).cells.len() as f64;

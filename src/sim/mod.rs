@@ -16,6 +16,7 @@ pub mod events;
 mod forcing;
 pub mod frames;
 pub mod head;
+mod loaded_events;
 mod modal_step;
 pub mod permeability;
 pub mod quasi_static;

@@ -24,8 +24,9 @@
 //! (A laminate thicker than its wet diameter of curvature, `κh ≥ 2`, is outside these forms
 //! and far outside any real valve: `a ≤ 0`, the corner never rises.)
 //!
-//! With loads, or with a curved dry part, the travel is sampled and refined by the event
-//! finders. Either way the wetted length maps to time by the exact front formula.
+//! With loads, or with a curved dry part, the events come from an interpolant of the travel
+//! ([`super::loaded_events`]), or where it cannot be trusted from the travel sampled and refined
+//! by the event finders. Either way the wetted length maps to time by the exact front formula.
 //!
 //! **Self-contact.** An unloaded strip meets itself exactly when its wet arc closes,
 //! `|κ| l = 2π` ([`crate::beam::contact`]); a loaded one is checked at the samples and the
@@ -217,7 +218,7 @@ pub fn events(model: &ReducedModel, gap: f64, t_end: f64) -> ReducedEvents {
     let l_end = model.wetted_length(t_end);
     let full = model.front().full_wet_time();
     let full_wet_time = (full <= t_end).then_some(full);
-    let found = if model.is_loaded() { sampled_events(model, gap, l_end) } else { Ok(arc_events(model, gap, l_end)) };
+    let found = loaded_or_arc_events(model, gap, l_end);
     let time = |l: f64| if l <= 0.0 { 0.0 } else { model.time_at_wetted_length(l).min(t_end) };
     match found {
         Ok(Located { crossing, maximum: (l_max, travel_max), iterations, touch, midplane_max }) => ReducedEvents {
@@ -250,26 +251,44 @@ pub fn events(model: &ReducedModel, gap: f64, t_end: f64) -> ReducedEvents {
 /// far), whatever `t_end`.
 pub fn full_wetting_travel_max(model: &ReducedModel) -> Result<f64, Status> {
     let length = model.strip.length;
-    let located = if model.is_loaded() {
-        sampled_events(model, f64::INFINITY, length)?
-    } else {
-        arc_events(model, f64::INFINITY, length)
-    };
-    Ok(located.maximum.1)
+    Ok(loaded_or_arc_events(model, f64::INFINITY, length)?.maximum.1)
+}
+
+/// The events of `model` up to wetted length `l_end`: closed forms without loads; with them,
+/// from the interpolant of the travel ([`super::loaded_events`]) where it can be trusted, else
+/// from dense samples.
+fn loaded_or_arc_events(model: &ReducedModel, gap: f64, l_end: f64) -> Result<Located, Status> {
+    if !model.is_loaded() {
+        return Ok(arc_events(model, gap, l_end));
+    }
+    match super::loaded_events::located(model, gap, l_end) {
+        Some(found) => Ok(found),
+        None => sampled_events(model, gap, l_end),
+    }
+}
+
+/// [`events`] of a loaded strip from dense samples of its travel alone (the reference of the
+/// interpolated events, and their fallback).
+pub fn sampled_events_reference(model: &ReducedModel, gap: f64, t_end: f64) -> (Option<f64>, f64, f64) {
+    let l_end = model.wetted_length(t_end);
+    match sampled_events(model, gap, l_end) {
+        Ok(found) => (found.crossing.map(|l| model.time_at_wetted_length(l)), found.maximum.1, found.midplane_max),
+        Err(_) => (None, f64::NAN, f64::NAN),
+    }
 }
 
 /// What the event finders located, in wetted length.
-struct Located {
+pub(super) struct Located {
     /// The facing corner's first crossing of the gap.
-    crossing: Option<f64>,
+    pub(super) crossing: Option<f64>,
     /// The facing corner's maximum: (wetted length, travel).
-    maximum: (f64, f64),
+    pub(super) maximum: (f64, f64),
     /// The refinements' iterations.
-    iterations: u64,
+    pub(super) iterations: u64,
     /// The wetted length and kind of the first self-contact.
-    touch: Option<(f64, Contact)>,
+    pub(super) touch: Option<(f64, Contact)>,
     /// The mid-plane's largest travel.
-    midplane_max: f64,
+    pub(super) midplane_max: f64,
 }
 
 /// Events of an unloaded strip, from the closed forms of the module doc.

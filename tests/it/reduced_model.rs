@@ -212,3 +212,51 @@ fn shipped_delay_designs_sequence_their_valves() {
     assert!(ta < tb, "valve A ({ta} s) must close before valve B ({tb} s)");
     assert_eq!(shipped("assay-valve-a-wash.toml").spec.feed_side, FeedSide::Clamp);
 }
+
+#[test]
+fn loaded_events_from_the_interpolated_travel_are_the_sampled_ones() {
+    // Issue 26: a loaded strip's events come from a degree-32 interpolant of its travel in the
+    // wetted length (33 shapes) refined by exact shapes, instead of 129 samples and golden
+    // sections. The sampled path stays as the reference: the actuation times and both maxima
+    // agree to 1e-9, with about a quarter of the shapes (measured: 44 against 202 on the seed).
+    let designs = [
+        seed_with("gravity = \"none\"", "gravity = \"toward-tape\""),
+        seed_with("gravity = \"none\"", "gravity = \"toward-tape\"").replace("side = \"clamp\"", "side = \"tip\""),
+        seed_with("gravity = \"none\"", "gravity = \"away-from-tape\""),
+        seed_with("gravity = \"none\"", "gravity = \"toward-tape\"\npath_incline_deg = 30.0"),
+        seed_with("gravity = \"none\"", "gravity = \"toward-tape\"\npath_incline_deg = -90.0"),
+        seed_with("gravity = \"none\"", "gravity = \"none\"\npath_incline_deg = 60.0"),
+        std::fs::read_to_string(common::design_path("assay-valve-b-substrate.toml")).unwrap(),
+    ];
+    let mut worst: f64 = 0.0;
+    for (i, text) in designs.iter().enumerate() {
+        let spec = parse(text).unwrap().spec;
+        for gap in [0.5e-3, 1e-3, 3e-3, 6e-3] {
+            let model = ReducedModel::new(&spec);
+            let fast = sim::reduced::events(&model, gap, spec.t_end);
+            let shapes = model.evaluations.get();
+            let reference = ReducedModel::new(&spec);
+            let (t, max, midplane) = sim::reduced::sampled_events_reference(&reference, gap, spec.t_end);
+            println!(
+                "design {i}, gap {gap}: {:?} s vs {t:?} s; max {:.9e} vs {max:.9e}; mid-plane {:.9e} vs {midplane:.9e}; {shapes} shapes against {}",
+                fast.actuation_time,
+                fast.tip_travel_max,
+                fast.midplane_travel_max,
+                reference.evaluations.get()
+            );
+            assert_eq!(fast.actuation_time.is_some(), t.is_some(), "design {i}, gap {gap}");
+            if let (Some(a), Some(b)) = (fast.actuation_time, t) {
+                worst = worst.max(rel(a, b));
+                assert!(rel(a, b) < 1e-9, "design {i}, gap {gap}: {a} vs {b}");
+            }
+            worst = worst.max(rel(fast.tip_travel_max, max)).max(rel(fast.midplane_travel_max, midplane));
+            assert!(rel(fast.tip_travel_max, max) < 1e-9, "design {i}, gap {gap}");
+            assert!(rel(fast.midplane_travel_max, midplane) < 1e-9, "design {i}, gap {gap}");
+            assert!(
+                shapes < reference.evaluations.get() / 2,
+                "design {i}: {shapes} shapes, the interpolant was not used"
+            );
+        }
+    }
+    println!("worst relative difference {worst:.1e}");
+}
