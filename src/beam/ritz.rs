@@ -111,6 +111,17 @@ pub struct Evaluation {
     /// r_f)` beyond the front, per unit mass-matrix velocity: when the front stops, `M q̇`
     /// takes it over (the strip's velocity does not jump).
     pub front_momentum: Coordinates,
+    /// `J(s_f)` per coordinate, z component: the front point's travel per unit of each
+    /// coordinate, m.
+    pub front_sensitivity: Coordinates,
+    /// `∫ m Jₙ·n⊥(r − r_f)` beyond the front: the generalized force of a unit rotation
+    /// acceleration of the strip beyond the front about the front point (kg·m²).
+    pub front_arm: Coordinates,
+    /// `∫ m Jₙ·n(s_f)` beyond the front: that of a unit acceleration along the front's normal
+    /// (kg·m).
+    pub kink_arm: Coordinates,
+    /// `(r_tip − r_f)ₓ`: the tip's travel per unit rotation beyond the front, m.
+    pub tip_arm: f64,
 }
 
 /// Per-node values of one evaluation.
@@ -138,6 +149,7 @@ struct Running {
     jac: Vec<[Coordinates; 2]>,
     centripetal: Vec<[f64; 2]>,
     r_front: [f64; 2],
+    jac_front: Coordinates,
     r_tip: [f64; 2],
     jac_tip: [Coordinates; 2],
 }
@@ -176,7 +188,7 @@ impl RitzStrip {
     }
 
     /// `s_f'(l)`.
-    fn front_direction(&self) -> f64 {
+    pub fn front_direction(&self) -> f64 {
         if self.fed_at_clamp {
             1.0
         } else {
@@ -245,7 +257,7 @@ impl RitzStrip {
     }
 
     /// `ΔF Pₙ(s_f)` and `s_f' ΔF Pₙ'(s_f)`.
-    fn front_jumps(&self, sf: f64) -> (Coordinates, Coordinates) {
+    pub fn front_jumps(&self, sf: f64) -> (Coordinates, Coordinates) {
         let flexibility = 1.0 / self.wet.rigidity - 1.0 / self.dry.rigidity;
         let mut jump = Coordinates::zeros();
         let mut slope = Coordinates::zeros();
@@ -271,6 +283,17 @@ impl RitzStrip {
         stiffness.lu().solve(&load).unwrap_or_else(Coordinates::zeros)
     }
 
+    /// `dqₛ/dl` of [`RitzStrip::unloaded_static`] at `l`, from its `qₛ` and stiffness `K`:
+    /// `K qₛ = F` gives `K qₛ' = F' − K' qₛ`, where the wet stretch grows at the front, so
+    /// `F' = (κ_w − κ_d) P(s_f)` and `K' = ΔF P(s_f) P(s_f)ᵀ`.
+    pub fn unloaded_static_slope(&self, l: f64, statics: &Coordinates, stiffness: &DofMatrix) -> Coordinates {
+        let sf = self.front_arc(l);
+        let p = Coordinates::from_fn(|n, _| self.moment_shape(n, sf).0);
+        let (jump, _) = self.front_jumps(sf);
+        let rhs = p * (self.wet.eigencurvature - self.dry.eigencurvature) - jump * p.dot(statics);
+        stiffness.lu().solve(&rhs).unwrap_or_else(Coordinates::zeros)
+    }
+
     /// `Σ qₙ ψₙ'` is the centreline's rotation beyond `κ_d s`; the rotation rate beyond the
     /// front adds `l̇ D`.
     fn running(&self, layout: &Layout, q: &Coordinates, v: &Coordinates, rate_beyond: f64) -> Running {
@@ -282,6 +305,7 @@ impl RitzStrip {
             jac: vec![[Coordinates::zeros(); 2]; count],
             centripetal: vec![[0.0; 2]; count],
             r_front: [0.0; 2],
+            jac_front: Coordinates::zeros(),
             r_tip: [0.0; 2],
             jac_tip: [Coordinates::zeros(); 2],
         };
@@ -324,6 +348,7 @@ impl RitzStrip {
             }
             if piece == 0 {
                 out.r_front = r0;
+                out.jac_front = j0[1];
             }
         }
         out.r_tip = r0;
@@ -346,6 +371,7 @@ impl RitzStrip {
         let mut stiffness = DofMatrix::zeros();
         let mut rest = Coordinates::zeros();
         let mut front_momentum = Coordinates::zeros();
+        let (mut front_arm, mut kink_arm) = (Coordinates::zeros(), Coordinates::zeros());
         let kd = self.dry.eigencurvature;
         for (i, node) in layout.nodes.iter().enumerate() {
             let jn = &run.jac[i];
@@ -358,7 +384,10 @@ impl RitzStrip {
                     rdot[c] += rate * d * rel[c];
                     b[c] += e_h * rel[c] + e_delta * n_f[c];
                 }
-                front_momentum += (jn[0] * rel[0] + jn[1] * rel[1]) * (wm * rate * d);
+                let arm = (jn[0] * rel[0] + jn[1] * rel[1]) * wm;
+                front_momentum += arm * (rate * d);
+                front_arm += arm;
+                kink_arm += (jn[0] * n_f[0] + jn[1] * n_f[1]) * wm;
             }
             let load = [b[0] + self.damping * rdot[0] - self.weight[0], b[1] + self.damping * rdot[1] - self.weight[1]];
             mass += (jn[0] * jn[0].transpose() + jn[1] * jn[1].transpose()) * wm;
@@ -380,7 +409,61 @@ impl RitzStrip {
             tip_sensitivity: run.jac_tip[1],
             front_point: run.r_front[1],
             front_momentum,
+            front_sensitivity: run.jac_front,
+            front_arm,
+            kink_arm,
+            tip_arm: rel[1],
         }
+    }
+
+    /// The centripetal part of the equations at `(q, v)` and its derivative in `v` (for the
+    /// linearised strip): `−∫ m J·C` with `C(s) = ∫₀ˢ t θ̇²`, and `∂C/∂vₖ = ∫₀ˢ 2 t θ̇ ψₖ`.
+    pub fn centripetal(&self, front: FrontMotion, q: &Coordinates, v: &Coordinates) -> (Coordinates, DofMatrix) {
+        let layout = self.layout(front.wetted);
+        let rate_beyond = front.rate * self.front_jumps(layout.front).0.dot(q);
+        let run = self.running(&layout, q, v, rate_beyond);
+        let (kd, g) = (self.dry.eigencurvature, self.rule.len());
+        let integrand: Vec<[Coordinates; 2]> = layout
+            .nodes
+            .iter()
+            .map(|node| {
+                let (sin, cos) = (kd * node.s + q.dot(&node.psi)).sin_cos();
+                let rate = v.dot(&node.psi) + if node.beyond { rate_beyond } else { 0.0 };
+                [node.psi * (2.0 * cos * rate), node.psi * (2.0 * sin * rate)]
+            })
+            .collect();
+        let (mut force, mut tangent) = (Coordinates::zeros(), DofMatrix::zeros());
+        let mut start = [Coordinates::zeros(); 2];
+        for piece in 0..2 {
+            let half = layout.nodes[piece * g].weight / self.rule.weights[0];
+            for i in 0..g {
+                let k = piece * g + i;
+                let mut dc = start;
+                for (j, &w) in self.rule.integration[i].iter().enumerate() {
+                    for (c, part) in dc.iter_mut().enumerate() {
+                        *part += integrand[piece * g + j][c] * (half * w);
+                    }
+                }
+                let (jn, wm) = (&run.jac[k], layout.nodes[k].weight * layout.nodes[k].mass);
+                force -= (jn[0] * run.centripetal[k][0] + jn[1] * run.centripetal[k][1]) * wm;
+                tangent -= (jn[0] * dc[0].transpose() + jn[1] * dc[1].transpose()) * wm;
+            }
+            for (j, &w) in self.rule.weights.iter().enumerate() {
+                for (c, part) in start.iter_mut().enumerate() {
+                    *part += integrand[piece * g + j][c] * (half * w);
+                }
+            }
+        }
+        (force, tangent)
+    }
+
+    /// `ψₙ(L)` at wetted length `l`: the tip's rotation per unit of each coordinate (the tip's
+    /// rotation is exactly `κ_d L + Σ qₙ ψₙ(L)`).
+    pub fn tip_basis(&self, l: f64) -> Coordinates {
+        let front = self.front_arc(l);
+        let (first, second) = if self.fed_at_clamp { (self.wet, self.dry) } else { (self.dry, self.wet) };
+        let at_front = self.basis_at(front, (0.0, Coordinates::zeros()), first.rigidity).0;
+        self.basis_at(self.length, (front, at_front), second.rigidity).0
     }
 
     /// The curvature `Σ qₙ ψₙ'(s)` that coordinates `q` add at arc length `s` beyond `κ_d`,
@@ -457,6 +540,33 @@ mod tests {
                 // Round-off only: measured 1.3e-12 at most.
                 assert!((rotation - k * l).abs() < 1e-11 * k * l, "{clamp} {l}: {rotation}");
                 assert!((travel - exact_travel).abs() < 1e-11 * exact_travel, "{clamp} {l}: {travel}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_centripetal_part_is_the_rests_quadratic_part() {
+        // Front at rest: rest(q, v) − rest(q, 0) = c M v + the centripetal force; its
+        // derivative in v against a central difference.
+        for clamp in [true, false] {
+            let mut strip = seed(clamp);
+            strip.damping = 14.5;
+            let l = 0.008;
+            let q = strip.unloaded_static(l);
+            let v = q * 3.0;
+            let front = FrontMotion::at_rest(l);
+            let (e, e0) = (strip.evaluate(front, &q, &v), strip.evaluate(front, &q, &Coordinates::zeros()));
+            let (force, tangent) = strip.centripetal(front, &q, &v);
+            let expected = e.rest - e0.rest - e.mass * v * strip.damping;
+            assert!((force - expected).amax() < 1e-9 * expected.amax(), "{clamp}: {force} vs {expected}");
+            for k in 0..DOF {
+                let h = 1e-6 * v.amax();
+                let (mut up, mut down) = (v, v);
+                up[k] += h;
+                down[k] -= h;
+                let fd = (strip.centripetal(front, &q, &up).0 - strip.centripetal(front, &q, &down).0) / (2.0 * h);
+                let column = tangent.column(k).into_owned();
+                assert!((column - fd).amax() < 1e-6 * tangent.amax(), "{clamp} {k}: {column} vs {fd}");
             }
         }
     }

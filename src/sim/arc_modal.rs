@@ -28,7 +28,9 @@ use crate::beam::{dynamics, modal};
 use crate::flow::WashburnPath;
 
 use super::choice;
+use super::linear_step::{self, Damping, Instant, POINTS};
 use super::modal_step::Modes;
+use super::modal_table::Table;
 use super::result::{BeamFailure, Status};
 use super::settling;
 use super::spec::{FeedSide, ValveSpec};
@@ -44,6 +46,14 @@ pub const CONTROLLED_MODES: usize = 2;
 pub const CORRECTIONS: usize = 3;
 /// Step budget.
 pub const MAX_STEPS: u64 = 400_000;
+/// Local error of the tip's travel per step of the linearised strip, relative to the strip
+/// length (its estimate is the cubic term of the load, one order above the method's error).
+pub const LINEAR_TOLERANCE: f64 = 1e-8;
+/// Fraction of the budget above which the linearisation's error estimate sends the run to the
+/// exact Ritz strip.
+pub const LINEARISATION_LIMIT: f64 = 0.25;
+/// Steps a wet period at most on the linearised strip (each reports three states).
+pub const LINEAR_STEPS_PER_PERIOD: f64 = 12.0;
 /// Fraction of the error budget within which the strip counts as quasi-static.
 pub const HANDOVER_FRACTION: f64 = 0.02;
 
@@ -178,6 +188,24 @@ pub struct ArcModalRun {
     pub windows: Vec<(f64, f64)>,
     /// The accepted steps' ends, in time order (every dynamic window).
     pub samples: Vec<Sample>,
+    /// The tip's rotation at each sample, rad: the arcs' `κ_w l + κ_d (L − l)` plus the Ritz
+    /// strip's deviation from its static state.
+    pub rotations: Vec<f64>,
+    /// Whether the steps were those of the linearised strip (else the exact Ritz strip's).
+    pub linearised: bool,
+    /// The linearisation's error estimate: the largest product of the tip's deviation from
+    /// the static state and its rotation's, over the travel or the gap (relative).
+    pub linearisation_error: f64,
+}
+
+/// The strip at one instant of a step: the exact Ritz strip's evaluation, or the linearised
+/// strip's coefficients.
+/// (Both variants live on the stack for a step or two; boxing them would allocate each step.)
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, Copy)]
+enum Current {
+    Exact(Evaluation),
+    Linear(Instant),
 }
 
 /// The exact quasi-static travel of the tip and of the front point at a wetted length.
@@ -198,6 +226,13 @@ struct Model<'a> {
     fast: f64,
     /// The strip's profiles, for the wet strip's first frequency.
     profiles: StripModel,
+    /// The linearised strip's table, once built (`None`: the exact path).
+    table: Option<Table>,
+    /// Whether to use the linearised strip.
+    linear: bool,
+    gap: f64,
+    /// The linearisation's error estimate so far (relative).
+    linear_error: f64,
 }
 
 impl Model<'_> {
@@ -358,10 +393,96 @@ impl Model<'_> {
 
     /// A state at `t` that follows the Ritz strip's static state `lag` late (at rest when the
     /// front is).
-    fn following(&mut self, t: f64, lag: f64) -> Option<(State, Evaluation)> {
-        let (q, v) = self.static_motion((t - lag).max(self.front.start_time()))?;
+    fn following(&mut self, t: f64, lag: f64) -> Option<(State, Current)> {
+        let from = (t - lag).max(self.front.start_time());
+        if self.linear && self.table.is_none() {
+            let table = Table::new(&self.strip, 0.0, self.strip.length);
+            self.table = Some(table).filter(|t| t.converged());
+        }
+        if self.linear && self.table.is_some() {
+            let (f, rate) = (self.instant(from)?, self.front.motion(from).rate);
+            let (q, v) = (f.frozen.statics, f.frozen.statics_slope * rate);
+            let state = State { t, q, v, rest: Coordinates::zeros(), previous: None };
+            return Some((state, Current::Linear(self.instant(t)?)));
+        }
+        let (q, v) = self.static_motion(from)?;
         let e = self.evaluate(self.front.motion(t), &q, &v);
-        Some((State { t, q, v, rest: e.rest, previous: None }, e))
+        Some((State { t, q, v, rest: e.rest, previous: None }, Current::Exact(e)))
+    }
+
+    /// The linearised strip's coefficients and the front at `t` (just before the stop at the
+    /// stop itself: the front's terms end there).
+    fn instant(&mut self, t: f64) -> Option<Instant> {
+        let full = self.front.full_time();
+        let front = self.front.motion(if t == full { t * (1.0 - 1e-12) } else { t });
+        Some(Instant { frozen: self.table.as_ref()?.at(front.wetted), front })
+    }
+
+    /// One step of `dt` from `s` on either path: the states it reports (one on the exact
+    /// path, the three points of the linear step) and its error estimate on the tip.
+    fn advance(&mut self, s: &State, current: &Current, dt: f64) -> Option<(Vec<(State, Current)>, f64)> {
+        let i0 = match current {
+            Current::Exact(e0) => {
+                let (state, e, error) = self.step(s, e0, dt)?;
+                return Some((vec![(state, Current::Exact(e))], error));
+            }
+            Current::Linear(i0) => i0,
+        };
+        let times = POINTS.map(|x| if x == 1.0 { s.t + dt } else { s.t + x * dt });
+        let ahead = [self.instant(times[0])?, self.instant(times[1])?, self.instant(times[2])?];
+        let damping = Damping { c: self.strip.damping, direction: self.strip.front_direction() };
+        let (states, error) = linear_step::step(i0, (&s.q, &s.v), &ahead, dt, damping)?;
+        let out = (0..3)
+            .map(|j| {
+                let (q, v) = states[j];
+                (State { t: times[j], q, v, rest: Coordinates::zeros(), previous: None }, Current::Linear(ahead[j]))
+            })
+            .collect();
+        Some((out, error))
+    }
+
+    /// The reported sample of a state on either path, its transient, and the tip's rotation.
+    fn observe(&mut self, state: &State, current: &Current) -> Option<(Sample, Transient, f64)> {
+        let l = self.front.wetted(state.t);
+        let arcs = self.strip.wet.eigencurvature * l + self.strip.dry.eigencurvature * (self.strip.length - l);
+        let i = match current {
+            Current::Exact(e) => {
+                let (sample, transient) = self.sample(state, e)?;
+                let qs = self.static_at(l)?;
+                return Some((sample, transient, arcs + self.strip.tip_basis(l).dot(&(state.q - qs))));
+            }
+            Current::Linear(i) => i,
+        };
+        let (f, rate) = (&i.frozen, i.front.rate);
+        let (z, z_rate, point) = self.quasi_static(state.t)?;
+        let vs = f.statics_slope * rate;
+        let (dq, dv) = (state.q - f.statics, state.v - vs);
+        let deviation = (f.tip.dot(&dq), f.tip.dot(&dv) + rate * f.tip_arm * f.jump.dot(&dq));
+        let static_rate = f.tip.dot(&vs) + rate * f.tip_arm * f.jump.dot(&f.statics);
+        let sample = Sample {
+            t: state.t,
+            z: z + deviation.0,
+            z_rate: z_rate + deviation.1,
+            front_point: point + f.front.dot(&dq),
+            q: state.q,
+        };
+        let transient = Transient { deviation, static_rate, mass: f.mass, stiffness: f.stiffness };
+        let turn = f.rotation.dot(&dq);
+        let estimate = ((arcs + turn) * turn * deviation.0).abs() / z.abs().max(self.gap);
+        self.linear_error = self.linear_error.max(estimate);
+        Some((sample, transient, arcs + turn))
+    }
+
+    /// The front stop on either path ([`Model::front_stop`]).
+    fn stop_front(&mut self, state: &mut State, current: &Current, stop: f64) -> Option<Current> {
+        if let Current::Exact(_) = current {
+            return self.front_stop(state, stop).map(Current::Exact);
+        }
+        let before = self.instant(stop)?;
+        let (f, rate) = (&before.frozen, before.front.rate);
+        state.v += f.mass.lu().solve(&(f.arm * (rate * f.jump.dot(&state.q))))?;
+        let front = FrontMotion::at_rest(self.front.wetted(stop));
+        Some(Current::Linear(Instant { frozen: self.table.as_ref()?.at(front.wetted), front }))
     }
 }
 
@@ -397,6 +518,8 @@ pub struct Settings {
     pub damping_ratio: f64,
     /// Stop at actuation.
     pub stop_at_actuation: bool,
+    /// Step the linearised strip (else the exact Ritz strip).
+    pub linearised: bool,
 }
 
 /// The period of the strip's first mode, wet (the slowest) and dry (the fastest), s.
@@ -412,7 +535,23 @@ fn periods(spec: &ValveSpec) -> (f64, f64) {
 /// start while the start transient can still reach the gap or the largest travel, and over
 /// the stop of the forcing where its ringing is over half the budget. Elsewhere the events are
 /// the quasi-static strip's, `c/ω₁²` late.
+///
+/// With `settings.linearised` it steps the linearised strip ([`super::modal_table`]) and
+/// falls back to the exact Ritz strip where the linearisation's error estimate (the tip's
+/// deviation times its rotation's and the rotation itself, relative to the travel or the gap: the
+/// size of the inertia's and the travel's second-order terms) is over
+/// [`LINEARISATION_LIMIT`] of the budget.
 pub fn run(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRun {
+    let out = run_with(spec, settings, &mut *qs);
+    if out.linearised && out.linearisation_error > LINEARISATION_LIMIT * settings.budget {
+        let mut exact = run_with(spec, Settings { linearised: false, ..settings }, qs);
+        exact.linearisation_error = out.linearisation_error;
+        return exact;
+    }
+    out
+}
+
+fn run_with(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRun {
     let strip = ritz_strip(spec);
     let (slow, fast) = periods(spec);
     let rigidity = strip.wet.rigidity.max(strip.dry.rigidity);
@@ -428,6 +567,10 @@ pub fn run(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRun
         fast,
         strip,
         profiles: StripModel::new(spec),
+        table: None,
+        linear: settings.linearised,
+        gap: settings.gap,
+        linear_error: 0.0,
     };
     let mut out = ArcModalRun {
         status: Status::Ok,
@@ -439,6 +582,9 @@ pub fn run(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRun
         evaluations: 0,
         windows: Vec::new(),
         samples: Vec::new(),
+        rotations: Vec::new(),
+        linearised: false,
+        linearisation_error: 0.0,
     };
     let Some((dry, _, _)) = model.quasi_static(0.0) else { return failed(out, 0.0, &model) };
     let mut events = Events { actuation: None, max: dry, max_time: 0.0, peaks_after_stop: 0 };
@@ -464,6 +610,8 @@ pub fn run(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRun
     out.tip_travel_max = events.max;
     out.max_time = events.max_time;
     out.evaluations = model.evaluations;
+    out.linearised = model.table.is_some();
+    out.linearisation_error = model.linear_error;
     out
 }
 
@@ -598,18 +746,19 @@ fn integrate(
     model: &mut Model,
     out: &mut ArcModalRun,
     events: &mut Events,
-    (mut state, mut current): (State, Evaluation),
+    (mut state, mut current): (State, Current),
     window: &Window,
     plan: &Plan,
     settings: Settings,
 ) -> Option<f64> {
     let begin = state.t;
-    let Some((mut prev, _)) = model.sample(&state, &current) else {
+    let Some((mut prev, _, rotation)) = model.observe(&state, &current) else {
         return failed_window(out, begin, begin);
     };
     out.samples.push(prev);
+    out.rotations.push(rotation);
     let mut dt = 1e-6 * model.fast;
-    let max_dt = model.slow / 24.0;
+    let max_dt = model.slow / if matches!(current, Current::Linear(_)) { LINEAR_STEPS_PER_PERIOD } else { 24.0 };
     let mut since_check = 0;
     let finish = |out: &mut ArcModalRun, t: f64| out.windows.push((begin, t));
     loop {
@@ -623,7 +772,7 @@ fn integrate(
         }
         let (accepted, next_dt) = attempt(model, (&state, &current), h);
         dt = next_dt;
-        let Some((next, e)) = accepted else {
+        let Some(reported) = accepted else {
             out.rejected += 1;
             if out.steps + out.rejected > MAX_STEPS || dt < 1e-15 * state.t.max(model.fast) {
                 return failed_window(out, begin, state.t);
@@ -631,21 +780,16 @@ fn integrate(
             continue;
         };
         out.steps += 1;
-        let stopped = state.t < window.stop && next.t >= window.stop;
-        state = next;
-        current = e;
-        if stopped {
-            let Some(after) = model.front_stop(&mut state, window.stop) else {
+        let mut transient = None;
+        for (next, e) in reported {
+            let Some(seen) =
+                take(model, out, events, (&mut state, &mut current), (next, e), &mut prev, window, settings)
+            else {
                 return failed_window(out, begin, state.t);
             };
-            current = after;
+            transient = Some(seen);
         }
-        let Some((now, transient)) = model.sample(&state, &current) else {
-            return failed_window(out, begin, state.t);
-        };
-        events.record(&prev, &now, settings.gap, window.stop);
-        out.samples.push(now);
-        prev = now;
+        let (now, transient) = (prev, transient?);
         let over = (settings.stop_at_actuation && events.actuation.is_some())
             || (state.t >= window.stop && events.peaks_after_stop >= 2)
             || out.steps > MAX_STEPS;
@@ -662,6 +806,32 @@ fn integrate(
             }
         }
     }
+}
+
+/// Take one reported state of a step: the front's stop if the state passes it, the sample and
+/// its events. Returns the state's transient.
+#[allow(clippy::too_many_arguments)]
+fn take(
+    model: &mut Model,
+    out: &mut ArcModalRun,
+    events: &mut Events,
+    (state, current): (&mut State, &mut Current),
+    (next, e): (State, Current),
+    prev: &mut Sample,
+    window: &Window,
+    settings: Settings,
+) -> Option<Transient> {
+    let stopped = state.t < window.stop && next.t >= window.stop;
+    (*state, *current) = (next, e);
+    if stopped {
+        *current = model.stop_front(state, current, window.stop)?;
+    }
+    let (now, transient, rotation) = model.observe(state, current)?;
+    events.record(prev, &now, settings.gap, window.stop);
+    out.samples.push(now);
+    out.rotations.push(rotation);
+    *prev = now;
+    Some(transient)
 }
 
 /// Whether the start window hands over to the quasi-static strip at `now`: no event is left to
@@ -688,13 +858,17 @@ fn failed_window(out: &mut ArcModalRun, begin: f64, t: f64) -> Option<f64> {
 /// One step of `h` from `state` under the error control: the new state if accepted, and the
 /// next step to try (grown or cut by the error, or a quarter of `h` when the correctors
 /// gave a value that is not finite).
-fn attempt(model: &mut Model, (state, current): (&State, &Evaluation), h: f64) -> (Option<(State, Evaluation)>, f64) {
-    match model.step(state, current, h) {
-        Some((next, e, error)) if error <= model.tolerance => {
-            let grow = if error > 0.0 { 0.9 * (model.tolerance / error).cbrt() } else { 2.0 };
-            (Some((next, e)), h * grow.clamp(0.3, 2.0))
+fn attempt(model: &mut Model, (state, current): (&State, &Current), h: f64) -> (Option<Vec<(State, Current)>>, f64) {
+    let tolerance = match current {
+        Current::Exact(_) => model.tolerance,
+        Current::Linear(_) => LINEAR_TOLERANCE * model.strip.length,
+    };
+    match model.advance(state, current, h) {
+        Some((next, error)) if error <= tolerance => {
+            let grow = if error > 0.0 { 0.9 * (tolerance / error).cbrt() } else { 2.0 };
+            (Some(next), h * grow.clamp(0.3, 2.0))
         }
-        Some((_, _, error)) => (None, h * (0.9 * (model.tolerance / error).cbrt()).clamp(0.1, 0.9)),
+        Some((_, error)) => (None, h * (0.9 * (tolerance / error).cbrt()).clamp(0.1, 0.9)),
         None => (None, h * 0.25),
     }
 }
@@ -812,6 +986,19 @@ impl ArcModalRun {
         let p = &self.samples[k - 1];
         let x = (t - p.t) / (n.t - p.t);
         Some(p.q + (n.q - p.q) * x)
+    }
+
+    /// The tip's travel and rotation (rad) at `t`, if `t` lies in a dynamic window (the
+    /// travel as [`ArcModalRun::travel_at`], the rotation linear over the step).
+    pub fn travel_and_rotation_at(&self, t: f64) -> Option<(f64, f64)> {
+        let (z, _) = self.travel_at(t)?;
+        let k = self.samples.partition_point(|s| s.t < t).min(self.samples.len() - 1);
+        if k == 0 || self.samples[k].t <= self.samples[k - 1].t {
+            return Some((z, self.rotations[k]));
+        }
+        let (p, n) = (&self.samples[k - 1], &self.samples[k]);
+        let x = (t - p.t) / (n.t - p.t);
+        Some((z, self.rotations[k - 1] + x * (self.rotations[k] - self.rotations[k - 1])))
     }
 
     /// The tip's travel and the front point's at `t`, if `t` lies in a dynamic window

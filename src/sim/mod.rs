@@ -15,7 +15,9 @@ pub mod dynamic;
 pub mod events;
 mod forcing;
 pub mod frames;
+mod linear_step;
 mod modal_step;
+mod modal_table;
 pub mod permeability;
 pub mod quasi_static;
 pub mod record;
@@ -280,6 +282,7 @@ impl Plan<'_> {
             budget: spec.error_budget,
             damping_ratio: spec.damping_ratio,
             stop_at_actuation: options.stop_at_actuation,
+            linearised: true,
         };
         let mut qs = |l: f64| self.model.travel(l).ok().map(|t| (t.tip, t.front_point));
         let run = arc_modal::run(spec, settings, &mut qs);

@@ -109,7 +109,9 @@ fn the_reduced_dynamic_strip_meets_the_budget_where_it_does_not_warn() {
 
 #[test]
 fn the_reduced_dynamic_strips_frames_are_its_own_shape() {
-    // The seed valve at 0.5 mm closes at 0.036094 s under the reduced dynamic strip, 13 % before
+    // The seed valve at 0.5 mm closes at 0.03612 s under the reduced dynamic strip (0.036094 s
+    // stepping the exact Ritz strip; the full dynamic beam, converged in its steps, 0.036133 s at
+    // 200 cells: BENCHMARKS.md, "Dynamics"), 13 % before
     // the quasi-static arcs (0.041424 s): its frame at actuation must have the tip at the gap
     // (within the step's interpolation), not the arcs' shape at that time, and a frame after
     // the dynamics (t = 30 s) is the arcs' own.
@@ -126,7 +128,7 @@ fn the_reduced_dynamic_strips_frames_are_its_own_shape() {
     let (r, recording) = bmac::sim::plan(&design.spec, &options).unwrap().run(&options);
     assert_eq!(r.beam_model.name(), "arc-modal");
     let t = r.actuation_time.unwrap();
-    assert!(rel(t, 0.036094) < 1e-4, "{t}");
+    assert!(rel(t, 0.036133) < 1e-3, "{t}");
     let at = recording.frames.iter().find(|f| (f.time - t).abs() < 1e-12).expect("frame at actuation");
     let tip = at.tip().z;
     assert!(rel(tip, 0.5e-3) < 2e-3, "tip at actuation {tip}");
