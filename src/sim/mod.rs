@@ -16,8 +16,10 @@ pub mod events;
 mod forcing;
 pub mod frames;
 pub mod head;
+mod linear_step;
 mod loaded_events;
 mod modal_step;
+mod modal_table;
 pub mod permeability;
 pub mod quasi_static;
 pub mod record;
@@ -284,6 +286,7 @@ impl Plan<'_> {
             budget: spec.error_budget,
             damping_ratio: spec.damping_ratio,
             stop_at_actuation: options.stop_at_actuation,
+            linearised: true,
         };
         // The Ritz strip observes the facing corner through its quasi-static part, which is
         // the reduced model's corner (docs/model.md, "The reduced dynamic strip").
