@@ -3,8 +3,8 @@
 //!
 //! With `ψ` given, the capillary pressure is `P_c = ψ φ μ / (2k)`. On a level path of one
 //! paper without an inlet head only `k P_c = ψ φ μ / 2` enters the front, so `k` does not
-//! matter; gravity along the path, an inlet head or papers in series weigh `P_c` against other
-//! pressures, and then the times move with `k` (docs/model.md). The reduced model finds its
+//! matter; gravity along the path, the curled strip's own head, an inlet head or papers in
+//! series weigh `P_c` against other pressures, and then the times move with `k` (docs/model.md). The reduced model finds its
 //! events in wetted length, and the strip's shape depends on the wetted length alone, so an
 //! event's time moves with `k` only through the front's time to reach it: the sensitivity
 //! `S = d ln t / d ln k` is a central difference of the exact front in `ln k`, one paper's `k`
@@ -140,7 +140,7 @@ pub fn warning(spec: &ValveSpec, events: &ReducedEvents, front: &WashburnPath) -
         })
         .collect();
     let message = format!(
-        "a permeability k that is an estimate sets the front's speed here through the capillary pressure P_c = psi phi mu / (2k) (an incline, an inlet head or papers in series): {} (budget {:.0e}); measure k, e.g. from fronts on an inclined strip",
+        "a permeability k that is an estimate sets the front's speed here through the capillary pressure P_c = psi phi mu / (2k) (an incline, a strip curled under its weight, an inlet head or papers in series): {} (budget {:.0e}); measure k, e.g. from fronts on an inclined strip",
         each.join("; "),
         spec.error_budget
     );
