@@ -163,20 +163,22 @@ pub fn estimate(spec: &ValveSpec, choice: &ModelChoice, reduced_loaded: bool) ->
     }
 }
 
-/// Work of one step of the reduced dynamic strip, node-steps (about 60 µs: five evaluations
-/// of the Ritz strip and the static states; measured on the seed strip with a 0.5 mm gap,
-/// 1 204 steps in 74 ms).
-pub const ARC_MODAL_STEP_WORK: f64 = 500.0;
+/// Work of one step of the reduced dynamic strip, node-steps (about 22 µs on the linearised
+/// strip of `src/sim/linear_step.rs`, three table look-ups and the exact modal step; measured
+/// on the seed strip with a 0.5 mm gap, 364 steps in 15-20 ms; the exact Ritz fallback costs
+/// about three times more a step).
+pub const ARC_MODAL_STEP_WORK: f64 = 180.0;
 
-/// Steps of the reduced dynamic strip: about 1 500 per wet period of the time it steps (the
-/// wetting's start is stepped finely), at least 300 when it steps at all.
+/// Steps of the reduced dynamic strip: about 400 per wet period of the time it steps (the
+/// wetting's start is stepped finely; measured 364 on the seed at 0.5 mm and 1 184 on valve A
+/// of issue 18), at least 100 when it steps at all.
 fn arc_modal_steps(spec: &ValveSpec, span: f64) -> f64 {
     if span <= 0.0 {
         return 0.0;
     }
     let strip = StripModel::new(spec);
     let slow = modal::first_period(&strip.profile(strip.length, 0.0));
-    (1500.0 * span / slow).max(300.0)
+    (400.0 * span / slow).max(100.0)
 }
 
 /// Dynamic beam steps ([`super::dynamic`]): about 30 per period of the dry strip while the
