@@ -9,8 +9,8 @@ use serde_json::{json, Value};
 use super::progress::Progress;
 use super::{load_catalog, to_json, Cli, CliError, Format, Outcome};
 use crate::design::apply::KeyedDesign;
+use crate::design::keys::canonical_key;
 use crate::sim::RunOptions;
-use crate::sweep::parse::canonical_key;
 use crate::sweep::size::{self, g, SearchCost, SizeError, SizeSettings, SizeTarget, RELATIVE_TOLERANCE};
 
 /// Arguments of `bmac size`.

@@ -4,7 +4,7 @@
 //! came from the catalog (a property the base design gives keeps its value).
 
 use super::catalog::{Catalog, Quality, Sourced};
-use super::keys::{self, Key};
+use super::keys::{self, channel_key, Key};
 use super::resolve::{Design, DesignInputs, Origin};
 use super::rules::Rule;
 use crate::materials::{Fluid, Paper, Tape};
@@ -47,13 +47,6 @@ enum Target {
     Catalog(&'static str, Option<usize>),
     /// A variant of [`VARIANTS`].
     Variant(usize),
-}
-
-/// `feed.channel[3].length_mm` → `(3, "length_mm")`.
-fn channel_key(key: &str) -> Option<(usize, &str)> {
-    let rest = key.strip_prefix("feed.channel[")?;
-    let (index, name) = rest.split_once("].")?;
-    Some((index.parse().ok()?, name))
 }
 
 impl KeyedDesign<'_> {

@@ -2,6 +2,9 @@
 //! takes it to SI, and the range rule it must satisfy. The catalog's entries, the design
 //! resolver and the materials listing all read their keys from here, so they cannot drift
 //! apart.
+//!
+//! It also holds the one grammar of dotted design keys (`feed.channel[0].length_mm`), which
+//! sweeps, `bmac size` and the key catalog all parse with.
 
 use super::rules::{self, Rule};
 
@@ -99,4 +102,135 @@ pub fn find(section: &str, name: &str) -> Option<Key> {
 /// The default of `[section] name`, if it has one.
 pub fn default_of(section: &str, name: &str) -> Option<f64> {
     OTHER.iter().find(|(s, k, _)| *s == section && k.name == name).and_then(|(_, _, d)| *d)
+}
+
+/// `feed.channel[3].length_mm` → `(3, "length_mm")`.
+pub fn channel_key(key: &str) -> Option<(usize, &str)> {
+    let rest = key.strip_prefix("feed.channel[")?;
+    let (index, name) = rest.split_once("].")?;
+    Some((index.parse().ok()?, name))
+}
+
+/// Why a text is not a dotted design key.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum KeySyntaxError {
+    /// Nothing was given.
+    #[error("the key is empty; give a dotted design key like `strip.length_mm`")]
+    Empty,
+    /// The text breaks the grammar.
+    #[error("`{0}` is not a dotted design key (like `strip.length_mm` or `feed.channel[0].length_mm`)")]
+    Malformed(String),
+}
+
+/// Keys whose values are names: the string-valued keys of the design schema.
+const NAME_KEYS: [&str; 8] = [
+    "paper.grade",
+    "tape.kind",
+    "fluid.kind",
+    "feed.side",
+    "feed.channel[].grade",
+    "environment.gravity",
+    "solver.fidelity",
+    "solver.beam_mode",
+];
+
+/// Whether the design key `key` (canonical dotted form) takes names.
+pub fn is_name_key(key: &str) -> bool {
+    let mut pattern = String::with_capacity(key.len());
+    let mut in_index = false;
+    for c in key.chars() {
+        match c {
+            '[' => {
+                in_index = true;
+                pattern.push('[');
+            }
+            ']' => {
+                in_index = false;
+                pattern.push(']');
+            }
+            _ if in_index => {}
+            _ => pattern.push(c),
+        }
+    }
+    NAME_KEYS.contains(&pattern.as_str())
+}
+
+/// `feed.channel[0].length_mm` → `["feed", "channel", "0", "length_mm"]`.
+pub fn key_segments(key: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for part in key.split('.') {
+        match part.split_once('[') {
+            Some((name, rest)) => {
+                out.push(name.to_string());
+                for index in rest.split('[') {
+                    out.push(index.trim_end_matches(']').to_string());
+                }
+            }
+            None => out.push(part.to_string()),
+        }
+    }
+    out
+}
+
+/// Check the syntax of a dotted key and return its canonical form (indices without leading
+/// zeros). Segments are names of letters, digits, `_` and `-` starting with a letter, each
+/// optionally followed by `[n]`.
+pub fn canonical_key(key: &str) -> Result<String, KeySyntaxError> {
+    let bad = || KeySyntaxError::Malformed(key.to_string());
+    if key.is_empty() {
+        return Err(KeySyntaxError::Empty);
+    }
+    let mut out = String::with_capacity(key.len());
+    for (n, part) in key.split('.').enumerate() {
+        let (name, indices) = match part.find('[') {
+            Some(at) => (&part[..at], &part[at..]),
+            None => (part, ""),
+        };
+        let mut chars = name.chars();
+        let starts_with_letter = chars.next().is_some_and(|c| c.is_ascii_alphabetic());
+        if !starts_with_letter || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+            return Err(bad());
+        }
+        if n > 0 {
+            out.push('.');
+        }
+        out.push_str(name);
+        let mut rest = indices;
+        while !rest.is_empty() {
+            let Some(close) = rest.find(']') else { return Err(bad()) };
+            let digits = rest.get(1..close).ok_or_else(bad)?;
+            if !rest.starts_with('[') || digits.is_empty() || !digits.chars().all(|c| c.is_ascii_digit()) {
+                return Err(bad());
+            }
+            let index: usize = digits.parse().map_err(|_| bad())?;
+            out.push_str(&format!("[{index}]"));
+            rest = &rest[close + 1..];
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dotted_keys() {
+        assert_eq!(canonical_key("feed.channel[00].length_mm").unwrap(), "feed.channel[0].length_mm");
+        assert_eq!(key_segments("feed.channel[2].length_mm"), ["feed", "channel", "2", "length_mm"]);
+        for bad in ["", "strip.", ".x", "a..b", "feed.channel[].x", "feed.channel[a]", "x[1", "9lives", "a b"] {
+            assert!(canonical_key(bad).is_err(), "{bad:?} accepted");
+        }
+        assert!(is_name_key("feed.channel[3].grade"));
+        assert!(is_name_key("paper.grade"));
+        assert!(!is_name_key("paper.thickness_um"));
+        assert!(!is_name_key("feed.channel[0].length_mm"));
+    }
+
+    #[test]
+    fn channel_keys() {
+        assert_eq!(channel_key("feed.channel[3].length_mm"), Some((3, "length_mm")));
+        assert_eq!(channel_key("strip.length_mm"), None);
+        assert_eq!(channel_key("feed.channel[x].length_mm"), None);
+    }
 }

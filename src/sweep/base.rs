@@ -4,8 +4,8 @@
 
 use sha2::{Digest, Sha256};
 
-use super::parse::{KeyCatalog, Param, ParamValue};
 use super::sample::Plan;
+use super::spec::{KeyCatalog, Param, ParamValue};
 use crate::design::apply::{KeyValue, KeyedDesign};
 use crate::design::{Catalog, Design, DesignInputs};
 
@@ -78,7 +78,7 @@ pub fn base_hash(design: &Design, catalog: &Catalog, params: &[Param]) -> String
     h.update(format!("{:?}\n", design.inputs).as_bytes());
     for p in params.iter().filter(|p| p.is_name()) {
         let section = catalog_section(&p.key);
-        if let super::parse::Domain::Values(values) = &p.domain {
+        if let super::spec::Domain::Values(values) = &p.domain {
             for v in values.iter().filter_map(ParamValue::as_name) {
                 let entry = match section {
                     Some("paper") => catalog.paper.get(v).map(|e| format!("{e:?}")),

@@ -14,13 +14,13 @@
 //! ```
 //!
 //! Keys are dotted design keys (no `=` or newline, see
-//! [`canonical_key`](super::parse::canonical_key)) and names are length-prefixed, so the
+//! [`canonical_key`](crate::design::keys::canonical_key)) and names are length-prefixed, so the
 //! text, and hence the id, is a function of exactly these inputs. Ids do not depend on the
 //! case's index, the sampler or the order of the `[[vary]]` tables.
 
 use sha2::{Digest, Sha256};
 
-use super::parse::ParamValue;
+use super::spec::ParamValue;
 
 /// A number as the case id hashes it: the shortest text that reads back to the same `f64`
 /// (ryu's, the same on every platform), `-0` as `0`, so two numbers share a form exactly when

@@ -38,11 +38,15 @@ pub mod select;
 pub mod sensitivity;
 pub mod size;
 pub mod size_budget;
+pub mod spec;
+pub mod validate;
 
 pub use case_id::case_id;
 pub use metrics::{evaluate, CaseMetrics, Constraint, Feasibility, Metric, Objective, Sense, Target};
 pub use pareto::{ranks, ObjectiveTable};
-pub use parse::{load, parse, validate, Domain, KeyCatalog, Param, ParamValue, SelectRule, Sweep};
+pub use parse::{load, parse};
 pub use sample::{Case, Plan, MAX_CASES};
 pub use schema::{Sampler, Scale, SWEEP_SCHEMA_VERSION};
 pub use select::{rank, top, Ranking, Top};
+pub use spec::{Domain, KeyCatalog, Param, ParamValue, SelectRule, Sweep};
+pub use validate::validate;

@@ -28,13 +28,13 @@ use super::case_id::CaseIds;
 use super::engine::{Block, Counts, Engine};
 use super::metrics::{first_interval, Constraint, Objective};
 use super::pareto::ObjectiveTable;
-use super::parse::{ParamValue, SelectRule};
 use super::results::{
     merge_runs, objective_values, rewrite_run, row_info, CaseSet, Columns, FileFormat, LineParser, ReadError, Record,
     ResultsFile, RowInfo, Run, RunTracker, MAX_RUNS,
 };
 use super::sample::Plan;
 use super::select::{break_ties, top, Ties, Top};
+use super::spec::{ParamValue, SelectRule};
 use crate::files::atomic::{check_writable, WriteError};
 
 /// Why a pipeline stopped.

@@ -31,8 +31,8 @@
 //! and `u = 1` gives `hi` exactly); `values` of length `m` to the choice `values[⌊u·m⌋]`.
 
 use super::case_id::case_id;
-use super::parse::{Domain, Param, ParamValue, Sweep};
 use super::schema::{Sampler, Scale, SWEEP_SCHEMA_VERSION};
+use super::spec::{Domain, Param, ParamValue, Sweep};
 use crate::numerics::qmc;
 
 /// The largest plan: a grid or `samples` beyond this is an error.

@@ -34,7 +34,7 @@
 use std::cmp::Ordering;
 
 use super::pareto::{lex, ranks, ranks_compact, ObjectiveTable};
-use super::parse::SelectRule;
+use super::spec::SelectRule;
 
 /// The ranking of an [`ObjectiveTable`]'s rows.
 #[derive(Debug, Clone, PartialEq)]

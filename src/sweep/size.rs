@@ -28,10 +28,10 @@
 //! points reach, and where the valve never closes.
 
 pub use super::ladder::{ladder, MAX_DOUBLINGS};
-use super::parse::is_name_key;
 use super::size_budget::over_limit;
 pub use super::size_budget::{ModelCount, SearchCost};
 use crate::design::apply::{KeyValue, KeyedDesign};
+use crate::design::keys::is_name_key;
 use crate::design::DesignInputs;
 use crate::numerics::root::{bracketed_root, RootSettings};
 use crate::sim::budget::estimated_seconds;
