@@ -52,36 +52,12 @@ pub fn small_rotation_travel(radius: f64, length: f64) -> f64 {
     length * length / (2.0 * radius)
 }
 
-/// Seed Table 3 (Kumar et al., *Micro* 2023, from their predecessor study): measured wetted
-/// length (mm) and response deflection (mm, negative toward the tape side).
-pub const SEED_TABLE3: [(f64, f64); 20] = [
-    (0.0, 0.0),
-    (1.0, 0.0),
-    (2.0, -0.1),
-    (2.8, -0.2),
-    (3.8, -0.3),
-    (4.7, -0.6),
-    (5.7, -0.8),
-    (6.6, -1.0),
-    (7.6, -1.4),
-    (8.5, -1.7),
-    (9.6, -2.0),
-    (10.5, -2.4),
-    (11.5, -2.7),
-    (12.4, -3.2),
-    (13.4, -3.8),
-    (14.3, -4.3),
-    (15.3, -4.9),
-    (16.2, -5.5),
-    (17.2, -6.1),
-    (18.1, -6.6),
-];
-
 /// Root-mean-square difference between `model(l_mm)` (mm, positive toward the tape) and the
 /// magnitude of seed Table 3's deflections, mm.
 pub fn table3_rms(mut model: impl FnMut(f64) -> f64) -> f64 {
-    let sum: f64 = SEED_TABLE3.iter().map(|&(l, w)| (model(l) - (-w)).powi(2)).sum();
-    (sum / SEED_TABLE3.len() as f64).sqrt()
+    let table = crate::calibrate::data::seed_table3();
+    let sum: f64 = table.iter().map(|&(l, w)| (model(l) - (-w)).powi(2)).sum();
+    (sum / table.len() as f64).sqrt()
 }
 
 /// Front position with flow inertia: Bosanquet's momentum balance of the liquid column of a

@@ -23,6 +23,7 @@ pub mod flow;
 pub mod materials;
 pub mod numerics;
 pub mod output;
+pub mod reproduce;
 pub mod robust;
 pub mod sim;
 pub mod sweep;

@@ -3,6 +3,7 @@
 //! the value.
 
 use std::path::Path;
+use std::sync::OnceLock;
 
 /// Why a measurement file was rejected.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -157,6 +158,23 @@ pub fn parse(file: &str, text: &[u8], wanted: &[(&[&str], Rule)], min_rows: usiz
     Ok(Table { file: file.into(), names, columns, lines })
 }
 
+/// Seed Table 3 (Kumar et al., *Micro* 2023, from their predecessor study), compiled in from
+/// `data/seed-table3.csv`: measured wetted length (mm) and response deflection (mm, negative
+/// toward the tape side), 20 rows.
+pub fn seed_table3() -> &'static [(f64, f64)] {
+    static TABLE: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        let columns: [(&[&str], Rule); 2] =
+            [(&["wetted_length_mm"], Rule::NonNegative), (&["deflection_mm"], Rule::Finite)];
+        // The file is part of the source; `seed_table3_is_the_published_table` checks it.
+        let table = parse("data/seed-table3.csv", SEED_TABLE3_CSV, &columns, 20).unwrap_or_else(|e| panic!("{e}"));
+        table.column("wetted_length_mm").iter().copied().zip(table.column("deflection_mm").iter().copied()).collect()
+    })
+}
+
+/// The text of `data/seed-table3.csv`.
+const SEED_TABLE3_CSV: &[u8] = include_bytes!("../../data/seed-table3.csv");
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -176,5 +194,17 @@ mod tests {
         assert!(e.to_string().contains("no column `time_s`"), "{e}");
         let e = parse("d.csv", b"time_s,front_mm\n1,2\n", &COLS, 3).unwrap_err();
         assert!(matches!(e, DataError::TooShort { rows: 1, needed: 3, .. }));
+    }
+
+    /// The compiled-in table is the paper's: 20 rows, the values as printed there (Table 3).
+    #[test]
+    fn seed_table3_is_the_published_table() {
+        let t = seed_table3();
+        assert_eq!(t.len(), 20);
+        assert_eq!(t[0], (0.0, 0.0));
+        assert_eq!(t[7], (6.6, -1.0));
+        assert_eq!(t[19], (18.1, -6.6));
+        let total: f64 = t.iter().map(|(_, w)| w).sum();
+        assert!((total - -47.6).abs() < 1e-12, "{total}");
     }
 }

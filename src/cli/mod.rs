@@ -138,6 +138,19 @@ impl From<PipelineError> for CliError {
     }
 }
 
+/// `bmac reproduce` that could not make its report: the compiled-in seed design's error is a
+/// design error, a refused run a budget error, a failed run or fit a failed run (exit 1).
+impl From<crate::reproduce::ReproduceError> for CliError {
+    fn from(e: crate::reproduce::ReproduceError) -> Self {
+        use crate::reproduce::ReproduceError;
+        match e {
+            ReproduceError::Design(e) => CliError::Design(e),
+            ReproduceError::Budget(e) => CliError::Budget(e),
+            other @ (ReproduceError::Run(_) | ReproduceError::Fit(_)) => CliError::Failed(other.to_string()),
+        }
+    }
+}
+
 /// What a command prints: its standard output, and the failure that ends it, if any (a failed
 /// run still prints its report).
 pub struct Outcome {

@@ -6,6 +6,7 @@ pub mod csv;
 pub mod fit;
 pub mod json;
 pub mod plot;
+pub mod reproduce;
 pub mod run_plots;
 pub mod sensitivity;
 pub mod table;

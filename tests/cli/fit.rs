@@ -5,7 +5,7 @@
 
 use crate::common::{self, bmac};
 
-use bmac::analytic::SEED_TABLE3;
+use bmac::calibrate::data::seed_table3;
 use bmac::calibrate::deflection::{fit_deflection, orient, Abscissa, DeflectionModel, Parameter, Point, Sign};
 use bmac::calibrate::least_squares::Unidentified;
 use bmac::calibrate::wetting::{fit_wetting, front_mm};
@@ -117,8 +117,8 @@ fn seed_table3_gives_the_independent_strain() {
         point: Point::Front,
         parameters: vec![Parameter::HygroStrainMax],
     };
-    let lengths: Vec<f64> = SEED_TABLE3.iter().map(|(l, _)| l * 1e-3).collect();
-    let mut d: Vec<f64> = SEED_TABLE3.iter().map(|(_, w)| *w).collect();
+    let lengths: Vec<f64> = seed_table3().iter().map(|(l, _)| l * 1e-3).collect();
+    let mut d: Vec<f64> = seed_table3().iter().map(|(_, w)| *w).collect();
     let (negated, warning) = orient(&mut d, Sign::Negative);
     assert!(negated && warning.is_none());
     let f = fit_deflection(&model, &Abscissa::WettedLength(lengths), &d).unwrap();
@@ -132,8 +132,8 @@ fn the_exponent_is_not_identifiable_and_the_wet_modulus_only_with_the_strain() {
     let catalog = Catalog::builtin();
     let parameters = vec![Parameter::HygroStrainMax, Parameter::Exponent, Parameter::ModulusWet];
     let model = DeflectionModel { design: &design, catalog: &catalog, point: Point::Front, parameters };
-    let lengths: Vec<f64> = SEED_TABLE3.iter().map(|(l, _)| l * 1e-3).collect();
-    let d: Vec<f64> = SEED_TABLE3.iter().map(|(_, w)| -w).collect();
+    let lengths: Vec<f64> = seed_table3().iter().map(|(l, _)| l * 1e-3).collect();
+    let d: Vec<f64> = seed_table3().iter().map(|(_, w)| -w).collect();
     let f = fit_deflection(&model, &Abscissa::WettedLength(lengths), &d).unwrap().fit;
     // Table 3's deflections determine the strain and the wet modulus only together: before,
     // both were reported identifiable with intervals of thousands of times their values. Now
@@ -161,7 +161,7 @@ fn write(dir: &std::path::Path, name: &str, text: &str) -> std::path::PathBuf {
 
 fn table3_csv() -> String {
     let mut s = String::from("wetted_length_mm,deflection_mm\n");
-    for (l, w) in SEED_TABLE3 {
+    for &(l, w) in seed_table3() {
         s.push_str(&format!("{l},{w}\n"));
     }
     s
@@ -300,7 +300,7 @@ fn the_joint_wet_modulus_fit_never_returns_a_meaningless_interval() {
     let model = DeflectionModel { design: &design, catalog: &catalog, point: Point::Front, parameters };
     // Table 3's wetted lengths: the two are not separable (issue 19: 60 replicates gave 18
     // null intervals, 7 without a warning, and intervals like eps +- 7 800, all "identifiable").
-    let table3: Vec<f64> = SEED_TABLE3.iter().map(|(l, _)| l * 1e-3).collect();
+    let table3: Vec<f64> = seed_table3().iter().map(|(l, _)| l * 1e-3).collect();
     let mut held = 0;
     for seed in 0..60 {
         let d = deflection_replicate(&model, &table3, seed, 0.05);

@@ -28,7 +28,7 @@ const LAYERS: &[&[&str]] = &[
     &["flow", "beam"],
     &["sim"],
     &["design", "analytic", "calibrate"],
-    &["robust"],
+    &["robust", "reproduce"],
     &["sweep"],
     &["output"],
     &["cli"],
