@@ -116,19 +116,9 @@ impl Grid {
         self.cumulative[self.cells.len()]
     }
 
-    /// Pore volume of the cells before cell `i`, m³.
-    pub fn volume_before(&self, i: usize) -> f64 {
-        self.cumulative[i]
-    }
-
     /// Path length, m.
     pub fn length(&self) -> f64 {
         self.cells.last().map(|c| c.start + c.length).unwrap_or(0.0)
-    }
-
-    /// Index of the first cell of the strip.
-    pub fn strip_first_cell(&self) -> usize {
-        self.strip_first
     }
 
     /// The cell holding a liquid volume `v` (filled from the inlet) and its liquid fraction.

@@ -65,11 +65,6 @@ impl FeedPath {
     pub fn strip(&self) -> &PathSegment {
         self.segments.last().expect("a path has a strip")
     }
-
-    /// Whether any segment is inclined.
-    pub fn is_inclined(&self) -> bool {
-        self.segments.iter().any(|s| s.incline != 0.0)
-    }
 }
 
 impl FeedPath {

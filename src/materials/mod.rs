@@ -193,11 +193,6 @@ impl Paper {
     pub fn hygro_strain_at(&self, saturation: f64, fluid: &Fluid) -> f64 {
         fluid.swelling_factor * laws::hygro_strain(self.hygro_strain_max, self.hygro_strain_exponent, saturation)
     }
-
-    /// Dry density `basis weight / thickness`, kg/m³.
-    pub fn dry_density(&self) -> f64 {
-        self.basis_weight / self.thickness
-    }
 }
 
 /// The laminate of one paper on one tape, at any saturation.

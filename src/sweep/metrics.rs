@@ -248,12 +248,6 @@ impl Metric {
         }
     }
 
-    /// Whether the metric exists only for a case that closes (the time metrics, and the
-    /// uptake, which is taken at actuation).
-    pub fn needs_actuation(self) -> bool {
-        matches!(self, Metric::ActuationTimeS | Metric::ActuationErrorS | Metric::UptakeUl)
-    }
-
     /// Whether the metric exists only for a sweep with `[robustness]`.
     pub fn is_robust(self) -> bool {
         Metric::ROBUST.contains(&self)

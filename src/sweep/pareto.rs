@@ -127,11 +127,6 @@ impl ObjectiveTable {
         &self.senses
     }
 
-    /// Whether row `i` is a feasible case with every objective value.
-    pub fn is_present(&self, i: usize) -> bool {
-        self.present[i]
-    }
-
     /// The case index of row `i`.
     pub fn case(&self, i: usize) -> u64 {
         u64::from(self.cases[i])
