@@ -4,8 +4,9 @@
 //! came from the catalog (a property the base design gives keeps its value).
 
 use super::catalog::{Catalog, Quality, Sourced};
+use super::inputs::{DesignInputs, Origin};
 use super::keys::{self, channel_key, Key};
-use super::resolve::{Design, DesignInputs, Origin};
+use super::resolve::Design;
 use super::rules::Rule;
 use crate::materials::{Fluid, Paper, Tape};
 use crate::sim::{BeamMode, FeedSide, Fidelity, Gravity};
@@ -241,7 +242,7 @@ fn check_rule(rule: Rule, v: f64, key: &str) -> Result<(), String> {
 }
 
 fn check_count(v: f64) -> Result<(), String> {
-    let (lo, hi) = super::resolve::CELLS_RANGE;
+    let (lo, hi) = super::inputs::CELLS_RANGE;
     if v.fract() == 0.0 && v >= lo as f64 && v <= hi as f64 {
         Ok(())
     } else {

@@ -4,6 +4,7 @@
 pub mod apply;
 pub mod catalog;
 pub mod error;
+pub mod inputs;
 pub mod keys;
 pub mod plausible;
 pub mod resolve;
@@ -14,6 +15,5 @@ pub mod target;
 
 pub use catalog::Catalog;
 pub use error::{DesignError, SourceFile};
-pub use resolve::{
-    load, parse, ChannelInputs, Design, DesignInputs, EstimatedPermeability, Origin, ResolvedName, ResolvedValue,
-};
+pub use inputs::{ChannelInputs, DesignInputs, EstimatedPermeability, Origin, ResolvedName, ResolvedValue};
+pub use resolve::{load, parse, Design};

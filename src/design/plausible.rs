@@ -8,7 +8,7 @@
 //! channel up to 300 mm, and the paper's Lucas–Washburn coefficient ψ 0.1–100 mm²/s. The
 //! checks read the resolved inputs (SI), so a sweep case costs a few comparisons.
 
-use super::resolve::DesignInputs;
+use super::inputs::DesignInputs;
 use crate::sim::Warning;
 
 /// The warning's code (a contract: results and the README name it).
