@@ -6,20 +6,23 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand, ValueEnum};
-use serde_json::{json, Map, Value};
+use serde_json::Value;
 
 use super::progress::{approx_seconds, grouped, Progress};
 use super::{load_catalog, to_json, Cli, CliError, Format, Outcome};
 use crate::design::{Catalog, Design, DesignError, SourceFile};
 use crate::files::atomic::check_writable;
 use crate::files::write_atomic;
+use crate::output::sweep_reports::{
+    CaseJson, CheckReport, CostReport, MergeReport, MissingCase, ParamReport, RankReport,
+};
 use crate::sim::RunOptions;
 use crate::sweep::base::{base_hash, BaseKeys};
 use crate::sweep::case_id::CaseIds;
 use crate::sweep::cost::{self, SweepCost};
 use crate::sweep::engine::Engine;
-use crate::sweep::results::{push_csv_text, Columns, FileFormat};
-use crate::sweep::run::{self, cpu_time, peak_memory, MergeSettings, PipelineError, Ranked, RankedRow, RunSettings};
+use crate::sweep::results::{push_csv_text, FileFormat};
+use crate::sweep::run::{self, cpu_time, peak_memory, MergeSettings, PipelineError, Ranked, RunSettings};
 use crate::sweep::size::g;
 use crate::sweep::{self, Constraint, Domain, Metric, Objective, Plan, SelectRule, Sweep, SWEEP_SCHEMA_VERSION};
 
@@ -513,26 +516,6 @@ pub fn cost_text(c: &SweepCost) -> String {
     out
 }
 
-fn cost_json(c: &SweepCost) -> Value {
-    json!({
-        "cases": c.cases,
-        "planned": c.planned,
-        "sampled": c.sampled(),
-        "runs_per_case": c.runs_per_case,
-        "seconds": c.seconds,
-        "over_budget": c.over_budget,
-        "invalid": c.invalid,
-        "by_model": c.models.iter().map(|m| json!({
-            "fidelity": m.fidelity,
-            "beam_model": m.beam_model,
-            "cases": m.cases,
-            "node_steps": m.work,
-            "seconds": m.seconds,
-        })).collect::<Vec<_>>(),
-        "text": cost_text(c),
-    })
-}
-
 fn check(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
     let loaded = load(cli, &args.sweep)?;
     let cost = sweep_cost(&loaded, &RunOptions::default(), (0, 1), cost::CHECK_CASES);
@@ -552,49 +535,47 @@ fn check(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
 
 fn check_json(args: &CheckArgs, loaded: &Loaded, cases: &FirstCases, cost: &SweepCost) -> String {
     let s = &loaded.sweep;
-    let base = s.base_path(&args.sweep);
-    let params: Vec<Value> = s
+    let params = s
         .params
         .iter()
-        .map(|p| json!({"key": p.key, "domain": domain_text(&p.domain), "values": p.domain.grid_len()}))
+        .map(|p| ParamReport { domain: domain_text(&p.domain), key: p.key.clone(), values: p.domain.grid_len() })
         .collect();
-    let first: Vec<Value> = cases
+    let first_cases = cases
         .iter()
         .map(|(k, id, _)| {
-            let mut m = Map::new();
-            m.insert("case_index".into(), json!(k));
-            m.insert("case_id".into(), json!(id));
+            let mut m = CaseJson::new();
+            m.insert("case_index".into(), Value::from(*k));
+            m.insert("case_id".into(), Value::from(id.as_str()));
             for (p, v) in loaded.plan.params().iter().zip(loaded.plan.case(*k).values) {
-                m.insert(
-                    p.key.clone(),
-                    match v {
-                        sweep::ParamValue::Number(x) => json!(x),
-                        sweep::ParamValue::Name(n) => json!(n),
-                    },
-                );
+                let value = match v {
+                    sweep::ParamValue::Number(x) => Value::from(x),
+                    sweep::ParamValue::Name(n) => Value::from(n),
+                };
+                m.insert(p.key.clone(), value);
             }
-            Value::Object(m)
+            m
         })
         .collect();
-    to_json(&json!({
-        "schema": "bmac.sweep-check/1",
-        "sweep": args.sweep.display().to_string(),
-        "base": base.display().to_string(),
-        "base_name": loaded.design.name,
-        "design_hash": loaded.design.inputs.hash(),
-        "base_hash": loaded.base_hash,
-        "sampler": s.sampler.name(),
-        "seed": s.seed,
-        "cases": loaded.plan.len(),
-        "params": params,
-        "objectives": s.objectives.iter().map(|o| format!("{}:{}", o.metric, o.sense.name())).collect::<Vec<_>>(),
-        "constraints": s.constraints.iter().map(constraint_text).collect::<Vec<_>>(),
-        "rule": s.select.name(),
-        "robustness": s.robustness.as_ref().map(super::check::RobustnessJson::new),
-        "warnings": resolution_warning(s).into_iter().collect::<Vec<_>>(),
-        "cost": cost_json(cost),
-        "first_cases": first,
-    }))
+    to_json(&CheckReport {
+        base: s.base_path(&args.sweep).display().to_string(),
+        base_hash: &loaded.base_hash,
+        base_name: &loaded.design.name,
+        cases: loaded.plan.len(),
+        constraints: s.constraints.iter().map(constraint_text).collect(),
+        cost: CostReport::new(cost, cost_text(cost)),
+        design_hash: loaded.design.inputs.hash(),
+        first_cases,
+        objectives: s.objectives.iter().map(|o| format!("{}:{}", o.metric, o.sense.name())).collect(),
+        params,
+        // Through a JSON value, whose keys are sorted as the rest of the report's are.
+        robustness: s.robustness.as_ref().and_then(|r| serde_json::to_value(super::check::RobustnessJson::new(r)).ok()),
+        rule: s.select.name(),
+        sampler: s.sampler.name(),
+        schema: "bmac.sweep-check/1",
+        seed: s.seed,
+        sweep: args.sweep.display().to_string(),
+        warnings: resolution_warning(s).into_iter().collect(),
+    })
 }
 
 fn check_text(args: &CheckArgs, loaded: &Loaded, cases: FirstCases, cost: &SweepCost) -> String {
@@ -749,18 +730,23 @@ fn merge(cli: &Cli, args: &MergeArgs) -> Result<Outcome, CliError> {
     record_sweep(&args.out, &loaded, saltelli)?;
     let missing = summary.missing.len();
     let stdout = match args.format {
-        Format::Json => to_json(&json!({
-            "schema": "bmac.sweep-merge/1",
-            "out": args.out.display().to_string(),
-            "files": summary.files,
-            "rows": summary.rows,
-            "duplicates": summary.duplicates,
-            "plan_cases": summary.plan_cases,
-            "complete": missing == 0,
-            "missing": summary.missing.iter().map(|(k, id)| json!({"case_index": k, "case_id": id})).collect::<Vec<_>>(),
-            "selected": summary.ranked.selected().map(|r| row_json(&summary.ranked.columns, r)),
-            "ranked": summary.ranked.top.iter().map(|r| row_json(&summary.ranked.columns, r)).collect::<Vec<_>>(),
-        })),
+        Format::Json => {
+            let (selected, ranked) = MergeReport::rows(&summary.ranked);
+            to_json(&MergeReport {
+                complete: missing == 0,
+                duplicates: summary.duplicates,
+                files: summary.files,
+                missing: (summary.missing.iter())
+                    .map(|(k, id)| MissingCase { case_id: id.clone(), case_index: *k })
+                    .collect(),
+                out: args.out.display().to_string(),
+                plan_cases: summary.plan_cases,
+                ranked,
+                rows: summary.rows,
+                schema: "bmac.sweep-merge/1",
+                selected,
+            })
+        }
         Format::Text => merge_text(args, &summary, s),
     };
     let error = (missing > 0).then(|| {
@@ -1046,45 +1032,10 @@ fn rank_output(
             }
             out
         }
-        TableFormat::Json => to_json(&json!({
-            "schema": "bmac.sweep-rank/1",
-            "results": args.results.display().to_string(),
-            "rows": ranked.rows,
-            "feasible": ranked.feasible,
-            "objectives": objectives.iter().map(|o| json!({"metric": o.metric.name(), "sense": o.sense.name()})).collect::<Vec<_>>(),
-            "constraints": constraints.iter().map(|c| json!({"metric": c.metric.name(), "min": c.min, "max": c.max})).collect::<Vec<_>>(),
-            "rule": rule.name(),
-            "weights": match &rule { SelectRule::Weighted(w) => json!(w), _ => Value::Null },
-            "selected": ranked.selected().map(|r| row_json(&ranked.columns, r)),
-            "ranked": ranked.top.iter().map(|r| row_json(&ranked.columns, r)).collect::<Vec<_>>(),
-            "tied": ranked.tied,
-            "separating_factor": ranked.separating_factor,
-        })),
+        TableFormat::Json => {
+            to_json(&RankReport::new(args.results.display().to_string(), ranked, (objectives, constraints, rule)))
+        }
     })
-}
-
-/// A ranked row as JSON, with typed values.
-fn row_json(columns: &Columns, r: &RankedRow) -> Value {
-    let mut m = Map::new();
-    m.insert("position".into(), json!(r.position));
-    m.insert("score".into(), json!(r.score));
-    m.insert("tied_with_best".into(), json!(r.tied_with_best));
-    let typed = |name: &str, text: &str| -> Value {
-        if text.is_empty() {
-            return Value::Null;
-        }
-        match name {
-            "case_id" | "violated" | "fidelity" | "beam_model" | "status" | "message" | "warnings" | "bmac_version"
-            | "design_hash" => json!(text),
-            "closes" | "in_window" | "feasible" => json!(text == "true"),
-            "case_index" | "pareto_rank" => text.parse::<u64>().map(|v| json!(v)).unwrap_or_else(|_| json!(text)),
-            _ => text.parse::<f64>().map(|v| json!(v)).unwrap_or_else(|_| json!(text)),
-        }
-    };
-    for (name, text) in columns.names.iter().zip(&r.fields) {
-        m.insert(name.clone(), typed(name, text));
-    }
-    Value::Object(m)
 }
 
 /// The ranked table as text, and the selected design with the rule that selected it.

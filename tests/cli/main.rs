@@ -14,6 +14,7 @@ mod facing_gap;
 mod fit;
 mod fit_incline;
 mod implausible;
+mod json_schemas;
 mod output_defects;
 mod regression;
 mod reproduce;
