@@ -6,12 +6,15 @@
 //! Timoshenko bilayer, exact arcs) and the coupled HSMAC–FDM model of Kumar et al.,
 //! *Micro* 2023, 3, 785, as corrected in the project's physics brief.
 //!
-//! Layers: [`materials`], [`flow`], [`beam`] and [`sim`] are physics and numerics with plain
-//! typed inputs; [`design`] turns TOML files into those inputs; [`output`] turns results into
-//! tables, CSV and JSON; [`files`] is the ground floor of file output (atomic writes that never
-//! replace a file unless asked, and output-folder checks), used by `sweep`, `output` and `cli`;
-//! [`cli`] wires them together. [`analytic`] holds the closed forms that
-//! tests and benchmarks compare against.
+//! Layers, lowest first (`tests/it/architecture.rs` checks that no module imports one above
+//! it): [`numerics`] and [`files`] (atomic writes that never replace a file unless asked, and
+//! output-folder checks); [`materials`]; [`flow`] and [`beam`]; [`sim`] (the model choice and
+//! the solvers) — these are physics and numerics with plain typed inputs, no files and no
+//! terminal; [`design`] turns TOML files into those inputs, [`calibrate`] fits them to
+//! measurements and [`analytic`] holds the closed forms that tests and benchmarks compare
+//! against; [`robust`] (samples and their statistics) and [`reproduce`] (the seed paper's
+//! results as a typed report); [`sweep`] (plans, ranking, sizing, sensitivity); [`output`]
+//! (tables, CSV, JSON, VTK and plots, formatting only); [`cli`] wires them together.
 
 pub mod analytic;
 pub mod beam;
