@@ -234,5 +234,7 @@ mod tests {
         assert_eq!(CliError::from(VtkError::NoFrames).exit_code(), 1);
         assert_eq!(CliError::from(VtkError::Encode("e".into())).exit_code(), 1);
         assert_eq!(CliError::from(PipelineError::Usage("u".into())).exit_code(), 2);
+        let run = crate::reproduce::ReproduceError::Run("hsmac-stalled");
+        assert_eq!(CliError::from(run).exit_code(), 1);
     }
 }
