@@ -75,6 +75,7 @@ fn main() {
                 constraints: Vec::new(),
                 progress: &|_| {},
                 start: &|_| {},
+                cancel: None,
             };
             // The pipeline runs the cases on its own pool of `threads`.
             bmac::sweep::run::run_sweep(&engine, &settings).unwrap();

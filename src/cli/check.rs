@@ -98,31 +98,43 @@ fn rows<'a>(values: impl Iterator<Item = &'a ResolvedValue>, names: &[ResolvedNa
     out.into_iter().map(|(k, v, o)| (format!("{k:<key_width$}"), format!("{v:>value_width$}"), o)).collect()
 }
 
+/// The warnings `bmac check` prints: values no real valve has, and what the reduced model's
+/// plan says of the gap.
+fn warnings(design: &crate::design::Design) -> Vec<WarningReport> {
+    // The plan is the reduced model's answer (microseconds unloaded): what it says of the gap.
+    let plan = crate::sim::plan(&design.spec, &crate::sim::RunOptions::default()).ok();
+    plausible::warnings(&design.inputs)
+        .into_iter()
+        .chain(plan.and_then(|p| p.gap_warning()))
+        .map(|w| WarningReport { code: w.code, message: w.message, estimated_error: w.estimated_error })
+        .collect()
+}
+
+/// The `bmac check --format json` report of a valid design (`bmac.check/1`): what the Python
+/// API's `bmac.check` returns.
+pub fn json_report(design: &crate::design::Design) -> String {
+    let entries: Vec<String> = design.catalog_entries.iter().map(|(s, n)| format!("{s}.{n}")).collect();
+    to_json(&CheckReport {
+        schema: "bmac.check/1",
+        name: &design.name,
+        valid: true,
+        values: &design.resolved,
+        names: &design.names,
+        catalog_entries: entries,
+        robustness: design.robustness.as_ref().map(RobustnessJson::new),
+        target: design.target,
+        warnings: warnings(design),
+    })
+}
+
 /// Run the command.
 pub fn execute(cli: &Cli, args: &CheckArgs) -> Result<String, CliError> {
     let catalog = load_catalog(cli)?;
     let design = crate::design::load(&args.design, &catalog)?;
-    let entries: Vec<String> = design.catalog_entries.iter().map(|(s, n)| format!("{s}.{n}")).collect();
-    // The plan is the reduced model's answer (microseconds unloaded): what it says of the gap.
-    let plan = crate::sim::plan(&design.spec, &crate::sim::RunOptions::default()).ok();
-    let warnings: Vec<WarningReport> = plausible::warnings(&design.inputs)
-        .into_iter()
-        .chain(plan.and_then(|p| p.gap_warning()))
-        .map(|w| WarningReport { code: w.code, message: w.message, estimated_error: w.estimated_error })
-        .collect();
     Ok(match args.format {
-        Format::Json => to_json(&CheckReport {
-            schema: "bmac.check/1",
-            name: &design.name,
-            valid: true,
-            values: &design.resolved,
-            names: &design.names,
-            catalog_entries: entries,
-            robustness: design.robustness.as_ref().map(RobustnessJson::new),
-            target: design.target,
-            warnings,
-        }),
+        Format::Json => json_report(&design),
         Format::Text => {
+            let warnings = warnings(&design);
             let mut out = format!("{}: valid design `{}`\n\n", args.design.display(), design.name);
             for (key, value, origin) in rows(design.resolved.iter(), &design.names) {
                 out.push_str(&format!("{key}  {value}  {origin}\n"));

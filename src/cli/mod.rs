@@ -134,6 +134,18 @@ impl From<PipelineError> for CliError {
             PipelineError::Read(e) => CliError::Usage(e.to_string()),
             PipelineError::Usage(m) => CliError::Usage(m),
             PipelineError::Write(w) => CliError::Write(w),
+            PipelineError::Cancelled => CliError::Failed(e.to_string()),
+        }
+    }
+}
+
+/// A sweep that cannot be loaded: a bad file is a design error, a plan that cannot be made a
+/// usage error (exit 2 both).
+impl From<crate::sweep::study::StudyError> for CliError {
+    fn from(e: crate::sweep::study::StudyError) -> Self {
+        match e {
+            crate::sweep::study::StudyError::Design(d) => CliError::Design(d),
+            crate::sweep::study::StudyError::Plan(m) => CliError::Usage(m),
         }
     }
 }

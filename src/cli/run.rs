@@ -229,21 +229,72 @@ fn check_outputs(args: &RunArgs, stem: &str) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The series and fields CSVs that were asked for, each with only its own times.
+fn csv_bytes(
+    args: &RunArgs,
+    times: &Times,
+    recording: &Recording,
+    from: csv::Provenance,
+) -> Result<[Option<Vec<u8>>; 2], CliError> {
+    let series = args.series.as_ref().map(|_| {
+        let rows: Vec<_> = recording.series.iter().filter(|r| contains(&times.csv_series, r.time)).copied().collect();
+        csv::series_csv(&rows, from).map_err(|e| CliError::Failed(format!("cannot format the series: {e}")))
+    });
+    let fields = args.fields.as_ref().map(|_| {
+        let fields: Vec<_> = recording.fields.iter().filter(|f| contains(&times.csv_fields, f.time)).cloned().collect();
+        csv::fields_csv(&fields, from).map_err(|e| CliError::Failed(format!("cannot format the fields: {e}")))
+    });
+    Ok([series.transpose()?, fields.transpose()?])
+}
+
 /// Write the series and fields CSVs that were asked for, each with only its own times.
 fn write_csvs(args: &RunArgs, times: &Times, recording: &Recording, from: csv::Provenance) -> Result<(), CliError> {
-    if let Some(path) = &args.series {
-        let rows: Vec<_> = recording.series.iter().filter(|r| contains(&times.csv_series, r.time)).copied().collect();
-        let bytes =
-            csv::series_csv(&rows, from).map_err(|e| CliError::Failed(format!("cannot format the series: {e}")))?;
-        write_atomic(path, &bytes, args.force)?;
-    }
-    if let Some(path) = &args.fields {
-        let fields: Vec<_> = recording.fields.iter().filter(|f| contains(&times.csv_fields, f.time)).cloned().collect();
-        let bytes =
-            csv::fields_csv(&fields, from).map_err(|e| CliError::Failed(format!("cannot format the fields: {e}")))?;
-        write_atomic(path, &bytes, args.force)?;
+    let [series, fields] = csv_bytes(args, times, recording, from)?;
+    for (path, bytes) in [(&args.series, series), (&args.fields, fields)] {
+        if let (Some(path), Some(bytes)) = (path, bytes) {
+            write_atomic(path, &bytes, args.force)?;
+        }
     }
     Ok(())
+}
+
+/// The `--series` and `--fields` files that `bmac run` with `args` writes for `design`, as
+/// bytes (the design file, `--vtk` and `--plot` of `args` are not used): the same times, the
+/// same run, the same actuation row. What the Python API's `Result.series()` and
+/// `Result.fields(times)` read.
+pub fn csv_outputs(design: &crate::design::Design, args: &RunArgs) -> Result<[Option<Vec<u8>>; 2], CliError> {
+    let spec = &design.spec;
+    let predicted = args.series.as_ref().and_then(|_| predicted_actuation(spec));
+    let mut times = times(args, spec, predicted)?;
+    let options = options(args, &times);
+    let (result, mut recording) = sim::plan(spec, &options)?.run(&options);
+    if args.series.is_some() {
+        actuation_row(spec, &result, &mut recording, &mut times.csv_series)?;
+    }
+    csv_bytes(args, &times, &recording, csv::Provenance { design_hash: &design.inputs.hash() })
+}
+
+/// The recorded frames of the animation: the `--vtk` times and the actuation.
+fn vtk_frames<'a>(times: &Times, recording: &'a Recording, actuation: Option<f64>) -> Vec<&'a sim::frames::StripFrame> {
+    recording.frames.iter().filter(|f| contains(&times.vtk_frames, f.time) || actuation == Some(f.time)).collect()
+}
+
+/// The `.vtu` files that `bmac run --vtk DIR` with `args` writes for `design` (its
+/// `--vtk-frames`, `--vtk-every`, `--vtk-until` and `--vtk-zlib`), in memory: `(time, bytes)`
+/// of each frame in time order, and the pad's. The same run, frames and budget. What the
+/// Python API's `bmac.animation` reads.
+pub fn animation_vtus(design: &crate::design::Design, args: &RunArgs) -> Result<animation::VtuFiles, CliError> {
+    let spec = &design.spec;
+    let times = times(args, spec, None)?;
+    let options = options(args, &times);
+    let plan = sim::plan(spec, &options)?;
+    vtk_size::check_animation_budget(spec.beam_nodes + 1, times.vtk_frames.len() + 1, args.vtk_zlib, 1)
+        .map_err(|e| CliError::Usage(e.to_string()))?;
+    let (result, recording) = plan.run(&options);
+    let compression = if args.vtk_zlib { Compression::Zlib { level: VTK_ZLIB_LEVEL } } else { Compression::None };
+    let frames = vtk_frames(&times, &recording, result.actuation_time);
+    animation::run_animation_vtus(spec, result.actuation_time, &frames, &AnimationOptions::new(compression, false))
+        .map_err(CliError::from)
 }
 
 /// Write the VTK animation, if asked for; returns the summary lines.
@@ -256,8 +307,7 @@ fn write_vtk(
     options: &AnimationOptions,
 ) -> Result<Vec<String>, CliError> {
     let Some(dir) = &args.vtk else { return Ok(Vec::new()) };
-    let frames: Vec<_> =
-        recording.frames.iter().filter(|f| contains(&times.vtk_frames, f.time) || actuation == Some(f.time)).collect();
+    let frames = vtk_frames(times, recording, actuation);
     if frames.is_empty() {
         return Ok(vec!["vtk animation     none: the run stopped before its first frame".to_string()]);
     }
@@ -365,16 +415,11 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
     let anim_options = AnimationOptions::new(compression, args.force);
     check_outputs(args, &anim_options.vtk.stem)?;
     let (mut result, mut recording) = plan.run(&options);
-    result.warnings.splice(0..0, crate::design::plausible::warnings(&design.inputs));
     if args.series.is_some() {
         actuation_row(spec, &result, &mut recording, &mut times.csv_series)?;
     }
-    let hash = design.inputs.hash();
-    let mut report =
-        RunReport::new(&design.name, &hash, spec, &result, &seed_groups(&spec.laminate, spec.strip_length))
-            .with_target(design.target);
-    let robust_error = robust_report(&design, &catalog, (&result, &options), &hash, &mut report);
-    write_csvs(args, &times, &recording, csv::Provenance { design_hash: &hash })?;
+    let (report, robust_error) = report(&design, &catalog, &mut result, &options);
+    write_csvs(args, &times, &recording, csv::Provenance { design_hash: &report.design_hash })?;
     let mut notes = write_vtk(args, spec, &times, &recording, result.actuation_time, &anim_options)?;
     notes.extend(write_plots(args, &design, &times, &recording, &result)?);
     let stdout = match args.format {
@@ -397,6 +442,25 @@ pub fn execute(cli: &Cli, args: &RunArgs) -> Result<Outcome, CliError> {
         })
         .or(robust_error);
     Ok(Outcome { stdout, error })
+}
+
+/// The report of a finished run of `design`, as `bmac run` prints it: the design's
+/// `implausible-value` warnings put before the run's, its `[target]`, and its `[robustness]`
+/// samples run (when it has the table and the nominal run is ok). The error is a failed
+/// sample's. What `bmac run` and the Python API's `bmac.run` report.
+pub fn report(
+    design: &crate::design::Design,
+    catalog: &crate::design::Catalog,
+    result: &mut RunResult,
+    options: &RunOptions,
+) -> (RunReport, Option<CliError>) {
+    let spec = &design.spec;
+    result.warnings.splice(0..0, crate::design::plausible::warnings(&design.inputs));
+    let hash = design.inputs.hash();
+    let mut report = RunReport::new(&design.name, &hash, spec, result, &seed_groups(&spec.laminate, spec.strip_length))
+        .with_target(design.target);
+    let robust_error = robust_report(design, catalog, (result, options), &hash, &mut report);
+    (report, robust_error)
 }
 
 /// Run the design's `[robustness]` samples (when it has the table and its nominal run is ok)

@@ -207,6 +207,7 @@ fn run_into(
         constraints: loaded.sweep.constraints.clone(),
         progress: &progress,
         start: &start,
+        cancel: None,
     };
     record_at_start(file, loaded, Some(rows), (args.resume, args.force))?;
     let summary = run_sweep(&engine, &settings).map_err(CliError::from)?;

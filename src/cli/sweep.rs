@@ -10,23 +10,21 @@ use serde_json::{json, Map, Value};
 
 use super::progress::{approx_seconds, grouped, Progress};
 use super::{load_catalog, to_json, Cli, CliError, Format, Outcome};
-use crate::design::{Catalog, Design, DesignError, SourceFile};
 use crate::files::atomic::check_writable;
 use crate::files::write_atomic;
 use crate::sim::RunOptions;
-use crate::sweep::base::{base_hash, BaseKeys};
-use crate::sweep::case_id::CaseIds;
 use crate::sweep::cost::{self, SweepCost};
 use crate::sweep::engine::Engine;
 use crate::sweep::results::{push_csv_text, Columns, FileFormat};
 use crate::sweep::run::{self, cpu_time, peak_memory, MergeSettings, PipelineError, Ranked, RankedRow, RunSettings};
 use crate::sweep::size::g;
-use crate::sweep::{self, Constraint, Domain, Metric, Objective, Plan, SelectRule, Sweep, SWEEP_SCHEMA_VERSION};
+use crate::sweep::{self, Constraint, Domain, Metric, Objective, Plan, SelectRule, Sweep};
 
 pub use super::sweep_sidecar::{
     check_fresh, load_for, record_at_start, record_sweep, recorded, recorded_saltelli, recorded_sweep, sweep_for,
     Recorded,
 };
+pub use crate::sweep::study::Loaded;
 
 /// Arguments of `bmac sweep`.
 #[derive(Debug, Args)]
@@ -274,53 +272,10 @@ pub fn execute(cli: &Cli, args: &SweepArgs) -> Result<Outcome, CliError> {
     }
 }
 
-/// A sweep file checked against its base design.
-pub struct Loaded {
-    pub path: PathBuf,
-    pub sweep: Sweep,
-    pub file: SourceFile,
-    pub catalog: Catalog,
-    pub design: Design,
-    pub plan: Plan,
-    pub base_hash: String,
-    /// The SHA-256 of the sweep file's text (recorded in the results' sidecar).
-    pub sweep_sha256: String,
-}
-
-impl Loaded {
-    /// The case ids of the plan.
-    pub fn ids(&self) -> CaseIds {
-        let keys: Vec<&str> = self.plan.keys().collect();
-        CaseIds::new(SWEEP_SCHEMA_VERSION, &self.base_hash, &keys)
-    }
-}
-
-/// Read the sweep at `path`, its base design, and check one against the other.
+/// Read the sweep at `path`, its base design (with the command's catalog), and check one
+/// against the other ([`crate::sweep::study::load`]).
 pub fn load(cli: &Cli, path: &Path) -> Result<Loaded, CliError> {
-    let (mut sweep, file) = sweep::load(path)?;
-    let catalog = load_catalog(cli)?;
-    let base = sweep.base_path(path);
-    let design = crate::design::load(&base, &catalog).map_err(|e| base_unreadable(e, &file))?;
-    // The sweep file's [target] replaces the base design's; without one, the base's holds.
-    sweep.target = sweep.target.or(design.target);
-    sweep::validate(&sweep, &file, &BaseKeys::new(&design, &catalog))?;
-    let plan = sweep.plan().map_err(CliError::Usage)?;
-    let base_hash = base_hash(&design, &catalog, &sweep.params);
-    let sweep_sha256 = super::sweep_sidecar::sweep_sha256(&file.text);
-    Ok(Loaded { path: path.to_path_buf(), sweep, file, catalog, design, plan, base_hash, sweep_sha256 })
-}
-
-/// A base design that cannot be read, located at the sweep file's `base =` value (its line
-/// and column); other errors of the base design name the base file itself.
-fn base_unreadable(e: DesignError, sweep_file: &SourceFile) -> DesignError {
-    match e {
-        DesignError::Io { path, source } => sweep_file.error(
-            &["base"],
-            format!("cannot read the base design {}: {source}", path.display()),
-            Some("`base` is relative to the folder of the sweep file".into()),
-        ),
-        other => other,
-    }
+    Ok(crate::sweep::study::load(path, load_catalog(cli)?)?)
 }
 
 fn parse_shard(text: &str) -> Result<(u64, u64), CliError> {
@@ -378,6 +333,7 @@ fn run(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
         constraints: loaded.sweep.constraints.clone(),
         progress: &progress,
         start: &start,
+        cancel: None,
     };
     record_at_start(&args.out, &loaded, None, (args.resume, args.force))?;
     let summary = run::run_sweep(&engine, &settings).map_err(CliError::from)?;
@@ -712,14 +668,10 @@ fn plan(cli: &Cli, args: &PlanArgs) -> Result<String, CliError> {
     ))
 }
 
-/// `loaded` made the Saltelli sweep of `n` rows that `bmac sensitivity` runs (its plan and
-/// base hash with it), with the notes on what it leaves out.
+/// `loaded` made the Saltelli sweep of `n` rows that `bmac sensitivity` runs
+/// ([`crate::sweep::study::into_saltelli`]).
 pub fn into_saltelli(loaded: Loaded, n: u64) -> Result<(Loaded, Vec<String>), CliError> {
-    let at = |m: String| CliError::Usage(format!("{}: sensitivity: {m}", loaded.path.display()));
-    let (sweep, notes) = crate::sweep::sensitivity::saltelli(&loaded.sweep, n).map_err(at)?;
-    let plan = Plan::new(&sweep).map_err(at)?;
-    let base_hash = base_hash(&loaded.design, &loaded.catalog, &sweep.params);
-    Ok((Loaded { sweep, plan, base_hash, ..loaded }, notes))
+    Ok(crate::sweep::study::into_saltelli(loaded, n)?)
 }
 
 fn merge(cli: &Cli, args: &MergeArgs) -> Result<Outcome, CliError> {

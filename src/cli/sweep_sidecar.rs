@@ -17,8 +17,6 @@
 
 use std::path::{Path, PathBuf};
 
-use sha2::{Digest, Sha256};
-
 use super::sweep::{into_saltelli, load, Loaded};
 use super::{Cli, CliError};
 use crate::sweep::run;
@@ -31,10 +29,7 @@ pub fn sidecar(results: &Path) -> PathBuf {
     PathBuf::from(name)
 }
 
-/// The SHA-256 of a sweep file's text, as 64 hex digits.
-pub fn sweep_sha256(text: &str) -> String {
-    Sha256::digest(text.as_bytes()).iter().map(|b| format!("{b:02x}")).collect()
-}
+pub use crate::sweep::study::sweep_sha256;
 
 /// What rows were computed from: the sweep file's content, the resolved base design, the
 /// case ids' base and the target in force.

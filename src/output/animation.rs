@@ -217,6 +217,39 @@ pub fn write_run_animation(
     writer.finish()
 }
 
+/// An animation's `.vtu` files in memory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VtuFiles {
+    /// `(time, bytes)` of each frame, in time order.
+    pub frames: Vec<(f64, Vec<u8>)>,
+    /// The pad's file.
+    pub pad: Vec<u8>,
+}
+
+/// The `.vtu` files that [`write_run_animation`] writes, in memory: each distinct frame in
+/// time order, and the pad. The same section, pad and encoder, so the bytes are the files'
+/// (the Python API's `bmac.animation`).
+pub fn run_animation_vtus(
+    spec: &ValveSpec,
+    actuation_time: Option<f64>,
+    frames: &[&StripFrame],
+    options: &AnimationOptions,
+) -> Result<VtuFiles, VtkError> {
+    let frames = distinct_frames(frames, actuation_time);
+    if frames.is_empty() {
+        return Err(VtkError::NoFrames);
+    }
+    let (section, pad) = (run_section(spec, options), run_pad(spec, &frames, actuation_time));
+    let compression = options.vtk.compression;
+    let mut buffer = vtk::Frame::default();
+    let mut out = Vec::with_capacity(frames.len());
+    for frame in frames {
+        to_vtk_frame(frame, &mut buffer);
+        out.push((frame.time, vtk::frame_vtu(&section, &buffer, compression)?));
+    }
+    Ok(VtuFiles { frames: out, pad: vtk::pad_vtu(&section, &pad, compression)? })
+}
+
 /// Whether `name` is a frame file of an animation with file stem `stem` (`STEM_NNNNNN.vtu`).
 fn is_frame_file(name: &str, stem: &str) -> bool {
     name.strip_prefix(stem)

@@ -4,7 +4,8 @@
 //! hash), [`engine`] (running a case on the resolved base and writing its row), [`results`]
 //! (the columns, reading and rewriting rows), [`run`] (the run, resume, merge and rank
 //! pipelines, with memory flat in the rows), [`size`] (inverse sizing of one key) and
-//! [`sensitivity`] (Sobol indices over a sweep's Saltelli sweep).
+//! [`sensitivity`] (Sobol indices over a sweep's Saltelli sweep) and [`study`] (a sweep file
+//! loaded and checked against its base design, for every command that reads one).
 //!
 //! The flow a `bmac sweep` command follows:
 //!
@@ -38,6 +39,7 @@ pub mod select;
 pub mod sensitivity;
 pub mod size;
 pub mod size_budget;
+pub mod study;
 
 pub use case_id::case_id;
 pub use metrics::{evaluate, CaseMetrics, Constraint, Feasibility, Metric, Objective, Sense, Target};

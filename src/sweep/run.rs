@@ -49,6 +49,10 @@ pub enum PipelineError {
     /// An output could not be written.
     #[error(transparent)]
     Write(#[from] WriteError),
+    /// The caller cancelled the run ([`RunSettings::cancel`]): the cases run so far are in the
+    /// partial file, as after a kill, for a resumed run to continue.
+    #[error("the sweep was cancelled; the cases run so far are kept for a resumed run")]
+    Cancelled,
 }
 
 /// The partial file of a run writing `out`: `OUT.partial` beside it.
@@ -169,6 +173,14 @@ pub struct RunSettings<'a> {
     pub progress: &'a (dyn Fn(u64) + Sync),
     /// Called once with the number of cases left to run.
     pub start: &'a dyn Fn(u64),
+    /// When set, the run stops before its next chunk of cases (the Python API's Ctrl-C).
+    pub cancel: Option<&'a std::sync::atomic::AtomicBool>,
+}
+
+impl RunSettings<'_> {
+    fn cancelled(&self) -> bool {
+        self.cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
+    }
 }
 
 /// How a file is scanned.
@@ -462,6 +474,9 @@ pub fn run_sweep(engine: &Engine, settings: &RunSettings) -> Result<RunSummary, 
     let pending = plan.shard(shard_i, shard_n).filter(|&k| !done.contains(k));
     let (counts, written) = run_cases(engine, settings, &pool, pending, &mut table, writer);
     offset += written.map_err(io)?;
+    if settings.cancelled() {
+        return Err(PipelineError::Cancelled);
+    }
     let fresh = offset > new_start;
     if fresh {
         runs.push(Run { path: partial.clone(), start: new_start, end: offset });
@@ -621,7 +636,7 @@ fn run_cases(
             file.sync_data()?;
             Ok(bytes)
         });
-        loop {
+        while !settings.cancelled() {
             cases.clear();
             cases.extend(pending.by_ref().take(chunk));
             if cases.is_empty() {
