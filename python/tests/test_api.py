@@ -322,3 +322,46 @@ def test_ctrl_c_stops_a_sweep(tmp_path):
     word, seconds = out.split()
     assert word == "interrupted", out
     assert float(seconds) < 5.0
+
+
+def test_a_failed_run_raises_solver_error_with_the_cli_report(tmp_path):
+    # A compression far past the strip's Euler load: the typed status "unstable", exit 1.
+    text = (DESIGNS / "seed-bmac.toml").read_text().replace("[solver]", "[load]\naxial_tension_n = -0.1\n\n[solver]", 1)
+    design = tmp_path / "unstable.toml"
+    design.write_text(text)
+    run = cli("run", design, "--format", "json", check=False)
+    assert run.returncode == 1
+    expected = json.loads(run.stdout)
+    with pytest.raises(bmac.SolverError) as info:
+        bmac.run(design)
+    e = info.value
+    assert (e.status, e.failure) == (expected["status"], expected["failure"]) and e.status == "unstable"
+    assert without_clock(e.result.to_dict()) == without_clock(expected)
+
+
+def test_without_pandas_a_sweep_is_a_dict_of_numpy_arrays(monkeypatch):
+    monkeypatch.setitem(sys.modules, "pandas", None)  # `import pandas` now raises ImportError
+    columns = bmac.sweep(DESIGNS / "sweep-delay-channel.toml", progress=False)
+    assert isinstance(columns, dict) and len(columns["case_id"]) == 164
+    assert columns["actuation_time_s"].dtype == np.float64
+    assert all(isinstance(v, np.ndarray) for v in columns.values())
+
+
+def test_a_sweep_drives_a_tqdm_bar(monkeypatch):
+    import tqdm.auto
+
+    seen = {}
+
+    class Bar:
+        def __init__(self, total, **_):
+            seen["total"], seen["done"] = total, 0
+
+        def update(self, n):
+            seen["done"] += n
+
+        def close(self):
+            seen["closed"] = True
+
+    monkeypatch.setattr(tqdm.auto, "tqdm", Bar)
+    bmac.sweep(DESIGNS / "sweep-delay-channel.toml")
+    assert seen == {"total": 164, "done": 164, "closed": True}
