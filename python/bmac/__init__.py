@@ -139,8 +139,9 @@ def _csv_arrays(text: str) -> Dict[str, _np.ndarray]:
 
 
 class Result:
-    """A run's report: every field of ``bmac run --format json`` is an attribute of the same
-    name (``actuation_time_s``, ``tip_travel_max_mm``, ``status``, ``warnings``, ...).
+    """A run's report: every field of ``bmac run --format json`` (or, from :func:`check`, of
+    ``bmac check --format json``) is an attribute of the same name (``actuation_time_s``,
+    ``tip_travel_max_mm``, ``status``, ``warnings``, ...).
 
     ``to_dict()`` gives them as a dict; ``series()`` and ``fields(times)`` rerun the design
     recording the time series and the per-cell fields, as ``--series`` and ``--fields`` do.
@@ -180,20 +181,22 @@ class Result:
         return _csv_arrays(text)
 
     def __repr__(self) -> str:
-        keys = ("name", "closes", "actuation_time_s", "tip_travel_max_mm", "status")
-        inner = ", ".join(f"{k}={self._report.get(k)!r}" for k in keys)
+        keys = ("name", "valid", "closes", "actuation_time_s", "tip_travel_max_mm", "status")
+        inner = ", ".join(f"{k}={self._report[k]!r}" for k in keys if k in self._report)
         return f"bmac.Result({inner})"
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Result) and other._report == self._report
 
 
-def check(design: Design, *, catalog: Optional[str] = None) -> Dict[str, Any]:
+def check(design: Design, *, catalog: Optional[str] = None) -> Result:
     """Validate a design (a path, a TOML string or a dict) as ``bmac check --format json``
-    does: the report (``valid``, every resolved ``values`` entry with its origin, ``names``,
-    ``catalog_entries``, ``warnings``, ...) as a dict. A bad design raises
+    does. Returns a :class:`Result` whose attributes are that report's fields (``valid``,
+    every resolved ``values`` entry with its origin, ``names``, ``catalog_entries``,
+    ``warnings``, ...; ``to_dict()`` gives them all). A bad design raises
     :class:`DesignError` naming the file, line, column, key, rule and value."""
-    return _json.loads(_bmac.check(**_source(design, catalog)))
+    src = _source(design, catalog)
+    return Result(_json.loads(_bmac.check(**src)), src)
 
 
 def run(design: Design, *, stop_at_actuation: bool = False, catalog: Optional[str] = None) -> Result:

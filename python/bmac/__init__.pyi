@@ -16,7 +16,14 @@ Design = Union[str, os.PathLike[str], Mapping[str, Any]]
 PathLike = Union[str, os.PathLike[str]]
 
 class Result:
-    """The fields of `bmac run --format json` (`bmac.run/1`), as attributes."""
+    """The fields of `bmac run --format json` (`bmac.run/1`), as attributes; from `check`, those
+    of `bmac check --format json` (`bmac.check/1`: schema, name, valid, values, names,
+    catalog_entries, warnings, and robustness and target when the design has them)."""
+
+    valid: bool
+    values: List[Dict[str, Any]]
+    names: List[Dict[str, Any]]
+    catalog_entries: List[str]
 
     schema: str
     bmac_version: str
@@ -71,7 +78,7 @@ class Animation:
     def __len__(self) -> int: ...
     def __iter__(self) -> Iterator[Tuple[float, Any]]: ...
 
-def check(design: Design, *, catalog: Optional[str] = ...) -> Dict[str, Any]: ...
+def check(design: Design, *, catalog: Optional[str] = ...) -> Result: ...
 def run(design: Design, *, stop_at_actuation: bool = ..., catalog: Optional[str] = ...) -> Result: ...
 def sweep(
     sweep: PathLike,

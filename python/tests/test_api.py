@@ -56,7 +56,10 @@ def test_run_gives_the_cli_report_of_every_shipped_design(design):
 
 @pytest.mark.parametrize("design", SHIPPED_DESIGNS, ids=lambda p: p.name)
 def test_check_gives_the_cli_report_of_every_shipped_design(design):
-    assert bmac.check(design) == cli_json("check", design)
+    expected = cli_json("check", design)
+    result = bmac.check(design)
+    assert result.to_dict() == expected
+    assert all(getattr(result, key) == value for key, value in expected.items())
 
 
 def test_the_seed_valve_closes_when_the_cli_says():
