@@ -114,9 +114,29 @@ fn segment_names(spec: &ValveSpec, group: &[usize]) -> String {
     names.join(" and ")
 }
 
+/// Whether no time can depend on the estimated permeabilities, exactly: one paper (every
+/// segment estimated, with equal `k` and `P_c`) on a level path with no inlet head and no
+/// head of the curled strip, where only `k P_c` enters the front (the sensitivities are then
+/// rounding, below 1e-12, and no warning is due).
+fn independent_of_k(spec: &ValveSpec, front: &WashburnPath) -> bool {
+    let segs = &spec.path.segments;
+    let (k, pc) = (segs[0].medium.permeability, segs[0].medium.capillary_pressure);
+    spec.inlet_pressure == 0.0
+        && front.strip_head().is_none()
+        && segs.iter().enumerate().all(|(i, s)| {
+            spec.estimated_permeability.get(i).copied().unwrap_or(false)
+                && s.incline == 0.0
+                && s.medium.permeability == k
+                && s.medium.capillary_pressure == pc
+        })
+}
+
 /// A `permeability-estimated` warning when a reported time of `events` depends on the
 /// estimated permeabilities of `spec` by more than its error budget (`|S| > budget`).
 pub fn warning(spec: &ValveSpec, events: &ReducedEvents, front: &WashburnPath) -> Option<Warning> {
+    if independent_of_k(spec, front) {
+        return None;
+    }
     let over: Vec<Dependence> =
         // A NaN sensitivity (a front that stalls within the step) counts as over the budget.
         dependences(spec, events, front).into_iter().filter(|d| d.sensitivity.abs() > spec.error_budget || d.sensitivity.is_nan()).collect();

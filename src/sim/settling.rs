@@ -16,24 +16,33 @@ use super::choice::transient_error;
 /// The time after the wetting's start from which the start transient of a strip of first
 /// period `period` and damping ratio `zeta` stays below `limit` (relative), s.
 pub fn settling_time(period: f64, zeta: f64, limit: f64) -> f64 {
-    // `transient_error` falls monotonically in time: bisect its logarithm.
-    let (mut lo, mut hi) = (1e-6 * period, period);
-    while transient_error(period, hi, zeta) > limit {
-        lo = hi;
-        hi *= 2.0;
-        if hi > 1e9 * period {
-            return f64::INFINITY;
-        }
+    // `2 √u e^{−ζ/u} = limit` with `u = r/2π = period/(2π t)`: for `y = ζ/u`,
+    // `y + ½ ln y = ½ ln ζ − ln(limit/2)`, solved by Newton in `z = ln y` (the left side is
+    // convex and increasing in `z`, so the iterates converge from the right after one step).
+    // The answer is kept within `[10⁻⁶, 10⁹]` periods, as the bracket of the search was.
+    let tau = 2.0 * std::f64::consts::PI;
+    if limit.is_nan() || limit <= 0.0 || zeta < 0.0 {
+        return f64::INFINITY;
     }
-    for _ in 0..60 {
-        let mid = (lo * hi).sqrt();
-        if transient_error(period, mid, zeta) > limit {
-            lo = mid;
-        } else {
-            hi = mid;
+    let t = if zeta == 0.0 {
+        period / (tau * (0.5 * limit).powi(2))
+    } else {
+        let c = 0.5 * zeta.ln() - (0.5 * limit).ln();
+        let mut z = c.max(1.0).ln();
+        for _ in 0..100 {
+            let y = z.exp();
+            let step = (y + 0.5 * z - c) / (y + 0.5);
+            z -= step;
+            if step.abs() <= 4.0 * f64::EPSILON * z.abs().max(1.0) {
+                break;
+            }
         }
+        period * z.exp() / (tau * zeta)
+    };
+    if t > 1e9 * period {
+        return f64::INFINITY;
     }
-    hi
+    t.max(1e-6 * period)
 }
 
 /// Samples of an envelope check over a time interval (logarithmic in the time from the
@@ -161,6 +170,27 @@ mod tests {
         let t = settling_time(period, zeta, 2e-5);
         assert!((transient_error(period, t, zeta) / 2e-5 - 1.0).abs() < 1e-9);
         assert!(transient_error(period, 0.99 * t, zeta) > 2e-5);
+    }
+
+    #[test]
+    fn the_settling_time_solves_its_equation_over_the_range() {
+        // The definition is the reference: the transient equals the limit there and falls
+        // monotonically. Measured residuals at most 3e-15 relative; tolerance 3e-14.
+        let period = 0.0434;
+        for zeta in [0.0, 1e-3, 0.02, 0.05, 0.3, 1.0] {
+            for limit in [1e-6, 2e-5, 1e-3, 0.1] {
+                let t = settling_time(period, zeta, limit);
+                if zeta == 0.0 && limit < 1e-4 {
+                    // Undamped, `2 √u` falls below 2e-5 only after 1.6e9 periods: past the range.
+                    assert!(t.is_infinite());
+                    continue;
+                }
+                assert!(t.is_finite() && t > 1e-6 * period, "zeta {zeta} limit {limit}: {t}");
+                let residual = transient_error(period, t, zeta) / limit - 1.0;
+                assert!(residual.abs() < 3e-14, "zeta {zeta} limit {limit}: residual {residual:e}");
+                assert!(transient_error(period, t * (1.0 - 1e-9), zeta) > limit);
+            }
+        }
     }
 
     #[test]

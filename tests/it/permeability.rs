@@ -99,6 +99,12 @@ fn level_strips_and_given_permeabilities_do_not_warn() {
     assert_eq!(warning_of(&text).map(|w| w.message), None);
     let spec = parse(&text).unwrap().spec;
     assert!(dependences(&spec).iter().all(|d| d.sensitivity.abs() < 1e-12), "{:?}", dependences(&spec));
+    // A delay channel of the strip's own paper, fed at the tip: still one paper on a level
+    // path, S zero to round-off (what lets the warning skip the differences there).
+    let own = seed_with("side = \"clamp\"", "side = \"tip\"\n[[feed.channel]]\nlength_mm = 10.0\nwidth_mm = 2.0");
+    assert_eq!(warning_of(&own).map(|w| w.message), None);
+    let d = dependences(&parse(&own).unwrap().spec);
+    assert!(!d.is_empty() && d.iter().all(|d| d.sensitivity.abs() < 1e-12), "{d:?}");
     // A permeability the design gives is not the catalog's estimate: no warning, and the same
     // hash as the design that takes it from the catalog (the hash is of the inputs alone).
     let given = inclined(30.0).replace("grade = \"whatman-41\"", "grade = \"whatman-41\"\npermeability_m2 = 2e-12");
