@@ -101,16 +101,35 @@ pub fn damping_spread(period: f64, t_load: f64) -> f64 {
 /// wetting's start to the actuation when that comes before the start transient settles, and
 /// three wet periods over the stop when the stop rings by more than half the budget or before
 /// the settling.
-fn stepped_span(spec: &ValveSpec, model: &ReducedModel, events: &ReducedEvents, ringing: f64) -> f64 {
-    let strip = model.strip();
-    let wet = modal::first_period(&strip.profile(strip.length, 0.0));
-    let reached = model.strip_start_time();
+fn stepped_span(spec: &ValveSpec, events: &ReducedEvents, periods: &Periods, ringing: f64) -> f64 {
+    let (wet, reached, settled) = (periods.wet, periods.reached, periods.settled);
     let limit = super::arc_modal::HANDOVER_FRACTION * spec.error_budget;
-    let settled = reached + settling::settling_time(wet, spec.damping_ratio, limit);
     let start = events.actuation_time.filter(|t| *t < settled).map_or(0.0, |t| (t - reached).max(0.0));
     let stops_early = events.full_wet_time.is_some_and(|t| t < settled);
     let stop = if ringing > limit && (stops_early || ringing > 0.5 * spec.error_budget) { 3.0 * wet } else { 0.0 };
     (start + stop).min(spec.t_end)
+}
+
+/// The first periods of the dry and the fully wet strip, the time the liquid reaches the
+/// strip and the time its start transient settles after that, computed once for a spec's
+/// estimates.
+struct Periods {
+    wet: f64,
+    dry: f64,
+    reached: f64,
+    settled: f64,
+}
+
+impl Periods {
+    fn new(spec: &ValveSpec, model: &ReducedModel) -> Periods {
+        let strip = model.strip();
+        let wet = modal::first_period(&strip.profile(strip.length, 0.0));
+        let dry = modal::first_period(&strip.profile(0.0, 0.0));
+        let reached = model.strip_start_time();
+        let limit = super::arc_modal::HANDOVER_FRACTION * spec.error_budget;
+        let settled = reached + settling::settling_time(wet, spec.damping_ratio, limit);
+        Periods { wet, dry, reached, settled }
+    }
 }
 
 /// Dry first periods from the wetting's start before which an actuation is left to the
@@ -131,19 +150,20 @@ pub const TIP_EARLY_EVENT_PERIODS: f64 = 4.0;
 /// lagged quasi-static one) or with at least [`TIP_WET_FRACTION`] of it wet and
 /// [`TIP_EARLY_EVENT_PERIODS`] dry periods after the start.
 pub fn reduced_dynamic_validated(spec: &ValveSpec, model: &ReducedModel, events: &ReducedEvents) -> bool {
+    validated(spec, model, events, &Periods::new(spec, model))
+}
+
+/// [`reduced_dynamic_validated`] with the strip's periods.
+fn validated(spec: &ValveSpec, model: &ReducedModel, events: &ReducedEvents, periods: &Periods) -> bool {
     let Some(t) = events.actuation_time.filter(|t| t.is_finite() && *t > 0.0) else { return true };
     let strip = model.strip();
-    let reached = model.strip_start_time();
-    let dry = modal::first_period(&strip.profile(0.0, 0.0));
+    let (dry, reached, settled) = (periods.dry, periods.reached, periods.settled);
     if t - reached < EARLY_EVENT_PERIODS * dry {
         return false;
     }
     if spec.feed_side != super::spec::FeedSide::Tip {
         return true;
     }
-    let wet = modal::first_period(&strip.profile(strip.length, 0.0));
-    let limit = super::arc_modal::HANDOVER_FRACTION * spec.error_budget;
-    let settled = reached + settling::settling_time(wet, spec.damping_ratio, limit);
     let resolved = model.wetted_length(t) >= TIP_WET_FRACTION * strip.length;
     t >= settled || (resolved && t - reached >= TIP_EARLY_EVENT_PERIODS * dry)
 }
@@ -273,9 +293,8 @@ pub fn estimates(spec: &ValveSpec, model: &ReducedModel, events: &ReducedEvents)
     let earliest = times.iter().copied().fold(f64::INFINITY, f64::min);
     let inertia = if earliest.is_finite() { inertia_error(inertia_time(spec), earliest) } else { 0.0 };
     let strip_start = spec.path.strip_start();
-    let reached =
-        if strip_start > 0.0 && front.reach() <= strip_start { f64::INFINITY } else { front.time_at(strip_start) };
-    let period = modal::first_period(&strip.profile(strip.length, 0.0));
+    let periods = Periods::new(spec, model);
+    let (period, reached) = (periods.wet, periods.reached);
     let dynamics = times
         .iter()
         .filter(|t| **t > reached)
@@ -294,8 +313,8 @@ pub fn estimates(spec: &ValveSpec, model: &ReducedModel, events: &ReducedEvents)
         })
         .filter(|f| f.is_finite())
         .fold(0.0, f64::max);
-    let reduced_dynamic_validated = reduced_dynamic_validated(spec, model, events);
-    let stepped_span = stepped_span(spec, model, events, ringing);
+    let reduced_dynamic_validated = validated(spec, model, events, &periods);
+    let stepped_span = stepped_span(spec, events, &periods, ringing);
     Estimates {
         inertia,
         dynamics,

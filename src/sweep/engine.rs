@@ -14,7 +14,7 @@ use super::base::{apply_order, key_value};
 use super::case_id::CaseIds;
 use super::metrics::{evaluate, first_interval, CaseMetrics, Constraint, Metric, Objective, Target};
 use super::parse::{ParamValue, Sweep};
-use super::results::{put_csv_text, put_json_text, Columns, FileFormat};
+use super::results::{put_csv_text, put_json_text, put_whole, Columns, FileFormat};
 use super::sample::Plan;
 use super::schema::SWEEP_SCHEMA_VERSION;
 use crate::design::apply::KeyedDesign;
@@ -490,7 +490,7 @@ impl<'a> Engine<'a> {
             w.out.extend_from_slice(&id);
         }
         w.sep();
-        w.out.extend_from_slice(r.index.to_string().as_bytes());
+        put_whole(w.out, r.index);
         for (d, v) in s.values.iter().enumerate() {
             w.sep();
             match (grid, &self.axes[d]) {

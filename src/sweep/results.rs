@@ -894,7 +894,7 @@ impl RankLines<'_> {
             let start = out.len();
             out.extend_from_slice(&line.as_bytes()[..a]);
             match (self.rank)(case) {
-                Some(r) => out.extend_from_slice(r.to_string().as_bytes()),
+                Some(r) => put_whole(&mut out, r.into()),
                 None => out.extend_from_slice(null.as_bytes()),
             }
             out.extend_from_slice(&line.as_bytes()[b..]);
@@ -906,6 +906,21 @@ impl RankLines<'_> {
         }
         Ok((out, n, kept))
     }
+}
+
+/// Append the decimal digits of `n`.
+pub fn put_whole(out: &mut Vec<u8>, mut n: u64) {
+    let mut digits = [0u8; 20];
+    let mut i = digits.len();
+    loop {
+        i -= 1;
+        digits[i] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    out.extend_from_slice(&digits[i..]);
 }
 
 /// Read `path` whole into a string (small files: headers, plans in tests).
@@ -921,6 +936,15 @@ mod tests {
 
     fn cols() -> Columns {
         Columns::for_keys(["strip.length_mm", "paper.grade"])
+    }
+
+    #[test]
+    fn whole_numbers_are_their_decimal_digits() {
+        for n in [0u64, 7, 10, 99, 100, 1234567, u64::MAX] {
+            let mut out = b"x".to_vec();
+            put_whole(&mut out, n);
+            assert_eq!(out, format!("x{n}").into_bytes());
+        }
     }
 
     #[test]
