@@ -128,9 +128,15 @@ impl StaticSolver {
         let mut x = vec![0.0; 2 * n];
         if let Some(p) = self.last.borrow().as_ref() {
             if p.s.last() == grid.s.last() {
+                // The nodes increase: the interval of each is found by walking on from the last.
+                let mut at = 0;
                 for k in 0..n {
-                    x[2 * k] = interpolate(&p.s, &p.theta, grid.s[k]);
-                    x[2 * k + 1] = interpolate(&p.s, &p.moment, grid.s[k]);
+                    let xk = grid.s[k];
+                    while at < p.s.len() && p.s[at] <= xk {
+                        at += 1;
+                    }
+                    x[2 * k] = interpolate(&p.s, &p.theta, xk, at);
+                    x[2 * k + 1] = interpolate(&p.s, &p.moment, xk, at);
                 }
                 return x;
             }
@@ -196,8 +202,9 @@ fn closed_form(profile: &StripProfile) -> StaticShape {
     StaticShape { pieces, nodes: Vec::new(), moment: Vec::new(), iterations: 0 }
 }
 
-fn interpolate(s: &[f64], y: &[f64], x: f64) -> f64 {
-    let k = s.partition_point(|v| *v <= x).clamp(1, s.len() - 1);
+/// `y` linear in `s` at `x`, `at` being the number of `s` at most `x` (the partition point).
+fn interpolate(s: &[f64], y: &[f64], x: f64, at: usize) -> f64 {
+    let k = at.clamp(1, s.len() - 1);
     let t = ((x - s[k - 1]) / (s[k] - s[k - 1])).clamp(0.0, 1.0);
     y[k - 1] + t * (y[k] - y[k - 1])
 }
@@ -269,9 +276,8 @@ impl Nodes {
     }
 }
 
-/// `g(θ, V) = −cos θ V_z + sin θ V_x` and its derivative in θ.
-fn moment_slope(theta: f64, vx: f64, vz: f64) -> (f64, f64) {
-    let (sin, cos) = theta.sin_cos();
+/// `g(θ, V) = −cos θ V_z + sin θ V_x` and its derivative in θ, from `(sin θ, cos θ)`.
+fn moment_slope((sin, cos): (f64, f64), vx: f64, vz: f64) -> (f64, f64) {
     (-cos * vz + sin * vx, sin * vz + cos * vx)
 }
 
@@ -283,6 +289,8 @@ fn assemble(nodes: &Nodes, x: &[f64]) -> (BandMatrix, Vec<f64>) {
     let (th, m) = (|k: usize| 2 * k, |k: usize| 2 * k + 1);
     j.set(0, th(0), 1.0);
     r[0] = x[th(0)];
+    // Each node's (sin θ, cos θ) serves the intervals on both sides of it.
+    let mut trig0 = x[th(0)].sin_cos();
     for k in 0..n - 1 {
         let h = nodes.s[k + 1] - nodes.s[k];
         let (kappa, ei) = nodes.section[k];
@@ -296,8 +304,10 @@ fn assemble(nodes: &Nodes, x: &[f64]) -> (BandMatrix, Vec<f64>) {
         r[row] = x[th(k + 1)] - x[th(k)] - h * kappa - h * (x[m(k)] + x[m(k + 1)]) / (2.0 * ei);
         // Mₖ₊₁ − Mₖ − (h/2)(g(θₖ, Vₖ) + g(θₖ₊₁, Vₖ₊₁)) = 0
         let row = 2 + 2 * k;
-        let (g0, dg0) = moment_slope(x[th(k)], vx0, vz0);
-        let (g1, dg1) = moment_slope(x[th(k + 1)], vx1, vz1);
+        let trig1 = x[th(k + 1)].sin_cos();
+        let (g0, dg0) = moment_slope(trig0, vx0, vz0);
+        let (g1, dg1) = moment_slope(trig1, vx1, vz1);
+        trig0 = trig1;
         j.set(row, m(k), -1.0);
         j.set(row, m(k + 1), 1.0);
         j.set(row, th(k), -0.5 * h * dg0);
