@@ -287,11 +287,15 @@ impl RitzStrip {
     /// `K qₛ = F` gives `K qₛ' = F' − K' qₛ`, where the wet stretch grows at the front, so
     /// `F' = (κ_w − κ_d) P(s_f)` and `K' = ΔF P(s_f) P(s_f)ᵀ`.
     pub fn unloaded_static_slope(&self, l: f64, statics: &Coordinates, stiffness: &DofMatrix) -> Coordinates {
+        stiffness.lu().solve(&self.unloaded_static_slope_load(l, statics)).unwrap_or_else(Coordinates::zeros)
+    }
+
+    /// The right-hand side `F' − K' qₛ` of [`RitzStrip::unloaded_static_slope`].
+    pub fn unloaded_static_slope_load(&self, l: f64, statics: &Coordinates) -> Coordinates {
         let sf = self.front_arc(l);
         let p = Coordinates::from_fn(|n, _| self.moment_shape(n, sf).0);
         let (jump, _) = self.front_jumps(sf);
-        let rhs = p * (self.wet.eigencurvature - self.dry.eigencurvature) - jump * p.dot(statics);
-        stiffness.lu().solve(&rhs).unwrap_or_else(Coordinates::zeros)
+        p * (self.wet.eigencurvature - self.dry.eigencurvature) - jump * p.dot(statics)
     }
 
     /// `Σ qₙ ψₙ'` is the centreline's rotation beyond `κ_d s`; the rotation rate beyond the

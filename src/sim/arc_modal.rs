@@ -397,8 +397,7 @@ impl Model<'_> {
     fn following(&mut self, t: f64, lag: f64) -> Option<(State, Current)> {
         let from = (t - lag).max(self.front.start_time());
         if self.linear && self.table.is_none() {
-            let table = Table::new(&self.strip, 0.0, self.strip.length);
-            self.table = Some(table).filter(|t| t.converged());
+            self.table = Some(Table::new(&self.strip));
         }
         if self.linear && self.table.is_some() {
             let (f, rate) = (self.instant(from)?, self.front.motion(from).rate);
@@ -416,7 +415,18 @@ impl Model<'_> {
     fn instant(&mut self, t: f64) -> Option<Instant> {
         let full = self.front.full_time();
         let front = self.front.motion(if t == full { t * (1.0 - 1e-12) } else { t });
-        Some(Instant { frozen: self.table.as_ref()?.at(front.wetted), front })
+        self.frozen(front)
+    }
+
+    /// The linearised strip's coefficients at the front `front` from the table; where the table
+    /// does not converge, `None` and the linearisation's estimate infinite (the run is repeated
+    /// on the exact strip).
+    fn frozen(&mut self, front: FrontMotion) -> Option<Instant> {
+        let frozen = self.table.as_mut()?.at(front.wetted);
+        if frozen.is_none() {
+            self.linear_error = f64::INFINITY;
+        }
+        Some(Instant { frozen: frozen?, front })
     }
 
     /// One step of `dt` from `s` on either path: the states it reports (one on the exact
@@ -483,7 +493,7 @@ impl Model<'_> {
         let (f, rate) = (&before.frozen, before.front.rate);
         state.v += f.mass.lu().solve(&(f.arm * (rate * f.jump.dot(&state.q))))?;
         let front = FrontMotion::at_rest(self.front.wetted(stop));
-        Some(Current::Linear(Instant { frozen: self.table.as_ref()?.at(front.wetted), front }))
+        self.frozen(front).map(Current::Linear)
     }
 }
 
@@ -610,7 +620,7 @@ fn run_with(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRu
     out.actuation_time = events.actuation;
     out.tip_travel_max = events.max;
     out.max_time = events.max_time;
-    out.evaluations = model.evaluations;
+    out.evaluations = model.evaluations + model.table.as_ref().map_or(0, |t| t.evaluations() as u64);
     out.linearised = model.table.is_some();
     out.linearisation_error = model.linear_error;
     out

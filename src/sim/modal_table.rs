@@ -17,9 +17,12 @@ use crate::beam::ritz::{Coordinates, DofMatrix, FrontMotion, RitzStrip, DOF};
 const TRIANGLE: usize = DOF * (DOF + 1) / 2;
 /// Tabulated numbers at one wetted length.
 const FIELDS: usize = 2 * TRIANGLE + 7 * DOF + DOF * DOF + 1;
-/// Chebyshev points tried first, and at most.
-const FIRST_POINTS: usize = 16;
-const MAX_POINTS: usize = 64;
+/// Chebyshev points (and terms) on each panel of the table.
+const PANEL_POINTS: usize = 10;
+/// Dyadic stretches of the strip below the last, `[L/2, L]`, and the halvings of a stretch's
+/// panel at most.
+const DYADIC: usize = 8;
+const MAX_DEPTH: usize = 5;
 /// Relative size of the last coefficients at which the table counts as converged.
 const TAIL: f64 = 1e-6;
 
@@ -92,13 +95,15 @@ fn unpack(x: &[f64; FIELDS], strip: &RitzStrip, l: f64) -> Frozen {
     };
     let (mass, stiffness) = (sym(), sym());
     let v = |n: usize| Coordinates::from_column_slice(&x[2 * TRIANGLE + n * DOF..2 * TRIANGLE + (n + 1) * DOF]);
-    let statics = stiffness.lu().solve(&v(0)).unwrap_or_else(Coordinates::zeros);
+    let lu = stiffness.lu();
+    let statics = lu.solve(&v(0)).unwrap_or_else(Coordinates::zeros);
+    let statics_slope = lu.solve(&strip.unloaded_static_slope_load(l, &statics)).unwrap_or_else(Coordinates::zeros);
     let (jump, slope) = strip.front_jumps(strip.front_arc(l));
     Frozen {
         mass,
         stiffness,
         statics,
-        statics_slope: strip.unloaded_static_slope(l, &statics, &stiffness),
+        statics_slope,
         tip: v(1),
         front: v(2),
         arm: v(3),
@@ -137,40 +142,25 @@ fn exact(strip: &RitzStrip, l: f64) -> Frozen {
     }
 }
 
-/// The coefficients as Chebyshev series over `[la, lb]`.
+/// One panel of the table: the coefficients' Chebyshev series over `[la, lb]`.
 #[derive(Debug, Clone)]
-pub(super) struct Table {
+struct Panel {
     la: f64,
     lb: f64,
-    coefficients: Vec<[f64; FIELDS]>,
-    strip: RitzStrip,
-    /// Relative size of the last coefficients (the interpolation's error estimate).
-    pub(super) tail: f64,
+    coefficients: [[f64; FIELDS]; PANEL_POINTS],
 }
 
-impl Table {
-    /// The table over `[la, lb]`, with Chebyshev points doubled from 16 until the last
-    /// coefficients are below 1e-6 of each group's scale (at most 64).
-    pub(super) fn new(strip: &RitzStrip, la: f64, lb: f64) -> Table {
-        let mut n = FIRST_POINTS;
-        loop {
-            let table = Table::with_points(strip, la, lb, n);
-            if table.tail <= TAIL || n >= MAX_POINTS {
-                return table;
-            }
-            n *= 2;
-        }
-    }
-
-    fn with_points(strip: &RitzStrip, la: f64, lb: f64, n: usize) -> Table {
-        let pi = std::f64::consts::PI;
+impl Panel {
+    /// The panel over `[la, lb]` from the exact coefficients at its Chebyshev points.
+    fn new(strip: &RitzStrip, la: f64, lb: f64) -> Panel {
+        let (pi, n) = (std::f64::consts::PI, PANEL_POINTS);
         let values: Vec<[f64; FIELDS]> = (0..n)
             .map(|k| {
                 let x = (pi * (k as f64 + 0.5) / n as f64).cos();
                 pack(&exact(strip, la + 0.5 * (lb - la) * (x + 1.0)))
             })
             .collect();
-        let mut coefficients = vec![[0.0; FIELDS]; n];
+        let mut coefficients = [[0.0; FIELDS]; PANEL_POINTS];
         for (j, c) in coefficients.iter_mut().enumerate() {
             let scale = if j == 0 { 1.0 } else { 2.0 } / n as f64;
             for (k, v) in values.iter().enumerate() {
@@ -180,17 +170,11 @@ impl Table {
                 }
             }
         }
-        let tail = tail_of(&coefficients);
-        Table { la, lb, coefficients, strip: strip.clone(), tail }
+        Panel { la, lb, coefficients }
     }
 
-    /// Whether the interpolation met its tolerance.
-    pub(super) fn converged(&self) -> bool {
-        self.tail <= TAIL
-    }
-
-    /// The coefficients at `l` (Clenshaw's recurrence).
-    pub(super) fn at(&self, l: f64) -> Frozen {
+    /// The interpolated numbers at `l` (Clenshaw's recurrence).
+    fn at(&self, l: f64) -> [f64; FIELDS] {
         let x = if self.lb > self.la {
             (2.0 * (l.clamp(self.la, self.lb) - self.la) / (self.lb - self.la)) - 1.0
         } else {
@@ -207,35 +191,117 @@ impl Table {
         for f in 0..FIELDS {
             out[f] = x * b1[f] - b2[f] + self.coefficients[0][f];
         }
-        unpack(&out, &self.strip, l)
+        out
     }
 }
 
-/// The largest of the last two coefficients of each group of fields (a matrix, a vector) over
-/// that group's largest coefficient, over the groups (groups that vanish count as converged).
-fn tail_of(coefficients: &[[f64; FIELDS]]) -> f64 {
-    group_tails(coefficients).into_iter().fold(0.0, f64::max)
+/// The coefficients as Chebyshev series of [`PANEL_POINTS`] terms on panels over `[0, L]`,
+/// built where the run looks: the strip is split into dyadic stretches `[0, L/2ᴷ]`, `[L/2ᴷ,
+/// L/2ᴷ⁻¹]`, …, `[L/2, L]` ([`DYADIC`] = K), each tabulated when a look-up first falls in it,
+/// its panels halved until the last two coefficients of each group of numbers (a matrix, a
+/// vector) are below [`TAIL`] of that group's largest on the panel (at most [`MAX_DEPTH`]
+/// halvings).
+#[derive(Debug, Clone)]
+pub(super) struct Table {
+    stretches: Vec<Option<Vec<Panel>>>,
+    strip: RitzStrip,
+    /// Relative size of the last coefficients, the largest over the panels built (the
+    /// interpolation's error estimate).
+    pub(super) tail: f64,
+    evaluations: usize,
 }
 
-fn group_tails(coefficients: &[[f64; FIELDS]]) -> Vec<f64> {
-    let n = coefficients.len();
+impl Table {
+    /// The table of `strip` (nothing is evaluated until it is looked up).
+    pub(super) fn new(strip: &RitzStrip) -> Table {
+        Table { stretches: vec![None; DYADIC + 1], strip: strip.clone(), tail: 0.0, evaluations: 0 }
+    }
+
+    /// Whether the interpolation met its tolerance on every panel built.
+    pub(super) fn converged(&self) -> bool {
+        self.tail <= TAIL
+    }
+
+    /// Evaluations of the exact strip the table took.
+    pub(super) fn evaluations(&self) -> usize {
+        self.evaluations
+    }
+
+    /// The dyadic stretch of `l` (clamped to the strip) and its ends.
+    fn stretch(&self, l: f64) -> (usize, f64, f64) {
+        let length = self.strip.length;
+        let first = length / (1u64 << DYADIC) as f64;
+        let l = l.clamp(0.0, length);
+        let k = if l <= first { 0 } else { ((l / first).log2().ceil() as usize).min(DYADIC) };
+        let lb = first * (1u64 << k) as f64;
+        let la = if k == 0 { 0.0 } else { 0.5 * lb };
+        (k, la, lb.min(length))
+    }
+
+    /// The panels over `[la, lb]`, halved where they do not converge.
+    fn build(&mut self, la: f64, lb: f64) -> Vec<Panel> {
+        let mut panels = Vec::new();
+        let mut pending = vec![(Panel::new(&self.strip, la, lb), 0)];
+        self.evaluations += PANEL_POINTS;
+        while let Some((panel, depth)) = pending.pop() {
+            let t = panel_tail(&panel.coefficients);
+            if t <= TAIL || depth >= MAX_DEPTH {
+                self.tail = self.tail.max(t);
+                panels.push(panel);
+                continue;
+            }
+            let mid = 0.5 * (panel.la + panel.lb);
+            pending.push((Panel::new(&self.strip, mid, panel.lb), depth + 1));
+            pending.push((Panel::new(&self.strip, panel.la, mid), depth + 1));
+            self.evaluations += 2 * PANEL_POINTS;
+        }
+        panels
+    }
+
+    /// The coefficients at `l` (on its panel), or `None` where the table did not converge.
+    pub(super) fn at(&mut self, l: f64) -> Option<Frozen> {
+        let (k, la, lb) = self.stretch(l);
+        if self.stretches[k].is_none() {
+            self.stretches[k] = Some(self.build(la, lb));
+        }
+        if !self.converged() {
+            return None;
+        }
+        let panels = self.stretches[k].as_ref()?;
+        let j = panels.partition_point(|p| p.lb < l).min(panels.len() - 1);
+        Some(unpack(&panels[j].at(l), &self.strip, l))
+    }
+}
+
+/// The field ranges of the groups of numbers (a matrix, a vector, a scalar).
+fn groups() -> Vec<(usize, usize)> {
     let mut groups = vec![(0, TRIANGLE), (TRIANGLE, 2 * TRIANGLE)];
     groups.extend((0..7).map(|k| (2 * TRIANGLE + k * DOF, 2 * TRIANGLE + (k + 1) * DOF)));
     groups.push((2 * TRIANGLE + 7 * DOF, FIELDS - 1));
     groups.push((FIELDS - 1, FIELDS));
     groups
+}
+
+fn largest(c: &[f64; FIELDS], (a, b): (usize, usize)) -> f64 {
+    c[a..b].iter().map(|x| x.abs()).fold(0.0, f64::max)
+}
+
+/// The largest of a panel's last two coefficients of each group over that group's largest
+/// coefficient on the panel, over the groups (groups that vanish count as converged).
+fn panel_tail(coefficients: &[[f64; FIELDS]; PANEL_POINTS]) -> f64 {
+    let n = PANEL_POINTS;
+    groups()
         .into_iter()
-        .map(|(a, b)| {
-            let largest = |c: &[f64; FIELDS]| c[a..b].iter().map(|x| x.abs()).fold(0.0, f64::max);
-            let scale = coefficients.iter().map(largest).fold(0.0, f64::max);
-            let last = largest(&coefficients[n - 2]).max(largest(&coefficients[n - 1]));
+        .map(|g| {
+            let scale = coefficients.iter().map(|c| largest(c, g)).fold(0.0, f64::max);
+            let last = largest(&coefficients[n - 2], g).max(largest(&coefficients[n - 1], g));
             if scale > 0.0 {
                 last / scale
             } else {
                 0.0
             }
         })
-        .collect()
+        .fold(0.0, f64::max)
 }
 
 impl Frozen {
@@ -280,10 +346,9 @@ mod tests {
         // Reference: the strip's own evaluation at lengths between the Chebyshev points.
         for clamp in [true, false] {
             let strip = seed(clamp);
-            let table = Table::new(&strip, 0.0, 0.02);
-            assert!(table.tail <= TAIL, "{}", table.tail);
+            let mut table = Table::new(&strip);
             for l in [1e-5, 3.3e-3, 0.0123, 0.02] {
-                let (a, b) = (table.at(l), exact(&strip, l));
+                let (a, b) = (table.at(l).expect("converged"), exact(&strip, l));
                 let rel = |x: f64, y: f64, scale: f64| (x - y).abs() / scale;
                 let m = b.mass.amax();
                 assert!(rel(a.mass.amax(), b.mass.amax(), m) < 1e-7, "{clamp} {l}");
@@ -322,9 +387,9 @@ mod tests {
         // centripetal term, quadratic in the rates.
         for clamp in [true, false] {
             let strip = seed(clamp);
-            let table = Table::new(&strip, 0.0, 0.02);
+            let mut table = Table::new(&strip);
             let l = 0.007;
-            let f = table.at(l);
+            let f = table.at(l).expect("converged");
             let front = FrontMotion { wetted: l, rate: 1e-3, acceleration: -1e-4 };
             let v = f.statics * 1e-3;
             let exact = strip.evaluate(front, &f.statics, &v).rest;
