@@ -234,6 +234,9 @@ struct Model<'a> {
     gap: f64,
     /// The linearisation's error estimate so far (relative).
     linear_error: f64,
+    /// The modes at the start of the last linear step tried, and that start's time and front
+    /// (a rejected step is retried from the same start).
+    modes: Option<([f64; 3], Modes)>,
 }
 
 impl Model<'_> {
@@ -442,7 +445,12 @@ impl Model<'_> {
         let times = POINTS.map(|x| if x == 1.0 { s.t + dt } else { s.t + x * dt });
         let ahead = [self.instant(times[0])?, self.instant(times[1])?, self.instant(times[2])?];
         let damping = Damping { c: self.strip.damping, direction: self.strip.front_direction() };
-        let (states, error) = linear_step::step(i0, (&s.q, &s.v), &ahead, dt, damping)?;
+        let key = [s.t, i0.front.wetted, i0.front.rate];
+        if self.modes.as_ref().is_none_or(|m| m.0 != key) {
+            self.modes = Some((key, Modes::new(&i0.frozen.mass, &i0.frozen.stiffness)?));
+        }
+        let modes = &self.modes.as_ref()?.1;
+        let (states, error) = linear_step::step((i0, modes), (&s.q, &s.v), &ahead, dt, damping)?;
         let out = (0..3)
             .map(|j| {
                 let (q, v) = states[j];
@@ -582,6 +590,7 @@ fn run_with(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRu
         linear: settings.linearised,
         gap: settings.gap,
         linear_error: 0.0,
+        modes: None,
     };
     let mut out = ArcModalRun {
         status: Status::Ok,

@@ -56,28 +56,30 @@ fn cubic(y: [f64; 4], h: f64) -> [f64; 4] {
     [y[0], (d1[0] - 0.5 * d2[0] + d3 / 3.0) * u, (0.5 * d2[0] - 0.5 * d3) * u * u, d3 / 6.0 * u * u * u]
 }
 
-/// One step of `h` from `(q, v)` at `start`, with the coefficients at the step's points
-/// `ahead`: the states `(q, q̇)` at the points, and the error estimate on the tip (the response
-/// of the lowest modes to the load's cubic term, which a quadratic would leave out).
+/// One step of `h` from `(q, v)` at `start` (whose modes are `modes`), with the coefficients
+/// at the step's points `ahead`: the states `(q, q̇)` at the points, and the error estimate on
+/// the tip (the response of the lowest modes to the load's cubic term, which a quadratic would
+/// leave out).
 pub(super) fn step(
-    start: &Instant,
+    (start, modes): (&Instant, &Modes),
     (q, v): (&Coordinates, &Coordinates),
     ahead: &[Instant; 3],
     h: f64,
     d: Damping,
 ) -> Option<([(Coordinates, Coordinates); 3], f64)> {
-    let modes = Modes::new(&start.frozen.mass, &start.frozen.stiffness)?;
     let t = modes.transform;
     let tt = t.transpose();
     let (eta, rate) = (modes.to_modal(&start.frozen.mass, q), modes.to_modal(&start.frozen.mass, v));
     let a0 = Coordinates::zeros();
     let g0 = tt * load(start, start, d, (q, v, &a0));
     let taus = POINTS.map(|x| x * h);
-    let factors: Vec<[(f64, f64, f64); 3]> =
-        (0..DOF).map(|k| taus.map(|tau| free_factors(modes.omega2[k], d.c, tau))).collect();
     let mut order: Vec<usize> = (0..DOF).collect();
     order.sort_by(|&a, &b| modes.omega2[a].total_cmp(&modes.omega2[b]));
     let free: Vec<bool> = (0..DOF).map(|k| order[..DYNAMIC_MODES].contains(&k)).collect();
+    // The free response's factors, for the modes that have one.
+    let factors: Vec<[(f64, f64, f64); 3]> = (0..DOF)
+        .map(|k| if free[k] { taus.map(|tau| free_factors(modes.omega2[k], d.c, tau)) } else { [(0.0, 0.0, 0.0); 3] })
+        .collect();
     let mut g = [g0; 3];
     let mut states = [(Coordinates::zeros(), Coordinates::zeros()); 3];
     let mut coefficients = vec![[0.0; 4]; DOF];
@@ -102,7 +104,7 @@ pub(super) fn step(
             return None;
         }
     }
-    let error = cubic_error(&modes, &(tt * start.frozen.tip), &coefficients, h);
+    let error = cubic_error(modes, &(tt * start.frozen.tip), &coefficients, h);
     Some((states, error))
 }
 

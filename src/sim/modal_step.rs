@@ -7,6 +7,7 @@ use crate::beam::ritz::{Coordinates, DofMatrix, DOF};
 use super::arc_modal::CONTROLLED_MODES;
 
 /// The modes of `M q̈ + K q` at one instant: `q = T η`, `Tᵀ M T = I`, `Tᵀ K T = diag(ω²)`.
+#[derive(Debug, Clone)]
 pub(super) struct Modes {
     pub(super) transform: DofMatrix,
     pub(super) omega2: Coordinates,
@@ -153,20 +154,31 @@ pub(super) fn oscillator_cubic(
 }
 
 /// [`oscillator_cubic`] by its Taylor series in `τ` (for `ωτ < 1`, where every term is
-/// smaller than the one before): `x⁽ⁿ⁺²⁾ = f⁽ⁿ⁾ − c x⁽ⁿ⁺¹⁾ − ω² x⁽ⁿ⁾` at `τ = 0`.
+/// smaller than the one before): `x⁽ⁿ⁺²⁾ = f⁽ⁿ⁾ − c x⁽ⁿ⁺¹⁾ − ω² x⁽ⁿ⁾` at `τ = 0`. The series
+/// stops once its terms beyond the load's (the fifth on) at the longest `τ` are below 1e-17 of
+/// the sum so far, both in `x` and in `ẋ` (at most 40 terms).
 fn taylor_cubic(omega2: f64, c: f64, (eta, rate): (f64, f64), f: [f64; 4], taus: &[f64; 3]) -> [(f64, f64, f64); 3] {
     const TERMS: usize = 40;
+    let last = taus.iter().copied().fold(0.0, f64::max);
     let mut d = [0.0; TERMS + 2];
     (d[0], d[1]) = (eta, rate);
-    let mut factorial = 1.0;
+    let (mut factorial, mut power, mut terms) = (1.0, 1.0, TERMS);
+    let (mut x, mut v) = (eta, rate);
     for n in 0..TERMS {
         let load = if n < 4 { factorial * f[n] } else { 0.0 };
         d[n + 2] = load - c * d[n + 1] - omega2 * d[n];
         factorial *= (n + 1) as f64;
+        power *= last / (n + 1) as f64;
+        let (dx, dv) = (d[n + 1] * power, d[n + 2] * power);
+        (x, v) = (x + dx, v + dv);
+        if n >= 4 && dx.abs() <= 1e-17 * x.abs() && dv.abs() <= 1e-17 * v.abs() {
+            terms = n + 2;
+            break;
+        }
     }
     taus.map(|tau| {
         let (mut x, mut v, mut power) = (0.0, 0.0, 1.0);
-        for n in 0..TERMS {
+        for n in 0..terms {
             x += d[n] * power;
             v += d[n + 1] * power;
             power *= tau / (n + 1) as f64;
