@@ -33,8 +33,7 @@ use crate::beam::modal;
 /// [`estimated_seconds`]; nothing else multiplies work by a time.
 pub const SECONDS_PER_NODE_STEP_REDUCED: f64 = 4.4e-8;
 /// Seconds per node-step of the reduced dynamic strip, whose step counts
-/// [`ARC_MODAL_STEP_WORK`] node-steps: 100 µs a step (the seed strip at ψ = 200, 30 and 8.3
-/// mm²/s: 10 000–16 000 steps in 1.1–1.8 s, `bmac run`, same machine and day).
+/// [`ARC_MODAL_STEP_WORK`] node-steps (calibrated there).
 pub const SECONDS_PER_NODE_STEP_REDUCED_DYNAMIC: f64 = 1.25e-7;
 /// See [`SECONDS_PER_NODE_STEP_REDUCED`].
 pub const SECONDS_PER_NODE_STEP_QUASI_STATIC: f64 = 9.6e-8;
@@ -163,11 +162,16 @@ pub fn estimate(spec: &ValveSpec, choice: &ModelChoice, reduced_loaded: bool) ->
     }
 }
 
-/// Work of one step of the reduced dynamic strip, node-steps (about 22 µs on the linearised
-/// strip of `src/sim/linear_step.rs`, three table look-ups and the exact modal step; measured
-/// on the seed strip with a 0.5 mm gap, 364 steps in 15-20 ms; the exact Ritz fallback costs
-/// about three times more a step).
-pub const ARC_MODAL_STEP_WORK: f64 = 180.0;
+/// Work of one estimated step of the reduced dynamic strip ([`arc_modal_steps`]), node-steps:
+/// calibrated on the 44 arc-modal cases of issue 18's 200-case grid over the seed valve, whose
+/// share of the grid's CPU time is about 0.72 s (`/usr/bin/time bmac sweep run --threads 2`,
+/// 2.09 s of CPU in all, split by the cases' own `wall_time_s`; 2026-12-18) against 2.8 s
+/// estimated at the 180 of before. A real step of the linearised strip (three look-ups in the
+/// panel table of `src/sim/modal_table.rs` and the exact modal step) costs about 12 µs
+/// tried, 18 µs accepted (valve A: 1 156 steps and 563 rejections in 21 ms of CPU); the
+/// estimated 400 steps a wet period overcount the later wet periods (valve A takes 90) and
+/// undercount the wetting's start (the seed at 0.5 mm: 432 in its first 0.8 wet period).
+pub const ARC_MODAL_STEP_WORK: f64 = 46.0;
 
 /// Steps of the reduced dynamic strip: about 400 per wet period of the time it steps (the
 /// wetting's start is stepped finely; measured 364 on the seed at 0.5 mm and 1 184 on valve A
