@@ -234,6 +234,9 @@ struct Model<'a> {
     gap: f64,
     /// The linearisation's error estimate so far (relative).
     linear_error: f64,
+    /// The modes at the start of the last linear step tried, and that start's time and front
+    /// (a rejected step is retried from the same start).
+    modes: Option<([f64; 3], Modes)>,
 }
 
 impl Model<'_> {
@@ -397,8 +400,7 @@ impl Model<'_> {
     fn following(&mut self, t: f64, lag: f64) -> Option<(State, Current)> {
         let from = (t - lag).max(self.front.start_time());
         if self.linear && self.table.is_none() {
-            let table = Table::new(&self.strip, 0.0, self.strip.length);
-            self.table = Some(table).filter(|t| t.converged());
+            self.table = Some(Table::new(&self.strip));
         }
         if self.linear && self.table.is_some() {
             let (f, rate) = (self.instant(from)?, self.front.motion(from).rate);
@@ -416,7 +418,18 @@ impl Model<'_> {
     fn instant(&mut self, t: f64) -> Option<Instant> {
         let full = self.front.full_time();
         let front = self.front.motion(if t == full { t * (1.0 - 1e-12) } else { t });
-        Some(Instant { frozen: self.table.as_ref()?.at(front.wetted), front })
+        self.frozen(front)
+    }
+
+    /// The linearised strip's coefficients at the front `front` from the table; where the table
+    /// does not converge, `None` and the linearisation's estimate infinite (the run is repeated
+    /// on the exact strip).
+    fn frozen(&mut self, front: FrontMotion) -> Option<Instant> {
+        let frozen = self.table.as_mut()?.at(front.wetted);
+        if frozen.is_none() {
+            self.linear_error = f64::INFINITY;
+        }
+        Some(Instant { frozen: frozen?, front })
     }
 
     /// One step of `dt` from `s` on either path: the states it reports (one on the exact
@@ -432,7 +445,12 @@ impl Model<'_> {
         let times = POINTS.map(|x| if x == 1.0 { s.t + dt } else { s.t + x * dt });
         let ahead = [self.instant(times[0])?, self.instant(times[1])?, self.instant(times[2])?];
         let damping = Damping { c: self.strip.damping, direction: self.strip.front_direction() };
-        let (states, error) = linear_step::step(i0, (&s.q, &s.v), &ahead, dt, damping)?;
+        let key = [s.t, i0.front.wetted, i0.front.rate];
+        if self.modes.as_ref().is_none_or(|m| m.0 != key) {
+            self.modes = Some((key, Modes::new(&i0.frozen.mass, &i0.frozen.stiffness)?));
+        }
+        let modes = &self.modes.as_ref()?.1;
+        let (states, error) = linear_step::step((i0, modes), (&s.q, &s.v), &ahead, dt, damping)?;
         let out = (0..3)
             .map(|j| {
                 let (q, v) = states[j];
@@ -483,7 +501,7 @@ impl Model<'_> {
         let (f, rate) = (&before.frozen, before.front.rate);
         state.v += f.mass.lu().solve(&(f.arm * (rate * f.jump.dot(&state.q))))?;
         let front = FrontMotion::at_rest(self.front.wetted(stop));
-        Some(Current::Linear(Instant { frozen: self.table.as_ref()?.at(front.wetted), front }))
+        self.frozen(front).map(Current::Linear)
     }
 }
 
@@ -572,6 +590,7 @@ fn run_with(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRu
         linear: settings.linearised,
         gap: settings.gap,
         linear_error: 0.0,
+        modes: None,
     };
     let mut out = ArcModalRun {
         status: Status::Ok,
@@ -610,7 +629,7 @@ fn run_with(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRu
     out.actuation_time = events.actuation;
     out.tip_travel_max = events.max;
     out.max_time = events.max_time;
-    out.evaluations = model.evaluations;
+    out.evaluations = model.evaluations + model.table.as_ref().map_or(0, |t| t.evaluations() as u64);
     out.linearised = model.table.is_some();
     out.linearisation_error = model.linear_error;
     out
