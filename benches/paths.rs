@@ -8,14 +8,17 @@
 //! `cargo bench --bench paths` prints the table of BENCHMARKS.md, "Cost of every path", with
 //! the machine and its load average before and after.
 
+#[path = "support/timing.rs"]
+mod timing;
+
 use std::path::Path;
 use std::process::Command;
-use std::time::Instant;
 
 use bmac::design::apply::KeyedDesign;
 use bmac::design::{Catalog, SourceFile};
 use bmac::sim::{self, RunOptions};
 use bmac::sweep::sensitivity;
+use timing::best;
 
 /// The sweep bench's reduced grid (benches/sweep.rs): `n` channel lengths × 5 strip lengths
 /// × 2 gaps of a tip-fed Whatman 41 strip behind a channel of its own paper.
@@ -41,16 +44,6 @@ fn sweep_run(dir: &Path, threads: usize) -> (f64, f64) {
     let rate: f64 = first.rsplit('(').next().unwrap().split_whitespace().next().unwrap().parse().unwrap();
     let cpu: f64 = stdout.split("; cpu ").nth(1).unwrap().split_whitespace().next().unwrap().parse().unwrap();
     (rate, cpu)
-}
-
-fn best(reps: usize, mut f: impl FnMut()) -> f64 {
-    (0..reps)
-        .map(|_| {
-            let t = Instant::now();
-            f();
-            t.elapsed().as_secs_f64()
-        })
-        .fold(f64::INFINITY, f64::min)
 }
 
 fn load_average() -> String {

@@ -5,23 +5,15 @@
 //! 2 threads. Library calls, best of several repetitions (the machine is shared); `cargo bench
 //! --bench robustness`.
 
-use std::time::Instant;
+#[path = "support/timing.rs"]
+mod timing;
 
 use bmac::design::apply::KeyedDesign;
 use bmac::design::{Catalog, SourceFile};
 use bmac::sweep::sensitivity;
+use timing::best;
 
 const SPREADS: &str = "\n[robustness]\nsamples = 256\n[robustness.relative_sd]\n\"paper.washburn_mm2_per_s\" = 0.10\n\"paper.hygro_strain_max\" = 0.08\n\"paper.modulus_wet_mpa\" = 0.10\n\"paper.thickness_um\" = 0.03\n\"tape.thickness_um\" = 0.02\n";
-
-fn best(reps: usize, mut f: impl FnMut()) -> f64 {
-    (0..reps)
-        .map(|_| {
-            let t = Instant::now();
-            f();
-            t.elapsed().as_secs_f64()
-        })
-        .fold(f64::INFINITY, f64::min)
-}
 
 fn main() {
     let root = env!("CARGO_MANIFEST_DIR");
