@@ -4,6 +4,40 @@ use super::json::{RobustReport, RunReport};
 
 /// The summary `bmac run` prints by default.
 pub fn run_summary(r: &RunReport) -> String {
+    let mut out = outcome_lines(r);
+    out.push_str(&format!(
+        "wet curvature     {:.4} 1/m (radius {:.3} mm)\n",
+        r.curvature_wet_per_m,
+        1e3 / r.curvature_wet_per_m
+    ));
+    out.push_str(&format!(
+        "Table 1 groups    zeta {:.4e}, eta {:.4e} s^2, q {:.4e} 1/m (Kumar et al. 2023, bonded section)\n",
+        r.seed_zeta, r.seed_eta_s2, r.seed_q_per_m
+    ));
+    out.push_str(&format!("feed side         {}\n", r.feed_side));
+    out.push_str(&format!("model             {} (flow {}, beam {})\n", r.fidelity, r.flow_model, r.beam_model));
+    out.push_str(&format!("                  {}\n", r.fidelity_reason));
+    out.push_str(&format!("status            {}\n", r.status));
+    if let Some(d) = &r.status_detail {
+        out.push_str(&format!("                  {d}\n"));
+    }
+    if r.warnings.is_empty() {
+        out.push_str("warnings          none\n");
+    }
+    for (i, w) in r.warnings.iter().enumerate() {
+        let head = if i == 0 { "warnings" } else { "" };
+        out.push_str(&format!("{head:<18}{}: {}\n", w.code, w.message));
+    }
+    if let Some(rr) = &r.robustness {
+        out.push_str(&robust_summary(rr));
+    }
+    out.push_str(&format!("wall time         {:.3} ms\n", r.wall_time_s * 1e3));
+    out
+}
+
+/// The lines of what the run found: the design, the actuation, the largest travel, the target,
+/// the uptake and the full wetting, each saying why where it has no value.
+fn outcome_lines(r: &RunReport) -> String {
     let mut out = String::new();
     let travel = r.tip_travel_max_mm.map(|t| format!("{t:.3} mm")).unwrap_or_else(|| "unknown".into());
     out.push_str(&format!("design            {}\n", r.name));
@@ -35,33 +69,6 @@ pub fn run_summary(r: &RunReport) -> String {
         None if r.stopped_at_actuation => out.push_str("full wetting      not simulated (stopped at actuation)\n"),
         None => out.push_str("full wetting      not reached by t_end\n"),
     }
-    out.push_str(&format!(
-        "wet curvature     {:.4} 1/m (radius {:.3} mm)\n",
-        r.curvature_wet_per_m,
-        1e3 / r.curvature_wet_per_m
-    ));
-    out.push_str(&format!(
-        "Table 1 groups    zeta {:.4e}, eta {:.4e} s^2, q {:.4e} 1/m (Kumar et al. 2023, bonded section)\n",
-        r.seed_zeta, r.seed_eta_s2, r.seed_q_per_m
-    ));
-    out.push_str(&format!("feed side         {}\n", r.feed_side));
-    out.push_str(&format!("model             {} (flow {}, beam {})\n", r.fidelity, r.flow_model, r.beam_model));
-    out.push_str(&format!("                  {}\n", r.fidelity_reason));
-    out.push_str(&format!("status            {}\n", r.status));
-    if let Some(d) = &r.status_detail {
-        out.push_str(&format!("                  {d}\n"));
-    }
-    if r.warnings.is_empty() {
-        out.push_str("warnings          none\n");
-    }
-    for (i, w) in r.warnings.iter().enumerate() {
-        let head = if i == 0 { "warnings" } else { "" };
-        out.push_str(&format!("{head:<18}{}: {}\n", w.code, w.message));
-    }
-    if let Some(rr) = &r.robustness {
-        out.push_str(&robust_summary(rr));
-    }
-    out.push_str(&format!("wall time         {:.3} ms\n", r.wall_time_s * 1e3));
     out
 }
 
