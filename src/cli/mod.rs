@@ -10,10 +10,6 @@ pub mod run;
 pub mod sensitivity;
 pub mod size;
 pub mod sweep;
-pub mod sweep_compare;
-pub mod sweep_export;
-pub mod sweep_outputs;
-pub mod sweep_sidecar;
 
 use std::path::PathBuf;
 

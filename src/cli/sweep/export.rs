@@ -10,8 +10,8 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use toml_edit::{DocumentMut, Item, Table, Value};
 
-use super::sweep::{check_fresh, load_for, sweep_for, Loaded};
-use super::{Cli, CliError};
+use super::{check_fresh, load_for, sweep_for, Loaded};
+use crate::cli::{Cli, CliError};
 use crate::design::apply::KeyedDesign;
 use crate::design::robustness::Robustness;
 use crate::design::SourceFile;

@@ -5,9 +5,9 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::sweep::{check_fresh, load_for, sweep_for};
-use super::sweep_export::find_case;
-use super::{to_json, Cli, CliError, Format};
+use super::export::find_case;
+use super::{check_fresh, load_for, sweep_for};
+use crate::cli::{to_json, Cli, CliError, Format};
 use crate::design::apply::KeyedDesign;
 use crate::sweep::compare::{compare as compare_cases, Comparison, Estimate};
 
@@ -79,6 +79,6 @@ fn text(args: &CompareArgs, c: &Comparison) -> String {
         c.samples,
         c.streams,
         c.replicates,
-        super::sweep::aligned(&rows)
+        super::aligned(&rows)
     )
 }

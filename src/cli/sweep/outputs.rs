@@ -5,9 +5,9 @@
 
 use std::path::Path;
 
-use super::run::VTK_ZLIB_LEVEL;
-use super::sweep::Loaded;
-use super::CliError;
+use super::Loaded;
+use crate::cli::run::VTK_ZLIB_LEVEL;
+use crate::cli::CliError;
 use crate::output::animation::{self, AnimationOptions};
 use crate::output::plot::{self, Category, ScatterChart, ScatterPoint, Series};
 use crate::output::vtk::Compression;
@@ -54,7 +54,7 @@ fn top_designs(loaded: &Loaded, ranked: &Ranked, k: usize, frames: &TopFrames) -
             .parse()
             .map_err(|_| CliError::Failed(format!("bad case_index `{}`", row.fields[index])))?;
         let spec = case_spec(loaded, case_index)?;
-        let times = super::run::vtk_frame_times(spec.t_end, frames.until, frames.every, frames.frames)?;
+        let times = crate::cli::run::vtk_frame_times(spec.t_end, frames.until, frames.every, frames.frames)?;
         // The frames asked for and the actuation frame, of the beam nodes and the front.
         bytes += crate::output::vtk_size::animation_bytes(spec.beam_nodes + 1, times.len() + 1, frames.zlib);
         let options = RunOptions {

@@ -17,8 +17,8 @@
 
 use std::path::{Path, PathBuf};
 
-use super::sweep::{into_saltelli, load, Loaded};
-use super::{Cli, CliError};
+use super::{into_saltelli, load, Loaded};
+use crate::cli::{Cli, CliError};
 use crate::sweep::run;
 use crate::sweep::Target;
 
