@@ -6,7 +6,7 @@
 use serde::Serialize;
 
 use super::base::case_inputs;
-use super::metrics::Target;
+use super::objectives::Target;
 use super::sample::Plan;
 use crate::design::apply::KeyedDesign;
 use crate::design::robustness::Robustness;

@@ -12,7 +12,8 @@ use std::time::Instant;
 
 use super::base::{apply_order, key_value};
 use super::case_id::CaseIds;
-use super::metrics::{evaluate, first_interval, CaseMetrics, Constraint, Metric, Objective, Target};
+use super::metrics::{CaseMetrics, Metric};
+use super::objectives::{evaluate, first_interval, Constraint, Objective, Target};
 use super::results::{put_csv_text, put_json_text, put_whole, Columns, FileFormat};
 use super::sample::Plan;
 use super::schema::SWEEP_SCHEMA_VERSION;

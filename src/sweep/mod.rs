@@ -28,6 +28,7 @@ pub mod cost;
 pub mod engine;
 pub mod ladder;
 pub mod metrics;
+pub mod objectives;
 pub mod pareto;
 pub mod parse;
 pub mod results;
@@ -44,7 +45,8 @@ pub mod study;
 pub mod validate;
 
 pub use case_id::case_id;
-pub use metrics::{evaluate, CaseMetrics, Constraint, Feasibility, Metric, Objective, Sense, Target};
+pub use metrics::{CaseMetrics, Metric, Sense};
+pub use objectives::{evaluate, Constraint, Feasibility, Objective, Target};
 pub use pareto::{ranks, ObjectiveTable};
 pub use parse::{load, parse};
 pub use sample::{Case, Plan, MAX_CASES};

@@ -20,7 +20,8 @@
 
 use std::cmp::Ordering;
 
-use super::metrics::{first_interval, objective_row, CaseMetrics, Constraint, Objective, Sense};
+use super::metrics::{CaseMetrics, Sense};
+use super::objectives::{first_interval, objective_row, Constraint, Objective};
 
 /// The objective values of a set of cases, flat (N × M), as the sort and the selection rules
 /// take them: only the metric columns, not whole rows.

@@ -17,7 +17,8 @@ mod domains;
 
 use std::path::Path;
 
-use super::metrics::{Constraint, Metric, Objective, Target};
+use super::metrics::Metric;
+use super::objectives::{Constraint, Objective, Target};
 use super::sample::{self, Plan};
 use super::schema::{self, Sampler, SweepFile, VarySection};
 use super::spec::{Param, SelectRule, Sweep};

@@ -20,7 +20,8 @@ use std::fs::File;
 use std::io::{BufRead, BufReader, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
-use super::metrics::{evaluate, CaseMetrics, Constraint, Metric, Objective};
+use super::metrics::{CaseMetrics, Metric};
+use super::objectives::{evaluate, Constraint, Objective};
 use super::sample::MAX_CASES;
 
 /// The columns after the metrics.

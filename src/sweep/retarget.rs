@@ -7,7 +7,8 @@
 use std::io::Write;
 use std::path::Path;
 
-use super::metrics::{Metric, Target};
+use super::metrics::Metric;
+use super::objectives::Target;
 use super::results::{FileFormat, ResultsFile};
 use super::run::PipelineError;
 use crate::files::atomic::WriteError;

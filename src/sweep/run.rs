@@ -26,7 +26,7 @@ use rayon::prelude::*;
 
 use super::case_id::CaseIds;
 use super::engine::{Block, Counts, Engine};
-use super::metrics::{first_interval, Constraint, Objective};
+use super::objectives::{first_interval, Constraint, Objective};
 use super::pareto::ObjectiveTable;
 use super::results::{
     merge_runs, objective_values, rewrite_run, row_info, CaseSet, Columns, FileFormat, LineParser, ReadError, Record,

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::metrics::{Constraint, Objective, Target};
+use super::objectives::{Constraint, Objective, Target};
 use super::sample::Plan;
 use super::schema::{Sampler, Scale};
 use crate::design::keys::{is_name_key, key_segments};

@@ -2,7 +2,8 @@
 //! dominance check on random sets with ties and duplicates, the knee of hand-built fronts,
 //! and the weighted and lexicographic rules on hand-built sets.
 
-use bmac::sweep::metrics::{CaseMetrics, Constraint, Metric, Objective};
+use bmac::sweep::metrics::{CaseMetrics, Metric};
+use bmac::sweep::objectives::{Constraint, Objective};
 use bmac::sweep::pareto::{dominates, dominates_costs};
 use bmac::sweep::select::knee_distances;
 use bmac::sweep::{rank, ranks, ObjectiveTable, SelectRule, Sense};

@@ -13,7 +13,7 @@ use crate::output::plot::{self, Category, ScatterChart, ScatterPoint, Series};
 use crate::output::vtk::Compression;
 use crate::sim::{self, Request, RunOptions};
 use crate::sweep::base::case_inputs;
-use crate::sweep::metrics::Objective;
+use crate::sweep::objectives::Objective;
 use crate::sweep::run::Ranked;
 
 /// The frames of the `--vtk-top` animations: `--vtk-frames`, `--vtk-every`, `--vtk-until`
