@@ -46,6 +46,11 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the stencils of seed eqs. 17–20
 
+mod literal;
+mod snapshot;
+
+use literal::Literal;
+
 use super::grid::{Cell, Grid};
 use super::strip_head::HeadProfile;
 use crate::numerics::root::{bracketed_root, RootSettings};
@@ -221,16 +226,31 @@ impl Sums {
     }
 }
 
-/// Per-face state of the seed's literal iteration (`predictor = false`).
+/// How the pressure correction is solved.
 #[derive(Debug, Clone)]
-struct Literal {
-    flux: Vec<f64>,
-    pressure: Vec<f64>,
-    trial_flux: Vec<f64>,
-    trial_pressure: Vec<f64>,
-    denom: Vec<f64>,
-    rhs: Vec<f64>,
-    head: Vec<f64>,
+enum Scheme {
+    /// The flux-consistent line solution (`predictor = true`): O(1) a correction.
+    Predictor,
+    /// The seed's literal sweeps (`predictor = false`), with their per-face state.
+    Literal(Literal),
+}
+
+impl Scheme {
+    /// The literal sweeps' state, if they run.
+    fn literal(&self) -> Option<&Literal> {
+        match self {
+            Scheme::Literal(lit) => Some(lit),
+            Scheme::Predictor => None,
+        }
+    }
+
+    /// The literal sweeps' state, mutable, if they run.
+    fn literal_mut(&mut self) -> Option<&mut Literal> {
+        match self {
+            Scheme::Literal(lit) => Some(lit),
+            Scheme::Predictor => None,
+        }
+    }
 }
 
 /// The HSMAC solver state.
@@ -247,7 +267,7 @@ pub struct HsmacSolver {
     flux: f64,
     /// Old flux and step of the last committed line solve, for rebuilding pressures.
     last_solve: Option<(f64, f64)>,
-    literal: Option<Literal>,
+    scheme: Scheme,
     last_dt: f64,
     full: bool,
     counters: FlowCounters,
@@ -262,15 +282,7 @@ impl HsmacSolver {
         let tau = grid.cells.iter().map(|c| c.inertia_time(cond.density, cond.viscosity)).fold(f64::INFINITY, f64::min);
         let volume = settings.initial_fill.clamp(1e-12, 1.0) * grid.cells[0].pore_volume();
         let n = grid.cells.len();
-        let literal = (!settings.predictor).then(|| Literal {
-            flux: vec![0.0; n + 1],
-            pressure: vec![0.0; n],
-            trial_flux: vec![0.0; n + 1],
-            trial_pressure: vec![0.0; n],
-            denom: vec![0.0; n + 1],
-            rhs: vec![0.0; n + 1],
-            head: vec![0.0; n + 1],
-        });
+        let scheme = if settings.predictor { Scheme::Predictor } else { Scheme::Literal(Literal::new(n)) };
         HsmacSolver {
             sums: Sums::new(&grid, &cond),
             time: 0.0,
@@ -278,7 +290,7 @@ impl HsmacSolver {
             inflow_integral: volume,
             flux: 0.0,
             last_solve: None,
-            literal,
+            scheme,
             // A first step that refines with the grid (a tenth of the inertia time at 100 cells).
             last_dt: tau * 10.0 / n as f64,
             full: false,
@@ -327,12 +339,12 @@ impl HsmacSolver {
 
     /// Volume flux at the inlet face, m³/s.
     pub fn inflow(&self) -> f64 {
-        self.literal.as_ref().map_or(self.flux, |l| l.flux[0])
+        self.scheme.literal().map_or(self.flux, |l| l.flux[0])
     }
 
     /// Volume flux into the front cell, m³/s.
     pub fn front_flux(&self) -> f64 {
-        self.literal.as_ref().map_or(self.flux, |l| l.flux[self.front_cell()])
+        self.scheme.literal().map_or(self.flux, |l| l.flux[self.front_cell()])
     }
 
     /// Index of the cell holding the front.
@@ -402,19 +414,20 @@ impl HsmacSolver {
     }
 
     fn solve(&mut self, f: usize, a: f64, dt: f64) -> Result<Solved, FlowFailure> {
-        let sweeps = if f > 0 { self.literal.take() } else { None };
-        if let Some(mut lit) = sweeps {
-            let solved = self.solve_sweeps(&mut lit, f, a, dt);
-            self.literal = Some(lit);
-            solved
-        } else {
-            let solved = self.solve_line(f, a, dt)?;
-            if let Some(lit) = self.literal.as_mut() {
-                // One wet face: the line solution is the whole answer.
-                lit.trial_flux[..=f].iter_mut().for_each(|x| *x = solved.front_flux);
+        if f > 0 {
+            // Lent out of the solver for the sweeps, which read the rest of it.
+            if let Scheme::Literal(mut lit) = std::mem::replace(&mut self.scheme, Scheme::Predictor) {
+                let solved = self.solve_sweeps(&mut lit, f, a, dt);
+                self.scheme = Scheme::Literal(lit);
+                return solved;
             }
-            Ok(solved)
         }
+        let solved = self.solve_line(f, a, dt)?;
+        if let Some(lit) = self.scheme.literal_mut() {
+            // One wet face: the line solution is the whole answer.
+            lit.trial_flux[..=f].iter_mut().for_each(|x| *x = solved.front_flux);
+        }
+        Ok(solved)
     }
 
     /// The time step to try now.
@@ -522,7 +535,7 @@ impl HsmacSolver {
         self.inflow_integral += 0.5 * (q0_in + solved.inflow) * dt;
         self.last_solve = Some((self.flux, dt));
         self.flux = solved.front_flux;
-        if let Some(lit) = self.literal.as_mut() {
+        if let Some(lit) = self.scheme.literal_mut() {
             // The trial arrays hold the solve at `v_new`; faces past its front take its flux.
             let n_faces = self.grid.locate(v_new.min(total)).0;
             lit.flux[..=n_faces].copy_from_slice(&lit.trial_flux[..=n_faces]);
@@ -535,166 +548,5 @@ impl HsmacSolver {
         self.last_dt = dt;
         self.counters.steps += 1;
         Ok(dt)
-    }
-}
-
-/// The seed's literal HSMAC iteration (`predictor = false`).
-impl HsmacSolver {
-    /// Face coefficients for a front at (f, a): `denom = L/Δt + r`, `rhs = L Q⁰/Δt + ρ g_x d`.
-    fn coefficients(&self, lit: &mut Literal, f: usize, a: f64, dt: f64) {
-        let (mu, rho) = (self.cond.viscosity, self.cond.density);
-        let joining = self.joining(&self.grid.cells[f]);
-        let extra = self.extra_head(f, a);
-        let old_front = self.front_cell();
-        let cells = &self.grid.cells;
-        for i in 0..=f {
-            let left = (i > 0).then(|| (&cells[i - 1], cells[i - 1].length / 2.0));
-            let right = if i < f { (&cells[i], cells[i].length / 2.0) } else { (&cells[f], a * cells[f].length) };
-            let (mut r, mut l, mut head) = (0.0, 0.0, 0.0);
-            for (c, len) in left.into_iter().chain(std::iter::once(right)) {
-                r += c.resistance(len, mu);
-                l += c.inertance(len, rho);
-                head += rho * c.gravity_along * len;
-            }
-            if i == f {
-                head += extra;
-            }
-            let q_old = lit.flux[i.min(old_front)];
-            lit.denom[i] = l / dt + r + if i == f { joining } else { 0.0 };
-            lit.rhs[i] = l * q_old / dt + head;
-            lit.head[i] = head;
-        }
-    }
-
-    /// Warm start from the previous pressures; new cells interpolate to the front.
-    fn warm_start(&self, lit: &mut Literal, f: usize) {
-        let old_f = self.front_cell();
-        let (p_in, p_front) = (self.cond.inlet_pressure, -self.grid.cells[f].capillary_pressure);
-        let last = if old_f > 0 { lit.pressure[old_f - 1] } else { p_in };
-        for i in 0..f {
-            lit.trial_pressure[i] = if i < old_f {
-                lit.pressure[i]
-            } else {
-                last + (p_front - last) * (i - old_f + 1) as f64 / (f - old_f + 1) as f64
-            };
-        }
-        for i in 0..=f {
-            let left = if i == 0 { p_in } else { lit.trial_pressure[i - 1] };
-            let right = if i == f { p_front } else { lit.trial_pressure[i] };
-            lit.trial_flux[i] = (lit.rhs[i] + left - right) / lit.denom[i];
-        }
-    }
-
-    /// HSMAC sweeps over the full cells (seed eqs. 17–20) until the divergence tolerance.
-    fn solve_sweeps(&mut self, lit: &mut Literal, f: usize, a: f64, dt: f64) -> Result<Solved, FlowFailure> {
-        self.coefficients(lit, f, a, dt);
-        self.warm_start(lit, f);
-        let (omega, tol, max_sweeps, time) =
-            (self.settings.omega, self.settings.divergence_tolerance, self.settings.max_sweeps, self.time);
-        let p_in = self.cond.inlet_pressure;
-        let (q, p, denom) = (&mut lit.trial_flux, &mut lit.trial_pressure, &lit.denom);
-        let residual = |q: &[f64]| {
-            let scale = q[..=f].iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            ((0..f).fold(0.0f64, |m, i| m.max((q[i + 1] - q[i]).abs())), scale)
-        };
-        let (mut worst, mut scale) = residual(q);
-        let mut sweeps = 0usize;
-        while worst > tol * scale {
-            if sweeps >= max_sweeps || !worst.is_finite() {
-                let residual = worst / scale.max(f64::MIN_POSITIVE);
-                return Err(FlowFailure::PressureNotConverged { residual, sweeps, time });
-            }
-            for i in 0..f {
-                let dp = -omega * (q[i + 1] - q[i]) / (1.0 / denom[i + 1] + 1.0 / denom[i]);
-                p[i] += dp;
-                q[i + 1] += dp / denom[i + 1];
-                q[i] -= dp / denom[i];
-            }
-            sweeps += 1;
-            (worst, scale) = residual(q);
-        }
-        let cells = &self.grid.cells;
-        let div = (0..f).fold(0.0f64, |m, i| m.max((q[i + 1] - q[i]).abs() / (cells[i].area * cells[i].length)));
-        if !q[f].is_finite() || !q[0].is_finite() {
-            return Err(FlowFailure::NonFinite { time });
-        }
-        if q[f] < 0.0 {
-            // The front cannot recede: pin it, with the liquid at rest (hydrostatic pressure).
-            q[..=f].iter_mut().for_each(|x| *x = 0.0);
-            let mut prev = p_in;
-            for i in 0..f {
-                p[i] = prev + lit.head[i];
-                prev = p[i];
-            }
-        }
-        let solved = Solved { inflow: q[0], front_flux: q[f] };
-        self.counters.sweeps += sweeps as u64;
-        self.counters.corrections += 1;
-        self.counters.max_divergence = self.counters.max_divergence.max(div);
-        Ok(solved)
-    }
-}
-
-/// Fields along the path.
-impl HsmacSolver {
-    /// Pressures at the full cells' centres behind the front, Pa.
-    fn wet_pressures(&self, f: usize) -> Vec<f64> {
-        if let Some(lit) = &self.literal {
-            return lit.pressure[..f].to_vec();
-        }
-        // Rebuild the line solution: p_i = p_{i−1} + L_i Q⁰/Δt + ρ g_x d_i − (L_i/Δt + r_i) Q.
-        let (q_old, dt) = self.last_solve.unwrap_or((0.0, f64::INFINITY));
-        let (mu, rho, q) = (self.cond.viscosity, self.cond.density, self.flux);
-        let cells = &self.grid.cells;
-        let mut p = Vec::with_capacity(f);
-        let mut prev = self.cond.inlet_pressure;
-        for i in 0..f {
-            let left = (i > 0).then(|| (&cells[i - 1], cells[i - 1].length / 2.0));
-            let right = (&cells[i], cells[i].length / 2.0);
-            for (c, len) in left.into_iter().chain(std::iter::once(right)) {
-                let inertance = c.inertance(len, rho);
-                prev += inertance * (q_old - q) / dt + rho * c.gravity_along * len - c.resistance(len, mu) * q;
-            }
-            p.push(prev);
-        }
-        p
-    }
-
-    /// Pressure, velocity and saturation along the path now.
-    pub fn snapshot(&self) -> FlowSnapshot {
-        let cells = &self.grid.cells;
-        let (f, a) = self.grid.locate(self.volume);
-        let p_front = -cells[f].capillary_pressure;
-        let front = self.front_position();
-        let centres: Vec<f64> = cells.iter().map(|c| c.start + c.length / 2.0).collect();
-        let n_full = if self.full { cells.len() } else { f };
-        let wet = self.wet_pressures(n_full);
-        let pressure = (0..cells.len())
-            .map(|i| {
-                if i < n_full {
-                    wet[i]
-                } else if i == f && centres[i] < front {
-                    // Linear between the last full centre (or the inlet) and the front.
-                    let (x0, p0) = if f > 0 { (centres[f - 1], wet[f - 1]) } else { (0.0, self.cond.inlet_pressure) };
-                    p0 + (p_front - p0) * (centres[i] - x0) / (front - x0)
-                } else {
-                    0.0
-                }
-            })
-            .collect();
-        let saturation = (0..cells.len()).map(|i| self.fraction(i)).collect();
-        let faces: Vec<f64> = cells.iter().map(|c| c.start).chain(std::iter::once(self.grid.length())).collect();
-        // Once the path is full the closed far end stops the flow.
-        let face_flux = |i: usize| self.literal.as_ref().map_or(self.flux, |l| l.flux[i]);
-        let darcy_velocity = (0..=cells.len())
-            .map(|i| {
-                if !self.full && (i < f || (i == f && a > 0.0)) {
-                    face_flux(i) / cells[i.min(cells.len() - 1)].area
-                } else {
-                    0.0
-                }
-            })
-            .collect();
-        FlowSnapshot { time: self.time, centres, pressure, saturation, faces, darcy_velocity }
     }
 }
