@@ -3,7 +3,6 @@
 
 use std::path::{Path, PathBuf};
 
-
 use crate::files::atomic::{check_writable, WriteError};
 use crate::sweep::case_id::CaseIds;
 use crate::sweep::objectives::{Constraint, Objective};

@@ -5,7 +5,6 @@ use std::fs::File;
 use std::io::Write;
 use std::path::Path;
 
-
 use crate::files::atomic::WriteError;
 use crate::sweep::case_id::CaseIds;
 use crate::sweep::objectives::{first_interval, Constraint, Objective};
