@@ -72,7 +72,7 @@ pub fn estimate(
     robust_samples: u32,
     (shard_i, shard_n, limit): (u64, u64, u64),
 ) -> SweepCost {
-    let cases = if shard_i < plan.len() { (plan.len() - shard_i).div_ceil(shard_n) } else { 0 };
+    let cases = plan.shard_len(shard_i, shard_n);
     let planned = cases.min(limit.max(1));
     let runs_per_case = 1 + u64::from(robust_samples);
     // Case j of the shard is plan case shard_i + j shard_n; a sample takes j along a Weyl sequence.

@@ -210,6 +210,15 @@ impl Plan {
         (i..self.len).step_by(usize::try_from(n).unwrap_or(usize::MAX))
     }
 
+    /// How many cases shard `i` of `n` holds: those of [`Plan::shard`].
+    pub fn shard_len(&self, i: u64, n: u64) -> u64 {
+        if i < self.len {
+            (self.len - i).div_ceil(n)
+        } else {
+            0
+        }
+    }
+
     /// The unit coordinate `u ∈ [0, 1)` of case `k` in dimension `d` for the lhs and sobol
     /// samplers; `None` for a grid. Panics if `k ≥ len()` or `d` is not a parameter.
     pub fn unit(&self, k: u64, d: usize) -> Option<f64> {

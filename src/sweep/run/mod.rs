@@ -140,8 +140,7 @@ impl RunSettings<'_> {
 /// Run the cases of shard `settings.shard` of `engine`'s plan, writing `settings.out`.
 pub fn run_sweep(engine: &Engine, settings: &RunSettings) -> Result<RunSummary, PipelineError> {
     let started = Instant::now();
-    let out = &settings.out;
-    let partial = partial_path(out);
+    let partial = partial_path(&settings.out);
     let plan = engine.plan();
     let (shard_i, shard_n) = settings.shard;
     check_outputs(settings, &partial)?;
@@ -153,8 +152,7 @@ pub fn run_sweep(engine: &Engine, settings: &RunSettings) -> Result<RunSummary, 
     let (writer, new_start) = open_partial(engine, &partial, partial_end)?;
     let io = |source| WriteError::Io { path: partial.clone(), source };
     let mut offset = new_start;
-
-    let shard_cases = if shard_i < plan.len() { (plan.len() - shard_i).div_ceil(shard_n) } else { 0 };
+    let shard_cases = plan.shard_len(shard_i, shard_n);
     let todo = shard_cases - resumed.min(shard_cases);
     let t_resume = started.elapsed().as_secs_f64();
     (settings.start)(todo);
@@ -172,7 +170,6 @@ pub fn run_sweep(engine: &Engine, settings: &RunSettings) -> Result<RunSummary, 
     if fresh {
         runs.push(Run { path: partial.clone(), start: new_start, end: offset });
     }
-
     let t_cases = started.elapsed().as_secs_f64();
     let (rule, top_k) = (&settings.rule, settings.top);
     let (head, ties) = pool.install(|| break_ties(&table, top(&table, rule, top_k), top_k));
@@ -181,7 +178,7 @@ pub fn run_sweep(engine: &Engine, settings: &RunSettings) -> Result<RunSummary, 
     let mut parser = LineParser::new(engine.format(), engine.columns().clone());
     // Rows of this process alone (no resumed rows) are one run in case order: rewrite them in parallel.
     let parallel = (fresh && runs.len() == 1).then_some(&pool);
-    let (rows, kept) = write_ranked(out, true, &runs, &mut parser, &table, &head.ranks, &keep, parallel)?;
+    let (rows, kept) = write_ranked(&settings.out, true, &runs, &mut parser, &table, &head.ranks, &keep, parallel)?;
     let _ = std::fs::remove_file(&partial);
     let top = ranked_rows((&head, &ties), &table, &kept, &mut parser)?;
     let wall_time = started.elapsed().as_secs_f64();
