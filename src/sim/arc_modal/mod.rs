@@ -262,12 +262,13 @@ pub fn run(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRun
     out
 }
 
-fn run_with(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRun {
+/// The model of `spec` for one run, before any look-up.
+fn new_model<'a>(spec: &ValveSpec, settings: Settings, qs: QuasiStatic<'a>) -> Model<'a> {
     let strip = ritz_strip(spec);
     let (slow, fast) = periods(spec);
     let rigidity = strip.wet.rigidity.max(strip.dry.rigidity);
     let per_radian = Coordinates::from_fn(|k, _| (k + 1) as f64 * rigidity / spec.strip_length);
-    let mut model = Model {
+    Model {
         front: Front::new(spec),
         qs,
         per_radian,
@@ -283,8 +284,12 @@ fn run_with(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRu
         gap: settings.gap,
         linear_error: 0.0,
         modes: None,
-    };
-    let mut out = ArcModalRun {
+    }
+}
+
+/// A run that has found nothing yet.
+fn empty_run() -> ArcModalRun {
+    ArcModalRun {
         status: Status::Ok,
         actuation_time: None,
         tip_travel_max: f64::NEG_INFINITY,
@@ -297,7 +302,12 @@ fn run_with(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRu
         rotations: Vec::new(),
         linearised: false,
         linearisation_error: 0.0,
-    };
+    }
+}
+
+fn run_with(spec: &ValveSpec, settings: Settings, qs: QuasiStatic) -> ArcModalRun {
+    let mut model = new_model(spec, settings, qs);
+    let mut out = empty_run();
     let Some((dry, _, _)) = model.quasi_static(0.0) else { return failed(out, 0.0, &model) };
     let mut events = Events { actuation: None, max: dry, max_time: 0.0, peaks_after_stop: 0 };
     if settings.gap <= dry {

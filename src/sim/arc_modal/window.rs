@@ -127,10 +127,7 @@ pub(super) fn integrate(
             finish(out, state.t);
             return None;
         }
-        let mut h = dt.min(max_dt).min(settings.t_end - state.t);
-        if state.t < window.stop && state.t + h > window.stop {
-            h = window.stop - state.t;
-        }
+        let h = step_length(dt.min(max_dt), state.t, window, settings.t_end);
         let (accepted, next_dt) = attempt(model, (&state, &current), h);
         dt = next_dt;
         let Some(reported) = accepted else {
@@ -151,10 +148,7 @@ pub(super) fn integrate(
             transient = Some(seen);
         }
         let (now, transient) = (prev, transient?);
-        let over = (settings.stop_at_actuation && events.actuation.is_some())
-            || (state.t >= window.stop && events.peaks_after_stop >= 2)
-            || out.steps > MAX_STEPS;
-        if over {
+        if run_over(out, events, state.t, window, settings) {
             finish(out, state.t);
             return None;
         }
@@ -167,6 +161,24 @@ pub(super) fn integrate(
             }
         }
     }
+}
+
+/// The step to try from `t`: `dt`, ending at `t_end`, and landing on the window's stop.
+fn step_length(dt: f64, t: f64, window: &Window, t_end: f64) -> f64 {
+    let h = dt.min(t_end - t);
+    if t < window.stop && t + h > window.stop {
+        window.stop - t
+    } else {
+        h
+    }
+}
+
+/// Whether the run is over at `t`: the actuation with `stop_at_actuation`, the second overshoot
+/// after the stop of the forcing, or the step budget spent.
+fn run_over(out: &ArcModalRun, events: &Events, t: f64, window: &Window, settings: Settings) -> bool {
+    (settings.stop_at_actuation && events.actuation.is_some())
+        || (t >= window.stop && events.peaks_after_stop >= 2)
+        || out.steps > MAX_STEPS
 }
 
 /// Take one reported state of a step: the front's stop if the state passes it, the sample and
