@@ -511,21 +511,7 @@ impl ResultsFile {
             return Ok(None);
         }
         let text = first.trim_end_matches(['\n', '\r']);
-        let (format, columns, data_start) = if text.trim_start().starts_with('{') {
-            let mut keys = Vec::new();
-            let mut spans = Vec::new();
-            json_spans(text, &mut keys, &mut spans).map_err(|m| err(Some(1), m))?;
-            let names = keys.into_iter().map(|k| text[k].to_string()).collect();
-            (FileFormat::Jsonl, Columns::from_names(names).map_err(|m| err(Some(1), m))?, 0)
-        } else {
-            let mut spans = Vec::new();
-            csv_spans(text, &mut spans).map_err(|m| err(Some(1), m))?;
-            let names = spans
-                .iter()
-                .map(|s| Record { line: text, spans: std::slice::from_ref(s) }.text(0).into_owned())
-                .collect();
-            (FileFormat::Csv, Columns::from_names(names).map_err(|m| err(Some(1), m))?, n as u64)
-        };
+        let (format, columns, data_start) = header(text, n as u64).map_err(|m| err(Some(1), m))?;
         reader.seek(SeekFrom::Start(data_start)).map_err(|e| err(None, format!("cannot read: {e}")))?;
         Ok(Some(ResultsFile {
             path: path.to_path_buf(),
@@ -574,6 +560,25 @@ impl ResultsFile {
     /// An error on the last line read.
     pub fn error(&self, message: String) -> ReadError {
         ReadError { path: self.path.display().to_string(), line: Some(self.line_no), message }
+    }
+}
+
+/// A results file's format, columns and the byte offset of its first row, from its first line
+/// `text` (of `len` bytes with its line break): a JSON object begins a JSON Lines file, whose
+/// first line is a row; anything else is a CSV header.
+fn header(text: &str, len: u64) -> Result<(FileFormat, Columns, u64), String> {
+    if text.trim_start().starts_with('{') {
+        let mut keys = Vec::new();
+        let mut spans = Vec::new();
+        json_spans(text, &mut keys, &mut spans)?;
+        let names = keys.into_iter().map(|k| text[k].to_string()).collect();
+        Ok((FileFormat::Jsonl, Columns::from_names(names)?, 0))
+    } else {
+        let mut spans = Vec::new();
+        csv_spans(text, &mut spans)?;
+        let names =
+            spans.iter().map(|s| Record { line: text, spans: std::slice::from_ref(s) }.text(0).into_owned()).collect();
+        Ok((FileFormat::Csv, Columns::from_names(names)?, len))
     }
 }
 
