@@ -19,7 +19,8 @@ use crate::design::apply::{KeyValue, KeyedDesign};
 use crate::design::{Catalog, Design};
 use crate::sim::ReducedModel;
 
-use super::least_squares::{fit, Fit, FitError};
+use super::least_squares::{fit, Fit, FitError, PredictError};
+use crate::design::apply::ValueError;
 
 /// Which point of the strip was measured.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -125,22 +126,27 @@ pub struct DeflectionModel<'a> {
 
 impl DeflectionModel<'_> {
     /// The reduced model with `values` set (in the keys' units).
-    pub fn reduced(&self, values: &[f64]) -> Result<ReducedModel, String> {
+    pub fn reduced(&self, values: &[f64]) -> Result<ReducedModel, ValueError> {
         let keyed = KeyedDesign { design: self.design, catalog: self.catalog };
         let mut inputs = self.design.inputs.clone();
         for (p, v) in self.parameters.iter().zip(values) {
-            keyed.apply(&mut inputs, p.key(), KeyValue::Number(*v)).map_err(|e| format!("{}: {e}", p.key()))?;
+            keyed.apply(&mut inputs, p.key(), KeyValue::Number(*v)).map_err(|why| ValueError {
+                key: p.key().to_string(),
+                value: v.to_string(),
+                why,
+            })?;
         }
         Ok(ReducedModel::new(&inputs.spec()))
     }
 
     /// The travel of the measured point, mm, at wetted lengths `lengths` (m), for `values`.
-    pub fn travel_mm(&self, values: &[f64], lengths: &[f64]) -> Result<Vec<f64>, String> {
+    pub fn travel_mm(&self, values: &[f64], lengths: &[f64]) -> Result<Vec<f64>, PredictError> {
         let model = self.reduced(values)?;
         lengths
             .iter()
             .map(|&l| {
-                let t = model.travel(l).map_err(|e| format!("the strip's shape failed at {} mm: {e:?}", l * 1e3))?;
+                let shape = |e| PredictError::Shape { length_mm: l * 1e3, why: format!("{e:?}") };
+                let t = model.travel(l).map_err(shape)?;
                 Ok(1e3
                     * match self.point {
                         Point::Tip => t.tip,
@@ -172,7 +178,7 @@ pub fn fit_deflection(
     let lengths = model.wetted_lengths(abscissa);
     let start: Vec<f64> = model.parameters.iter().map(|p| p.value_in(model.design)).collect();
     if !deflections_mm.iter().any(|d| *d != 0.0) {
-        return Err(FitError::Start("every deflection is zero, so nothing bent".into()));
+        return Err(FitError::NoSignal("every deflection is zero, so nothing bent"));
     }
     let predict = |p: &[f64]| model.travel_mm(p, &lengths);
     let mask = vec![true; start.len()];

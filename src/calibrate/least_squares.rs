@@ -33,13 +33,29 @@ use statrs::distribution::{ContinuousCDF, StudentsT};
 /// `p` is not a valid parameter set.
 pub trait Model {
     /// Predictions for `params`, one per row.
-    fn predict(&self, params: &[f64]) -> Result<Vec<f64>, String>;
+    fn predict(&self, params: &[f64]) -> Result<Vec<f64>, PredictError>;
 }
 
-impl<F: Fn(&[f64]) -> Result<Vec<f64>, String>> Model for F {
-    fn predict(&self, params: &[f64]) -> Result<Vec<f64>, String> {
+impl<F: Fn(&[f64]) -> Result<Vec<f64>, PredictError>> Model for F {
+    fn predict(&self, params: &[f64]) -> Result<Vec<f64>, PredictError> {
         self(params)
     }
+}
+
+/// Why a model has no prediction at some parameters.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PredictError {
+    /// A parameter's value does not apply to the design.
+    #[error(transparent)]
+    Value(#[from] crate::design::apply::ValueError),
+    /// The strip's shape could not be solved at a wetted length.
+    #[error("the strip's shape failed at {length_mm} mm: {why}")]
+    Shape {
+        /// The wetted length, mm.
+        length_mm: f64,
+        /// The solver's failure.
+        why: String,
+    },
 }
 
 /// The result of a fit.
@@ -65,8 +81,8 @@ pub struct Fit {
     pub dof: usize,
     /// Student's t quantile used for the intervals.
     pub t_quantile: f64,
-    /// How the optimiser ended (its termination reason).
-    pub termination: String,
+    /// How the optimiser ended.
+    pub termination: Termination,
     /// Model evaluations of the optimiser.
     pub evaluations: usize,
 }
@@ -115,7 +131,11 @@ pub enum FitError {
     },
     /// The model rejected the starting parameters.
     #[error("the model cannot be evaluated at the starting parameters: {0}")]
-    Start(String),
+    Start(PredictError),
+    /// The data leave nothing to fit (the same words as [`FitError::Start`]: the model has
+    /// nothing to start from).
+    #[error("the model cannot be evaluated at the starting parameters: {0}")]
+    NoSignal(&'static str),
     /// The optimiser failed.
     #[error("the least-squares fit did not converge: {0}")]
     NotConverged(String),
@@ -191,7 +211,7 @@ impl<M: Model> LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, M> {
 
 /// Jacobian of the predictions in the parameters themselves at `p`, by central differences
 /// with a relative step (columns of zero where the model does not depend on a parameter).
-fn jacobian_in_parameters(model: &impl Model, p: &[f64], rows: usize) -> Result<DMatrix<f64>, String> {
+fn jacobian_in_parameters(model: &impl Model, p: &[f64], rows: usize) -> Result<DMatrix<f64>, PredictError> {
     let mut jac = DMatrix::zeros(rows, p.len());
     for j in 0..p.len() {
         let h = 1e-6 * p[j].abs().max(f64::MIN_POSITIVE);
@@ -247,7 +267,7 @@ pub fn fit(model: &impl Model, observed: &[f64], start: &[f64], fit_mask: &[bool
 /// the covariance says so.
 fn weakest(model: &impl Model, f: &Fit, n: usize) -> Result<Option<(usize, Unidentified)>, FitError> {
     let free: Vec<usize> = (0..f.values.len()).filter(|&j| f.identifiable[j]).collect();
-    let full = jacobian_in_parameters(model, &f.values, n).map_err(FitError::NotConverged)?;
+    let full = jacobian_in_parameters(model, &f.values, n).map_err(|e| FitError::NotConverged(e.to_string()))?;
     let scaled = DMatrix::from_fn(n, free.len(), |i, a| full[(i, free[a])] * f.values[free[a]]);
     let svd = scaled.svd(false, true);
     let (Some(vt), sv) = (svd.v_t, svd.singular_values) else { return Ok(None) };
@@ -287,12 +307,12 @@ fn fit_free(
     let penalty = 1e6 * scale;
     let problem = Problem { model, observed, base: start.to_vec(), free: free.clone(), x: x0, penalty };
     let (problem, report) = LevenbergMarquardt::new().with_patience(PATIENCE).minimize(problem);
-    let termination = termination_text(&report.termination);
-    if !report.termination.was_successful() {
-        return Err(FitError::NotConverged(termination));
+    let termination = Termination::from(&report.termination);
+    if !termination.converged() {
+        return Err(FitError::NotConverged(termination.to_string()));
     }
     let values = problem.params_at(&problem.x);
-    let predicted = model.predict(&values).map_err(FitError::NotConverged)?;
+    let predicted = model.predict(&values).map_err(|e| FitError::NotConverged(e.to_string()))?;
     let residuals: Vec<f64> = observed.iter().zip(&predicted).map(|(o, p)| o - p).collect();
     let dof = n - free.len();
     let variance = residuals.iter().map(|r| r * r).sum::<f64>() / dof as f64;
@@ -319,35 +339,92 @@ const TOLERANCE: f64 = 30.0 * f64::EPSILON;
 /// Evaluations per parameter (plus one) before the optimiser gives up.
 const PATIENCE: usize = 400;
 
-/// How the optimiser ended, in words (for the reports; the crate's own text is a Rust debug
-/// value such as `Converged { ftol: true, xtol: false }`).
-pub fn termination_text(reason: &TerminationReason) -> String {
-    let tol = format!("{TOLERANCE:.1e}");
-    match reason {
-        TerminationReason::Converged { ftol: true, xtol: true } => format!(
-            "converged: the relative reduction in the sum of squares and the relative step in the parameters fell below {tol}"
-        ),
-        TerminationReason::Converged { ftol: true, .. } => {
-            format!("converged: the relative reduction in the sum of squares fell below {tol}")
+/// How the Levenberg–Marquardt optimiser ended: the crate's reason (its `TerminationReason`
+/// is neither `Clone` nor shown in words: its text is a Rust debug value such as
+/// `Converged { ftol: true, xtol: false }`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Termination {
+    /// Converged: the sum of squares' relative reduction (`ftol`) and/or the parameters'
+    /// relative step (`xtol`) fell below the tolerance.
+    Converged {
+        /// The reduction in the sum of squares.
+        ftol: bool,
+        /// The step in the parameters.
+        xtol: bool,
+    },
+    /// Converged: the residuals are orthogonal to the Jacobian's columns.
+    Orthogonal,
+    /// Converged: the residuals are zero.
+    ResidualsZero,
+    /// Not converged: out of evaluations.
+    LostPatience,
+    /// Not converged: no improvement possible in machine precision, in the named tolerance.
+    NoImprovementPossible(&'static str),
+    /// Not converged: the named quantity was not finite.
+    Numerical(&'static str),
+    /// Not converged: the model could not be evaluated.
+    User(&'static str),
+    /// Not converged: nothing to fit.
+    NoParameters,
+    /// Not converged: no residuals.
+    NoResiduals,
+    /// Not converged: the named quantity had the wrong dimensions.
+    WrongDimensions(&'static str),
+}
+
+impl From<&TerminationReason> for Termination {
+    fn from(reason: &TerminationReason) -> Termination {
+        match *reason {
+            TerminationReason::Converged { ftol, xtol } => Termination::Converged { ftol, xtol },
+            TerminationReason::Orthogonal => Termination::Orthogonal,
+            TerminationReason::ResidualsZero => Termination::ResidualsZero,
+            TerminationReason::LostPatience => Termination::LostPatience,
+            TerminationReason::NoImprovementPossible(what) => Termination::NoImprovementPossible(what),
+            TerminationReason::Numerical(what) => Termination::Numerical(what),
+            TerminationReason::User(what) => Termination::User(what),
+            TerminationReason::NoParameters => Termination::NoParameters,
+            TerminationReason::NoResiduals => Termination::NoResiduals,
+            TerminationReason::WrongDimensions(what) => Termination::WrongDimensions(what),
         }
-        TerminationReason::Converged { .. } => {
-            format!("converged: the relative step in the parameters fell below {tol}")
+    }
+}
+
+impl Termination {
+    /// Whether the optimiser met its tolerance.
+    pub fn converged(self) -> bool {
+        matches!(self, Termination::Converged { .. } | Termination::Orthogonal | Termination::ResidualsZero)
+    }
+}
+
+impl std::fmt::Display for Termination {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        let tol = format!("{TOLERANCE:.1e}");
+        match *self {
+            Termination::Converged { ftol: true, xtol: true } => write!(
+                f,
+                "converged: the relative reduction in the sum of squares and the relative step in the parameters fell below {tol}"
+            ),
+            Termination::Converged { ftol: true, .. } => {
+                write!(f, "converged: the relative reduction in the sum of squares fell below {tol}")
+            }
+            Termination::Converged { .. } => write!(f, "converged: the relative step in the parameters fell below {tol}"),
+            Termination::Orthogonal => {
+                write!(f, "converged: the residuals are orthogonal to the Jacobian's columns (cosine below {tol})")
+            }
+            Termination::ResidualsZero => f.write_str("converged: the residuals are zero"),
+            Termination::LostPatience => write!(
+                f,
+                "not converged: {PATIENCE} evaluations per parameter (plus one) without meeting the tolerance {tol}"
+            ),
+            Termination::NoImprovementPossible(what) => {
+                write!(f, "not converged: no improvement possible in machine precision ({what} tolerance {tol})")
+            }
+            Termination::Numerical(what) => write!(f, "not converged: a non-finite {what} was computed"),
+            Termination::User(what) => write!(f, "not converged: the model could not be evaluated ({what})"),
+            Termination::NoParameters => f.write_str("not converged: there is no parameter to fit"),
+            Termination::NoResiduals => f.write_str("not converged: there are no residuals"),
+            Termination::WrongDimensions(what) => write!(f, "not converged: wrong dimensions of the {what}"),
         }
-        TerminationReason::Orthogonal => {
-            format!("converged: the residuals are orthogonal to the Jacobian's columns (cosine below {tol})")
-        }
-        TerminationReason::ResidualsZero => "converged: the residuals are zero".into(),
-        TerminationReason::LostPatience => format!(
-            "not converged: {PATIENCE} evaluations per parameter (plus one) without meeting the tolerance {tol}"
-        ),
-        TerminationReason::NoImprovementPossible(what) => {
-            format!("not converged: no improvement possible in machine precision ({what} tolerance {tol})")
-        }
-        TerminationReason::Numerical(what) => format!("not converged: a non-finite {what} was computed"),
-        TerminationReason::User(what) => format!("not converged: the model could not be evaluated ({what})"),
-        TerminationReason::NoParameters => "not converged: there is no parameter to fit".into(),
-        TerminationReason::NoResiduals => "not converged: there are no residuals".into(),
-        TerminationReason::WrongDimensions(what) => format!("not converged: wrong dimensions of the {what}"),
     }
 }
 
@@ -382,7 +459,7 @@ fn uncertainties(
     t_quantile: f64,
 ) -> Result<(Vec<f64>, Vec<(f64, f64)>, Vec<Vec<f64>>), FitError> {
     let k = free.len();
-    let full = jacobian_in_parameters(model, values, n).map_err(FitError::NotConverged)?;
+    let full = jacobian_in_parameters(model, values, n).map_err(|e| FitError::NotConverged(e.to_string()))?;
     let jac = DMatrix::from_fn(n, k, |i, j| full[(i, free[j])]);
     let normal = jac.transpose() * &jac;
     let inverse = normal.try_inverse().unwrap_or_else(|| DMatrix::from_element(k, k, f64::NAN));
@@ -404,6 +481,28 @@ fn uncertainties(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_termination_converges_where_the_crate_says_it_succeeded() {
+        let reasons = [
+            TerminationReason::Converged { ftol: true, xtol: false },
+            TerminationReason::Converged { ftol: false, xtol: true },
+            TerminationReason::Orthogonal,
+            TerminationReason::ResidualsZero,
+            TerminationReason::LostPatience,
+            TerminationReason::NoImprovementPossible("gtol"),
+            TerminationReason::Numerical("jacobian"),
+            TerminationReason::User("predict"),
+            TerminationReason::NoParameters,
+            TerminationReason::NoResiduals,
+            TerminationReason::WrongDimensions("jacobian"),
+        ];
+        for r in &reasons {
+            let t = Termination::from(r);
+            assert_eq!(t.converged(), r.was_successful(), "{r:?}");
+            assert_eq!(t.to_string().starts_with("converged"), t.converged(), "{t}");
+        }
+    }
 
     #[test]
     fn straight_line_through_exact_data_and_its_interval() {

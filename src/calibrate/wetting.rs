@@ -39,7 +39,7 @@ fn start(times_s: &[f64], fronts_mm: &[f64]) -> f64 {
 /// Fit `ψ` to fronts `fronts_mm` (mm) at `times_s` (s).
 pub fn fit_wetting(times_s: &[f64], fronts_mm: &[f64]) -> Result<WettingFit, FitError> {
     if !times_s.iter().zip(fronts_mm).any(|(t, l)| *t > 0.0 && *l > 0.0) {
-        return Err(FitError::Start("no row has a time and a front above zero, so no front was measured".into()));
+        return Err(FitError::NoSignal("no row has a time and a front above zero, so no front was measured"));
     }
     let model = |p: &[f64]| Ok(times_s.iter().map(|&t| front_mm(p[0], t)).collect());
     let result = fit(&model, fronts_mm, &[start(times_s, fronts_mm)], &[true])?;
@@ -118,7 +118,7 @@ pub fn fit_inclined_wetting(
     permeability_start: f64,
 ) -> Result<InclinedWettingFit, FitError> {
     if !times_s.iter().zip(fronts_mm).any(|(t, l)| *t > 0.0 && *l > 0.0) {
-        return Err(FitError::Start("no row has a time and a front above zero, so no front was measured".into()));
+        return Err(FitError::NoSignal("no row has a time and a front above zero, so no front was measured"));
     }
     let model = |p: &[f64]| Ok(incline.fronts_mm(p[0], p[1], times_s));
     let start = [start(times_s, fronts_mm), permeability_start];

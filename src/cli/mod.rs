@@ -141,7 +141,9 @@ impl From<crate::sweep::study::StudyError> for CliError {
     fn from(e: crate::sweep::study::StudyError) -> Self {
         match e {
             crate::sweep::study::StudyError::Design(d) => CliError::Design(d),
-            crate::sweep::study::StudyError::Plan(m) => CliError::Usage(m),
+            e @ (crate::sweep::study::StudyError::Plan(_) | crate::sweep::study::StudyError::Saltelli { .. }) => {
+                CliError::Usage(e.to_string())
+            }
         }
     }
 }

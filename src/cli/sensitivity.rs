@@ -139,7 +139,7 @@ pub fn execute(cli: &Cli, args: &SensitivityArgs) -> Result<Outcome, CliError> {
 /// A design that cannot be planned is misuse (exit 2); a failed run fails the command.
 fn cli_error(e: SensitivityError) -> CliError {
     match e {
-        SensitivityError::Design(m) => CliError::Usage(m),
+        SensitivityError::Design(e) => CliError::Usage(e.to_string()),
         e => CliError::Failed(e.to_string()),
     }
 }

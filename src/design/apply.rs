@@ -20,6 +20,83 @@ pub enum KeyValue<'a> {
     Name(&'a str),
 }
 
+/// Why a key does not take a value.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum KeyError {
+    /// The base design has no such key.
+    #[error("the base design has no key `{0}`")]
+    Unknown(String),
+    /// The number breaks the key's rule (the rule's own words and the value).
+    #[error("{0}")]
+    Rule(String),
+    /// A channel shorter than the shortest one the flow models resolve.
+    #[error("must be zero (no channel) or at least {min} mm, but is {value}")]
+    ChannelTooShort {
+        /// The shortest channel, mm.
+        min: f64,
+        /// The value given, mm.
+        value: f64,
+    },
+    /// A cell or node count outside its range, or not whole.
+    #[error("must be a whole number in [{lo}, {hi}], but is {value}")]
+    Count {
+        /// The smallest count.
+        lo: usize,
+        /// The largest count.
+        hi: usize,
+        /// The value given.
+        value: f64,
+    },
+    /// A name that is not one of the key's variants.
+    #[error("must be one of {allowed}, but is `{value}`")]
+    NotAVariant {
+        /// The variants, comma-separated.
+        allowed: String,
+        /// The name given.
+        value: String,
+    },
+    /// A name not in the catalog's section.
+    #[error("unknown {section} entry `{name}` in the catalog (see `bmac materials`)")]
+    NotInCatalog {
+        /// `paper`, `tape` or `fluid`.
+        section: String,
+        /// The name given.
+        name: String,
+    },
+    /// A name for a numeric key.
+    #[error("must be a number, but is `{0}`")]
+    NotANumber(String),
+    /// A number for a name key.
+    #[error("must be a name, but is {0}")]
+    NotAName(f64),
+    /// The value leaves the wet modulus above the dry one.
+    #[error("the wet modulus must not exceed the dry one, but {wet_mpa} > {dry_mpa} MPa")]
+    WetAboveDry {
+        /// The wet modulus, MPa.
+        wet_mpa: f64,
+        /// The dry modulus, MPa.
+        dry_mpa: f64,
+    },
+    /// An optional numeric key that the design does not give.
+    #[error("`{0}` has no value in this design (an optional key it does not give)")]
+    NoValue(String),
+    /// A name or count key, which takes no spread.
+    #[error("`{0}` is not a numeric property (names and counts take no spread)")]
+    NotNumeric(String),
+}
+
+/// A key that does not take one value: the key, the value, and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("`{key}` = {value}: {why}")]
+pub struct ValueError {
+    /// The dotted key.
+    pub key: String,
+    /// The value, as the sweep or sample gave it.
+    pub value: String,
+    /// Why the key does not take it.
+    pub why: KeyError,
+}
+
 /// The keys a sweep can set on a base design.
 #[derive(Debug, Clone, Copy)]
 pub struct KeyedDesign<'a> {
@@ -102,8 +179,8 @@ impl KeyedDesign<'_> {
 
     /// Check `value` for `key`: the key's rule for a number, the catalog or the variants for a
     /// name. The message names the rule and the value.
-    pub fn check(&self, key: &str, value: KeyValue) -> Result<(), String> {
-        let target = self.target(key).ok_or_else(|| format!("the base design has no key `{key}`"))?;
+    pub fn check(&self, key: &str, value: KeyValue) -> Result<(), KeyError> {
+        let target = self.target(key).ok_or_else(|| KeyError::Unknown(key.to_string()))?;
         match (target, value) {
             (Target::Number(k, _), KeyValue::Number(v)) => check_rule(k.rule, v, key),
             (Target::Count(_), KeyValue::Number(v)) => check_count(v),
@@ -113,30 +190,28 @@ impl KeyedDesign<'_> {
                 if allowed.contains(&n) {
                     Ok(())
                 } else {
-                    Err(format!("must be one of {}, but is `{n}`", allowed.join(", ")))
+                    Err(KeyError::NotAVariant { allowed: allowed.join(", "), value: n.to_string() })
                 }
             }
-            (Target::Number(..) | Target::Count(_), KeyValue::Name(n)) => {
-                Err(format!("must be a number, but is `{n}`"))
-            }
-            (_, KeyValue::Number(v)) => Err(format!("must be a name, but is {v}")),
+            (Target::Number(..) | Target::Count(_), KeyValue::Name(n)) => Err(KeyError::NotANumber(n.to_string())),
+            (_, KeyValue::Number(v)) => Err(KeyError::NotAName(v)),
         }
     }
 
     /// The current value of the numeric `key` in `inputs`, in the key's unit, with the key's
     /// rule: what a robustness spread perturbs (the design's own value, or the one its grade,
     /// kind or default supplies).
-    pub fn number(&self, inputs: &DesignInputs, key: &str) -> Result<(f64, Rule), String> {
+    pub fn number(&self, inputs: &DesignInputs, key: &str) -> Result<(f64, Rule), KeyError> {
         match self.target(key) {
-            None => Err(format!("the design has no key `{key}`")),
+            None => Err(KeyError::Unknown(key.to_string())),
             Some(Target::Number(k, channel)) => get_number(inputs, key, k, channel)
                 .map(|si| (si / k.to_si, k.rule))
-                .ok_or_else(|| format!("`{key}` has no value in this design (an optional key it does not give)")),
-            Some(_) => Err(format!("`{key}` is not a numeric property (names and counts take no spread)")),
+                .ok_or_else(|| KeyError::NoValue(key.to_string())),
+            Some(_) => Err(KeyError::NotNumeric(key.to_string())),
         }
     }
 
-    fn catalog_has(&self, section: &str, name: &str) -> Result<(), String> {
+    fn catalog_has(&self, section: &str, name: &str) -> Result<(), KeyError> {
         let known = match section {
             "paper" => self.catalog.paper.contains_key(name),
             "tape" => self.catalog.tape.contains_key(name),
@@ -145,12 +220,12 @@ impl KeyedDesign<'_> {
         if known {
             Ok(())
         } else {
-            Err(format!("unknown {section} entry `{name}` in the catalog (see `bmac materials`)"))
+            Err(KeyError::NotInCatalog { section: section.to_string(), name: name.to_string() })
         }
     }
 
     /// Set `key` to `value` in `inputs` (a copy of this design's inputs).
-    pub fn apply(&self, inputs: &mut DesignInputs, key: &str, value: KeyValue) -> Result<(), String> {
+    pub fn apply(&self, inputs: &mut DesignInputs, key: &str, value: KeyValue) -> Result<(), KeyError> {
         self.check(key, value)?;
         match (self.target(key).expect("checked"), value) {
             (Target::Number(k, channel), KeyValue::Number(v)) => set_number(inputs, key, k, channel, v * k.to_si),
@@ -166,11 +241,8 @@ impl KeyedDesign<'_> {
             _ => unreachable!("checked"),
         }
         if inputs.paper.modulus_wet > inputs.paper.modulus_dry {
-            return Err(format!(
-                "the wet modulus must not exceed the dry one, but {} > {} MPa",
-                inputs.paper.modulus_wet * 1e-6,
-                inputs.paper.modulus_dry * 1e-6
-            ));
+            let (wet_mpa, dry_mpa) = (inputs.paper.modulus_wet * 1e-6, inputs.paper.modulus_dry * 1e-6);
+            return Err(KeyError::WetAboveDry { wet_mpa, dry_mpa });
         }
         Ok(())
     }
@@ -231,22 +303,22 @@ impl KeyedDesign<'_> {
     }
 }
 
-fn check_rule(rule: Rule, v: f64, key: &str) -> Result<(), String> {
+fn check_rule(rule: Rule, v: f64, key: &str) -> Result<(), KeyError> {
     if !rule.accepts(v) {
-        return Err(rule.message(v));
+        return Err(KeyError::Rule(rule.message(v)));
     }
     if key.ends_with("].length_mm") && v > 0.0 && v < keys::CHANNEL_MIN_MM {
-        return Err(format!("must be zero (no channel) or at least {} mm, but is {v}", keys::CHANNEL_MIN_MM));
+        return Err(KeyError::ChannelTooShort { min: keys::CHANNEL_MIN_MM, value: v });
     }
     Ok(())
 }
 
-fn check_count(v: f64) -> Result<(), String> {
+fn check_count(v: f64) -> Result<(), KeyError> {
     let (lo, hi) = super::inputs::CELLS_RANGE;
     if v.fract() == 0.0 && v >= lo as f64 && v <= hi as f64 {
         Ok(())
     } else {
-        Err(format!("must be a whole number in [{lo}, {hi}], but is {v}"))
+        Err(KeyError::Count { lo, hi, value: v })
     }
 }
 
@@ -392,7 +464,7 @@ mod tests {
             .replace("side = \"clamp\"", "side = \"tip\"");
         let written = parse(&SourceFile::new("x.toml", text), &catalog).unwrap();
         assert_eq!(inputs.spec(), written.spec);
-        assert!(keyed.check("strip.length_mm", KeyValue::Number(-1.0)).unwrap_err().contains("but is -1"));
+        assert!(keyed.check("strip.length_mm", KeyValue::Number(-1.0)).unwrap_err().to_string().contains("but is -1"));
         assert!(!keyed.knows("feed.channel[0].length_mm"));
         assert!(keyed.check("paper.grade", KeyValue::Name("whatman-99")).is_err());
         // Every numeric key reads back what applying it wrote.
@@ -404,8 +476,8 @@ mod tests {
             }
             assert_eq!(keyed.number(&copy, &key).unwrap().0, v, "{key}");
         }
-        assert!(keyed.number(&inputs, "paper.grade").unwrap_err().contains("not a numeric"));
-        assert!(keyed.number(&inputs, "strip.incline_deg").unwrap_err().contains("has no value"));
+        assert_eq!(keyed.number(&inputs, "paper.grade"), Err(KeyError::NotNumeric("paper.grade".into())));
+        assert_eq!(keyed.number(&inputs, "strip.incline_deg"), Err(KeyError::NoValue("strip.incline_deg".into())));
         assert!(keyed.number(&inputs, "paper.washburn_mm2_per_s").is_ok());
     }
 }

@@ -141,7 +141,7 @@ pub fn parse(raw: &RobustnessSection, file: &SourceFile) -> Result<Robustness, D
 pub fn check_keys(
     r: &Robustness,
     file: &SourceFile,
-    nominal: impl Fn(&str) -> Result<f64, String>,
+    nominal: impl Fn(&str) -> Result<f64, super::apply::KeyError>,
     known: &[String],
 ) -> Result<(), DesignError> {
     for s in &r.spreads {

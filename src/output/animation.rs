@@ -53,32 +53,53 @@ pub enum FrameSpacing {
 /// `n − 1` samples ([`crate::sim::Request::series`]`(until, n − 1)`), so a frame and a series
 /// row of the same time can be compared. The actuation frame is added by the simulation
 /// (`Request::frame_at_actuation`), not here.
-pub fn frame_times(until: f64, spacing: FrameSpacing) -> Result<Vec<f64>, String> {
+pub fn frame_times(until: f64, spacing: FrameSpacing) -> Result<Vec<f64>, FrameError> {
     if !(until.is_finite() && until > 0.0) {
-        return Err(format!("the animation's end time must be positive and finite, not {until}"));
+        return Err(FrameError::Until(until));
     }
     match spacing {
         FrameSpacing::Count(n) => {
             if !(2..=MAX_FRAMES).contains(&n) {
-                return Err(format!("an animation needs 2 to {MAX_FRAMES} frames, not {n}"));
+                return Err(FrameError::Count(n));
             }
             let intervals = n - 1;
             Ok((0..n).map(|k| until * k as f64 / intervals as f64).collect())
         }
         FrameSpacing::Every(dt) => {
             if !(dt.is_finite() && dt > 0.0) {
-                return Err(format!("the frame interval must be positive and finite, not {dt} s"));
+                return Err(FrameError::Every(dt));
             }
             let last = (until / dt * (1.0 + SAME_TIME)).floor();
             if last + 1.0 > MAX_FRAMES as f64 {
-                return Err(format!(
-                    "a frame every {dt} s over {until} s is {} frames, more than {MAX_FRAMES}",
-                    last + 1.0
-                ));
+                return Err(FrameError::TooMany { every: dt, until, frames: last + 1.0 });
             }
             Ok((0..=last as usize).map(|k| (k as f64 * dt).min(until)).collect())
         }
     }
+}
+
+/// Why an animation has no frame times.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FrameError {
+    /// An end time that is not positive and finite.
+    #[error("the animation's end time must be positive and finite, not {0}")]
+    Until(f64),
+    /// Too few or too many frames.
+    #[error("an animation needs 2 to {MAX_FRAMES} frames, not {0}")]
+    Count(usize),
+    /// A frame interval that is not positive and finite.
+    #[error("the frame interval must be positive and finite, not {0} s")]
+    Every(f64),
+    /// An interval that makes too many frames.
+    #[error("a frame every {every} s over {until} s is {frames} frames, more than {MAX_FRAMES}")]
+    TooMany {
+        /// The interval, s.
+        every: f64,
+        /// The end time, s.
+        until: f64,
+        /// The frames it makes.
+        frames: f64,
+    },
 }
 
 /// How a run's animation is meshed and written.

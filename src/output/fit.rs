@@ -51,7 +51,7 @@ pub fn statistics(fit: &Fit, names: Vec<&'static str>) -> Statistics {
         t_quantile: fit.t_quantile,
         correlation_names: names,
         correlation: fit.correlation.iter().map(|row| row.iter().map(|v| finite(*v)).collect()).collect(),
-        termination: fit.termination.clone(),
+        termination: fit.termination.to_string(),
         evaluations: fit.evaluations,
     }
 }

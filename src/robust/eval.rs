@@ -7,7 +7,7 @@ use rayon::prelude::*;
 
 use super::stats::{summarise, RobustSummary, SampleOutcome};
 use super::stream::{perturb, replicates, SampleStream};
-use crate::design::apply::{KeyValue, KeyedDesign};
+use crate::design::apply::{KeyError, KeyValue, KeyedDesign, ValueError};
 use crate::design::robustness::Robustness;
 use crate::design::rules::Rule;
 use crate::design::DesignInputs;
@@ -31,7 +31,7 @@ pub fn pinned(inputs: &DesignInputs, nominal: &RunResult) -> DesignInputs {
 /// The nominal value and rule of every spread's key, looked up once for all the samples.
 type Nominals = Vec<(f64, Rule)>;
 
-fn nominals(keyed: &KeyedDesign, base: &DesignInputs, r: &Robustness) -> Result<Nominals, String> {
+fn nominals(keyed: &KeyedDesign, base: &DesignInputs, r: &Robustness) -> Result<Nominals, KeyError> {
     r.spreads.iter().map(|s| keyed.number(base, &s.key)).collect()
 }
 
@@ -42,14 +42,18 @@ fn sample_inputs(
     r: &Robustness,
     stream: &SampleStream,
     i: u32,
-) -> Result<DesignInputs, String> {
+) -> Result<DesignInputs, ValueError> {
     let mut inputs = base.clone();
     for (d, (s, (x0, rule))) in r.spreads.iter().zip(nominal).enumerate() {
         if s.relative_sd == 0.0 {
             continue;
         }
         let x = perturb(r.distribution, *x0, s.relative_sd, rule, stream.unit(i, d));
-        keyed.apply(&mut inputs, &s.key, KeyValue::Number(x)).map_err(|m| format!("`{}` = {x}: {m}", s.key))?;
+        keyed.apply(&mut inputs, &s.key, KeyValue::Number(x)).map_err(|why| ValueError {
+            key: s.key.clone(),
+            value: x.to_string(),
+            why,
+        })?;
     }
     Ok(inputs)
 }
@@ -62,16 +66,38 @@ fn run_sample(
     (r, options): (&Robustness, &RunOptions),
     stream: &SampleStream,
     i: u32,
-) -> Result<SampleOutcome, String> {
+) -> Result<SampleOutcome, SampleError> {
     let inputs = sample_inputs(keyed, base, r, stream, i)?;
     let spec = inputs.spec();
-    let plan = sim::plan(&spec, options).map_err(|e| e.to_string())?;
+    let plan = sim::plan(&spec, options).map_err(|e| SampleError::Budget(e.to_string()))?;
     let (result, _) = plan.run(options);
     if !result.status.is_ok() {
         let detail = result.status.detail().unwrap_or_default();
-        return Err(format!("{}: {detail}", result.status.kind().unwrap_or("failed")));
+        return Err(SampleError::Solver { kind: result.status.kind().unwrap_or("failed"), detail });
     }
     Ok(SampleOutcome { actuation_s: result.actuation_time, travel_mm: result.tip_travel_max * 1e3 })
+}
+
+/// Why a sample gave no result.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SampleError {
+    /// A spread's key has no nominal value to perturb.
+    #[error(transparent)]
+    Key(#[from] KeyError),
+    /// The design rejects a sample's value.
+    #[error(transparent)]
+    Value(#[from] ValueError),
+    /// The sample is over the work budget (the budget's message).
+    #[error("{0}")]
+    Budget(String),
+    /// A solver failed: its status's kind and detail.
+    #[error("{kind}: {detail}")]
+    Solver {
+        /// The failure's machine name.
+        kind: &'static str,
+        /// Its counters.
+        detail: String,
+    },
 }
 
 /// A sample that did not give a result.
@@ -80,7 +106,7 @@ pub struct SampleFailure {
     /// The sample's index.
     pub sample: u32,
     /// Why: values the design rejects, a work budget, or a failed solver status.
-    pub message: String,
+    pub message: SampleError,
 }
 
 impl std::fmt::Display for SampleFailure {
@@ -101,11 +127,11 @@ pub fn outcomes(
     case_key: &str,
 ) -> Result<Vec<SampleOutcome>, SampleFailure> {
     let base = pinned(inputs, nominal);
-    let values = nominals(keyed, &base, r).map_err(|message| SampleFailure { sample: 0, message })?;
+    let values = nominals(keyed, &base, r).map_err(|e| SampleFailure { sample: 0, message: e.into() })?;
     let stream = SampleStream::new(r, case_key);
     // The samples stop where the nominal run stops, and record nothing.
     let options = &RunOptions { stop_at_actuation: options.stop_at_actuation, ..RunOptions::default() };
-    let outcomes: Vec<Result<SampleOutcome, String>> =
+    let outcomes: Vec<Result<SampleOutcome, SampleError>> =
         (0..r.samples).into_par_iter().map(|i| run_sample(keyed, (&base, &values), (r, options), &stream, i)).collect();
     let mut ok = Vec::with_capacity(outcomes.len());
     for (i, o) in outcomes.into_iter().enumerate() {

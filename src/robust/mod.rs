@@ -7,5 +7,5 @@ pub mod eval;
 pub mod stats;
 pub mod stream;
 
-pub use eval::{evaluate, outcomes, SampleFailure};
+pub use eval::{evaluate, outcomes, SampleError, SampleFailure};
 pub use stats::{paired_difference, paired_quantile_difference, proportion, quantile, RobustSummary, SampleOutcome};

@@ -6,7 +6,7 @@ use sha2::{Digest, Sha256};
 
 use super::sample::Plan;
 use super::spec::{KeyCatalog, Param, ParamValue};
-use crate::design::apply::{KeyValue, KeyedDesign};
+use crate::design::apply::{KeyError, KeyValue, KeyedDesign, ValueError};
 use crate::design::{Catalog, Design, DesignInputs};
 
 /// A sweep value as the design layer takes it.
@@ -34,11 +34,11 @@ impl KeyCatalog for BaseKeys<'_> {
         self.0.knows(key)
     }
 
-    fn check(&self, key: &str, value: &ParamValue) -> Result<(), String> {
+    fn check(&self, key: &str, value: &ParamValue) -> Result<(), KeyError> {
         self.0.check(key, key_value(value))
     }
 
-    fn nominal(&self, key: &str) -> Result<f64, String> {
+    fn nominal(&self, key: &str) -> Result<f64, KeyError> {
         self.0.number(&self.0.design.inputs, key).map(|(v, _)| v)
     }
 
@@ -57,13 +57,17 @@ pub fn apply_order(params: &[Param]) -> Vec<usize> {
 
 /// The inputs of case `k` of `plan`: its values applied to the base of `keyed` in
 /// [`apply_order`]; `Err` names the key whose value the base does not take.
-pub fn case_inputs(keyed: &KeyedDesign, plan: &Plan, k: u64) -> Result<DesignInputs, String> {
+pub fn case_inputs(keyed: &KeyedDesign, plan: &Plan, k: u64) -> Result<DesignInputs, ValueError> {
     let case = plan.case(k);
     let params = plan.params();
     let mut inputs = keyed.design.inputs.clone();
     for i in apply_order(params) {
         let (key, value) = (&params[i].key, &case.values[i]);
-        keyed.apply(&mut inputs, key, key_value(value)).map_err(|m| format!("`{key}` = {value}: {m}"))?;
+        keyed.apply(&mut inputs, key, key_value(value)).map_err(|why| ValueError {
+            key: key.clone(),
+            value: value.to_string(),
+            why,
+        })?;
     }
     Ok(inputs)
 }

@@ -8,10 +8,10 @@ use serde::Serialize;
 use super::base::case_inputs;
 use super::objectives::Target;
 use super::sample::Plan;
-use crate::design::apply::KeyedDesign;
+use crate::design::apply::{KeyedDesign, ValueError};
 use crate::design::robustness::Robustness;
 use crate::robust::stats::{paired_difference, paired_quantile_difference, proportion, quantile_interval};
-use crate::robust::{outcomes, quantile, SampleOutcome};
+use crate::robust::{outcomes, quantile, SampleFailure, SampleOutcome};
 use crate::sim::{self, RunOptions};
 
 /// An estimate and its 95 % interval.
@@ -52,15 +52,43 @@ fn case_outcomes(
     plan: &Plan,
     (k, id): (u64, &str),
     r: &Robustness,
-) -> Result<Vec<SampleOutcome>, String> {
+) -> Result<Vec<SampleOutcome>, CompareError> {
     let inputs = case_inputs(keyed, plan, k)?;
     let spec = inputs.spec();
     let options = RunOptions::default();
-    let nominal = sim::plan(&spec, &options).map_err(|e| e.to_string())?.run(&options).0;
+    let nominal = sim::plan(&spec, &options)?.run(&options).0;
     if !nominal.status.is_ok() {
-        return Err(format!("case {id}: {}", nominal.status.detail().unwrap_or_default()));
+        return Err(CompareError::Failed { id: id.to_string(), detail: nominal.status.detail().unwrap_or_default() });
     }
-    outcomes(keyed, &inputs, (&nominal, &options), r, id).map_err(|e| format!("case {id}: {e}"))
+    outcomes(keyed, &inputs, (&nominal, &options), r, id)
+        .map_err(|failure| CompareError::Sample { id: id.to_string(), failure: Box::new(failure) })
+}
+
+/// Why two cases could not be compared.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CompareError {
+    /// A case's values do not apply to the base design.
+    #[error(transparent)]
+    Value(#[from] ValueError),
+    /// A case's nominal run is over the work budget.
+    #[error(transparent)]
+    Budget(#[from] sim::BudgetExceeded),
+    /// A case's nominal run failed.
+    #[error("case {id}: {detail}")]
+    Failed {
+        /// The case id.
+        id: String,
+        /// The failed status's detail.
+        detail: String,
+    },
+    /// A sample of a case failed.
+    #[error("case {id}: {failure}")]
+    Sample {
+        /// The case id.
+        id: String,
+        /// The sample and why.
+        failure: Box<SampleFailure>,
+    },
 }
 
 /// A percentile of one case with its order-statistic interval.
@@ -79,7 +107,7 @@ pub fn compare(
     (a, b): ((u64, &str), (u64, &str)),
     r: &Robustness,
     target: Option<Target>,
-) -> Result<Comparison, String> {
+) -> Result<Comparison, CompareError> {
     let (oa, ob) = (case_outcomes(keyed, plan, a, r)?, case_outcomes(keyed, plan, b, r)?);
     let reps = crate::robust::stream::replicates(r.samples);
     let mut metrics = Vec::new();

@@ -18,16 +18,11 @@ use super::results::{put_csv_text, put_json_text, put_whole, Columns, FileFormat
 use super::sample::Plan;
 use super::schema::SWEEP_SCHEMA_VERSION;
 use super::spec::{ParamValue, Sweep};
+use super::status::CaseStatus;
 use crate::design::apply::KeyedDesign;
 use crate::design::robustness::Robustness;
 use crate::design::DesignInputs;
 use crate::sim::{self, RunOptions};
-
-/// The status of a case whose values the design rejects (e.g. a wet modulus above the dry
-/// one after a grade swap).
-pub const STATUS_INVALID: &str = "invalid";
-/// The status of a case refused for its work or output budget before solving.
-pub const STATUS_OVER_BUDGET: &str = "over-budget";
 
 /// `"name":` for a JSON Lines row.
 fn json_key(name: &str) -> String {
@@ -109,8 +104,8 @@ pub struct CaseResult {
     pub fidelity: Option<&'static str>,
     /// The beam model that ran.
     pub beam_model: Option<&'static str>,
-    /// `ok`, `not-converged`, `unstable`, [`STATUS_OVER_BUDGET`] or [`STATUS_INVALID`].
-    pub status: &'static str,
+    /// How the case ended.
+    pub status: CaseStatus,
     /// What went wrong, for a case that is not ok.
     pub message: Option<String>,
     /// Codes of the run's warnings.
@@ -131,7 +126,7 @@ impl CaseResult {
             violated: Vec::new(),
             fidelity: None,
             beam_model: None,
-            status: STATUS_INVALID,
+            status: CaseStatus::Invalid,
             message: None,
             warnings: Vec::new(),
             wall_time: 0.0,
@@ -202,11 +197,11 @@ impl Counts {
     fn count(&mut self, r: &CaseResult) {
         self.cases += 1;
         match r.status {
-            "ok" => self.ok += 1,
-            "unstable" => self.unstable += 1,
-            STATUS_OVER_BUDGET => self.over_budget += 1,
-            STATUS_INVALID => self.invalid += 1,
-            _ => self.not_converged += 1,
+            CaseStatus::Ok => self.ok += 1,
+            CaseStatus::Unstable => self.unstable += 1,
+            CaseStatus::OverBudget => self.over_budget += 1,
+            CaseStatus::Invalid => self.invalid += 1,
+            CaseStatus::NotConverged => self.not_converged += 1,
         }
         self.closes += u64::from(r.closes);
         self.feasible += u64::from(r.feasible);
@@ -378,7 +373,7 @@ impl<'a> Engine<'a> {
         r.metrics.path_length_mm = Some(spec.path.segments.iter().map(|seg| seg.length * 1e3).sum());
         match sim::plan(&spec, &self.options) {
             Err(e) => {
-                r.status = STATUS_OVER_BUDGET;
+                r.status = CaseStatus::OverBudget;
                 r.message = Some(e.to_string());
             }
             Ok(p) => {
@@ -398,7 +393,7 @@ impl<'a> Engine<'a> {
     fn record(&self, r: &mut CaseResult, s: &mut Scratch, spec: &sim::ValveSpec, result: &sim::RunResult) {
         r.fidelity = Some(result.flow_model.fidelity());
         r.beam_model = Some(result.beam_model.name());
-        r.status = result.status.name();
+        r.status = CaseStatus::of(&result.status);
         r.warnings = result.warnings.iter().map(|w| w.code).collect();
         if result.status.is_ok() {
             let m = &mut r.metrics;
@@ -439,7 +434,7 @@ impl<'a> Engine<'a> {
     }
 
     fn finish(&self, r: &mut CaseResult, started: Instant) {
-        let ok = r.status == "ok";
+        let ok = r.status.is_ok();
         let f = evaluate(&self.constraints, &self.objectives, &r.metrics);
         if !ok {
             r.violated.push("status");
@@ -516,7 +511,7 @@ impl<'a> Engine<'a> {
         w.list(&r.violated);
         w.sep();
         w.null(); // pareto_rank
-        for v in [r.fidelity, r.beam_model, Some(r.status), r.message.as_deref()] {
+        for v in [r.fidelity, r.beam_model, Some(r.status.name()), r.message.as_deref()] {
             w.sep();
             w.text(v);
         }

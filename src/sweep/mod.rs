@@ -41,6 +41,7 @@ pub mod sensitivity;
 pub mod size;
 pub mod size_budget;
 pub mod spec;
+pub mod status;
 pub mod study;
 pub mod validate;
 
@@ -49,8 +50,9 @@ pub use metrics::{CaseMetrics, Metric, Sense};
 pub use objectives::{evaluate, Constraint, Feasibility, Objective, Target};
 pub use pareto::{ranks, ObjectiveTable};
 pub use parse::{load, parse};
-pub use sample::{Case, Plan, MAX_CASES};
+pub use sample::{Case, Plan, PlanError, MAX_CASES};
 pub use schema::{Sampler, Scale, SWEEP_SCHEMA_VERSION};
 pub use select::{rank, top, Ranking, Top};
 pub use spec::{Domain, KeyCatalog, Param, ParamValue, SelectRule, Sweep};
+pub use status::CaseStatus;
 pub use validate::validate;

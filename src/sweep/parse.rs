@@ -126,7 +126,7 @@ impl Checker<'_> {
         };
         if let Err(message) = Plan::new(&sweep) {
             let at: &[&str] = if self.file.value_span(&["sampler"]).is_some() { &["sampler"] } else { &["vary"] };
-            return Err(self.err(at, message, None));
+            return Err(self.err(at, message.to_string(), None));
         }
         Ok(sweep)
     }

@@ -36,7 +36,7 @@ pub fn retarget(input: &Path, output: &Path, target: Option<Target>) -> Result<u
             continue;
         }
         let record = parser.parse(&line).map_err(|m| file.error(m))?;
-        let time = record.number(time_at).map_err(|m| file.error(format!("actuation_time_s: {m}")))?;
+        let time = record.number(time_at, "actuation_time_s").map_err(|m| file.error(m))?;
         let error = target.and_then(|t| time.map(|a| t.error(a)));
         let inside = target.filter(|t| t.window_s.is_some()).map(|t| t.in_window(time));
         first.clear();
@@ -46,7 +46,7 @@ pub fn retarget(input: &Path, output: &Path, target: Option<Target>) -> Result<u
             &mut first,
         );
         let text = String::from_utf8(std::mem::take(&mut first))
-            .map_err(|_| file.error("a row is not UTF-8 after setting actuation_error_s".into()))?;
+            .map_err(|_| file.error("a row is not UTF-8 after setting actuation_error_s"))?;
         let record = parser.parse(&text).map_err(|m| file.error(m))?;
         let mut bytes = Vec::with_capacity(text.len() + 8);
         record.with_field(window_at, inside.map(|b| if b { "true" } else { "false" }).unwrap_or(null), &mut bytes);

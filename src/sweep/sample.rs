@@ -66,52 +66,82 @@ pub struct Plan {
     len: u64,
 }
 
+/// Why a sweep has no plan: a sampler and domains that do not fit, or too many cases.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PlanError {
+    /// A grid axis given as a `range`.
+    #[error("`{0}`: a grid takes `values`, `linspace` or `logspace`, not `range`")]
+    RangeInGrid(String),
+    /// A grid over the case limit (`product` is its axes' lengths, `a × b`).
+    #[error("the grid has {product} = {cases} cases, more than the limit of {limit}")]
+    GridTooLarge { product: String, cases: u64, limit: u64 },
+    /// A grid over 2^64 cases.
+    #[error("the grid has {product} cases, more than 2^64 (the limit is {limit})")]
+    GridOverflow { product: String, limit: u64 },
+    /// A sampler without `samples`.
+    #[error("the {0} sampler needs `samples`")]
+    NoSamples(&'static str),
+    /// `samples` outside its range.
+    #[error("`samples` must lie in [1, {cap}], but is {samples}")]
+    Samples { cap: u64, samples: u64 },
+    /// More Sobol' dimensions than the sequence has.
+    #[error("the sobol sampler takes at most {max} parameters, but the sweep has {params}")]
+    SobolDimensions { max: usize, params: usize },
+    /// A grid axis under a sampler.
+    #[error("`{key}`: the {sampler} sampler takes `range` or `values`, not a grid axis")]
+    GridAxisSampled { key: String, sampler: &'static str },
+    /// A Saltelli design without `samples`.
+    #[error("the saltelli design needs `samples`, its number of rows")]
+    SaltelliNoSamples,
+    /// A Saltelli parameter that is not a `range`.
+    #[error("`{0}`: the saltelli design takes `range` parameters only")]
+    SaltelliNotRange(String),
+    /// A Saltelli design with no parameter, or too many.
+    #[error("the saltelli design takes 1 to {max} `range` parameters, but has {params}")]
+    SaltelliParams { max: usize, params: usize },
+    /// A Saltelli design with too few or too many rows.
+    #[error("the saltelli design takes 2 to {max} rows, but has {rows}")]
+    SaltelliRows { max: u64, rows: u64 },
+    /// A Saltelli design over the case limit.
+    #[error("the saltelli design has {rows} × {per_row} = {runs} runs, more than the limit of {limit}")]
+    SaltelliTooLarge { rows: u64, per_row: usize, runs: u64, limit: u64 },
+}
+
 impl Plan {
     /// The plan of `sweep`; `Err` names the limit a too-large plan exceeds.
-    pub fn new(sweep: &Sweep) -> Result<Plan, String> {
+    pub fn new(sweep: &Sweep) -> Result<Plan, PlanError> {
         Plan::with_limit(sweep, MAX_CASES)
     }
 
     /// The plan of `sweep`, with at most `limit` cases.
-    pub fn with_limit(sweep: &Sweep, limit: u64) -> Result<Plan, String> {
+    pub fn with_limit(sweep: &Sweep, limit: u64) -> Result<Plan, PlanError> {
         let params = sweep.params.clone();
         let mut counts = Vec::new();
         let len = match sweep.sampler {
             Sampler::Grid => {
                 for p in &params {
-                    counts.push(p.domain.grid_len().ok_or_else(|| {
-                        format!("`{}`: a grid takes `values`, `linspace` or `logspace`, not `range`", p.key)
-                    })?);
+                    counts.push(p.domain.grid_len().ok_or_else(|| PlanError::RangeInGrid(p.key.clone()))?);
                 }
                 let total = counts.iter().try_fold(1u64, |acc, &n| acc.checked_mul(n));
                 let product = counts.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(" × ");
                 match total {
                     Some(t) if t <= limit => t,
-                    Some(t) => {
-                        return Err(format!("the grid has {product} = {t} cases, more than the limit of {limit}"))
-                    }
-                    None => return Err(format!("the grid has {product} cases, more than 2^64 (the limit is {limit})")),
+                    Some(cases) => return Err(PlanError::GridTooLarge { product, cases, limit }),
+                    None => return Err(PlanError::GridOverflow { product, limit }),
                 }
             }
             Sampler::Saltelli => saltelli_len(sweep, limit)?,
             Sampler::Lhs | Sampler::Sobol => {
-                let n = sweep.samples.ok_or_else(|| format!("the {} sampler needs `samples`", sweep.sampler.name()))?;
+                let n = sweep.samples.ok_or(PlanError::NoSamples(sweep.sampler.name()))?;
                 let cap = if sweep.sampler == Sampler::Sobol { limit.min(SOBOL_MAX_SAMPLES) } else { limit };
                 if n == 0 || n > cap {
-                    return Err(format!("`samples` must lie in [1, {cap}], but is {n}"));
+                    return Err(PlanError::Samples { cap, samples: n });
                 }
                 if sweep.sampler == Sampler::Sobol && params.len() > SOBOL_MAX_DIMENSIONS {
-                    return Err(format!(
-                        "the sobol sampler takes at most {SOBOL_MAX_DIMENSIONS} parameters, but the sweep has {}",
-                        params.len()
-                    ));
+                    return Err(PlanError::SobolDimensions { max: SOBOL_MAX_DIMENSIONS, params: params.len() });
                 }
                 if let Some(p) = params.iter().find(|p| !p.domain.is_sampled()) {
-                    return Err(format!(
-                        "`{}`: the {} sampler takes `range` or `values`, not a grid axis",
-                        p.key,
-                        sweep.sampler.name()
-                    ));
+                    return Err(PlanError::GridAxisSampled { key: p.key.clone(), sampler: sweep.sampler.name() });
                 }
                 n
             }
@@ -323,24 +353,21 @@ pub fn saltelli_replicates(rows: u64) -> u32 {
 }
 
 /// The number of cases of a Saltelli plan: `samples (k + 2)` for `k` ranges.
-fn saltelli_len(sweep: &Sweep, limit: u64) -> Result<u64, String> {
+fn saltelli_len(sweep: &Sweep, limit: u64) -> Result<u64, PlanError> {
     let k = sweep.params.len();
-    let n = sweep.samples.ok_or("the saltelli design needs `samples`, its number of rows")?;
+    let n = sweep.samples.ok_or(PlanError::SaltelliNoSamples)?;
     if let Some(p) = sweep.params.iter().find(|p| !matches!(p.domain, Domain::Range { .. })) {
-        return Err(format!("`{}`: the saltelli design takes `range` parameters only", p.key));
+        return Err(PlanError::SaltelliNotRange(p.key.clone()));
     }
     if k == 0 || 2 * k > SOBOL_MAX_DIMENSIONS {
-        return Err(format!(
-            "the saltelli design takes 1 to {} `range` parameters, but has {k}",
-            SOBOL_MAX_DIMENSIONS / 2
-        ));
+        return Err(PlanError::SaltelliParams { max: SOBOL_MAX_DIMENSIONS / 2, params: k });
     }
     if !(2..=SOBOL_MAX_SAMPLES).contains(&n) {
-        return Err(format!("the saltelli design takes 2 to {SOBOL_MAX_SAMPLES} rows, but has {n}"));
+        return Err(PlanError::SaltelliRows { max: SOBOL_MAX_SAMPLES, rows: n });
     }
     let len = n * (k as u64 + 2);
     if len > limit {
-        return Err(format!("the saltelli design has {n} × {} = {len} runs, more than the limit of {limit}", k + 2));
+        return Err(PlanError::SaltelliTooLarge { rows: n, per_row: k + 2, runs: len, limit });
     }
     Ok(len)
 }

@@ -23,8 +23,8 @@ use super::engine::{CaseResult, Engine};
 use super::results::{Columns, FileFormat, Record, RowInfo};
 use super::run::{for_each_row, PipelineError};
 use super::spec::{Domain, Sweep};
-use super::{Metric, Plan, Sampler, SWEEP_SCHEMA_VERSION};
-use crate::design::apply::KeyedDesign;
+use super::{Metric, Plan, PlanError, Sampler, SWEEP_SCHEMA_VERSION};
+use crate::design::apply::{KeyedDesign, ValueError};
 use crate::numerics::sobol::{self, IndexEstimate, SaltelliOutputs};
 use crate::robust::stats::replicate_interval;
 use crate::sim::RunOptions;
@@ -37,7 +37,7 @@ pub const DEFAULT_ROWS: u64 = 1024;
 /// The Saltelli sweep of `sweep` with `n` rows: its `range` parameters (others are held at the
 /// base value), no `[robustness]` (each point runs the nominal model), the same seed,
 /// objectives and constraints. With the notes that say what was left out.
-pub fn saltelli(sweep: &Sweep, n: u64) -> Result<(Sweep, Vec<String>), String> {
+pub fn saltelli(sweep: &Sweep, n: u64) -> Result<(Sweep, Vec<String>), PlanError> {
     let mut notes = Vec::new();
     let (ranges, held): (Vec<_>, Vec<_>) =
         sweep.params.iter().cloned().partition(|p| matches!(p.domain, Domain::Range { .. }));
@@ -77,8 +77,8 @@ pub struct Sensitivity {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SensitivityError {
     /// The Saltelli design cannot be planned from the sweep.
-    #[error("{0}")]
-    Design(String),
+    #[error(transparent)]
+    Design(#[from] PlanError),
     /// A run failed: its status is not `ok`, or its case cannot be built on the base design.
     #[error("sensitivity run {at} failed: {why}")]
     Failed { at: RunAt, why: String },
@@ -137,7 +137,7 @@ impl Finished<'_> {
             return Err(SensitivityError::Failed { at, why: format!("{}: {}", self.status, self.message) });
         }
         let (t_end, length_mm) = if verify || !self.closes {
-            bounds(keyed, plan, k).map_err(|why| SensitivityError::Failed { at, why })?
+            bounds(keyed, plan, k).map_err(|e| SensitivityError::Failed { at, why: e.to_string() })?
         } else {
             (f64::INFINITY, f64::INFINITY)
         };
@@ -157,15 +157,15 @@ impl Finished<'_> {
 
 /// The run time `t_end` (s; the censoring time of a case that never closes) and the strip
 /// length (mm) of case `k`.
-fn bounds(keyed: &KeyedDesign, plan: &Plan, k: u64) -> Result<(f64, f64), String> {
+fn bounds(keyed: &KeyedDesign, plan: &Plan, k: u64) -> Result<(f64, f64), ValueError> {
     let spec = case_inputs(keyed, plan, k)?.spec();
     Ok((spec.t_end, spec.strip_length * 1e3))
 }
 
 fn from_case(r: &CaseResult) -> Finished<'_> {
     Finished {
-        ok: r.status == "ok",
-        status: r.status,
+        ok: r.status.is_ok(),
+        status: r.status.name(),
         message: r.message.as_deref().unwrap_or(""),
         closes: r.closes,
         actuation: r.metrics.actuation_time_s,
@@ -185,7 +185,7 @@ pub fn run_with_progress(
     sweep: &Sweep,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<Sensitivity, SensitivityError> {
-    let plan = Plan::new(sweep).map_err(SensitivityError::Design)?;
+    let plan = Plan::new(sweep)?;
     let hash = base_hash(keyed.design, keyed.catalog, &sweep.params);
     let engine = Engine::new(sweep, &plan, *keyed, &hash, RunOptions::default(), FileFormat::Csv);
     let values: Vec<[f64; 3]> = (0..plan.len())
@@ -206,7 +206,7 @@ pub fn run_with_progress(
 /// sensitivity --runs`, or of `bmac sweep merge` over its shards) and estimate the indices.
 /// Every case of the plan must be present, each checked against the plan's case id.
 pub fn from_results(keyed: &KeyedDesign, sweep: &Sweep, path: &Path) -> Result<Sensitivity, PipelineError> {
-    let plan = Plan::new(sweep).map_err(PipelineError::Usage)?;
+    let plan = Plan::new(sweep).map_err(|e| PipelineError::Usage(e.to_string()))?;
     let hash = base_hash(keyed.design, keyed.catalog, &sweep.params);
     let keys: Vec<&str> = plan.keys().collect();
     let ids = CaseIds::new(SWEEP_SCHEMA_VERSION, &hash, &keys);

@@ -30,6 +30,7 @@
 pub use super::ladder::{ladder, MAX_DOUBLINGS};
 use super::size_budget::over_limit;
 pub use super::size_budget::{ModelCount, SearchCost};
+use super::status::CaseStatus;
 use crate::design::apply::{KeyValue, KeyedDesign};
 use crate::design::keys::is_name_key;
 use crate::design::DesignInputs;
@@ -66,7 +67,7 @@ impl SizeTarget {
     }
 
     fn of(self, e: &Evaluation) -> Option<f64> {
-        if e.status != "ok" {
+        if !e.status.is_ok() {
             return None;
         }
         match self {
@@ -89,8 +90,8 @@ pub struct Evaluation {
     pub tip_travel_max_mm: Option<f64>,
     /// Travel beyond the gap, mm.
     pub margin_mm: Option<f64>,
-    /// The run's status name.
-    pub status: &'static str,
+    /// How the run ended.
+    pub status: CaseStatus,
     /// What went wrong, if the status is not ok.
     pub detail: Option<String>,
     /// `reduced` (the closed-form front) or `full` (HSMAC).
@@ -558,7 +559,7 @@ fn evaluation(x: f64, spec: &sim::ValveSpec, r: &sim::RunResult) -> Evaluation {
         actuation_time_s: r.actuation_time.filter(|_| ok),
         tip_travel_max_mm: travel.filter(|_| ok),
         margin_mm: travel.filter(|_| ok).map(|t| t - spec.gap * 1e3),
-        status: r.status.name(),
+        status: CaseStatus::of(&r.status),
         detail: r.status.detail(),
         fidelity: r.flow_model.fidelity(),
         beam_model: r.beam_model.name(),

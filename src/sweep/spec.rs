@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use super::objectives::{Constraint, Objective, Target};
 use super::sample::Plan;
 use super::schema::{Sampler, Scale};
+use crate::design::apply::KeyError;
 use crate::design::keys::{is_name_key, key_segments};
 use crate::design::robustness::Robustness;
 
@@ -50,7 +51,7 @@ impl Sweep {
     }
 
     /// The case list. Infallible for a sweep from [`parse`], which has checked the size.
-    pub fn plan(&self) -> Result<Plan, String> {
+    pub fn plan(&self) -> Result<Plan, super::sample::PlanError> {
         Plan::new(self)
     }
 }
@@ -163,12 +164,12 @@ pub trait KeyCatalog {
     /// [`Rule::message`](crate::design::rules::Rule::message) words it: the rule broken and
     /// the value found (e.g. `must lie in [1e-6, 1000000] (…), but is -2`), or for a name
     /// the reason it is unknown.
-    fn check(&self, key: &str, value: &ParamValue) -> Result<(), String>;
+    fn check(&self, key: &str, value: &ParamValue) -> Result<(), KeyError>;
 
     /// The base design's value of the numeric `key`, in its unit (what a `[robustness]`
     /// spread perturbs), or why it has none.
-    fn nominal(&self, key: &str) -> Result<f64, String> {
-        Err(format!("the base design has no value for `{key}`"))
+    fn nominal(&self, key: &str) -> Result<f64, KeyError> {
+        Err(KeyError::NoValue(key.to_string()))
     }
 
     /// Keys to suggest for an unknown one ("did you mean"); none by default.

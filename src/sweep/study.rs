@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use crate::design::{Catalog, Design, DesignError, SourceFile};
 use crate::sweep::base::{base_hash, BaseKeys};
 use crate::sweep::case_id::CaseIds;
-use crate::sweep::{self, Plan, Sweep, SWEEP_SCHEMA_VERSION};
+use crate::sweep::{self, Plan, PlanError, Sweep, SWEEP_SCHEMA_VERSION};
 
 /// Why a sweep could not be loaded.
 #[derive(Debug, thiserror::Error)]
@@ -18,7 +18,15 @@ pub enum StudyError {
     /// The sweep's plan cannot be made (too many cases, a sampler's limits), or its Saltelli
     /// sweep cannot.
     #[error("{0}")]
-    Plan(String),
+    Plan(#[from] PlanError),
+    /// The Saltelli sweep of the sweep file cannot be planned.
+    #[error("{}: sensitivity: {source}", path.display())]
+    Saltelli {
+        /// The sweep file.
+        path: PathBuf,
+        /// Why.
+        source: PlanError,
+    },
 }
 
 /// A sweep file checked against its base design.
@@ -51,7 +59,7 @@ pub fn load(path: &Path, catalog: Catalog) -> Result<Loaded, StudyError> {
     // The sweep file's [target] replaces the base design's; without one, the base's holds.
     sweep.target = sweep.target.or(design.target);
     sweep::validate(&sweep, &file, &BaseKeys::new(&design, &catalog))?;
-    let plan = sweep.plan().map_err(StudyError::Plan)?;
+    let plan = sweep.plan()?;
     let base_hash = base_hash(&design, &catalog, &sweep.params);
     let sweep_sha256 = sweep_sha256(&file.text);
     Ok(Loaded { path: path.to_path_buf(), sweep, file, catalog, design, plan, base_hash, sweep_sha256 })
@@ -79,7 +87,7 @@ fn base_unreadable(e: DesignError, sweep_file: &SourceFile) -> DesignError {
 /// `loaded` made the Saltelli sweep of `n` rows that `bmac sensitivity` runs (its plan and
 /// base hash with it), with the notes on what it leaves out.
 pub fn into_saltelli(loaded: Loaded, n: u64) -> Result<(Loaded, Vec<String>), StudyError> {
-    let at = |m: String| StudyError::Plan(format!("{}: sensitivity: {m}", loaded.path.display()));
+    let at = |source: PlanError| StudyError::Saltelli { path: loaded.path.clone(), source };
     let (sweep, notes) = crate::sweep::sensitivity::saltelli(&loaded.sweep, n).map_err(at)?;
     let plan = Plan::new(&sweep).map_err(at)?;
     let base_hash = base_hash(&loaded.design, &loaded.catalog, &sweep.params);

@@ -151,7 +151,7 @@ pub fn check_sweep(text: &str) -> String {
         }
         Ok(sweep) => match sweep.plan() {
             Ok(_) => "plan".into(),
-            Err(e) => format!("plan refused: {}", outcome_kind(&e)),
+            Err(e) => format!("plan refused: {}", outcome_kind(&e.to_string())),
         },
     }
 }

@@ -4,6 +4,7 @@
 use std::collections::BTreeSet;
 use std::path::PathBuf;
 
+use bmac::design::apply::KeyError;
 use bmac::design::error::Located;
 use bmac::design::{rules, Catalog, DesignError, SourceFile};
 use bmac::sweep::{self, Domain, KeyCatalog, ParamValue, Sampler, SelectRule, Sweep};
@@ -387,7 +388,7 @@ impl KeyCatalog for BaseKeys {
         self.keys.contains(key)
     }
 
-    fn check(&self, key: &str, value: &ParamValue) -> Result<(), String> {
+    fn check(&self, key: &str, value: &ParamValue) -> Result<(), KeyError> {
         match value {
             ParamValue::Number(x) => {
                 let rule = if key.starts_with("feed.channel[") && key.ends_with(".length_mm") {
@@ -400,11 +401,11 @@ impl KeyCatalog for BaseKeys {
                 if rule.accepts(*x) {
                     Ok(())
                 } else {
-                    Err(rule.message(*x))
+                    Err(KeyError::Rule(rule.message(*x)))
                 }
             }
             ParamValue::Name(n) if key.ends_with("grade") && !self.catalog.paper.contains_key(n) => {
-                Err(format!("unknown paper grade `{n}` in the catalog"))
+                Err(KeyError::NotInCatalog { section: "paper".into(), name: n.clone() })
             }
             ParamValue::Name(_) => Ok(()),
         }
@@ -458,7 +459,7 @@ fn value_out_of_its_physical_range() {
     let text =
         edit("\n[target]", "\n[[vary]]\nkey = \"paper.grade\"\nvalues = [\"whatman-41\", \"whatman-14\"]\n\n[target]");
     let e = validate(&text).unwrap_err();
-    check_error(&e, pos(&text, "\"whatman-14\""), "vary[2].values[1]", &["unknown paper grade `whatman-14`"]);
+    check_error(&e, pos(&text, "\"whatman-14\""), "vary[2].values[1]", &["unknown paper entry `whatman-14`"]);
 }
 
 #[test]

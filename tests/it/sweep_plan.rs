@@ -52,7 +52,7 @@ fn grid_is_the_full_factorial_last_key_fastest() {
 fn grid_limit_is_stated() {
     let s = sweep_of("", GRID3);
     let e = Plan::with_limit(&s, 23).unwrap_err();
-    assert_eq!(e, "the grid has 2 × 3 × 4 = 24 cases, more than the limit of 23");
+    assert_eq!(e.to_string(), "the grid has 2 × 3 × 4 = 24 cases, more than the limit of 23");
     assert_eq!(Plan::with_limit(&s, 24).unwrap().len(), 24);
 }
 

@@ -212,7 +212,7 @@ fn deflection_plots(
     let xs: Vec<f64> = (0..=200).map(|k| x_max * k as f64 / 200.0).collect();
     let lengths =
         if time { model.wetted_lengths(&Abscissa::Time(xs.clone())) } else { xs.iter().map(|l| l * 1e-3).collect() };
-    let curve = model.travel_mm(&result.fit.values, &lengths).map_err(CliError::Failed)?;
+    let curve = model.travel_mm(&result.fit.values, &lengths).map_err(|e| CliError::Failed(e.to_string()))?;
     let x_label = if time { "time (s)" } else { "wetted length (mm)" };
     let chart = LineChart::new(
         format!("Deflection of the {} point: eps_max = {:.5}", model.point.name(), result.fit.values[0]),

@@ -43,7 +43,7 @@ pub fn compare(cli: &Cli, args: &CompareArgs) -> Result<String, CliError> {
     let keyed = KeyedDesign { design: &loaded.design, catalog: &loaded.catalog };
     let target = loaded.sweep.target.or(loaded.design.target);
     let c = compare_cases(&keyed, &loaded.plan, ((ka, &args.case_a), (kb, &args.case_b)), r, target)
-        .map_err(CliError::Failed)?;
+        .map_err(|e| CliError::Failed(e.to_string()))?;
     Ok(match args.format {
         Format::Json => to_json(&serde_json::json!({
             "schema": "bmac.sweep-compare/1",

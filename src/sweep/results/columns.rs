@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use super::row::RowError;
 use crate::sweep::metrics::Metric;
 
 /// The columns after the metrics.
@@ -71,35 +72,39 @@ impl Columns {
 
     /// The columns named by a file's header (or first JSON line): `case_id`, `case_index`,
     /// the keys, the metrics and [`TAIL`], in that order.
-    pub fn from_names(names: Vec<String>) -> Result<Columns, String> {
+    pub fn from_names(names: Vec<String>) -> Result<Columns, RowError> {
         let fixed = Metric::ALL.len() + TAIL.len();
         let has = |c: &str| names.iter().any(|n| n == c);
         if has("tip_travel_max_p95_mm") && !has("p_closes_ci95_lo") {
-            return Err("a results file of an older bmac: it has no interval columns (`p_closes_ci95_lo`, …, \
+            return Err(RowError::Header(
+                "a results file of an older bmac: it has no interval columns (`p_closes_ci95_lo`, …, \
                         added with common random numbers); rerun the sweep with this version"
-                .into());
+                    .into(),
+            ));
         }
         if has("tip_travel_max_p95_mm_ci95_hi") && !has("midplane_travel_max_mm") {
-            return Err("a results file of an older bmac: it has no `midplane_travel_max_mm` column (added when the \
+            return Err(RowError::Header(
+                "a results file of an older bmac: it has no `midplane_travel_max_mm` column (added when the \
                         gap became the clearance to the strip's facing surface, which moved `tip_travel_max_mm` to \
                         the tip's facing corner); rerun the sweep with this version"
-                .into());
+                    .into(),
+            ));
         }
         if names.len() < 2 + fixed || names[0] != "case_id" || names[1] != "case_index" {
-            return Err(format!(
+            return Err(RowError::Header(format!(
                 "not a bmac sweep results file: the columns must start with case_id, case_index (found {})",
                 names.iter().take(3).cloned().collect::<Vec<_>>().join(", ")
-            ));
+            )));
         }
         let keys = names.len() - 2 - fixed;
         let expected = Columns::for_keys(names[2..2 + keys].iter().map(String::as_str));
         if let Some(i) = (0..names.len()).find(|&i| names[i] != expected.names[i]) {
-            return Err(format!(
+            return Err(RowError::Header(format!(
                 "not a bmac sweep results file: column {} is `{}`, expected `{}`",
                 i + 1,
                 names[i],
                 expected.names[i]
-            ));
+            )));
         }
         Ok(expected)
     }

@@ -5,7 +5,7 @@ use std::io::{BufRead, BufReader, Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 
 use super::columns::{Columns, FileFormat};
-use super::row::{LineParser, Splitter};
+use super::row::{LineParser, RowError, Splitter};
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("{path}{}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
@@ -47,7 +47,7 @@ impl ResultsFile {
             return Ok(None);
         }
         let text = first.trim_end_matches(['\n', '\r']);
-        let (format, columns, data_start) = header(text, n as u64).map_err(|m| err(Some(1), m))?;
+        let (format, columns, data_start) = header(text, n as u64).map_err(|m| err(Some(1), m.to_string()))?;
         reader.seek(SeekFrom::Start(data_start)).map_err(|e| err(None, format!("cannot read: {e}")))?;
         Ok(Some(ResultsFile {
             path: path.to_path_buf(),
@@ -94,15 +94,15 @@ impl ResultsFile {
     }
 
     /// An error on the last line read.
-    pub fn error(&self, message: String) -> ReadError {
-        ReadError { path: self.path.display().to_string(), line: Some(self.line_no), message }
+    pub fn error(&self, message: impl std::fmt::Display) -> ReadError {
+        ReadError { path: self.path.display().to_string(), line: Some(self.line_no), message: message.to_string() }
     }
 }
 
 /// A results file's format, columns and the byte offset of its first row, from its first line
 /// `text` (of `len` bytes with its line break): a JSON object begins a JSON Lines file, whose
 /// first line is a row; anything else is a CSV header.
-fn header(text: &str, len: u64) -> Result<(FileFormat, Columns, u64), String> {
+fn header(text: &str, len: u64) -> Result<(FileFormat, Columns, u64), RowError> {
     let (format, start) =
         if text.trim_start().starts_with('{') { (FileFormat::Jsonl, 0) } else { (FileFormat::Csv, len) };
     let names = Splitter::new(format).names(text)?;

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use super::columns::{put_whole, FileFormat};
 use super::file::ReadError;
-use super::row::{LineParser, Splitter};
+use super::row::{LineParser, RowError, Splitter};
 
 /// A set of case indices, one bit each.
 #[derive(Debug, Clone, Default)]
@@ -120,7 +120,7 @@ impl Cursor {
         while self.line.ends_with(['\n', '\r']) {
             self.line.pop();
         }
-        let (case, start, end) = self.splitter.locate(&self.line, rank_at).map_err(err)?;
+        let (case, start, end) = self.splitter.locate(&self.line, rank_at).map_err(|e| err(e.to_string()))?;
         (self.case, self.rank) = (case, (start, end));
         Ok(())
     }
@@ -221,10 +221,10 @@ pub fn rewrite_run(
         let text = std::str::from_utf8(&buf[..end]).map_err(|e| err(format!("not UTF-8: {e}")))?;
         let cuts = line_cuts(text, pieces);
         let ranked = RankLines { format, rank_at, rank, keep };
-        let parts: Vec<Result<Rewritten, String>> =
+        let parts: Vec<Result<Rewritten, RowError>> =
             cuts.par_windows(2).map(|w| ranked.rewrite(&text[w[0]..w[1]])).collect();
         for part in parts {
-            let (bytes, n, k) = part.map_err(err)?;
+            let (bytes, n, k) = part.map_err(|e| err(e.to_string()))?;
             out.write_all(&bytes).map_err(io)?;
             rows += n;
             kept.extend(k);
@@ -262,7 +262,7 @@ struct RankLines<'a> {
 
 impl RankLines<'_> {
     /// The rows of `part` with their ranks, the row count, and the kept rows.
-    fn rewrite(&self, part: &str) -> Result<Rewritten, String> {
+    fn rewrite(&self, part: &str) -> Result<Rewritten, RowError> {
         let null = if self.format == FileFormat::Jsonl { "null" } else { "" };
         let mut out = Vec::with_capacity(part.len() + part.len() / 32);
         let mut splitter = Splitter::new(self.format);

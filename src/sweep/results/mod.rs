@@ -30,7 +30,7 @@ pub mod row;
 pub use columns::{push_csv_text, put_csv_text, put_json_text, put_whole, Columns, FileFormat, TAIL};
 pub use file::{read_text, ReadError, ResultsFile};
 pub use merge::{merge_runs, rewrite_run, CaseSet, Run, RunTracker, MAX_RUNS};
-pub use row::{objective_values, row_info, LineParser, Record, RowInfo, Splitter};
+pub use row::{objective_values, row_info, LineParser, Record, RowError, RowInfo, Splitter};
 
 #[cfg(test)]
 mod tests;

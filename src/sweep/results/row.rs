@@ -39,6 +39,66 @@ struct Span {
     kind: Kind,
 }
 
+/// Why a line is not a results row, or a header not a results file's.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum RowError {
+    /// Not JSON, or not a flat object (serde_json's words).
+    #[error("{0}")]
+    Json(String),
+    /// A line break that ends the row before its line does.
+    #[error("a line break inside a row at byte {0}")]
+    LineBreak(usize),
+    /// A row's fields longer than the line (never, for a line CSV can read).
+    #[error("a row longer than its line")]
+    TooLong,
+    /// Too few or too many fields.
+    #[error("{found} fields, expected {expected}")]
+    FieldCount {
+        /// The fields found.
+        found: usize,
+        /// The columns.
+        expected: usize,
+    },
+    /// Fewer fields than the one looked for.
+    #[error("{found} fields, expected more than {column}")]
+    TooFewFields {
+        /// The fields found.
+        found: usize,
+        /// The field looked for (0-based).
+        column: usize,
+    },
+    /// A JSON row whose key is not the column's name.
+    #[error("field {field} is `{found}`, expected `{expected}`")]
+    Key {
+        /// The field, 1-based.
+        field: usize,
+        /// Its key.
+        found: String,
+        /// The column's name.
+        expected: String,
+    },
+    /// A case index that is not a whole number.
+    #[error("case_index `{0}` is not a whole number")]
+    CaseIndex(String),
+    /// A case index beyond any plan.
+    #[error("case_index {0} is beyond the largest plan ({MAX_CASES} cases)")]
+    CaseBeyond(u64),
+    /// A case id that is not 16 hex digits.
+    #[error("case_id `{0}` is not 16 hex digits")]
+    CaseId(String),
+    /// A metric's field that is not a number.
+    #[error("{metric}: `{text}` is not a number")]
+    NotANumber {
+        /// The column.
+        metric: String,
+        /// Its text.
+        text: String,
+    },
+    /// A header of an older bmac, or not of a results file (the reason in words).
+    #[error("{0}")]
+    Header(String),
+}
+
 /// Splits lines of one format into fields, keeping each field's span. Holds its buffers
 /// across lines.
 #[derive(Debug, Clone)]
@@ -66,7 +126,7 @@ impl Splitter {
 
     /// Split `line` (without its line break) into at most `limit` fields (CSV; a JSON line is
     /// split whole).
-    fn split(&mut self, line: &str, limit: usize) -> Result<(), String> {
+    fn split(&mut self, line: &str, limit: usize) -> Result<(), RowError> {
         self.spans.clear();
         self.keys.clear();
         match self.format {
@@ -74,7 +134,7 @@ impl Splitter {
             FileFormat::Jsonl => {
                 let fields = JsonFields { line, keys: &mut self.keys, spans: &mut self.spans };
                 let mut de = serde_json::Deserializer::from_str(line);
-                fields.deserialize(&mut de).and_then(|()| de.end()).map_err(|e| e.to_string())
+                fields.deserialize(&mut de).and_then(|()| de.end()).map_err(|e| RowError::Json(e.to_string()))
             }
         }
     }
@@ -82,7 +142,7 @@ impl Splitter {
     /// Split a CSV line. A line without quotes (almost every row) is read whole by
     /// `read_record`, and its fields' spans are its unescaped ends; a line with quotes is read
     /// a field at a time, which gives each field's span in the line.
-    fn split_csv(&mut self, line: &str, limit: usize) -> Result<(), String> {
+    fn split_csv(&mut self, line: &str, limit: usize) -> Result<(), RowError> {
         let b = line.as_bytes();
         self.csv.reset();
         // The unescaped text is never longer than the line, nor are there more fields than
@@ -100,13 +160,9 @@ impl Splitter {
             (pos, fields) = (pos + nin, fields + nend);
             match res {
                 ReadRecordResult::InputEmpty => continue,
-                ReadRecordResult::Record if pos < b.len() => {
-                    return Err(format!("a line break inside a row at byte {pos}"))
-                }
+                ReadRecordResult::Record if pos < b.len() => return Err(RowError::LineBreak(pos)),
                 ReadRecordResult::Record | ReadRecordResult::End => break,
-                ReadRecordResult::OutputFull | ReadRecordResult::OutputEndsFull => {
-                    return Err("a row longer than its line".into())
-                }
+                ReadRecordResult::OutputFull | ReadRecordResult::OutputEndsFull => return Err(RowError::TooLong),
             }
         }
         let mut start = 0;
@@ -120,7 +176,7 @@ impl Splitter {
 
     /// Split a CSV line with quotes a field at a time, each field's span read from the bytes
     /// it took.
-    fn split_quoted(&mut self, b: &[u8], limit: usize) -> Result<(), String> {
+    fn split_quoted(&mut self, b: &[u8], limit: usize) -> Result<(), RowError> {
         let (mut pos, mut used) = (0, 0);
         while self.spans.len() < limit {
             let (start, text_start) = (pos, used);
@@ -129,13 +185,13 @@ impl Splitter {
                 (pos, used) = (pos + nin, used + nout);
                 match res {
                     ReadFieldResult::InputEmpty => continue,
-                    ReadFieldResult::OutputFull => return Err("a field longer than its line".into()),
+                    ReadFieldResult::OutputFull => return Err(RowError::TooLong),
                     ReadFieldResult::Field { record_end } => break record_end,
                     ReadFieldResult::End => return Ok(()),
                 }
             };
             if ended && pos < b.len() {
-                return Err(format!("a line break inside a row at byte {pos}"));
+                return Err(RowError::LineBreak(pos));
             }
             let mut raw = start..if ended { pos } else { pos - 1 };
             let mut kind = Kind::Plain;
@@ -156,25 +212,25 @@ impl Splitter {
     /// The case index of a row and the byte span of its field `col` (its text, inside quotes
     /// for a quoted CSV field), splitting no further than that field: what rewriting a row
     /// with its rank needs.
-    pub fn locate(&mut self, line: &str, col: usize) -> Result<(u64, usize, usize), String> {
+    pub fn locate(&mut self, line: &str, col: usize) -> Result<(u64, usize, usize), RowError> {
         self.split(line, col + 1)?;
         if self.spans.len() <= col.max(1) {
-            return Err(format!("{} fields, expected more than {col}", self.spans.len()));
+            return Err(RowError::TooFewFields { found: self.spans.len(), column: col });
         }
         let record = Record { line, spans: &self.spans, text: &self.text };
         let index = record.text(1);
-        let case = index.parse::<u64>().map_err(|_| format!("case_index `{index}` is not a whole number"))?;
+        let case = index.parse::<u64>().map_err(|_| RowError::CaseIndex(index.into_owned()))?;
         Ok((case, self.spans[col].start, self.spans[col].end))
     }
 
     /// Split `line` whole.
-    pub fn fields<'a>(&'a mut self, line: &'a str) -> Result<Record<'a>, String> {
+    pub fn fields<'a>(&'a mut self, line: &'a str) -> Result<Record<'a>, RowError> {
         self.split(line, usize::MAX)?;
         Ok(Record { line, spans: &self.spans, text: &self.text })
     }
 
     /// The names a first line gives: a CSV header's fields, or a JSON row's keys.
-    pub fn names(&mut self, line: &str) -> Result<Vec<String>, String> {
+    pub fn names(&mut self, line: &str) -> Result<Vec<String>, RowError> {
         self.split(line, usize::MAX)?;
         Ok(match self.format {
             FileFormat::Jsonl => self.keys.iter().map(|k| line[k.clone()].to_string()).collect(),
@@ -272,13 +328,15 @@ impl<'a> Record<'a> {
         self.spans.is_empty()
     }
 
-    /// Field `i` as a number; `None` when empty. `Err` names the text.
-    pub fn number(&self, i: usize) -> Result<Option<f64>, String> {
+    /// Field `i` as a number; `None` when empty. `Err` names the column (`metric`) and the
+    /// text.
+    pub fn number(&self, i: usize, metric: &str) -> Result<Option<f64>, RowError> {
         let t = self.text(i);
         if t.is_empty() {
             return Ok(None);
         }
-        t.parse::<f64>().map(Some).map_err(|_| format!("`{t}` is not a number"))
+        let not_a_number = || RowError::NotANumber { metric: metric.to_string(), text: t.to_string() };
+        t.parse::<f64>().map(Some).map_err(|_| not_a_number())
     }
 
     /// The line with field `i` replaced by `text` (written as is: a number, or `null`).
@@ -307,18 +365,18 @@ impl LineParser {
     }
 
     /// Split `line` (without its newline). `Err` says what is wrong.
-    pub fn parse<'a>(&'a mut self, line: &'a str) -> Result<Record<'a>, String> {
+    pub fn parse<'a>(&'a mut self, line: &'a str) -> Result<Record<'a>, RowError> {
         let s = &mut self.splitter;
         s.split(line, usize::MAX)?;
         let names = &self.columns.names;
         if s.keys.len() == names.len() {
             if let Some(i) = (0..names.len()).find(|&i| line[s.keys[i].clone()] != names[i]) {
                 let found = &line[s.keys[i].clone()];
-                return Err(format!("field {} is `{found}`, expected `{}`", i + 1, names[i]));
+                return Err(RowError::Key { field: i + 1, found: found.to_string(), expected: names[i].clone() });
             }
         }
         if s.spans.len() != names.len() {
-            return Err(format!("{} fields, expected {}", s.spans.len(), names.len()));
+            return Err(RowError::FieldCount { found: s.spans.len(), expected: names.len() });
         }
         Ok(Record { line, spans: &s.spans, text: &s.text })
     }
@@ -340,22 +398,22 @@ pub struct RowInfo {
 }
 
 /// Read the fields of [`RowInfo`] from a record.
-pub fn row_info(record: &Record, columns: &Columns) -> Result<RowInfo, String> {
+pub fn row_info(record: &Record, columns: &Columns) -> Result<RowInfo, RowError> {
     let id = record.text(0);
     let case_id: [u8; 16] = id
         .as_bytes()
         .try_into()
         .ok()
         .filter(|b: &[u8; 16]| b.iter().all(u8::is_ascii_hexdigit))
-        .ok_or_else(|| format!("case_id `{id}` is not 16 hex digits"))?;
+        .ok_or_else(|| RowError::CaseId(id.to_string()))?;
     let index = record.text(1);
-    let case_index = index.parse::<u64>().map_err(|_| format!("case_index `{index}` is not a whole number"))?;
+    let case_index = index.parse::<u64>().map_err(|_| RowError::CaseIndex(index.to_string()))?;
     if case_index >= MAX_CASES {
-        return Err(format!("case_index {case_index} is beyond the largest plan ({MAX_CASES} cases)"));
+        return Err(RowError::CaseBeyond(case_index));
     }
     let mut metrics = CaseMetrics::default();
     for m in Metric::ALL {
-        let v = record.number(columns.metric(m)).map_err(|e| format!("{}: {e}", m.name()))?;
+        let v = record.number(columns.metric(m), m.name())?;
         metrics.set(m, v);
     }
     let ok = record.text(columns.tail("status")) == "ok";

@@ -120,7 +120,7 @@ fn columns_round_trip() {
     // mid-plane's) is refused with the reason, not misread by one column.
     let mut old = c.names.clone();
     old.retain(|n| n != "midplane_travel_max_mm");
-    let e = Columns::from_names(old).unwrap_err();
+    let e = Columns::from_names(old).unwrap_err().to_string();
     assert!(e.contains("older bmac") && e.contains("midplane_travel_max_mm"), "{e}");
     assert_eq!(c.names[c.metric(Metric::MidplaneTravelMaxMm) + 1], "closes");
 }

@@ -178,7 +178,7 @@ pub fn for_each_row(
     let (mut line, mut values, mut scratch) = (String::new(), Vec::new(), String::new());
     while let Some((_, complete)) = file.next_line(&mut line)? {
         if !complete && !line.trim().is_empty() {
-            return Err(file.error("the last row is cut short (a run killed while writing it)".into()).into());
+            return Err(file.error("the last row is cut short (a run killed while writing it)").into());
         }
         if line.trim().is_empty() {
             continue;
@@ -321,7 +321,7 @@ pub(super) fn ranked_rows(
         let k = table.case(i);
         let Some((_, line)) = kept.iter().find(|(c, _)| *c == k) else { continue };
         let n = parser.columns().len();
-        let record = parser.parse(line).map_err(PipelineError::Usage)?;
+        let record = parser.parse(line).map_err(|e| PipelineError::Usage(e.to_string()))?;
         let fields = (0..n).map(|c| record.text(c).into_owned()).collect();
         let rank = (head.ranks[i] > 0).then_some(head.ranks[i]);
         out.push(RankedRow { position: j + 1, rank, score: head.scores[j], fields, tied_with_best: ties.tied[j] });
