@@ -8,7 +8,6 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use serde_json::json;
 
 use super::progress::Progress;
 use super::sweep::{
@@ -18,7 +17,7 @@ use super::{to_json, Cli, CliError, Format, Outcome};
 use crate::design::apply::KeyedDesign;
 use crate::files::atomic::check_writable;
 use crate::files::write_atomic;
-use crate::output::sensitivity as table;
+use crate::output::sensitivity::{self as table, ShardJson};
 use crate::sim::RunOptions;
 use crate::sweep::engine::Engine;
 use crate::sweep::results::FileFormat;
@@ -219,16 +218,16 @@ fn run_into(
         rows
     );
     Ok(match args.format {
-        Format::Json => to_json(&json!({
-            "schema": "bmac.sensitivity-shard/1",
-            "shard": [shard.0, shard.1],
-            "runs_file": file.display().to_string(),
-            "plan_runs": summary.plan_cases,
-            "shard_runs": summary.shard_cases,
-            "resumed": summary.resumed,
-            "rows": summary.rows,
-            "next": finish,
-        })),
+        Format::Json => to_json(&ShardJson {
+            next: finish,
+            plan_runs: summary.plan_cases,
+            resumed: summary.resumed,
+            rows: summary.rows,
+            runs_file: file.display().to_string(),
+            schema: "bmac.sensitivity-shard/1",
+            shard: [shard.0, shard.1],
+            shard_runs: summary.shard_cases,
+        }),
         Format::Text => format!(
             "{}: shard {}/{} of the sensitivity design ({} runs): ran {}{}; wrote {} ({} rows)\n{finish}\n",
             args.sweep.display(),

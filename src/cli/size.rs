@@ -4,12 +4,12 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use serde_json::{json, Value};
 
 use super::progress::Progress;
 use super::{load_catalog, to_json, Cli, CliError, Format, Outcome};
 use crate::design::apply::KeyedDesign;
 use crate::design::keys::canonical_key;
+use crate::output::size_report::{Achievable, CostReport, SizeReport};
 use crate::sim::RunOptions;
 use crate::sweep::size::{self, g, SearchCost, SizeError, SizeSettings, SizeTarget, RELATIVE_TOLERANCE};
 
@@ -69,44 +69,31 @@ pub fn execute(cli: &Cli, args: &SizeArgs) -> Result<Outcome, CliError> {
         Err(SizeError::Key(m)) => Err(CliError::Usage(m)),
         Err(SizeError::Budget(b)) => Err(CliError::Budget(b)),
         Err(SizeError::SearchBudget { message, estimate, max_work }) => {
-            let stdout = query.failed(json!({
-                "status": "over-budget",
-                "message": message,
-                "estimate": cost_json(&estimate),
-                "max_work": max_work,
-            }));
-            Ok(Outcome { stdout, error: Some(CliError::Usage(message)) })
+            let report = SizeReport {
+                estimate: Some(CostReport::of(&estimate)),
+                max_work: Some(max_work),
+                message: Some(message.clone()),
+                ..query.report("over-budget")
+            };
+            Ok(Outcome { stdout: query.failed(&report), error: Some(CliError::Usage(message)) })
         }
         Err(SizeError::Unreachable { message, range, evaluations, cost }) => {
             let (_, unit) = target.quantity();
-            let stdout = query.failed(json!({
-                "status": "target-unreachable",
-                "message": message,
-                "achievable": range.map(|((qmin, xmin), (qmax, xmax))| json!({
-                    "min": qmin, "min_at": xmin, "max": qmax, "max_at": xmax, "unit": unit,
-                })),
-                "evaluations": evaluations,
-                "models": cost_json(&cost)["models"],
-            }));
-            Ok(Outcome { stdout, error: Some(CliError::Failed(message)) })
+            let achievable = range.map(|((min, min_at), (max, max_at))| Achievable { max, max_at, min, min_at, unit });
+            let report = SizeReport {
+                achievable: Some(achievable),
+                evaluations: Some(evaluations),
+                message: Some(message.clone()),
+                models: Some(CostReport::of(&cost).models),
+                ..query.report("target-unreachable")
+            };
+            Ok(Outcome { stdout: query.failed(&report), error: Some(CliError::Failed(message)) })
         }
         Err(SizeError::NotConverged(message)) => {
-            let stdout = query.failed(json!({"status": "not-converged", "message": message}));
-            Ok(Outcome { stdout, error: Some(CliError::Failed(message)) })
+            let report = SizeReport { message: Some(message.clone()), ..query.report("not-converged") };
+            Ok(Outcome { stdout: query.failed(&report), error: Some(CliError::Failed(message)) })
         }
     }
-}
-
-/// Runs, work and models of a search as JSON.
-fn cost_json(c: &SearchCost) -> Value {
-    json!({
-        "runs": c.runs,
-        "node_steps": c.work,
-        "seconds": c.seconds,
-        "models": c.models.iter().map(|m| json!({
-            "fidelity": m.fidelity, "beam_model": m.beam_model, "runs": m.runs, "node_steps": m.work,
-        })).collect::<Vec<_>>(),
-    })
 }
 
 /// Runs by model as text: `40 reduced (arc-exact), 3 full (fdm-dynamic)`.
@@ -144,67 +131,23 @@ struct Query<'a> {
 }
 
 impl Query<'_> {
-    /// The JSON object: the question's fields, then `extra`'s.
-    fn json(&self, extra: Value) -> Value {
-        let target = match self.target {
-            SizeTarget::Time(t) => json!({"actuation_time_s": t}),
-            SizeTarget::Travel(d) => json!({"tip_travel_max_mm": d}),
-        };
-        let mut m = json!({
-            "schema": "bmac.size/1",
-            "design": self.args.design.display().to_string(),
-            "key": self.key,
-            "target": target,
-        })
-        .as_object()
-        .cloned()
-        .unwrap_or_default();
-        if let Value::Object(e) = extra {
-            m.extend(e);
-        }
-        Value::Object(m)
+    /// The question's report with `status` and no answer.
+    fn report(&self, status: &'static str) -> SizeReport {
+        SizeReport::question(self.args.design.display().to_string(), self.key, self.target, status)
     }
 
-    /// A failed search: JSON with null results and the failure's fields; no text (the error says it).
-    fn failed(&self, extra: Value) -> String {
+    /// A failed search: JSON with null results and the failure's fields; no text (the error
+    /// says it).
+    fn failed(&self, report: &SizeReport) -> String {
         match self.args.format {
-            Format::Json => {
-                let nulls = json!({"value": null, "actuation_time_s": null, "margin_mm": null});
-                let mut v = self.json(nulls);
-                if let (Value::Object(m), Value::Object(e)) = (&mut v, extra) {
-                    m.extend(e);
-                }
-                to_json(&v)
-            }
+            Format::Json => to_json(report),
             Format::Text => String::new(),
         }
     }
 
     fn found(&self, s: &size::Sized) -> String {
-        let e = &s.evaluation;
         match self.args.format {
-            Format::Json => to_json(&self.json(json!({
-                "value": e.value,
-                "actuation_time_s": e.actuation_time_s,
-                "tip_travel_max_mm": e.tip_travel_max_mm,
-                "margin_mm": e.margin_mm,
-                "status": "ok",
-                "run_status": e.status,
-                "fidelity": e.fidelity,
-                "beam_model": e.beam_model,
-                "iterations": s.iterations,
-                "evaluations": s.evaluations,
-                "relative_tolerance": RELATIVE_TOLERANCE,
-                "other_roots": s.other_roots,
-                "within": [s.range.0, s.range.1],
-                "default_within": self.default,
-                "nominal": s.nominal,
-                "bracket": [s.bracket.0, s.bracket.1],
-                "models": cost_json(&s.cost)["models"],
-                "work": cost_json(&s.cost),
-                "estimate": cost_json(&s.estimate),
-                "max_work": s.max_work,
-            }))),
+            Format::Json => to_json(&self.report("ok").found(s, self.default)),
             Format::Text => self.found_text(s),
         }
     }

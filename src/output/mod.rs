@@ -9,6 +9,7 @@ pub mod plot;
 pub mod reproduce;
 pub mod run_plots;
 pub mod sensitivity;
+pub mod size_report;
 pub mod sweep_reports;
 pub mod table;
 pub mod vtk;

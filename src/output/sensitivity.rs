@@ -101,3 +101,26 @@ pub fn text(s: &Sensitivity, wall_time_s: f64) -> String {
     }
     out
 }
+
+/// The `bmac.sensitivity-shard/1` JSON of `bmac sensitivity --shard I/N`: what one shard
+/// ran, and the commands that finish the study. Fields in alphabetical order (the order the
+/// report has always had).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ShardJson {
+    /// The command that finishes the study once every shard has run.
+    pub next: String,
+    /// Runs in the whole Saltelli design.
+    pub plan_runs: u64,
+    /// Runs found done from an earlier call (`--resume`).
+    pub resumed: u64,
+    /// Rows in the runs file.
+    pub rows: u64,
+    /// The runs file.
+    pub runs_file: String,
+    /// `bmac.sensitivity-shard/1`.
+    pub schema: &'static str,
+    /// The shard, `[I, N]`.
+    pub shard: [u64; 2],
+    /// Runs in this shard.
+    pub shard_runs: u64,
+}
