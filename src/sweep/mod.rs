@@ -4,8 +4,10 @@
 //! hash), [`engine`] (running a case on the resolved base and writing its row), [`results`]
 //! (the columns, reading and rewriting rows), [`run`] (the run, resume, merge and rank
 //! pipelines, with memory flat in the rows), [`size`] (inverse sizing of one key) and
-//! [`sensitivity`] (Sobol indices over a sweep's Saltelli sweep) and [`study`] (a sweep file
-//! loaded and checked against its base design, for every command that reads one).
+//! [`sensitivity`] (Sobol indices over a sweep's Saltelli sweep), [`study`] (a sweep file
+//! loaded and checked against its base design, for every command that reads one),
+//! [`sidecar`] (the `.sweep` file beside a results file: what its rows were computed from)
+//! and [`status`] (how a case ended).
 //!
 //! The flow a `bmac sweep` command follows:
 //!
@@ -38,6 +40,7 @@ pub mod sample;
 pub mod schema;
 pub mod select;
 pub mod sensitivity;
+pub mod sidecar;
 pub mod size;
 pub mod size_budget;
 pub mod spec;
