@@ -194,6 +194,21 @@ T1 = 2 * math.pi / OMEGA1
 TAIL_PERIODS = 30
 
 
+def set_strip(length_m, width_m):
+    """Set the strip's length and width (module globals; the paper, tape and water as
+    above) and everything derived from them.  Without weight the width only scales EI and
+    m together, so the dynamics do not depend on it; it is set all the same."""
+    global L, WIDTH, EI_WET, EI_DRY, M_DRY, M_WET, OMEGA1, OMEGA1_DRY, T1
+    L, WIDTH = length_m, width_m
+    EI_WET = bending_stiffness(E_WET)
+    EI_DRY = bending_stiffness(E_DRY)
+    M_DRY = WIDTH * (BASIS + RHO_T * H_T)
+    M_WET = WIDTH * (BASIS + RHO_T * H_T + RHO_W * POROSITY * H_P)
+    OMEGA1 = BL1 * math.sqrt(EI_WET / (M_WET * L ** 4))
+    OMEGA1_DRY = BL1 * math.sqrt(EI_DRY / (M_DRY * L ** 4))
+    T1 = 2 * math.pi / OMEGA1
+
+
 # ----------------------------------------------------------------- continuum statics
 def z_arc(l, feed):
     """Exact unloaded tip travel with wetted length l."""
