@@ -163,15 +163,15 @@ pub fn estimate(spec: &ValveSpec, choice: &ModelChoice, reduced_loaded: bool) ->
 }
 
 /// Work of one estimated step of the reduced dynamic strip ([`arc_modal_steps`]), node-steps:
-/// calibrated on the 44 arc-modal cases of issue 18's 200-case grid over the seed valve, whose
-/// share of the grid's CPU time is about 0.72 s (`/usr/bin/time bmac sweep run --threads 2`,
-/// 2.09 s of CPU in all, split by the cases' own `wall_time_s`; 2026-12-18) against 2.8 s
-/// estimated at the 180 of before. A real step of the linearised strip (three look-ups in the
-/// panel table of `src/sim/modal_table.rs` and the exact modal step) costs about 12 µs
-/// tried, 18 µs accepted (valve A: 1 156 steps and 563 rejections in 21 ms of CPU); the
-/// estimated 400 steps a wet period overcount the later wet periods (valve A takes 90) and
-/// undercount the wetting's start (the seed at 0.5 mm: 432 in its first 0.8 wet period).
-pub const ARC_MODAL_STEP_WORK: f64 = 46.0;
+/// calibrated on the 44 arc-modal cases of issue 18's 200-case grid over the seed valve. At the
+/// linearised strip's tolerance of `1e-9 L` their share of the grid's CPU time is about 1.9 s
+/// (`/usr/bin/time bmac sweep run --threads 2`: 3.47 s of CPU in all, split by the cases' own
+/// `wall_time_s`; 2026-12-18 20:06 UTC), against 0.85 s the same way at `1e-8 L` (and 46 here
+/// then): 46 × 2.25. A real step of the linearised strip costs about 12 µs tried (valve A: 2 376
+/// steps and 1 204 rejections in 44 ms of CPU); the estimated 400 steps a wet period
+/// overcount the later wet periods and undercount the wetting's start (the seed at 0.5 mm:
+/// 1 224 in its first 0.8 wet period).
+pub const ARC_MODAL_STEP_WORK: f64 = 104.0;
 
 /// Steps of the reduced dynamic strip: about 400 per wet period of the time it steps (the
 /// wetting's start is stepped finely; measured 364 on the seed at 0.5 mm and 1 184 on valve A

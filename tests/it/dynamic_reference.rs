@@ -151,3 +151,102 @@ fn the_reduced_dynamic_strips_frames_are_its_own_shape() {
     };
     assert!((late.tip().z - plain).abs() < 1e-12, "{} against {plain}", late.tip().z);
 }
+
+/// One case of the table of other strips (`tools/reference/dynamic_strips.py`: the seed's paper
+/// at its catalogue ψ = 8.344 mm²/s and ζ = 0.05, lengths 10–30 mm, widths 2–8 mm, no weight).
+struct StripCase {
+    length_mm: f64,
+    width_mm: f64,
+    feed: String,
+    gap_mm: f64,
+    actuation: Option<f64>,
+    travel_max_mm: f64,
+    time_uncertainty: f64,
+    travel_uncertainty: f64,
+    t_end: f64,
+}
+
+fn strip_cases() -> Vec<StripCase> {
+    let json = crate::common::reference_json("dynamic_strips.json");
+    let f = |c: &serde_json::Value, k: &str| c[k].as_f64().unwrap_or(0.0);
+    json["cases"]
+        .as_array()
+        .expect("cases")
+        .iter()
+        .map(|c| StripCase {
+            length_mm: f(c, "length_mm"),
+            width_mm: f(c, "width_mm"),
+            feed: c["feed"].as_str().unwrap().to_string(),
+            gap_mm: f(c, "gap_mm"),
+            actuation: c["actuation_time_s"].as_f64(),
+            travel_max_mm: f(c, "tip_travel_max_mm"),
+            time_uncertainty: f(c, "actuation_time_uncertainty_rel"),
+            travel_uncertainty: f(c, "tip_travel_max_uncertainty_rel"),
+            t_end: f(c, "t_end_s"),
+        })
+        .collect()
+}
+
+/// What the reduced dynamic strip gives on one case of the strips table.
+struct StripRun {
+    name: String,
+    warned: bool,
+    actuation: Option<f64>,
+    time_error: f64,
+    travel_error: f64,
+}
+
+fn strip_run(c: &StripCase) -> StripRun {
+    let text = seed_with("length_mm = 20.0", &format!("length_mm = {}", c.length_mm))
+        .replace("width_mm = 4.0", &format!("width_mm = {}", c.width_mm))
+        .replace("side = \"clamp\"", &format!("side = \"{}\"", c.feed))
+        .replace("gap_mm = 3.0", &format!("gap_mm = {}", c.gap_mm))
+        .replace("fidelity = \"auto\"", "fidelity = \"reduced\"\nbeam_mode = \"dynamic\"")
+        .replace("t_end_s = 300.0", &format!("t_end_s = {}", c.t_end + 1.0));
+    let spec = ValveSpec { closing_point: ClosingPoint::MidPlane, ..parse(&text).unwrap().spec };
+    let r = bmac::sim::run(&spec).unwrap();
+    assert_eq!(r.beam_model.name(), "arc-modal");
+    let time_error = match (c.actuation, r.actuation_time) {
+        (Some(a), Some(b)) => rel(b, a) + c.time_uncertainty,
+        (None, None) => 0.0,
+        _ => f64::INFINITY,
+    };
+    StripRun {
+        name: format!("{:.3} x {} mm {} gap {}", c.length_mm, c.width_mm, c.feed, c.gap_mm),
+        warned: r.warnings.iter().any(|w| w.code == "dynamics-unvalidated"),
+        actuation: r.actuation_time,
+        time_error,
+        travel_error: rel(r.tip_travel_max * 1e3, c.travel_max_mm) + c.travel_uncertainty,
+    }
+}
+
+#[test]
+#[ignore = "slow tier (over 10 s, BENCHMARKS.md \"Test suite\"): cargo test --release -- --ignored"]
+fn the_reduced_dynamic_strip_meets_the_budget_on_other_strips() {
+    let cases = strip_cases();
+    assert!(cases.len() >= 48, "the strips table holds {} cases", cases.len());
+    let runs: Vec<StripRun> = cases.par_iter().map(strip_run).collect();
+    for r in &runs {
+        println!(
+            "{}: actuation {:?} off {:.2e}, maximum travel {:.2e}{}",
+            r.name,
+            r.actuation,
+            r.time_error,
+            r.travel_error,
+            if r.warned { " (warned)" } else { "" }
+        );
+    }
+    let worst_travel = runs.iter().map(|r| r.travel_error).fold(0.0, f64::max);
+    assert!(worst_travel <= 1e-3, "largest travel off by {worst_travel:.2e}");
+    let over: Vec<&String> = runs.iter().filter(|r| !r.warned && r.time_error > 1e-3).map(|r| &r.name).collect();
+    assert!(over.is_empty(), "{} unwarned actuations over the 1e-3 budget: {over:?}", over.len());
+    // Width alone (no weight) changes nothing physical: the same length, feed and gap agree.
+    for (a, b) in cases.iter().zip(&runs) {
+        for (c, d) in cases.iter().zip(&runs) {
+            let same = a.length_mm == c.length_mm && a.feed == c.feed && a.gap_mm == c.gap_mm;
+            if let (true, Some(x), Some(y)) = (same, b.actuation, d.actuation) {
+                assert!(rel(x, y) < 1e-4, "{} against {}: {x} and {y}", b.name, d.name);
+            }
+        }
+    }
+}

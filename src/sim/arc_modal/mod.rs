@@ -53,7 +53,12 @@ pub const CORRECTIONS: usize = 3;
 pub const MAX_STEPS: u64 = 400_000;
 /// Local error of the tip's travel per step of the linearised strip, relative to the strip
 /// length (its estimate is the cubic term of the load, one order above the method's error).
-pub const LINEAR_TOLERANCE: f64 = 1e-8;
+/// At 1e-8 the answer followed the step sequence by up to 2.2e-3 on the strips table
+/// (`tools/reference/dynamic_strips.json`, five cases over the budget without a warning): the
+/// higher modes keep their ringing on a step short against their period and drop it on a long
+/// one, and the estimate leaves that out (docs/model.md, "Linearised about the static state").
+/// At 1e-9 both reference tables hold (worst unwarned 8.6e-4).
+pub const LINEAR_TOLERANCE: f64 = 1e-9;
 /// Fraction of the budget above which the linearisation's error estimate sends the run to the
 /// exact Ritz strip.
 pub const LINEARISATION_LIMIT: f64 = 0.25;
