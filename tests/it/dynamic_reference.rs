@@ -236,11 +236,16 @@ fn the_reduced_dynamic_strip_meets_the_budget_on_other_strips() {
             if r.warned { " (warned)" } else { "" }
         );
     }
+    // The largest travel (measured worst 2.2e-5, the reference's uncertainty included).
     let worst_travel = runs.iter().map(|r| r.travel_error).fold(0.0, f64::max);
     assert!(worst_travel <= 1e-3, "largest travel off by {worst_travel:.2e}");
+    // The actuation where it does not warn `dynamics-unvalidated` (measured worst 8.6e-4,
+    // 16.667 x 8 mm at 0.5 mm; at the old tolerance of 1e-8 L five cases were over, worst
+    // 2.2e-3).
     let over: Vec<&String> = runs.iter().filter(|r| !r.warned && r.time_error > 1e-3).map(|r| &r.name).collect();
     assert!(over.is_empty(), "{} unwarned actuations over the 1e-3 budget: {over:?}", over.len());
-    // Width alone (no weight) changes nothing physical: the same length, feed and gap agree.
+    // Width alone (no weight) changes nothing physical: the same length, feed and gap agree
+    // (measured 5.7e-5 at most; 1.9e-3 at the old tolerance).
     for (a, b) in cases.iter().zip(&runs) {
         for (c, d) in cases.iter().zip(&runs) {
             let same = a.length_mm == c.length_mm && a.feed == c.feed && a.gap_mm == c.gap_mm;
