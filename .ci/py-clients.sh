@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Python clients for the VTK output tests (meshio, pyvista, imageio) and the Python API's build
-# and tests (maturin, pytest, pandas, tqdm, matplotlib: python/, issue 25), in a cached virtual
+# and tests (maturin, pytest, pandas, tqdm, matplotlib: python/, issue 25), fronts (the Richards
+# similarity reference, issue 24: tools/reference/richards_similarity.py), in a cached virtual
 # environment under target/ (ignored by git). Idempotent: an existing, working venv is reused.
 # Usage: bash .ci/py-clients.sh [VENV_DIR]   (default: $BMAC_PY_CLIENTS, else target/py-clients)
 # tests/it/vtk_clients.rs and tests/cli/run_animation.rs run tests/clients/check_vtk.py with this venv
@@ -9,8 +10,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 venv="${1:-${BMAC_PY_CLIENTS:-target/py-clients}}"
 stamp="$venv/.bmac-clients-ok"
-packages=(meshio pyvista imageio maturin pytest pandas tqdm matplotlib)
-if [ -f "$stamp" ] && "$venv/bin/python" -c "import meshio, pyvista, imageio, pytest, pandas, tqdm, matplotlib" 2>/dev/null && [ -x "$venv/bin/maturin" ]; then
+packages=(meshio pyvista imageio maturin pytest pandas tqdm matplotlib fronts)
+if [ -f "$stamp" ] && "$venv/bin/python" -c "import meshio, pyvista, imageio, pytest, pandas, tqdm, matplotlib, fronts" 2>/dev/null && [ -x "$venv/bin/maturin" ]; then
     echo "py-clients: reusing $venv"
     exit 0
 fi

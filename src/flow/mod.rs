@@ -5,6 +5,7 @@ pub mod fields;
 pub mod grid;
 pub mod hsmac;
 pub mod path;
+pub mod richards;
 pub mod run;
 pub mod strip_head;
 pub mod washburn;

@@ -1,5 +1,6 @@
 //! Paper grades, tapes and fluids as plain SI values; the wet-paper laws; the bilayer section.
 
+pub mod hydraulic;
 pub mod laws;
 pub mod section;
 

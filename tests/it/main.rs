@@ -20,6 +20,7 @@ mod hsmac;
 mod permeability;
 mod plot;
 mod reduced_model;
+mod richards;
 mod robustness;
 mod self_contact;
 mod sweep_file;
