@@ -122,6 +122,9 @@ impl Hydraulic {
     /// its precision next to full saturation, where `D` of van Genuchten grows as
     /// `(1 − s)^{−m}`.
     pub fn diffusivity_with_deficit(&self, s: f64, deficit: f64) -> f64 {
+        if s <= 0.0 {
+            return 0.0;
+        }
         let range = self.water_content_range();
         match self.curve {
             RetentionCurve::VanGenuchten { alpha, n } => {

@@ -62,3 +62,120 @@ fn an_inlet_exactly_at_saturation_is_the_limit_of_one_just_below() {
         assert!((ratio / expected - 1.0).abs() < 5e-3, "{ratio} {expected}");
     }
 }
+
+use bmac::flow::richards::column::{Column, ColumnSegment, ColumnSettings};
+
+/// HF135 (the fronts reference's material) on a 60 mm path of `cells`, run to `t`.
+fn hf135_column(cells: usize, t: f64) -> (Column, Similarity, Hydraulic) {
+    let table = reference_json("richards_similarity.json");
+    let (h, si, _) = case(&table["hf135_vg"]);
+    let seg = ColumnSegment { length: 0.06, area: 1e-3 * 135e-6, rise: 0.0, hydraulic: h, initial: si, cells };
+    let mut col = Column::new(&[seg], ColumnSettings::default());
+    col.advance_to(t).unwrap();
+    (col, Similarity::solve(&h, si, 1.0).unwrap(), h)
+}
+
+/// L1 distance (m) between the column's saturation and the similarity profile at its time.
+fn l1_to_similarity(col: &Column, sim: &Similarity) -> f64 {
+    let dx = 0.06 / col.len() as f64;
+    let root_t = col.time.sqrt();
+    col.centres().iter().enumerate().map(|(i, x)| (col.saturation(i) - sim.saturation(x / root_t)).abs() * dx).sum()
+}
+
+#[test]
+fn the_column_conserves_mass_over_a_run() {
+    // HF135, 100 cells, 60 s: stored volume change against the inlet's inflow, measured 2e-13
+    // relative (Picard tolerance 1e-10 per step on the summed residuals).
+    let (col, sim, h) = hf135_column(100, 60.0);
+    let initial = 0.06 * 1e-3 * 135e-6 * h.water_content(sim.initial);
+    let error = (col.volume() - initial - col.inflow).abs() / col.inflow;
+    eprintln!("mass error {error:.3e} over {} steps, {} iterations", col.steps, col.iterations);
+    assert!(error < 1e-12, "{error}");
+}
+
+#[test]
+fn the_column_converges_to_the_similarity_solution() {
+    // L1 error in S against the similarity profile at 60 s, 50/100/200 cells: measured
+    // 3.0e-4, 1.3e-4, 5.3e-5 m (orders 1.2 and 1.3: first order in time and space where the
+    // profile is steep; the van Genuchten D is singular at the inlet).
+    let errors: Vec<f64> = [50, 100, 200]
+        .iter()
+        .map(|&n| {
+            let (col, sim, _) = hf135_column(n, 60.0);
+            l1_to_similarity(&col, &sim)
+        })
+        .collect();
+    let orders: Vec<f64> = errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    eprintln!("L1 errors {errors:?}, orders {orders:?}");
+    assert!(orders.iter().all(|&p| (1.0..1.8).contains(&p)), "{orders:?}");
+    assert!(errors[2] < 1e-4, "{errors:?}");
+}
+
+#[test]
+fn the_column_reproduces_porous_multiphase_foam_on_hf135() {
+    // tools/reference/hf135_groundwaterfoam_60s.csv: porousMultiphaseFoam's groundwaterFoam
+    // field at 60 s. The column at 400 cells (0.15 mm; OpenFOAM's is 0.05 mm).
+    let text = std::fs::read_to_string(crate::common::design_path("../tools/reference/hf135_groundwaterfoam_60s.csv"))
+        .unwrap();
+    let (col, _, h) = hf135_column(400, 60.0);
+    let xs = col.centres();
+    let at = |x: f64| {
+        let k = xs.partition_point(|&c| c < x).clamp(1, xs.len() - 1);
+        let u = ((x - xs[k - 1]) / (xs[k] - xs[k - 1])).clamp(0.0, 1.0);
+        col.saturation(k - 1) + u * (col.saturation(k) - col.saturation(k - 1))
+    };
+    let (mut worst, mut sum, mut count, mut front_ref) = (0.0f64, 0.0, 0, 0.0);
+    let mut previous: Option<(f64, f64)> = None;
+    for line in text.lines().filter(|l| !l.starts_with('#') && !l.starts_with("arc")) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let s_ref = h.effective_saturation(v[1]);
+        let e = (at(v[0]) - s_ref).abs();
+        worst = worst.max(e);
+        sum += e;
+        count += 1;
+        if let Some((x0, s0)) = previous {
+            if s0 >= 0.5 && s_ref < 0.5 {
+                front_ref = x0 + (s0 - 0.5) / (s0 - s_ref) * (v[0] - x0);
+            }
+        }
+        previous = Some((v[0], s_ref));
+    }
+    let front = col.front(0.5);
+    let front_error = (front - front_ref).abs() / front_ref;
+    eprintln!("HF135 vs porousMultiphaseFoam: max |dS| {worst:.3e}, mean {:.3e}, front {front:.6e} vs {front_ref:.6e} ({front_error:.2e})", sum / count as f64);
+    // Measured: mean |dS| 6.1e-3 (largest 4.5e-2, on the steep front, where 0.07 mm of shift
+    // is 0.05 in S), the S = 0.5 fronts 0.16 % apart; the budget is 1 %.
+    assert!(sum / (count as f64) < 0.01);
+    assert!(front_error < 0.01);
+}
+
+#[test]
+fn the_front_tends_to_lucas_washburn_as_n_grows() {
+    // van Genuchten with alpha chosen so that the sorptivity is phi sqrt(psi) (Lucas-Washburn's
+    // uptake) for each n; the paper starts at its residual. The S = 0.5 front tends to
+    // sqrt(psi t) as n grows.
+    let (phi, psi): (f64, f64) = (0.75, 8.344e-6);
+    let errors: Vec<f64> = [4.0, 8.0, 16.0, 32.0]
+        .iter()
+        .map(|&n| {
+            let mut h = Hydraulic {
+                curve: RetentionCurve::VanGenuchten { alpha: 1.0, n },
+                water_content_residual: 0.0,
+                water_content_saturated: phi,
+                conductivity: 2e-12 * 998.2 * 9.80665 / 1.002e-3,
+            };
+            // D scales as 1/alpha, F_b as alpha^(-1/2): one solve at alpha = 1 fixes alpha.
+            let fb1 = Similarity::solve(&h, 0.0, 1.0).unwrap().flux_integral;
+            h.curve = RetentionCurve::VanGenuchten { alpha: (fb1 / psi.sqrt()).powi(2), n };
+            let sim = Similarity::solve(&h, 0.0, 1.0).unwrap();
+            assert!((sim.flux_integral / psi.sqrt() - 1.0).abs() < 1e-6);
+            sim.boltzmann_at(0.5) / psi.sqrt() - 1.0
+        })
+        .collect();
+    let orders: Vec<f64> = errors.windows(2).map(|w| (w[0] / w[1]).abs().log2()).collect();
+    eprintln!("front/sqrt(psi t) - 1 at n = 4, 8, 16, 32: {errors:?}, orders {orders:?}");
+    // Measured: 5.5 %, 3.3 %, 1.8 %, 0.94 %; orders in 1/n 0.75, 0.86, 0.93, tending to 1.
+    assert!(errors.windows(2).all(|w| w[1].abs() < w[0].abs()));
+    assert!(orders.windows(2).all(|w| w[1] > w[0]) && (orders[2] - 1.0).abs() < 0.1, "{orders:?}");
+    assert!(errors[3] < 0.0095 * 1.01, "{errors:?}");
+}
