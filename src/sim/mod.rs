@@ -25,6 +25,7 @@ pub mod quasi_static;
 pub mod record;
 pub mod reduced;
 pub mod result;
+pub mod richards_strip;
 mod settling;
 pub mod spec;
 pub mod step_control;

@@ -179,3 +179,47 @@ fn the_front_tends_to_lucas_washburn_as_n_grows() {
     assert!(orders.windows(2).all(|w| w[1] > w[0]) && (orders[2] - 1.0).abs() < 0.1, "{orders:?}");
     assert!(errors[3] < 0.0095 * 1.01, "{errors:?}");
 }
+
+/// The seed laminate (Whatman 41 on tape, 4 mm) from the shipped seed design.
+fn seed_laminate() -> (bmac::materials::Laminate, f64) {
+    let spec = crate::common::shipped("seed-bmac.toml").spec;
+    (spec.laminate, spec.strip_length)
+}
+
+/// A Whatman-41-like van Genuchten paper (n = 3) whose sorptivity is Lucas-Washburn's
+/// phi sqrt(psi), starting at its residual content.
+fn grade41_profile(n: f64) -> Similarity {
+    let (phi, psi): (f64, f64) = (0.75, 8.344e-6);
+    let mut h = Hydraulic {
+        curve: RetentionCurve::VanGenuchten { alpha: 1.0, n },
+        water_content_residual: 0.0,
+        water_content_saturated: phi,
+        conductivity: 2e-12 * 998.2 * 9.80665 / 1.002e-3,
+    };
+    let fb1 = Similarity::solve(&h, 0.0, 1.0).unwrap().flux_integral;
+    h.curve = RetentionCurve::VanGenuchten { alpha: (fb1 / psi.sqrt()).powi(2), n };
+    Similarity::solve(&h, 0.0, 1.0).unwrap()
+}
+
+#[test]
+fn the_richards_strip_is_the_wet_arc_when_saturated_throughout() {
+    use bmac::sim::richards_strip::RichardsStrip;
+    // At a late time S(x/sqrt t) -> 1 over the whole strip: the tip tends to the exact arc
+    // R (1 - cos(L/R)) with R = 1/kappa_h(1) (brief, section 3). At t = 1e9 s the profile is
+    // 1 - O(1e-5) on the strip (the profile's S -> 1 on a strip 20 mm against sqrt(psi t) =
+    // 91 m): measured 1.8e-12 relative to the arc. At t = 10 s the Simpson error falls by a
+    // measured 8.8 from 100 to 200 intervals (third order: the profile has a kink at its
+    // sharp front, S = 0 with D(0) = 0).
+    let (laminate, length) = seed_laminate();
+    let strip = |intervals| RichardsStrip { laminate, length, profile: grade41_profile(3.0), intervals };
+    let kappa = laminate.section_at(1.0).eigencurvature;
+    let arc = (1.0 - (kappa * length).cos()) / kappa;
+    let (_, z) = strip(200).tip(1e9);
+    eprintln!("late travel {z:.9e} vs arc {arc:.9e} ({:.2e})", (z - arc).abs() / arc);
+    assert!((z - arc).abs() / arc < 2e-11);
+    let t = 10.0;
+    let fine = strip(1600).tip(t).1;
+    let (e1, e2) = ((strip(100).tip(t).1 - fine).abs(), (strip(200).tip(t).1 - fine).abs());
+    eprintln!("Simpson errors at t = 10 s: {e1:.3e}, {e2:.3e}, ratio {:.2}", e1 / e2);
+    assert!(e1 / e2 > 7.0, "{e1} {e2}");
+}
