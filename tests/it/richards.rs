@@ -223,3 +223,31 @@ fn the_richards_strip_is_the_wet_arc_when_saturated_throughout() {
     eprintln!("Simpson errors at t = 10 s: {e1:.3e}, {e2:.3e}, ratio {:.2}", e1 / e2);
     assert!(e1 / e2 > 7.0, "{e1} {e2}");
 }
+
+#[test]
+fn segments_in_series_conserve_mass_and_split_exactly() {
+    // Two papers in series (HF135 1 mm wide, then the filter-paper-like van Genuchten
+    // material 3 mm wide, rising 10 %): stored volume against the inflow, measured 3.6e-13.
+    // And one segment cut into two equal halves is the same column: identical heads.
+    let table = reference_json("richards_similarity.json");
+    let (a, sa, _) = case(&table["hf135_vg"]);
+    let (b, sb, _) = case(&table["paper_vg"]);
+    let seg =
+        |h, area, rise, initial, length, cells| ColumnSegment { length, area, rise, hydraulic: h, initial, cells };
+    let path = [seg(a, 1e-3 * 135e-6, 0.0, sa, 0.01, 40), seg(b, 3e-3 * 180e-6, 0.1, sb, 0.03, 60)];
+    let mut col = Column::new(&path, ColumnSettings::default());
+    col.advance_to(30.0).unwrap();
+    let initial = 0.01 * 1e-3 * 135e-6 * a.water_content(sa) + 0.03 * 3e-3 * 180e-6 * b.water_content(sb);
+    let error = (col.volume() - initial - col.inflow).abs() / col.inflow;
+    eprintln!("series: mass error {error:.3e}, front {:.4e} m", col.front(0.5));
+    assert!(error < 1e-12, "{error}");
+    assert!(col.front(0.5) > 0.01, "the liquid crosses into the second paper");
+    let whole = [seg(a, 1e-3 * 135e-6, 0.0, sa, 0.02, 40)];
+    let halves = [seg(a, 1e-3 * 135e-6, 0.0, sa, 0.01, 20), seg(a, 1e-3 * 135e-6, 0.0, sa, 0.01, 20)];
+    let (mut c1, mut c2) =
+        (Column::new(&whole, ColumnSettings::default()), Column::new(&halves, ColumnSettings::default()));
+    c1.advance_to(5.0).unwrap();
+    c2.advance_to(5.0).unwrap();
+    let diff = c1.heads().iter().zip(c2.heads()).map(|(x, y)| (x - y).abs() / x.abs()).fold(0.0, f64::max);
+    assert!(diff < 1e-12, "{diff}");
+}
