@@ -5,25 +5,16 @@
 //! by ratio, since the machine is shared.
 
 use std::path::Path;
-use std::time::Instant;
+
+#[path = "support/timing.rs"]
+mod timing;
 
 use bmac::analytic;
 use bmac::design::Catalog;
 use bmac::flow::hsmac::HsmacSettings;
 use bmac::flow::WashburnPath;
 use bmac::sim::coupled;
-
-fn median_time(mut f: impl FnMut(), budget_s: f64) -> f64 {
-    let mut times = Vec::new();
-    let start = Instant::now();
-    while times.len() < 5 || (start.elapsed().as_secs_f64() < budget_s && times.len() < 200) {
-        let t = Instant::now();
-        f();
-        times.push(t.elapsed().as_secs_f64());
-    }
-    times.sort_by(f64::total_cmp);
-    times[times.len() / 2]
-}
+use timing::median_time;
 
 /// The closed form's row: its time to evaluate and its error against `l² = ψ t`.
 fn reduced_row(spec: &bmac::sim::ValveSpec, psi: f64, exact_full: f64) {

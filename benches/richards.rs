@@ -6,38 +6,20 @@
 //! `cargo bench --bench richards`. Medians of repeated runs; the machine is shared.
 
 use std::path::Path;
-use std::time::Instant;
+
+#[path = "support/timing.rs"]
+mod timing;
 
 use bmac::design::Catalog;
 use bmac::flow::richards::column::{Column, ColumnSegment, ColumnSettings};
 use bmac::flow::richards::Similarity;
 use bmac::materials::hydraulic::{Hydraulic, RetentionCurve};
 use bmac::sim::richards_strip::RichardsStrip;
+use timing::median_time;
 
-fn median_time(mut f: impl FnMut(), budget_s: f64) -> f64 {
-    let mut times = Vec::new();
-    let start = Instant::now();
-    while times.len() < 5 || (start.elapsed().as_secs_f64() < budget_s && times.len() < 200) {
-        let t = Instant::now();
-        f();
-        times.push(t.elapsed().as_secs_f64());
-    }
-    times.sort_by(f64::total_cmp);
-    times[times.len() / 2]
-}
-
-/// The Grade 41 estimate: alpha from one solve at alpha = 1 (F_b scales as alpha^(-1/2)).
+/// The Grade 41 estimate (n = `n`, sorptivity matched to its Washburn coefficient).
 fn grade41(n: f64) -> Hydraulic {
-    let (phi, psi): (f64, f64) = (0.75, 8.344e-6);
-    let mut h = Hydraulic {
-        curve: RetentionCurve::VanGenuchten { alpha: 1.0, n },
-        water_content_residual: 0.0,
-        water_content_saturated: phi,
-        conductivity: 2e-12 * 998.2 * 9.80665 / 1.002e-3,
-    };
-    let fb1 = Similarity::solve(&h, 0.0, 1.0).expect("profile").flux_integral;
-    h.curve = RetentionCurve::VanGenuchten { alpha: (fb1 / psi.sqrt()).powi(2), n };
-    h
+    Similarity::washburn_matched(n, 0.75, 8.344e-6, 2e-12 * 998.2 * 9.80665 / 1.002e-3).expect("profile")
 }
 
 fn main() {

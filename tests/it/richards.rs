@@ -6,6 +6,9 @@ use bmac::materials::hydraulic::{Hydraulic, RetentionCurve};
 
 use crate::common::reference_json;
 
+/// A Whatman-41-like paper's saturated conductivity, m/s: k = 2e-12 m², water at 20 °C.
+const GRADE41_CONDUCTIVITY: f64 = 2e-12 * 998.2 * 9.80665 / 1.002e-3;
+
 /// The material and the inlet/initial saturations of one reference case.
 fn case(c: &serde_json::Value) -> (Hydraulic, f64, f64) {
     let num = |k: &str| c[k].as_f64().unwrap();
@@ -158,15 +161,7 @@ fn the_front_tends_to_lucas_washburn_as_n_grows() {
     let errors: Vec<f64> = [4.0, 8.0, 16.0, 32.0]
         .iter()
         .map(|&n| {
-            let mut h = Hydraulic {
-                curve: RetentionCurve::VanGenuchten { alpha: 1.0, n },
-                water_content_residual: 0.0,
-                water_content_saturated: phi,
-                conductivity: 2e-12 * 998.2 * 9.80665 / 1.002e-3,
-            };
-            // D scales as 1/alpha, F_b as alpha^(-1/2): one solve at alpha = 1 fixes alpha.
-            let fb1 = Similarity::solve(&h, 0.0, 1.0).unwrap().flux_integral;
-            h.curve = RetentionCurve::VanGenuchten { alpha: (fb1 / psi.sqrt()).powi(2), n };
+            let h = Similarity::washburn_matched(n, phi, psi, GRADE41_CONDUCTIVITY).unwrap();
             let sim = Similarity::solve(&h, 0.0, 1.0).unwrap();
             assert!((sim.flux_integral / psi.sqrt() - 1.0).abs() < 1e-6);
             sim.boltzmann_at(0.5) / psi.sqrt() - 1.0
@@ -190,14 +185,7 @@ fn seed_laminate() -> (bmac::materials::Laminate, f64) {
 /// phi sqrt(psi), starting at its residual content.
 fn grade41_profile(n: f64) -> Similarity {
     let (phi, psi): (f64, f64) = (0.75, 8.344e-6);
-    let mut h = Hydraulic {
-        curve: RetentionCurve::VanGenuchten { alpha: 1.0, n },
-        water_content_residual: 0.0,
-        water_content_saturated: phi,
-        conductivity: 2e-12 * 998.2 * 9.80665 / 1.002e-3,
-    };
-    let fb1 = Similarity::solve(&h, 0.0, 1.0).unwrap().flux_integral;
-    h.curve = RetentionCurve::VanGenuchten { alpha: (fb1 / psi.sqrt()).powi(2), n };
+    let h = Similarity::washburn_matched(n, phi, psi, GRADE41_CONDUCTIVITY).unwrap();
     Similarity::solve(&h, 0.0, 1.0).unwrap()
 }
 

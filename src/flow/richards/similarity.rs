@@ -16,7 +16,7 @@
 //! vanishes at `S_i` (the paper starts at its residual content) the front is sharp and stands
 //! at `λ_f = λ(S_i)`; otherwise the profile has an infinite tail.
 
-use crate::materials::hydraulic::Hydraulic;
+use crate::materials::hydraulic::{Hydraulic, RetentionCurve};
 use crate::numerics::root::{bracketed_root, RootSettings};
 
 use crate::numerics::ode::{integrate, Step};
@@ -127,6 +127,23 @@ impl Shot<'_> {
 }
 
 impl Similarity {
+    /// A van Genuchten paper of exponent `n`, porosity `porosity` (saturated water content,
+    /// residual zero) and saturated conductivity `conductivity` (m/s) whose sorptivity from a
+    /// dry start is Lucas–Washburn's `porosity √ψ` (`psi` in m²/s): the estimate for a filter
+    /// paper that has a Washburn coefficient and no measured curve. `D` scales as `1/α` and
+    /// the flux integral as `α^(-1/2)`, so one solve at `α = 1` fixes `α`.
+    pub fn washburn_matched(n: f64, porosity: f64, psi: f64, conductivity: f64) -> Result<Hydraulic, SimilarityError> {
+        let mut h = Hydraulic {
+            curve: RetentionCurve::VanGenuchten { alpha: 1.0, n },
+            water_content_residual: 0.0,
+            water_content_saturated: porosity,
+            conductivity,
+        };
+        let at_one = Similarity::solve(&h, 0.0, 1.0)?.flux_integral;
+        h.curve = RetentionCurve::VanGenuchten { alpha: (at_one / psi.sqrt()).powi(2), n };
+        Ok(h)
+    }
+
     /// Solve for the profile of `hydraulic` from `initial` to the inlet's `boundary`
     /// (effective saturations).
     pub fn solve(hydraulic: &Hydraulic, initial: f64, boundary: f64) -> Result<Similarity, SimilarityError> {
