@@ -87,7 +87,16 @@ impl Incline {
             viscosity: self.viscosity,
             density: self.density,
         };
-        let path = FeedPath { segments: vec![PathSegment { length, width: 1e-3, incline: self.angle, medium }] };
+        let path = FeedPath {
+            segments: vec![PathSegment {
+                length,
+                width: 1e-3,
+                incline: self.angle,
+                medium,
+                evaporation: 0.0,
+                exposed_faces: 1.0,
+            }],
+        };
         let front = WashburnPath::new(&path, 0.0);
         times_s.iter().map(|&t| front.position_at(t) * 1e3).collect()
     }

@@ -58,7 +58,7 @@ pub struct ResolvedName {
 }
 
 /// One delay channel, SI.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Clone, PartialEq)]
 pub struct ChannelInputs {
     /// Length, m (zero: no channel).
     pub length: f64,
@@ -68,6 +68,22 @@ pub struct ChannelInputs {
     pub incline: Option<f64>,
     /// Its own paper (another grade's wicking properties), or the strip's.
     pub paper: Option<Paper>,
+    /// Backed (one face exposed to the air) rather than open on both faces.
+    pub backed: bool,
+}
+
+/// By hand, so that the hash of a design without `backed` is what it was before the key
+/// existed: `backed` is written only when set.
+impl std::fmt::Debug for ChannelInputs {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let ChannelInputs { length, width, incline, paper, backed } = self;
+        let mut d = f.debug_struct("ChannelInputs");
+        d.field("length", length).field("width", width).field("incline", incline).field("paper", paper);
+        if *backed {
+            d.field("backed", backed);
+        }
+        d.finish()
+    }
 }
 
 /// Which papers' permeabilities are the catalog's estimates (quality `estimate`, not given by
@@ -107,6 +123,8 @@ pub struct DesignInputs {
     pub gravity: Gravity,
     /// Default incline of the path, rad.
     pub path_incline: f64,
+    /// Liquid volume evaporated per unit exposed area and time, m/s.
+    pub evaporation: f64,
     /// Axial tension, N.
     pub axial_tension: f64,
     /// Scale of the fluid-conveying term.
@@ -134,13 +152,14 @@ impl std::fmt::Debug for DesignInputs {
             gap,
             gravity,
             path_incline,
+            evaporation,
             axial_tension,
             dynamic_pressure_scale,
             solver,
             estimated_permeability: _,
         } = self;
-        f.debug_struct("DesignInputs")
-            .field("strip_length", strip_length)
+        let mut d = f.debug_struct("DesignInputs");
+        d.field("strip_length", strip_length)
             .field("width", width)
             .field("strip_incline", strip_incline)
             .field("paper", paper)
@@ -154,8 +173,12 @@ impl std::fmt::Debug for DesignInputs {
             .field("path_incline", path_incline)
             .field("axial_tension", axial_tension)
             .field("dynamic_pressure_scale", dynamic_pressure_scale)
-            .field("solver", solver)
-            .finish()
+            .field("solver", solver);
+        // Written only when set, so that the hash of a design without it is unchanged.
+        if *evaporation != 0.0 {
+            d.field("evaporation", evaporation);
+        }
+        d.finish()
     }
 }
 
@@ -195,19 +218,25 @@ impl DesignInputs {
     /// The solver inputs of this design.
     pub fn spec(&self) -> ValveSpec {
         let fluid = self.fluid;
-        let segment = |length: f64, width: f64, incline: Option<f64>, paper: &Paper| PathSegment {
+        let segment = |length: f64, width: f64, incline: Option<f64>, paper: &Paper, faces: f64| PathSegment {
             length,
             width,
             incline: incline.unwrap_or(self.path_incline),
             medium: WickingMedium::new(paper, &fluid),
+            evaporation: self.evaporation,
+            exposed_faces: faces,
         };
         let mut segments: Vec<PathSegment> = self
             .channels
             .iter()
             .filter(|c| c.length > 0.0)
-            .map(|c| segment(c.length, c.width, c.incline, c.paper.as_ref().unwrap_or(&self.paper)))
+            .map(|c| {
+                let faces = if c.backed { 1.0 } else { 2.0 };
+                segment(c.length, c.width, c.incline, c.paper.as_ref().unwrap_or(&self.paper), faces)
+            })
             .collect();
-        segments.push(segment(self.strip_length, self.width, self.strip_incline, &self.paper));
+        // The laminated strip exposes its paper face only.
+        segments.push(segment(self.strip_length, self.width, self.strip_incline, &self.paper, 1.0));
         let est = &self.estimated_permeability;
         let mut estimated: Vec<bool> = (self.channels.iter().enumerate())
             .filter(|(_, c)| c.length > 0.0)

@@ -58,13 +58,16 @@ pub const CHANNEL_PAPER: [usize; 5] = [0, 1, 2, 7, 8];
 
 /// Keys of the other sections: `(section, key)`, with the default where the key may be
 /// omitted (`None`: required).
-pub const OTHER: [(&str, Key, Option<f64>); 16] = [
+pub const OTHER: [(&str, Key, Option<f64>); 19] = [
     ("strip", key("length_mm", 1e-3, rules::LENGTH_MM), None),
     ("strip", key("width_mm", 1e-3, rules::LENGTH_MM), None),
     ("strip", key("incline_deg", std::f64::consts::PI / 180.0, rules::INCLINE), None),
     ("feed", key("inlet_pressure_pa", 1.0, rules::PRESSURE_PA), Some(0.0)),
     ("valve", key("gap_mm", 1e-3, rules::LENGTH_MM), None),
     ("environment", key("path_incline_deg", std::f64::consts::PI / 180.0, rules::INCLINE), Some(0.0)),
+    ("environment", key("evaporation_um_per_s", 1e-6, rules::EVAPORATION_UM_PER_S), Some(0.0)),
+    ("environment", key("relative_humidity", 1.0, rules::HUMIDITY), None),
+    ("environment", key("temperature_c", 1.0, rules::TEMPERATURE_C), None),
     ("solver", key("t_end_s", 1.0, rules::TIME_S), Some(300.0)),
     ("solver", key("damping_ratio", 1.0, rules::DAMPING), Some(0.05)),
     ("solver", key("omega", 1.0, rules::RELAXATION), Some(1.0)),

@@ -320,7 +320,7 @@ impl Resolver<'_> {
                 Some(g) => self.channel_paper(i, g, strip).map(|(p, e)| (Some(p), e))?,
                 None => (None, false),
             };
-            out.push(ChannelInputs { length, width, incline, paper });
+            out.push(ChannelInputs { length, width, incline, paper, backed: ch.backed.unwrap_or(false) });
             estimated.push(estimate);
         }
         Ok((out, estimated))
@@ -374,7 +374,49 @@ impl Resolver<'_> {
         })
     }
 
+    /// `[environment]`'s evaporation, m/s: given, or from the humidity and temperature by
+    /// Carrier's equation ([`crate::flow::evaporation::carrier_rate`]).
+    fn evaporation(&mut self, raw: &schema::EnvironmentSection, density: f64) -> Result<f64, DesignError> {
+        let (rh, t) = (raw.relative_humidity, raw.temperature_c);
+        if rh.is_none() && t.is_none() {
+            return self.number("environment", "evaporation_um_per_s", raw.evaporation_um_per_s);
+        }
+        if raw.evaporation_um_per_s.is_some() {
+            let message = "give either evaporation_um_per_s or relative_humidity with temperature_c, not both".into();
+            return Err(self.file.error(&["environment", "evaporation_um_per_s"], message, None));
+        }
+        let (Some(rh), Some(t)) = (rh, t) else {
+            let (given, missing) = if rh.is_some() {
+                ("relative_humidity", "temperature_c")
+            } else {
+                ("temperature_c", "relative_humidity")
+            };
+            let message = format!("{given} needs {missing} too (the evaporation comes from both)");
+            return Err(self.file.error(&["environment", given], message, None));
+        };
+        let rh = self.number("environment", "relative_humidity", Some(rh))?;
+        let t = self.number("environment", "temperature_c", Some(t))?;
+        let rate = crate::flow::evaporation::carrier_rate(rh, t, density);
+        let origin = Origin::Catalog {
+            entry: "carrier-still-air".into(),
+            quality: "estimate".into(),
+            source: "Carrier's equation, still air (ASHRAE Handbook, HVAC Applications), from relative_humidity and temperature_c".into(),
+        };
+        self.resolved.push(ResolvedValue { key: "environment.evaporation_um_per_s".into(), value: rate * 1e6, origin });
+        Ok(rate)
+    }
+
     fn inputs(&mut self, raw: &DesignFile) -> Result<DesignInputs, DesignError> {
+        let inputs = self.inputs_unchecked(raw)?;
+        if inputs.evaporation > 0.0 && !inputs.solver.hsmac.predictor {
+            let message =
+                "must be true (or absent) with evaporation: the literal HSMAC sweeps have no evaporation sink".into();
+            return Err(self.file.error(&["solver", "hsmac_predictor"], message, None));
+        }
+        Ok(inputs)
+    }
+
+    fn inputs_unchecked(&mut self, raw: &DesignFile) -> Result<DesignInputs, DesignError> {
         let strip_length = self.number("strip", "length_mm", Some(raw.strip.length_mm))?;
         let width = self.number("strip", "width_mm", Some(raw.strip.width_mm))?;
         let strip_incline = match raw.strip.incline_deg {
@@ -407,6 +449,7 @@ impl Resolver<'_> {
                 GravityKey::AwayFromTape => Gravity::AwayFromTape,
             },
             path_incline: self.number("environment", "path_incline_deg", raw.environment.path_incline_deg)?,
+            evaporation: self.evaporation(&raw.environment, fluid.density)?,
             axial_tension: self.number("load", "axial_tension_n", raw.load.axial_tension_n)?,
             dynamic_pressure_scale: self.number("load", "dynamic_pressure_scale", raw.load.dynamic_pressure_scale)?,
             solver: self.solver(&raw.solver, raw.paper.grade.as_deref())?,

@@ -124,3 +124,10 @@ pub const FORCE_N: Rule = rule(-1e9, false, 1e9, false, "");
 pub const SWELLING: Rule = rule(0.0, false, 100.0, false, "");
 /// The scale of the fluid-conveying term.
 pub const SCALE: Rule = rule(0.0, false, 1e12, false, "");
+
+/// Evaporation, µm/s of liquid per exposed area (still air evaporates about 0.06).
+pub const EVAPORATION_UM_PER_S: Rule = rule(0.0, false, 1e3, false, "");
+/// Relative humidity, a fraction (0.5 for 50 %).
+pub const HUMIDITY: Rule = rule(0.0, false, 1.0, false, "a fraction: 0.5 for 50 %");
+/// Air and liquid temperature, °C (liquid water, and the range of the vapour-pressure fit).
+pub const TEMPERATURE_C: Rule = rule(-40.0, false, 100.0, false, "the range of Buck's vapour-pressure fit");

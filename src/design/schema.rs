@@ -208,6 +208,8 @@ pub struct ChannelSection {
     pub incline_deg: Option<f64>,
     /// Paper grade of the channel; the strip's paper when absent.
     pub grade: Option<String>,
+    /// Backed on one face (one face exposed to evaporation instead of two). Default false.
+    pub backed: Option<bool>,
 }
 
 /// `[valve]`.
@@ -237,6 +239,13 @@ pub struct EnvironmentSection {
     /// Incline of the feed path above horizontal, degrees (liquid flows uphill for > 0): the
     /// default of every channel's and the strip's own `incline_deg`.
     pub path_incline_deg: Option<f64>,
+    /// Liquid volume evaporated per unit exposed area and time, µm/s. Default 0.
+    pub evaporation_um_per_s: Option<f64>,
+    /// Relative humidity (a fraction): with `temperature_c`, the evaporation from Carrier's
+    /// equation for still air instead of `evaporation_um_per_s`.
+    pub relative_humidity: Option<f64>,
+    /// Air temperature, °C (with `relative_humidity`).
+    pub temperature_c: Option<f64>,
 }
 
 /// Model fidelity.

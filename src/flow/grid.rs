@@ -23,6 +23,8 @@ pub struct Cell {
     pub gravity_along: f64,
     /// Index of the path segment the cell belongs to.
     pub segment: usize,
+    /// Liquid evaporated per wet length and time, m²/s (a sink in every wet cell).
+    pub evaporation_per_length: f64,
 }
 
 impl Cell {
@@ -99,6 +101,7 @@ impl Grid {
                     capillary_pressure: seg.medium.capillary_pressure,
                     gravity_along: seg.gravity_along(),
                     segment: j,
+                    evaporation_per_length: seg.evaporation_per_length(),
                 });
             }
             start += seg.length;

@@ -1,6 +1,7 @@
 //! Capillary flow along the feed path: the exact Lucas–Washburn path model and its fields, the
 //! HSMAC grid and solver, and the driver that runs the solver over time.
 
+pub mod evaporation;
 pub mod fields;
 pub mod grid;
 pub mod hsmac;

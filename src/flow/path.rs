@@ -13,6 +13,10 @@ pub struct PathSegment {
     pub incline: f64,
     /// Paper and fluid properties.
     pub medium: WickingMedium,
+    /// Liquid volume evaporated per unit exposed area and time, m/s (0: none).
+    pub evaporation: f64,
+    /// Faces exposed to the air: 1 for the laminated strip or a backed channel, 2 otherwise.
+    pub exposed_faces: f64,
 }
 
 impl PathSegment {
@@ -34,6 +38,11 @@ impl PathSegment {
     /// Hydrostatic pressure gradient against the flow, `ρ g sin α`, Pa/m.
     pub fn head_gradient(&self) -> f64 {
         -self.medium.density * self.gravity_along()
+    }
+
+    /// Evaporated volume per unit wet length and time, `e · faces · w`, m²/s.
+    pub fn evaporation_per_length(&self) -> f64 {
+        self.evaporation * self.exposed_faces * self.width
     }
 
     /// Pore volume of a length `d` of the segment, m³.

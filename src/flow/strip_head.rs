@@ -38,6 +38,8 @@ pub struct HeadedSegment {
     pub drive: f64,
     pub head_gradient: f64,
     pub length: f64,
+    /// Loss of drive per length squared from evaporation, Pa/m² ([`super::evaporation`]).
+    pub curvature: f64,
     extra: HeadProfile,
     /// Where the drive first reaches zero, if within the segment.
     stall: Option<f64>,
@@ -52,7 +54,12 @@ pub type Coefficients = (f64, f64, f64, f64, f64, f64);
 
 impl HeadedSegment {
     /// The segment with coefficients `(R, r, φA, c, g, length)` and the extra loss `extra`.
-    pub fn new((r0, r, storage, drive, g, length): Coefficients, extra: HeadProfile) -> Self {
+    pub fn new(coefficients: Coefficients, extra: HeadProfile) -> Self {
+        Self::evaporating(coefficients, 0.0, extra)
+    }
+
+    /// [`HeadedSegment::new`] with evaporation's loss of drive `curvature · u²` besides.
+    pub fn evaporating((r0, r, storage, drive, g, length): Coefficients, curvature: f64, extra: HeadProfile) -> Self {
         let mut seg = HeadedSegment {
             upstream_resistance: r0,
             resistance_per_length: r,
@@ -60,6 +67,7 @@ impl HeadedSegment {
             drive,
             head_gradient: g,
             length,
+            curvature,
             extra,
             stall: None,
             rule: GaussRule::new(POINTS),
@@ -79,6 +87,9 @@ impl HeadedSegment {
 
     /// The drive at distance `u`, Pa.
     pub fn drive_at(&self, u: f64) -> f64 {
+        if self.curvature > 0.0 {
+            return self.drive - (self.head_gradient + self.curvature * u) * u - self.extra.eval(u);
+        }
         self.drive - self.head_gradient * u - self.extra.eval(u)
     }
 
@@ -128,6 +139,11 @@ impl HeadedSegment {
 
     /// `φA ∫ (R + r v)/D(v) dv` over the panel `[w0, w1]` of the quadrature variable.
     fn panel(&self, w0: f64, w1: f64) -> f64 {
+        self.weighted_panel(w0, w1, |_| 1.0)
+    }
+
+    /// `φA ∫ f(v) (R + r v)/D(v) dv` over the panel `[w0, w1]` of the quadrature variable.
+    fn weighted_panel(&self, w0: f64, w1: f64, f: impl Fn(f64) -> f64) -> f64 {
         let half = 0.5 * (w1 - w0);
         let sum: f64 = self
             .rule
@@ -136,10 +152,27 @@ impl HeadedSegment {
             .zip(&self.rule.weights)
             .map(|(&x, &wt)| {
                 let (v, dv) = self.position(w0 + half * (x + 1.0));
-                wt * (self.upstream_resistance + self.resistance_per_length * v) * dv / self.drive_at(v)
+                wt * f(v) * (self.upstream_resistance + self.resistance_per_length * v) * dv / self.drive_at(v)
             })
             .sum();
         self.storage * half * sum
+    }
+
+    /// Volume evaporated while the front advances `u` into the segment, m³, with `rate`
+    /// evaporating upstream and `per_length` on each wet length of the segment: the time's
+    /// quadrature weighted by the evaporation rate (infinite at or past a stall).
+    pub fn evaporated_for(&self, u: f64, rate: f64, per_length: f64) -> f64 {
+        if u <= 0.0 || (rate == 0.0 && per_length == 0.0) {
+            return 0.0;
+        }
+        if self.stall.is_some_and(|s| u >= s) {
+            return f64::INFINITY;
+        }
+        let w = self.variable(u.min(self.length));
+        let f = |v: f64| rate + per_length * v;
+        let k = self.knots.partition_point(|&x| x <= w).saturating_sub(1).min(PANELS - 1);
+        let whole: f64 = (0..k).map(|i| self.weighted_panel(self.knots[i], self.knots[i + 1], f)).sum();
+        whole + self.weighted_panel(self.knots[k], w, f)
     }
 
     /// Time to advance `u` into the segment (infinite at or past a stall).

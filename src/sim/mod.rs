@@ -99,15 +99,18 @@ fn front_warning(spec: &ValveSpec, model: &ReducedModel) -> Option<Warning> {
         return None;
     }
     let strip_start = spec.path.strip_start();
-    let message = if front.reach() <= strip_start && (strip_start > 0.0 || front.reach() == 0.0) {
+    let reach = front.stall_reach();
+    let evaporates = spec.path.segments.iter().any(|s| s.evaporation > 0.0);
+    let why = if evaporates { "evaporation balances the wicking, or " } else { "" };
+    let message = if reach <= strip_start && (strip_start > 0.0 || reach == 0.0) {
         format!(
-            "the front stops at {:.3} mm along the path and never reaches the strip (the drive P_c + P_in - rho g H falls to zero)",
-            front.reach() * 1e3
+            "the front stops at {:.3} mm along the path and never reaches the strip ({why}the drive P_c + P_in - rho g H falls to zero)",
+            reach * 1e3
         )
     } else {
         format!(
-            "the front stops {:.3} mm into the strip (capillary rise height or suction): the strip never wets fully",
-            (front.reach() - strip_start) * 1e3
+            "the front stops {:.3} mm into the strip ({why}capillary rise height or suction): the strip never wets fully",
+            (reach - strip_start) * 1e3
         )
     };
     Some(Warning { code: "front-stalls", message, estimated_error: None })

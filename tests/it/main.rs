@@ -15,6 +15,7 @@ mod coupled;
 mod curled_head;
 mod dynamic_reference;
 mod envelope;
+mod evaporation;
 mod fuzz;
 mod hsmac;
 mod permeability;

@@ -35,6 +35,13 @@
 //! depends on the arbitrary initial wet length and does not converge as the grid refines; with
 //! it the front follows `l² = ψ (t − τ (1 − e^{−t/τ}))`, `τ = ρk/(μφ)`, whatever that length.
 //!
+//! **Evaporation** is a sink `q Δx` in every wet cell (`q` per wet length,
+//! [`super::evaporation`]), so the flux falls along the column and the inflow is the front's
+//! flux plus the sinks. Taken quasi-steady (the column's inertia, `τ` ≈ µs, acts on the front's
+//! flux only), the sinks cost the drive `Σ_j r_j (E_{j+1} + q_j Δx_j/2)` (`E_{j+1}` the sinks
+//! downstream of cell `j`, and half its own), a prefix sum like the others: O(1) a correction.
+//! The literal sweeps do not take the sinks.
+//!
 //! **VOF.** The front cell holds a fraction. The liquid volume `V` advances by the trapezoidal
 //! rule `V' = V + ½(Q_f + Q_f') Δt` (implicit in the front position, solved by a bracketed
 //! Illinois iteration), so volume is conserved to round-off, the front never runs backwards
@@ -201,18 +208,46 @@ struct Sums {
     resistance: Vec<f64>,
     inertance: Vec<f64>,
     head: Vec<f64>,
+    /// Sinks of the cells before each boundary, `C_i = Σ_{j<i} q_j Δx_j`, m³/s.
+    evaporation: Vec<f64>,
+    /// `Σ_{j<i} r_j (q_j Δx_j/2 − C_{j+1})`, Pa: with `C_tot R_i` the sinks' loss of drive.
+    evaporation_loss: Vec<f64>,
 }
 
 impl Sums {
     fn new(grid: &Grid, cond: &FlowConditions) -> Sums {
         let n = grid.cells.len();
-        let mut s = Sums { resistance: vec![0.0; n + 1], inertance: vec![0.0; n + 1], head: vec![0.0; n + 1] };
+        let zeros = vec![0.0; n + 1];
+        let mut s = Sums {
+            resistance: zeros.clone(),
+            inertance: zeros.clone(),
+            head: zeros.clone(),
+            evaporation: zeros.clone(),
+            evaporation_loss: zeros,
+        };
         for (i, c) in grid.cells.iter().enumerate() {
-            s.resistance[i + 1] = s.resistance[i] + c.resistance(c.length, cond.viscosity);
+            let r = c.resistance(c.length, cond.viscosity);
+            s.resistance[i + 1] = s.resistance[i] + r;
             s.inertance[i + 1] = s.inertance[i] + c.inertance(c.length, cond.density);
             s.head[i + 1] = s.head[i] + cond.density * c.gravity_along * c.length;
+            let sink = c.evaporation_per_length * c.length;
+            s.evaporation[i + 1] = s.evaporation[i] + sink;
+            s.evaporation_loss[i + 1] = s.evaporation_loss[i] + r * (0.5 * sink - s.evaporation[i + 1]);
         }
         s
+    }
+
+    /// The sinks of the wet cells of a front at (f, a), m³/s, and their loss of drive, Pa.
+    fn sinks(&self, cell: &Cell, f: usize, a: f64, cond: &FlowConditions) -> (f64, f64) {
+        let d = a * cell.length;
+        let own = cell.evaporation_per_length * d;
+        let total = self.evaporation[f] + own;
+        if total == 0.0 {
+            return (0.0, 0.0);
+        }
+        let loss =
+            total * self.resistance[f] + self.evaporation_loss[f] + cell.resistance(d, cond.viscosity) * 0.5 * own;
+        (total, loss)
     }
 
     /// (Σr, ΣL, Σρ g_x d) over the wet faces of a front at (f, a).
@@ -263,8 +298,10 @@ pub struct HsmacSolver {
     time: f64,
     volume: f64,
     inflow_integral: f64,
-    /// The uniform flux of the last committed line solution (predictor), m³/s.
+    /// The front's flux of the last committed line solution (predictor), m³/s.
     flux: f64,
+    /// The sinks of the wet cells at the last commit (the inflow less the front's flux), m³/s.
+    sinks: f64,
     /// Old flux and step of the last committed line solve, for rebuilding pressures.
     last_solve: Option<(f64, f64)>,
     scheme: Scheme,
@@ -289,6 +326,7 @@ impl HsmacSolver {
             volume,
             inflow_integral: volume,
             flux: 0.0,
+            sinks: 0.0,
             last_solve: None,
             scheme,
             // A first step that refines with the grid (a tenth of the inertia time at 100 cells).
@@ -339,7 +377,12 @@ impl HsmacSolver {
 
     /// Volume flux at the inlet face, m³/s.
     pub fn inflow(&self) -> f64 {
-        self.scheme.literal().map_or(self.flux, |l| l.flux[0])
+        self.scheme.literal().map_or(self.flux + self.sinks, |l| l.flux[0])
+    }
+
+    /// Liquid evaporated so far, m³: what came in less what the paper holds.
+    pub fn evaporated(&self) -> f64 {
+        self.inflow_integral - self.volume
     }
 
     /// Volume flux into the front cell, m³/s.
@@ -393,7 +436,8 @@ impl HsmacSolver {
         let extra = self.extra_head(f, a);
         let cell = &self.grid.cells[f];
         let (r, l, head) = self.sums.wet(cell, f, a, &self.cond);
-        let drive = self.cond.inlet_pressure + cell.capillary_pressure + head + extra + l * self.flux / dt;
+        let (sinks, loss) = self.sums.sinks(cell, f, a, &self.cond);
+        let drive = self.cond.inlet_pressure + cell.capillary_pressure + head + extra + l * self.flux / dt - loss;
         let q = drive / (l / dt + r + self.joining(cell));
         if !q.is_finite() {
             return Err(FlowFailure::NonFinite { time: self.time });
@@ -401,7 +445,7 @@ impl HsmacSolver {
         self.counters.corrections += 1;
         // The front cannot recede: pin it, with the liquid at rest.
         let q = q.max(0.0);
-        Ok(Solved { inflow: q, front_flux: q })
+        Ok(Solved { inflow: q + sinks, front_flux: q })
     }
 
     /// The momentum the liquid joining the column at the front takes from rest, per unit of
@@ -535,6 +579,7 @@ impl HsmacSolver {
         self.inflow_integral += 0.5 * (q0_in + solved.inflow) * dt;
         self.last_solve = Some((self.flux, dt));
         self.flux = solved.front_flux;
+        self.sinks = solved.inflow - solved.front_flux;
         if let Some(lit) = self.scheme.literal_mut() {
             // The trial arrays hold the solve at `v_new`; faces past its front take its flux.
             let n_faces = self.grid.locate(v_new.min(total)).0;
