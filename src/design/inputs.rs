@@ -125,6 +125,8 @@ pub struct DesignInputs {
     pub path_incline: f64,
     /// Liquid volume evaporated per unit exposed area and time, m/s.
     pub evaporation: f64,
+    /// Liquid applied at the inlet, m³ (infinite: unlimited).
+    pub sample_volume: f64,
     /// Axial tension, N.
     pub axial_tension: f64,
     /// Scale of the fluid-conveying term.
@@ -153,6 +155,7 @@ impl std::fmt::Debug for DesignInputs {
             gravity,
             path_incline,
             evaporation,
+            sample_volume,
             axial_tension,
             dynamic_pressure_scale,
             solver,
@@ -177,6 +180,9 @@ impl std::fmt::Debug for DesignInputs {
         // Written only when set, so that the hash of a design without it is unchanged.
         if *evaporation != 0.0 {
             d.field("evaporation", evaporation);
+        }
+        if sample_volume.is_finite() {
+            d.field("sample_volume", sample_volume);
         }
         d.finish()
     }
@@ -265,6 +271,7 @@ impl DesignInputs {
             error_budget: s.error_budget,
             max_work: s.max_work,
             estimated_permeability: estimated,
+            sample_volume: self.sample_volume,
         }
     }
 }

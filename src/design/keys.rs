@@ -58,7 +58,7 @@ pub const CHANNEL_PAPER: [usize; 5] = [0, 1, 2, 7, 8];
 
 /// Keys of the other sections: `(section, key)`, with the default where the key may be
 /// omitted (`None`: required).
-pub const OTHER: [(&str, Key, Option<f64>); 19] = [
+pub const OTHER: [(&str, Key, Option<f64>); 20] = [
     ("strip", key("length_mm", 1e-3, rules::LENGTH_MM), None),
     ("strip", key("width_mm", 1e-3, rules::LENGTH_MM), None),
     ("strip", key("incline_deg", std::f64::consts::PI / 180.0, rules::INCLINE), None),
@@ -77,6 +77,7 @@ pub const OTHER: [(&str, Key, Option<f64>); 19] = [
     ("solver", key("error_budget", 1.0, rules::BUDGET), Some(1e-3)),
     ("solver", key("max_work", 1.0, rules::POSITIVE), Some(crate::sim::budget::DEFAULT_MAX_WORK)),
     ("load", key("axial_tension_n", 1.0, rules::FORCE_N), Some(0.0)),
+    ("sample", key("volume_ul", 1e-9, rules::POSITIVE), Some(f64::INFINITY)),
     ("load", key("dynamic_pressure_scale", 1.0, rules::SCALE), Some(1.0)),
 ];
 

@@ -450,6 +450,7 @@ impl Resolver<'_> {
             },
             path_incline: self.number("environment", "path_incline_deg", raw.environment.path_incline_deg)?,
             evaporation: self.evaporation(&raw.environment, fluid.density)?,
+            sample_volume: self.number("sample", "volume_ul", raw.sample.as_ref().and_then(|s| s.volume_ul))?,
             axial_tension: self.number("load", "axial_tension_n", raw.load.axial_tension_n)?,
             dynamic_pressure_scale: self.number("load", "dynamic_pressure_scale", raw.load.dynamic_pressure_scale)?,
             solver: self.solver(&raw.solver, raw.paper.grade.as_deref())?,

@@ -31,6 +31,16 @@ pub struct DesignFile {
     pub robustness: Option<RobustnessSection>,
     /// `[target]`: the actuation time the valve aims for, and its window.
     pub target: Option<TargetSection>,
+    /// `[sample]`: the liquid applied at the inlet (unlimited without it).
+    pub sample: Option<SampleSection>,
+}
+
+/// `[sample]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SampleSection {
+    /// Liquid applied at the inlet, µL; unlimited when absent.
+    pub volume_ul: Option<f64>,
 }
 
 /// `[target]`.

@@ -28,6 +28,8 @@ pub struct FlowRun {
     pub snapshots: Vec<FlowSnapshot>,
     /// Time at which the path was full, s.
     pub full_wet_time: Option<f64>,
+    /// Time at which the sample ran out, s.
+    pub sample_exhausted: Option<f64>,
     /// Work counters.
     pub counters: FlowCounters,
 }
@@ -94,10 +96,10 @@ pub fn run_flow<E>(
         Err(e) => Some(FlowEnd::Observer(e)),
     };
     while end.is_none() {
-        while let Some(t) = pending.next_if(|&t| solver.time() >= t || solver.is_full()) {
+        while let Some(t) = pending.next_if(|&t| solver.time() >= t || solver.is_done()) {
             snapshots.push(FlowSnapshot { time: t, ..solver.snapshot() });
         }
-        if solver.is_full() || solver.time() >= inputs.t_end {
+        if solver.is_done() || solver.time() >= inputs.t_end {
             end = Some(FlowEnd::Finished);
             break;
         }
@@ -116,7 +118,14 @@ pub fn run_flow<E>(
         };
     }
     let full_wet_time = solver.is_full().then(|| solver.time());
-    let run = FlowRun { grid: inputs.grid.clone(), history, snapshots, full_wet_time, counters: solver.counters() };
+    let run = FlowRun {
+        grid: inputs.grid.clone(),
+        history,
+        snapshots,
+        full_wet_time,
+        sample_exhausted: solver.exhausted_at(),
+        counters: solver.counters(),
+    };
     (run, end.unwrap_or(FlowEnd::Finished))
 }
 

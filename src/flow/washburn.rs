@@ -375,7 +375,7 @@ impl WashburnPath {
 
     /// Liquid taken from the inlet by the time the front reaches `s`: the pore volume behind
     /// the front and the evaporated volume, m³.
-    fn intake_to(&self, s: f64) -> f64 {
+    pub fn intake_to(&self, s: f64) -> f64 {
         let pores: f64 = self.pieces.iter().map(|p| p.storage * (s - p.start).clamp(0.0, p.length)).sum();
         pores + self.evaporated_to(s)
     }

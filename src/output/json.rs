@@ -71,6 +71,16 @@ pub struct RunReport {
     /// The statistics over `[robustness]` samples, when the design has that table.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub robustness: Option<RobustReport>,
+    /// With a `[sample]`: when it runs out (`null`: it does not).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sample_exhausted_s: Option<Option<f64>>,
+    /// With a `[sample]`: the volume left at actuation, negative when it ran out first (`null`:
+    /// the valve does not close either way).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sample_margin_ul: Option<Option<f64>>,
+    /// With evaporation: the liquid evaporated by actuation (`null`: it does not close).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub evaporated_ul: Option<Option<f64>>,
 }
 
 /// `[robustness]` of a run: the spreads and the statistics over the samples. Field names are
@@ -154,6 +164,14 @@ impl RunReport {
             midplane_travel_max_mm: finite(result.midplane_travel_max * 1e3),
             laminate_thickness_mm: spec.laminate.thickness() * 1e3,
             robustness: None,
+            sample_exhausted_s: spec.sample_volume.is_finite().then_some(result.sample.exhausted),
+            sample_margin_ul: spec.sample_volume.is_finite().then_some(result.sample.margin.map(|v| v * 1e9)),
+            evaporated_ul: spec
+                .path
+                .segments
+                .iter()
+                .any(|s| s.evaporation > 0.0)
+                .then_some(result.sample.evaporated_at_actuation.map(|v| v * 1e9)),
         }
     }
 

@@ -63,6 +63,10 @@ fn outcome_lines(r: &RunReport) -> String {
     if let Some(u) = r.uptake_ul {
         out.push_str(&format!("uptake            {u:.4} uL held by the wet paper at actuation\n"));
     }
+    if let Some(Some(v)) = r.evaporated_ul {
+        out.push_str(&format!("evaporated        {v:.4} uL by actuation\n"));
+    }
+    out.push_str(&sample_line(r));
     match r.full_wet_time_s {
         Some(t) => out.push_str(&format!("full wetting      {t:.4} s\n")),
         None if failed => out.push_str("full wetting      not reached before the run stopped\n"),
@@ -70,6 +74,18 @@ fn outcome_lines(r: &RunReport) -> String {
         None => out.push_str("full wetting      not reached by t_end\n"),
     }
     out
+}
+
+/// The `[sample]` line: when it runs out and the margin at actuation (nothing without one).
+fn sample_line(r: &RunReport) -> String {
+    let (Some(exhausted), Some(margin)) = (r.sample_exhausted_s, r.sample_margin_ul) else { return String::new() };
+    let when = exhausted.map_or_else(|| "does not run out".into(), |t| format!("runs out at {t:.4} s"));
+    let margin = match margin {
+        Some(m) if m >= 0.0 => format!(", {m:.4} uL left at actuation"),
+        Some(m) => format!(", {:.4} uL short of closing the valve", -m),
+        None => String::new(),
+    };
+    format!("sample            {when}{margin}\n")
 }
 
 /// The `[target]` line: the target, the error and whether it closes inside the window.

@@ -83,6 +83,7 @@ pub fn flow_grid(spec: &ValveSpec) -> Grid {
 /// The flow conditions of `spec`.
 pub fn flow_conditions(spec: &ValveSpec) -> FlowConditions {
     FlowConditions {
+        sample_volume: spec.sample_volume,
         viscosity: spec.laminate.fluid.viscosity,
         density: spec.laminate.fluid.density,
         inlet_pressure: spec.inlet_pressure,

@@ -32,9 +32,9 @@ pub const DEGREE: usize = 10;
 const RETRIES: usize = 4;
 
 /// The front of `spec`'s path with the head of the strip's quasi-static deformation, when
-/// the weight acts on the strip (otherwise the closed form as it is).
+/// the weight acts on the strip (otherwise the closed form as it is), fed by the design's sample.
 pub fn front(spec: &ValveSpec, strip: &StripModel, statics: &StaticSolver) -> WashburnPath {
-    front_on(&spec.path, spec.inlet_pressure, strip, statics)
+    front_on(&spec.path, spec.inlet_pressure, strip, statics).with_sample(spec.sample_volume)
 }
 
 /// [`front`] of the path `path` with the inlet head `inlet_pressure`, Pa.

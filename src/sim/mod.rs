@@ -25,6 +25,7 @@ pub mod quasi_static;
 pub mod record;
 pub mod reduced;
 pub mod result;
+pub mod sample;
 mod settling;
 pub mod spec;
 pub mod step_control;
@@ -158,6 +159,13 @@ impl Plan<'_> {
             (FlowModel::WashburnExact, _) => self.run_reduced(options),
             (FlowModel::Hsmac, _) => self.run_full(options),
         };
+        let wetted = match result.flow_model {
+            FlowModel::WashburnExact if result.beam_model != BeamModel::ArcModal => self.events.actuation_wetted,
+            _ => result.actuation_time.map(|t| self.model.wetted_length(t)),
+        };
+        let (sample, exhausted) = sample::sample_use(self.spec, &self.model, wetted);
+        result.sample = sample;
+        result.warnings.extend(exhausted);
         if !result.closes && result.status.is_ok() {
             result.warnings.extend(self.gap_warning());
         }
@@ -203,6 +211,7 @@ impl Plan<'_> {
             counters: Counters::default(),
             wall_time: 0.0,
             stopped_at_actuation: false,
+            sample: Default::default(),
         }
     }
 

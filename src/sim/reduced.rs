@@ -53,6 +53,7 @@ pub struct ReducedModel {
     front: OnceCell<WashburnPath>,
     path: FeedPath,
     inlet_pressure: f64,
+    sample_volume: f64,
     beam_nodes: usize,
     strip: StripModel,
     statics: StaticSolver,
@@ -78,6 +79,7 @@ impl ReducedModel {
             front: OnceCell::new(),
             path: spec.path.clone(),
             inlet_pressure: spec.inlet_pressure,
+            sample_volume: spec.sample_volume,
             beam_nodes: spec.beam_nodes,
             strip: StripModel::new(spec),
             statics: StaticSolver::new(spec.beam_nodes),
@@ -91,6 +93,7 @@ impl ReducedModel {
         // A solver of its own, so that the shapes' warm starts do not depend on when it is built.
         self.front.get_or_init(|| {
             super::head::front_on(&self.path, self.inlet_pressure, &self.strip, &StaticSolver::new(self.beam_nodes))
+                .with_sample(self.sample_volume)
         })
     }
 

@@ -313,6 +313,8 @@ pub struct RunResult {
     pub wall_time: f64,
     /// Whether the run stopped at actuation (maximum travel and wetting only up to then).
     pub stopped_at_actuation: bool,
+    /// The sample's balance: its exhaustion, its margin at actuation and the evaporation.
+    pub sample: super::sample::SampleUse,
 }
 
 impl RunResult {

@@ -138,6 +138,9 @@ pub struct ValveSpec {
     /// Which path segments' permeabilities are estimates, one flag per segment of `path`: a
     /// run says how much its times depend on them ([`crate::sim::permeability`]).
     pub estimated_permeability: Vec<bool>,
+    /// Liquid applied at the inlet, m³ (infinite: unlimited): the fronts stop when the wetted
+    /// pore volume and the evaporated volume reach it.
+    pub sample_volume: f64,
 }
 
 impl ValveSpec {

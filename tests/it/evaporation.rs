@@ -196,3 +196,60 @@ fn a_stalling_front_warns_with_its_stall_length() {
     assert!(w.message.contains(&format!("{:.3} mm", s_max * 1e3)), "{}: {s_max}", w.message);
     assert!(w.message.contains("evaporation"), "{}", w.message);
 }
+
+/// The seed strip with `[sample] volume_ul = v` and `fidelity`.
+fn seed_with_sample(volume_ul: f64, fidelity: &str) -> bmac::sim::ValveSpec {
+    let text = seed_with("fidelity = \"auto\"", &format!("fidelity = \"{fidelity}\""));
+    parse(&format!("{text}\n[sample]\nvolume_ul = {volume_ul}\n")).unwrap().spec
+}
+
+#[test]
+fn the_seed_strip_runs_out_of_a_small_sample_by_the_volume_balance() {
+    // No channel, no evaporation: the front at s holds φ w h s, so a sample V runs out at
+    // s = V/(φ w h), t = s²/ψ; at actuation (t_a) the valve took φ w h √(ψ t_a).
+    let unlimited =
+        bmac::sim::run(&parse(&seed_with("fidelity = \"auto\"", "fidelity = \"reduced\"")).unwrap().spec).unwrap();
+    let t_a = unlimited.actuation_time.unwrap();
+    let spec = seed_with_sample(1.0, "reduced");
+    let strip = spec.path.strip();
+    let (m, area) = (strip.medium, strip.area());
+    let pores_per_length = m.porosity * area;
+    let needed = pores_per_length * (m.washburn() * t_a).sqrt();
+    let mut worst: f64 = 0.0;
+    for volume_ul in [0.1 * needed * 1e9, 2.0 * needed * 1e9, 1.0] {
+        let spec = seed_with_sample(volume_ul, "reduced");
+        let r = bmac::sim::run(&spec).unwrap();
+        let volume = volume_ul * 1e-9;
+        let s = volume / pores_per_length;
+        let t_ex = if s < strip.length { Some(s * s / m.washburn()) } else { None };
+        match (r.sample.exhausted, t_ex) {
+            (Some(a), Some(b)) => worst = worst.max(rel(a, b)),
+            (a, b) => assert_eq!(a.is_some(), b.is_some(), "{volume_ul}: {a:?} vs {b:?}"),
+        }
+        let margin = r.sample.margin.unwrap();
+        worst = worst.max(rel(margin, volume - needed));
+        let warned = r.warnings.iter().any(|w| w.code == "sample-exhausted");
+        assert_eq!(warned, volume < needed, "{volume_ul}");
+        assert_eq!(r.closes, volume >= needed, "{volume_ul}");
+    }
+    println!("seed strip with a sample: worst {worst:.2e}");
+    // Measured: 4e-16; bound 1e-9 (the issue's).
+    assert!(worst < 1e-9, "{worst}");
+}
+
+#[test]
+fn hsmac_stops_where_the_sample_runs_out() {
+    // 1 µL in the seed strip: s = V/(φ w h) = 1.515 mm, t = s²/ψ = 0.275 s.
+    let spec = seed_with_sample(1.0, "full");
+    let strip = spec.path.strip();
+    let s = 1e-9 / (strip.medium.porosity * strip.area());
+    let t = s * s / strip.medium.washburn();
+    let (flow, status) = coupled::flow_only(&spec, &[]);
+    assert!(status.is_ok());
+    let at = flow.sample_exhausted.expect("runs out");
+    let stops = flow.position_at(spec.t_end);
+    println!("HSMAC: runs out at {at} s ({t} exact), front {stops} m ({s} exact)");
+    // Measured: 2.9e-7 on the time (the front's start: inertia and the initial fill) and
+    // round-off on the place (the intake is counted exactly); bounds 10x and 1e-12.
+    assert!(rel(at, t) < 3e-6 && rel(stops, s) < 1e-12, "{at} vs {t}, {stops} vs {s}");
+}

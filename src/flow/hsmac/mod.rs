@@ -116,6 +116,9 @@ pub struct FlowConditions {
     pub density: f64,
     /// Reservoir head at the inlet (gauge), Pa.
     pub inlet_pressure: f64,
+    /// Liquid the inlet can give, m³ (infinite: unlimited): the flow stops when the inflow
+    /// has taken it.
+    pub sample_volume: f64,
 }
 
 /// Why a step failed. Each variant carries the solver's counters at the failure.
@@ -307,6 +310,8 @@ pub struct HsmacSolver {
     scheme: Scheme,
     last_dt: f64,
     full: bool,
+    /// When the sample ran out, s.
+    exhausted: Option<f64>,
     counters: FlowCounters,
     /// The extra head of the strip's deformation ([`super::strip_head`]) and where the strip
     /// starts along the path, m.
@@ -332,6 +337,7 @@ impl HsmacSolver {
             // A first step that refines with the grid (a tenth of the inertia time at 100 cells).
             last_dt: tau * 10.0 / n as f64,
             full: false,
+            exhausted: None,
             strip_head: None,
             counters: FlowCounters::default(),
             grid,
@@ -368,6 +374,16 @@ impl HsmacSolver {
     /// Whether the whole path is wet.
     pub fn is_full(&self) -> bool {
         self.full
+    }
+
+    /// When the sample ran out, s, if it has.
+    pub fn exhausted_at(&self) -> Option<f64> {
+        self.exhausted
+    }
+
+    /// Whether the flow has ended: the path is full or the sample ran out.
+    pub fn is_done(&self) -> bool {
+        self.full || self.exhausted.is_some()
     }
 
     /// Work counters.
@@ -552,7 +568,7 @@ impl HsmacSolver {
 
     /// Advance one step, not past `t_limit`. Returns the step taken, s.
     pub fn step(&mut self, t_limit: f64) -> Result<f64, FlowFailure> {
-        if self.full || self.time >= t_limit {
+        if self.is_done() || self.time >= t_limit {
             return Ok(0.0);
         }
         if self.counters.steps >= self.settings.max_steps {
@@ -572,6 +588,15 @@ impl HsmacSolver {
             }
             v1 = total;
             self.full = true;
+        }
+        let taken = 0.5 * (q0_in + solved.inflow) * dt;
+        if self.inflow_integral + taken >= self.cond.sample_volume && taken > 0.0 {
+            // The sample runs out inside this step: end it there (the intake linear in time).
+            let fraction = ((self.cond.sample_volume - self.inflow_integral) / taken).clamp(0.0, 1.0);
+            dt *= fraction;
+            v1 = self.volume + rate * dt;
+            self.full = false;
+            self.exhausted = Some(self.time + dt);
         }
         if !v1.is_finite() || !dt.is_finite() {
             return Err(FlowFailure::NonFinite { time: self.time });
