@@ -5,6 +5,7 @@ pub mod evaporation;
 pub mod fields;
 pub mod grid;
 pub mod hsmac;
+pub mod network;
 pub mod path;
 pub mod run;
 pub mod strip_head;

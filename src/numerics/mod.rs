@@ -7,6 +7,7 @@ pub mod banded;
 pub mod chebyshev;
 pub mod gauss;
 pub mod maximum;
+pub mod ode;
 pub mod qmc;
 pub mod root;
 pub mod sobol;

@@ -18,6 +18,7 @@ mod envelope;
 mod evaporation;
 mod fuzz;
 mod hsmac;
+mod network;
 mod permeability;
 mod plot;
 mod reduced_model;
