@@ -31,6 +31,16 @@ pub struct DesignFile {
     pub robustness: Option<RobustnessSection>,
     /// `[target]`: the actuation time the valve aims for, and its window.
     pub target: Option<TargetSection>,
+    /// `[sample]`: the liquid applied at the inlet (unlimited without it).
+    pub sample: Option<SampleSection>,
+}
+
+/// `[sample]`.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SampleSection {
+    /// Liquid applied at the inlet, µL; unlimited when absent.
+    pub volume_ul: Option<f64>,
 }
 
 /// `[target]`.
@@ -208,6 +218,8 @@ pub struct ChannelSection {
     pub incline_deg: Option<f64>,
     /// Paper grade of the channel; the strip's paper when absent.
     pub grade: Option<String>,
+    /// Backed on one face (one face exposed to evaporation instead of two). Default false.
+    pub backed: Option<bool>,
 }
 
 /// `[valve]`.
@@ -237,6 +249,13 @@ pub struct EnvironmentSection {
     /// Incline of the feed path above horizontal, degrees (liquid flows uphill for > 0): the
     /// default of every channel's and the strip's own `incline_deg`.
     pub path_incline_deg: Option<f64>,
+    /// Liquid volume evaporated per unit exposed area and time, µm/s. Default 0.
+    pub evaporation_um_per_s: Option<f64>,
+    /// Relative humidity (a fraction): with `temperature_c`, the evaporation from Carrier's
+    /// equation for still air instead of `evaporation_um_per_s`.
+    pub relative_humidity: Option<f64>,
+    /// Air temperature, °C (with `relative_humidity`).
+    pub temperature_c: Option<f64>,
 }
 
 /// Model fidelity.

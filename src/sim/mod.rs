@@ -26,6 +26,7 @@ pub mod record;
 pub mod reduced;
 pub mod result;
 pub mod richards_strip;
+pub mod sample;
 mod settling;
 pub mod spec;
 pub mod step_control;
@@ -100,15 +101,18 @@ fn front_warning(spec: &ValveSpec, model: &ReducedModel) -> Option<Warning> {
         return None;
     }
     let strip_start = spec.path.strip_start();
-    let message = if front.reach() <= strip_start && (strip_start > 0.0 || front.reach() == 0.0) {
+    let reach = front.stall_reach();
+    let evaporates = spec.path.segments.iter().any(|s| s.evaporation > 0.0);
+    let why = if evaporates { "evaporation balances the wicking, or " } else { "" };
+    let message = if reach <= strip_start && (strip_start > 0.0 || reach == 0.0) {
         format!(
-            "the front stops at {:.3} mm along the path and never reaches the strip (the drive P_c + P_in - rho g H falls to zero)",
-            front.reach() * 1e3
+            "the front stops at {:.3} mm along the path and never reaches the strip ({why}the drive P_c + P_in - rho g H falls to zero)",
+            reach * 1e3
         )
     } else {
         format!(
-            "the front stops {:.3} mm into the strip (capillary rise height or suction): the strip never wets fully",
-            (front.reach() - strip_start) * 1e3
+            "the front stops {:.3} mm into the strip ({why}capillary rise height or suction): the strip never wets fully",
+            (reach - strip_start) * 1e3
         )
     };
     Some(Warning { code: "front-stalls", message, estimated_error: None })
@@ -156,6 +160,13 @@ impl Plan<'_> {
             (FlowModel::WashburnExact, _) => self.run_reduced(options),
             (FlowModel::Hsmac, _) => self.run_full(options),
         };
+        let wetted = match result.flow_model {
+            FlowModel::WashburnExact if result.beam_model != BeamModel::ArcModal => self.events.actuation_wetted,
+            _ => result.actuation_time.map(|t| self.model.wetted_length(t)),
+        };
+        let (sample, exhausted) = sample::sample_use(self.spec, &self.model, wetted);
+        result.sample = sample;
+        result.warnings.extend(exhausted);
         if !result.closes && result.status.is_ok() {
             result.warnings.extend(self.gap_warning());
         }
@@ -201,6 +212,7 @@ impl Plan<'_> {
             counters: Counters::default(),
             wall_time: 0.0,
             stopped_at_actuation: false,
+            sample: Default::default(),
         }
     }
 

@@ -35,6 +35,13 @@
 //! depends on the arbitrary initial wet length and does not converge as the grid refines; with
 //! it the front follows `l² = ψ (t − τ (1 − e^{−t/τ}))`, `τ = ρk/(μφ)`, whatever that length.
 //!
+//! **Evaporation** is a sink `q Δx` in every wet cell (`q` per wet length,
+//! [`super::evaporation`]), so the flux falls along the column and the inflow is the front's
+//! flux plus the sinks. Taken quasi-steady (the column's inertia, `τ` ≈ µs, acts on the front's
+//! flux only), the sinks cost the drive `Σ_j r_j (E_{j+1} + q_j Δx_j/2)` (`E_{j+1}` the sinks
+//! downstream of cell `j`, and half its own), a prefix sum like the others: O(1) a correction.
+//! The literal sweeps do not take the sinks.
+//!
 //! **VOF.** The front cell holds a fraction. The liquid volume `V` advances by the trapezoidal
 //! rule `V' = V + ½(Q_f + Q_f') Δt` (implicit in the front position, solved by a bracketed
 //! Illinois iteration), so volume is conserved to round-off, the front never runs backwards
@@ -48,8 +55,10 @@
 
 mod literal;
 mod snapshot;
+mod sums;
 
 use literal::Literal;
+use sums::Sums;
 
 use super::grid::{Cell, Grid};
 use super::strip_head::HeadProfile;
@@ -109,6 +118,9 @@ pub struct FlowConditions {
     pub density: f64,
     /// Reservoir head at the inlet (gauge), Pa.
     pub inlet_pressure: f64,
+    /// Liquid the inlet can give, m³ (infinite: unlimited): the flow stops when the inflow
+    /// has taken it.
+    pub sample_volume: f64,
 }
 
 /// Why a step failed. Each variant carries the solver's counters at the failure.
@@ -195,37 +207,6 @@ struct Solved {
     front_flux: f64,
 }
 
-/// Prefix sums over whole cells of resistance, inertance and gravity head, per cell boundary.
-#[derive(Debug, Clone)]
-struct Sums {
-    resistance: Vec<f64>,
-    inertance: Vec<f64>,
-    head: Vec<f64>,
-}
-
-impl Sums {
-    fn new(grid: &Grid, cond: &FlowConditions) -> Sums {
-        let n = grid.cells.len();
-        let mut s = Sums { resistance: vec![0.0; n + 1], inertance: vec![0.0; n + 1], head: vec![0.0; n + 1] };
-        for (i, c) in grid.cells.iter().enumerate() {
-            s.resistance[i + 1] = s.resistance[i] + c.resistance(c.length, cond.viscosity);
-            s.inertance[i + 1] = s.inertance[i] + c.inertance(c.length, cond.density);
-            s.head[i + 1] = s.head[i] + cond.density * c.gravity_along * c.length;
-        }
-        s
-    }
-
-    /// (Σr, ΣL, Σρ g_x d) over the wet faces of a front at (f, a).
-    fn wet(&self, cell: &Cell, f: usize, a: f64, cond: &FlowConditions) -> (f64, f64, f64) {
-        let d = a * cell.length;
-        (
-            self.resistance[f] + cell.resistance(d, cond.viscosity),
-            self.inertance[f] + cell.inertance(d, cond.density),
-            self.head[f] + cond.density * cell.gravity_along * d,
-        )
-    }
-}
-
 /// How the pressure correction is solved.
 #[derive(Debug, Clone)]
 enum Scheme {
@@ -263,13 +244,17 @@ pub struct HsmacSolver {
     time: f64,
     volume: f64,
     inflow_integral: f64,
-    /// The uniform flux of the last committed line solution (predictor), m³/s.
+    /// The front's flux of the last committed line solution (predictor), m³/s.
     flux: f64,
+    /// The sinks of the wet cells at the last commit (the inflow less the front's flux), m³/s.
+    sinks: f64,
     /// Old flux and step of the last committed line solve, for rebuilding pressures.
     last_solve: Option<(f64, f64)>,
     scheme: Scheme,
     last_dt: f64,
     full: bool,
+    /// When the sample ran out, s.
+    exhausted: Option<f64>,
     counters: FlowCounters,
     /// The extra head of the strip's deformation ([`super::strip_head`]) and where the strip
     /// starts along the path, m.
@@ -289,11 +274,13 @@ impl HsmacSolver {
             volume,
             inflow_integral: volume,
             flux: 0.0,
+            sinks: 0.0,
             last_solve: None,
             scheme,
             // A first step that refines with the grid (a tenth of the inertia time at 100 cells).
             last_dt: tau * 10.0 / n as f64,
             full: false,
+            exhausted: None,
             strip_head: None,
             counters: FlowCounters::default(),
             grid,
@@ -332,6 +319,16 @@ impl HsmacSolver {
         self.full
     }
 
+    /// When the sample ran out, s, if it has.
+    pub fn exhausted_at(&self) -> Option<f64> {
+        self.exhausted
+    }
+
+    /// Whether the flow has ended: the path is full or the sample ran out.
+    pub fn is_done(&self) -> bool {
+        self.full || self.exhausted.is_some()
+    }
+
     /// Work counters.
     pub fn counters(&self) -> FlowCounters {
         self.counters
@@ -339,7 +336,12 @@ impl HsmacSolver {
 
     /// Volume flux at the inlet face, m³/s.
     pub fn inflow(&self) -> f64 {
-        self.scheme.literal().map_or(self.flux, |l| l.flux[0])
+        self.scheme.literal().map_or(self.flux + self.sinks, |l| l.flux[0])
+    }
+
+    /// Liquid evaporated so far, m³: what came in less what the paper holds.
+    pub fn evaporated(&self) -> f64 {
+        self.inflow_integral - self.volume
     }
 
     /// Volume flux into the front cell, m³/s.
@@ -393,7 +395,8 @@ impl HsmacSolver {
         let extra = self.extra_head(f, a);
         let cell = &self.grid.cells[f];
         let (r, l, head) = self.sums.wet(cell, f, a, &self.cond);
-        let drive = self.cond.inlet_pressure + cell.capillary_pressure + head + extra + l * self.flux / dt;
+        let (sinks, loss) = self.sums.sinks(cell, f, a, &self.cond);
+        let drive = self.cond.inlet_pressure + cell.capillary_pressure + head + extra + l * self.flux / dt - loss;
         let q = drive / (l / dt + r + self.joining(cell));
         if !q.is_finite() {
             return Err(FlowFailure::NonFinite { time: self.time });
@@ -401,7 +404,7 @@ impl HsmacSolver {
         self.counters.corrections += 1;
         // The front cannot recede: pin it, with the liquid at rest.
         let q = q.max(0.0);
-        Ok(Solved { inflow: q, front_flux: q })
+        Ok(Solved { inflow: q + sinks, front_flux: q })
     }
 
     /// The momentum the liquid joining the column at the front takes from rest, per unit of
@@ -508,7 +511,7 @@ impl HsmacSolver {
 
     /// Advance one step, not past `t_limit`. Returns the step taken, s.
     pub fn step(&mut self, t_limit: f64) -> Result<f64, FlowFailure> {
-        if self.full || self.time >= t_limit {
+        if self.is_done() || self.time >= t_limit {
             return Ok(0.0);
         }
         if self.counters.steps >= self.settings.max_steps {
@@ -529,12 +532,22 @@ impl HsmacSolver {
             v1 = total;
             self.full = true;
         }
+        let taken = 0.5 * (q0_in + solved.inflow) * dt;
+        if self.inflow_integral + taken >= self.cond.sample_volume && taken > 0.0 {
+            // The sample runs out inside this step: end it there (the intake linear in time).
+            let fraction = ((self.cond.sample_volume - self.inflow_integral) / taken).clamp(0.0, 1.0);
+            dt *= fraction;
+            v1 = self.volume + rate * dt;
+            self.full = false;
+            self.exhausted = Some(self.time + dt);
+        }
         if !v1.is_finite() || !dt.is_finite() {
             return Err(FlowFailure::NonFinite { time: self.time });
         }
         self.inflow_integral += 0.5 * (q0_in + solved.inflow) * dt;
         self.last_solve = Some((self.flux, dt));
         self.flux = solved.front_flux;
+        self.sinks = solved.inflow - solved.front_flux;
         if let Some(lit) = self.scheme.literal_mut() {
             // The trial arrays hold the solve at `v_new`; faces past its front take its flux.
             let n_faces = self.grid.locate(v_new.min(total)).0;
