@@ -214,3 +214,34 @@ pub fn orient(values: &mut [f64], sign: Sign) -> (bool, Option<String>) {
     });
     (negate, warning)
 }
+
+/// Warnings for parameters the data cannot fit and for pairs they cannot separate.
+pub fn deflection_warnings(fit: &Fit, parameters: &[Parameter], names: &[&str]) -> Vec<String> {
+    let mut warnings = Vec::new();
+    for (i, p) in parameters.iter().enumerate() {
+        if !fit.identifiable[i] {
+            let why = match (p, fit.unidentified[i].as_ref()) {
+                (Parameter::Exponent, _) => "behind bmac's sharp front the paper is saturated (a = 1), so eps_h = eps_max a^A does not depend on A".to_string(),
+                (_, Some(reason)) => reason.describe(names),
+                _ => "the modelled deflection does not change with it".to_string(),
+            };
+            warnings.push(format!(
+                "{} cannot be fitted from deflection data: {why}; it is held at {}",
+                p.name(),
+                fit.values[i]
+            ));
+        }
+    }
+    for i in 0..parameters.len() {
+        for j in (i + 1)..parameters.len() {
+            let c = fit.correlation[i][j];
+            if c.abs() > 0.95 {
+                warnings.push(format!(
+                    "{} and {} are correlated at {c:.3}: these data cannot separate them (see the correlation matrix)",
+                    names[i], names[j]
+                ));
+            }
+        }
+    }
+    warnings
+}

@@ -145,3 +145,27 @@ pub fn fit_inclined_wetting(
         fit: r,
     })
 }
+
+/// The warnings of a wetting fit of `fronts` (mm): large residuals, and with an incline
+/// (`(degrees, its joint fit)`) a permeability the fronts cannot give.
+pub fn wetting_warnings(fit: &Fit, inclined: Option<(f64, &InclinedWettingFit)>, fronts: &[f64]) -> Vec<String> {
+    let largest = fronts.iter().fold(0.0_f64, |m, v| m.max(*v));
+    let mut warnings = Vec::new();
+    if fit.residual_std > 0.1 * largest {
+        let model = if inclined.is_some() { "the inclined front" } else { "l = sqrt(psi t)" };
+        warnings.push(format!(
+            "the residuals are large ({:.3} mm against a largest front of {largest:.3} mm): the front may not follow {model} (an offset in time, a width change, evaporation)",
+            fit.residual_std
+        ));
+    }
+    if let Some((deg, f)) = inclined {
+        if !f.fit.identifiable[1] {
+            warnings.push(format!("permeability_m2 cannot be fitted from fronts at {deg} degrees (on a level strip only k P_c enters the front): it is held at {:e}", f.permeability_m2.0));
+        } else if f.permeability_m2.1 .1 - f.permeability_m2.1 .0 > f.permeability_m2.0 {
+            // ψ and k are always correlated (both speed the early front; 0.97 on a vertical
+            // strip whose front climbs half its rise height): the interval says how well.
+            warnings.push(format!("the 95 % interval of permeability_m2 is wider than +-50 % (correlation with psi {:.3}): these fronts barely determine it (a front that climbs closer to its rise height, or a steeper strip, would)", f.correlation));
+        }
+    }
+    warnings
+}

@@ -22,6 +22,12 @@ pub fn softening_exponent(modulus_dry: f64, modulus_wet: f64) -> f64 {
     (modulus_dry / modulus_wet).ln()
 }
 
+/// A Washburn coefficient `washburn` measured with `fluid`, converted to water at 20 °C (the
+/// catalog's reference liquid): divided by the fluid's Washburn factor.
+pub fn washburn_in_water(washburn: f64, fluid: &super::Fluid) -> f64 {
+    washburn / fluid.washburn_factor()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

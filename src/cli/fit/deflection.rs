@@ -34,7 +34,7 @@ pub(super) fn fit_deflection(catalog: &Catalog, args: &DeflectionArgs) -> Result
     let result = deflection::fit_deflection(&model, &abscissa, &deflections).map_err(|e| fit_error(e, &common.data))?;
     let fit = &result.fit;
     let names: Vec<&'static str> = parameters.iter().map(|p| p.name()).collect();
-    warnings.extend(fit_warnings(fit, &parameters, &names));
+    warnings.extend(deflection::deflection_warnings(fit, &parameters, &names));
     let point_name = point.name();
     let units: Vec<&'static str> =
         parameters.iter().map(|p| if *p == Parameter::ModulusWet { "MPa" } else { "-" }).collect();
@@ -128,37 +128,6 @@ fn deflection_abscissa(table: &data::Table, design: &Design) -> Result<(String, 
         Abscissa::WettedLength(x.iter().map(|l| l * 1e-3).collect())
     };
     Ok((x_name, x, abscissa))
-}
-
-/// Warnings for parameters the data cannot fit and for pairs they cannot separate.
-fn fit_warnings(fit: &Fit, parameters: &[Parameter], names: &[&str]) -> Vec<String> {
-    let mut warnings = Vec::new();
-    for (i, p) in parameters.iter().enumerate() {
-        if !fit.identifiable[i] {
-            let why = match (p, fit.unidentified[i].as_ref()) {
-                (Parameter::Exponent, _) => "behind bmac's sharp front the paper is saturated (a = 1), so eps_h = eps_max a^A does not depend on A".to_string(),
-                (_, Some(reason)) => reason.describe(names),
-                _ => "the modelled deflection does not change with it".to_string(),
-            };
-            warnings.push(format!(
-                "{} cannot be fitted from deflection data: {why}; it is held at {}",
-                p.name(),
-                fit.values[i]
-            ));
-        }
-    }
-    for i in 0..parameters.len() {
-        for j in (i + 1)..parameters.len() {
-            let c = fit.correlation[i][j];
-            if c.abs() > 0.95 {
-                warnings.push(format!(
-                    "{} and {} are correlated at {c:.3}: these data cannot separate them (see the correlation matrix)",
-                    names[i], names[j]
-                ));
-            }
-        }
-    }
-    warnings
 }
 
 /// The calibrated paper as a catalog entry, with each fitted value's provenance.

@@ -10,14 +10,10 @@ use crate::calibrate::{wetting, Fit};
 use crate::cli::{to_json, CliError, Format, Outcome};
 use crate::design::{Catalog, Design};
 use crate::files::write_atomic;
+use crate::materials::laws::washburn_in_water;
 use crate::materials::{Fluid, Paper};
 use crate::output::fit::{parameter_report, statistics, wetting_text, WettingReport, Written};
 use crate::output::plot::{LineChart, Series};
-
-/// `ψ` of `fluid` converted to water at 20 °C (the catalog's reference).
-fn to_water(washburn: f64, fluid: &Fluid) -> f64 {
-    washburn / fluid.washburn_factor()
-}
 
 /// A wetting fit: `ψ` alone, or with `k` on an inclined strip.
 struct WettingFitted {
@@ -70,29 +66,6 @@ fn wetting_fit(
     Ok(WettingFitted { fit: r.fit.clone(), psi: r.washburn_mm2_per_s, inclined: Some((deg, incline, r)) })
 }
 
-/// The warnings of a wetting fit: large residuals, a permeability the fronts cannot give.
-fn wetting_warnings(fitted: &WettingFitted, fronts: &[f64]) -> Vec<String> {
-    let (fit, largest) = (&fitted.fit, fronts.iter().fold(0.0_f64, |m, v| m.max(*v)));
-    let mut warnings = Vec::new();
-    if fit.residual_std > 0.1 * largest {
-        let model = if fitted.inclined.is_some() { "the inclined front" } else { "l = sqrt(psi t)" };
-        warnings.push(format!(
-            "the residuals are large ({:.3} mm against a largest front of {largest:.3} mm): the front may not follow {model} (an offset in time, a width change, evaporation)",
-            fit.residual_std
-        ));
-    }
-    if let Some((deg, _, f)) = &fitted.inclined {
-        if !f.fit.identifiable[1] {
-            warnings.push(format!("permeability_m2 cannot be fitted from fronts at {deg} degrees (on a level strip only k P_c enters the front): it is held at {:e}", f.permeability_m2.0));
-        } else if f.permeability_m2.1 .1 - f.permeability_m2.1 .0 > f.permeability_m2.0 {
-            // ψ and k are always correlated (both speed the early front; 0.97 on a vertical
-            // strip whose front climbs half its rise height): the interval says how well.
-            warnings.push(format!("the 95 % interval of permeability_m2 is wider than +-50 % (correlation with psi {:.3}): these fronts barely determine it (a front that climbs closer to its rise height, or a steeper strip, would)", f.correlation));
-        }
-    }
-    warnings
-}
-
 pub(super) fn fit_wetting(catalog: &Catalog, args: &WettingArgs) -> Result<Outcome, CliError> {
     let common = &args.common;
     check_outputs(common, &["fit-wetting", "fit-wetting-residuals"])?;
@@ -100,7 +73,8 @@ pub(super) fn fit_wetting(catalog: &Catalog, args: &WettingArgs) -> Result<Outco
     let table = wetting_table(&common.data)?;
     let (times, fronts) = (table.column("time_s"), table.column("front_mm"));
     let fitted = wetting_fit(args, (times, fronts), &paper, &fluid)?;
-    let warnings = wetting_warnings(&fitted, fronts);
+    let inclined = fitted.inclined.as_ref().map(|(deg, _, f)| (*deg, f));
+    let warnings = wetting::wetting_warnings(&fitted.fit, inclined, fronts);
     let mut written = Written::default();
     if let (Some(path), Some(name)) = (&common.write_catalog, &common.name) {
         let from = match (&design, catalog.paper.get(&args.paper)) {
@@ -133,7 +107,7 @@ fn wetting_entry_values(common: &CommonArgs, fitted: &WettingFitted, fluid: &Flu
         "bmac fit wetting on {}{incline}: {psi:.6} mm2/s (95 % interval {lo:.6} .. {hi:.6}) in {fluid_name}, converted to water at 20 C",
         common.data.display(),
     );
-    let mut out = vec![Fitted { key: "washburn_mm2_per_s", value: to_water(psi, fluid), source }];
+    let mut out = vec![Fitted { key: "washburn_mm2_per_s", value: washburn_in_water(psi, fluid), source }];
     if let Some((k, (lo, hi))) = fitted.permeability() {
         let source = format!(
             "bmac fit wetting on {}{incline}, with psi: {k:.6e} m2 (95 % interval {lo:.6e} .. {hi:.6e})",
@@ -171,7 +145,7 @@ fn wetting_report(
         ci95: [fitted.psi.1 .0, fitted.psi.1 .1],
         std_error: fit.std_errors[0],
         fluid: fluid_name,
-        washburn_water_mm2_per_s: to_water(fitted.psi.0, fluid),
+        washburn_water_mm2_per_s: washburn_in_water(fitted.psi.0, fluid),
         incline_deg: fitted.inclined.as_ref().map(|(deg, _, _)| *deg),
         permeability_m2: k.map(|v| v.0),
         permeability_ci95: k.map(|v| v.1),
