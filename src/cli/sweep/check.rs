@@ -11,7 +11,7 @@ use crate::sweep::cost::{self, SweepCost};
 use crate::sweep::size::g;
 use crate::sweep::{self, Constraint};
 
-use super::*;
+use super::{aligned, domain_text, load, sampler_text, CheckArgs, Loaded};
 
 /// The first cases of a plan: index, id and the parameter values as text.
 pub(super) type FirstCases = Vec<(u64, String, Vec<String>)>;

@@ -6,7 +6,7 @@ use crate::output::sweep_reports::{MergeReport, MissingCase};
 use crate::sweep::run::{self, MergeSettings};
 use crate::sweep::Sweep;
 
-use super::*;
+use super::{check_fresh, load_for, ranked_text, record_sweep, sweep_for, MergeArgs};
 
 pub(super) fn merge(cli: &Cli, args: &MergeArgs) -> Result<Outcome, CliError> {
     let sweep_path = sweep_for(&args.sweep, &args.parts[0])?;

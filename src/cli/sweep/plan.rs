@@ -7,7 +7,7 @@ use crate::files::write_atomic;
 use crate::sweep::results::push_csv_text;
 use crate::sweep::{self};
 
-use super::*;
+use super::{load, sampler_text, Loaded, PlanArgs};
 
 pub(super) fn plan(cli: &Cli, args: &PlanArgs) -> Result<String, CliError> {
     let loaded = load(cli, &args.sweep)?;

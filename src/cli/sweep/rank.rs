@@ -9,7 +9,7 @@ use crate::sweep::results::push_csv_text;
 use crate::sweep::run::{self, PipelineError, Ranked};
 use crate::sweep::{self, Constraint, Metric, Objective, SelectRule};
 
-use super::*;
+use super::{check_fresh, load_for, ranked_text, recorded_sweep, Loaded, RankArgs, RuleFlag, TableFormat};
 
 pub(super) fn rank(cli: &Cli, args: &RankArgs) -> Result<String, CliError> {
     let recorded = if args.sweep.is_none() { recorded_sweep(&args.results) } else { None };

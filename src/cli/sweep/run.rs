@@ -10,7 +10,9 @@ use crate::sweep::run::{self, cpu_time, peak_memory, RunSettings};
 use crate::sweep::size::g;
 use crate::sweep::{self, Domain, Plan, Sweep};
 
-use super::*;
+use super::{
+    cost_text, load, ranked_text, record_at_start, record_sweep, sweep_cost, threads, Loaded, RowFormat, RunArgs,
+};
 
 pub(super) fn run(cli: &Cli, args: &RunArgs) -> Result<String, CliError> {
     let shard = args.shard.get()?;

@@ -7,7 +7,7 @@ use crate::sim::modal_step::Modes;
 use crate::sim::modal_table::Table;
 use crate::sim::strip::StripModel;
 
-use super::*;
+use super::{Current, Front, QuasiStatic, Sample, State, CORRECTIONS};
 
 /// The model over one spec.
 pub(super) struct Model<'a> {

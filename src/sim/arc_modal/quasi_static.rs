@@ -4,7 +4,7 @@
 use crate::beam::ritz::Coordinates;
 use crate::sim::travel_events::{hermite, Events};
 
-use super::*;
+use super::{ArcModalRun, Model};
 
 /// Samples of the quasi-static travel over a stretch of wetted length.
 pub(super) const QS_SAMPLES: usize = 32;

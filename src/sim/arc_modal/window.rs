@@ -8,7 +8,10 @@ use crate::sim::result::{BeamFailure, Status};
 use crate::sim::settling;
 use crate::sim::travel_events::Events;
 
-use super::*;
+use super::{
+    quasi_static_peak, ArcModalRun, Current, Model, Sample, Settings, State, Transient, HANDOVER_FRACTION,
+    LINEAR_STEPS_PER_PERIOD, LINEAR_TOLERANCE, MAX_STEPS,
+};
 
 /// How the stop of the forcing is taken.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -12,7 +12,7 @@ use crate::sweep::sample::Plan;
 use crate::sweep::select::{break_ties, top};
 use crate::sweep::spec::SelectRule;
 
-use super::*;
+use super::{ranked_rows, scan, write_ranked, PipelineError, Ranked, RankedRow, Scan};
 
 /// What a merge did.
 #[derive(Debug, Clone)]

@@ -17,7 +17,7 @@ use crate::sweep::sample::Plan;
 use crate::sweep::select::{Ties, Top};
 use crate::sweep::spec::ParamValue;
 
-use super::*;
+use super::PipelineError;
 
 /// A row of a ranked table: its position, rank, score and every field's text.
 #[derive(Debug, Clone, PartialEq)]
