@@ -29,4 +29,5 @@ pub mod output;
 pub mod reproduce;
 pub mod robust;
 pub mod sim;
+pub mod size;
 pub mod sweep;

@@ -11,7 +11,7 @@ use crate::design::apply::KeyedDesign;
 use crate::design::keys::canonical_key;
 use crate::output::size_report::{Achievable, CostReport, SizeReport};
 use crate::sim::RunOptions;
-use crate::sweep::size::{self, g, SearchCost, SizeError, SizeSettings, SizeTarget, RELATIVE_TOLERANCE};
+use crate::size::{self, g, SearchCost, SizeError, SizeSettings, SizeTarget, RELATIVE_TOLERANCE};
 
 /// Arguments of `bmac size`.
 #[derive(Debug, Args)]

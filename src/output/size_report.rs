@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::sweep::size::{Evaluation, SearchCost, SizeTarget, Sized, RELATIVE_TOLERANCE};
+use crate::size::{Evaluation, SearchCost, SizeTarget, Sized, RELATIVE_TOLERANCE};
 use crate::sweep::CaseStatus;
 
 /// The schema name.

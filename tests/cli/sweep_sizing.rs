@@ -220,7 +220,7 @@ fn size_for_a_travel_and_for_an_unreachable_time() {
     let (_, wetted) = closed_form(TARGET);
     let fastest = wetted * wetted / psi;
     assert!(stderr.contains("outside what `feed.channel[0].length_mm` in [0, 40] reaches"), "{stderr}");
-    assert!(stderr.contains(&format!("{} s (at 0)", bmac::sweep::size::g(fastest))), "{stderr}");
+    assert!(stderr.contains(&format!("{} s (at 0)", bmac::size::g(fastest))), "{stderr}");
     let out = bmac()
         .arg("size")
         .arg(&base)

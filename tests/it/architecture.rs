@@ -29,7 +29,7 @@ const LAYERS: &[&[&str]] = &[
     &["sim"],
     &["design", "analytic", "calibrate"],
     &["robust", "reproduce"],
-    &["sweep"],
+    &["sweep", "size"],
     &["output"],
     &["cli"],
     &["main"],

@@ -7,8 +7,8 @@ use crate::cli::progress::{approx_seconds, grouped};
 use crate::cli::{to_json, Cli, CliError, Format};
 use crate::output::sweep_reports::{CaseJson, CheckReport, CostReport, ParamReport};
 use crate::sim::RunOptions;
+use crate::size::g;
 use crate::sweep::cost::{self, SweepCost};
-use crate::sweep::size::g;
 use crate::sweep::{self, Constraint};
 
 use super::{aligned, domain_text, load, sampler_text, CheckArgs, Loaded};

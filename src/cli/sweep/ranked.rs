@@ -1,7 +1,7 @@
 //! The ranked table as text: the rows, the ties, and the selected design with its rule.
 
+use crate::size::g;
 use crate::sweep::run::{self, Ranked};
-use crate::sweep::size::g;
 use crate::sweep::{Constraint, Metric, Objective, SelectRule};
 
 /// The ranked table as text, and the selected design with the rule that selected it.

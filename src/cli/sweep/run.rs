@@ -3,11 +3,11 @@
 use crate::cli::progress::{approx_seconds, Progress};
 use crate::cli::{Cli, CliError};
 use crate::sim::RunOptions;
+use crate::size::g;
 use crate::sweep::cost::{self};
 use crate::sweep::engine::Engine;
 use crate::sweep::results::FileFormat;
 use crate::sweep::run::{self, cpu_time, peak_memory, RunSettings};
-use crate::sweep::size::g;
 use crate::sweep::{self, Domain, Plan, Sweep};
 
 use super::{

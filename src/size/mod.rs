@@ -1,4 +1,5 @@
-//! Inverse sizing: the value of one numeric design key that makes the valve close at a target
+//! Inverse sizing (`bmac size`), beside [`crate::sweep`] and built on its case statuses: the
+//! value of one numeric design key that makes the valve close at a target
 //! time (or reach a target maximum travel).
 //!
 //! **Bracketing.** The search starts at the design's value of the key (the *nominal*) and
@@ -27,16 +28,19 @@
 //! When no pair straddles the target, the error gives the range of times (or travels) the
 //! points reach, and where the valve never closes.
 
-pub use super::ladder::{ladder, MAX_DOUBLINGS};
-use super::size_budget::over_limit;
-pub use super::size_budget::{ModelCount, SearchCost};
-use super::status::CaseStatus;
+pub mod budget;
+pub mod ladder;
+
 use crate::design::apply::{KeyValue, KeyedDesign};
 use crate::design::keys::is_name_key;
 use crate::design::DesignInputs;
 use crate::numerics::root::{bracketed_root, RootSettings};
 use crate::sim::budget::estimated_seconds;
 use crate::sim::{self, BeamMode, BudgetExceeded, Fidelity, RunOptions};
+use crate::sweep::CaseStatus;
+use budget::over_limit;
+pub use budget::{ModelCount, SearchCost};
+pub use ladder::{ladder, MAX_DOUBLINGS};
 
 /// The root is accepted when `|q − target| ≤ RELATIVE_TOLERANCE · |target|`.
 pub const RELATIVE_TOLERANCE: f64 = 1e-9;

@@ -1,7 +1,7 @@
 //! What a `bmac size` search costs: its runs by model with their estimated work, and the
 //! refusal of a search whose work is over the limit (see [`super::size`]).
 
-use super::size::SizeError;
+use super::SizeError;
 
 /// How many runs of a search used one model.
 #[derive(Debug, Clone, PartialEq)]

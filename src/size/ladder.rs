@@ -1,5 +1,5 @@
 //! The ladder of `bmac size`: the values it tries on each side of the nominal value of a
-//! key, in ×2 steps outward within a range (see [`super::size`] for the search around it).
+//! key, in ×2 steps outward within a range (see [`super`] for the search around it).
 
 /// Doublings the ladder makes at most on each side of the nominal value.
 pub const MAX_DOUBLINGS: i32 = 20;
