@@ -43,3 +43,25 @@ pub fn rel(a: f64, b: f64) -> f64 {
 pub fn bmac() -> assert_cmd::Command {
     assert_cmd::Command::cargo_bin("bmac").unwrap()
 }
+
+/// One segment `s` of a reference case's `inputs` (the JSON of `tools/reference/evaporation.py`
+/// and `assay_network.py`): its geometry and paper, with the liquid and the evaporation rate
+/// of the case.
+pub fn reference_segment(s: &serde_json::Value, inputs: &serde_json::Value) -> bmac::flow::PathSegment {
+    let f = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap_or_else(|| panic!("{k}"));
+    bmac::flow::PathSegment {
+        length: f(s, "length"),
+        width: f(s, "width"),
+        incline: f(s, "incline_deg").to_radians(),
+        medium: bmac::materials::WickingMedium {
+            permeability: f(s, "permeability"),
+            capillary_pressure: f(s, "capillary_pressure"),
+            porosity: f(s, "porosity"),
+            thickness: f(s, "thickness"),
+            viscosity: f(inputs, "viscosity"),
+            density: f(inputs, "density"),
+        },
+        evaporation: f(inputs, "evaporation"),
+        exposed_faces: f(s, "faces"),
+    }
+}

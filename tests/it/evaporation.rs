@@ -2,12 +2,11 @@
 //! independent reference `tools/reference/evaporation.py` (scipy quadrature of Darcy's law
 //! with a distributed sink, written from the physics).
 
-use bmac::flow::{FeedPath, PathSegment, WashburnPath};
-use bmac::materials::WickingMedium;
+use bmac::flow::{FeedPath, WashburnPath};
 use bmac::sim::coupled;
 use serde_json::Value;
 
-use crate::common::{parse, reference_json, rel, seed_with};
+use crate::common::{parse, reference_json, reference_segment, rel, seed_with};
 
 fn reference() -> Value {
     reference_json("evaporation.json")
@@ -21,26 +20,7 @@ fn numbers(v: &Value) -> Vec<f64> {
 fn path_of(case: &Value) -> (FeedPath, f64) {
     let inputs = &case["inputs"];
     let f = |v: &Value, k: &str| v[k].as_f64().unwrap_or_else(|| panic!("{k}"));
-    let segments = inputs["segments"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|s| PathSegment {
-            length: f(s, "length"),
-            width: f(s, "width"),
-            incline: f(s, "incline_deg").to_radians(),
-            medium: WickingMedium {
-                permeability: f(s, "permeability"),
-                capillary_pressure: f(s, "capillary_pressure"),
-                porosity: f(s, "porosity"),
-                thickness: f(s, "thickness"),
-                viscosity: f(inputs, "viscosity"),
-                density: f(inputs, "density"),
-            },
-            evaporation: f(inputs, "evaporation"),
-            exposed_faces: f(s, "faces"),
-        })
-        .collect();
+    let segments = inputs["segments"].as_array().unwrap().iter().map(|s| reference_segment(s, inputs)).collect();
     (FeedPath { segments }, f(inputs, "inlet_pressure"))
 }
 

@@ -3,11 +3,9 @@
 //! rtol 1e-13 from event to event, written from the physics).
 
 use bmac::flow::network::{Edge, Network};
-use bmac::flow::PathSegment;
-use bmac::materials::WickingMedium;
 use serde_json::Value;
 
-use crate::common::{reference_json, rel};
+use crate::common::{reference_json, reference_segment, rel};
 
 fn network_of(case: &Value) -> Network {
     let inputs = &case["inputs"];
@@ -16,24 +14,7 @@ fn network_of(case: &Value) -> Network {
         .as_array()
         .unwrap()
         .iter()
-        .map(|s| Edge {
-            parent: s["parent"].as_u64().map(|p| p as usize),
-            segment: PathSegment {
-                length: f(s, "length"),
-                width: f(s, "width"),
-                incline: f(s, "incline_deg").to_radians(),
-                medium: WickingMedium {
-                    permeability: f(s, "permeability"),
-                    capillary_pressure: f(s, "capillary_pressure"),
-                    porosity: f(s, "porosity"),
-                    thickness: f(s, "thickness"),
-                    viscosity: f(inputs, "viscosity"),
-                    density: f(inputs, "density"),
-                },
-                evaporation: f(inputs, "evaporation"),
-                exposed_faces: f(s, "faces"),
-            },
-        })
+        .map(|s| Edge { parent: s["parent"].as_u64().map(|p| p as usize), segment: reference_segment(s, inputs) })
         .collect();
     Network { edges, inlet_pressure: f(inputs, "inlet_pressure") }
 }
